@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+project(segue VERSION 0.1.0 DESCRIPTION "Sequence and blend robot skills via differentiable optimization"
+        LANGUAGES C CXX)
+
+option(SEGUE_BUILD_TESTS "Build the test suite" ON)
+option(SEGUE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SEGUE_NATIVE "Compile with -march=native (benchmarks only; off by default, see docs/architecture.md)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SegueTargets)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Where the host looks for plugins after SEGUE_PLUGIN_PATH: the install directory, then the build tree.
+set(SEGUE_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/segue/plugins)
+set(SEGUE_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
+
+add_subdirectory(sdk)
+add_subdirectory(plugins)
+add_subdirectory(hosts)
+
+if(SEGUE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,102 @@
+// The blend problem's structure, composed automatically from what the skills declare and what the task
+// binds them to (METHOD.md §1–2, eq. 3–4). Nothing here is ever written by hand in a manifest.
+//
+//   z  stacks every skill's channels in skill order, each channel in tangent coordinates;
+//   y  has one decision variable block per quantity (the shared-variable merge, eq. 4): z = E y;
+//   P  holds the equivalent equality rows z_a − z_first = 0 for every extra channel on a quantity;
+//   Π  = I − Pᵀ(PPᵀ)⁻¹P is the projector of the KKT loss (eq. 6).
+#pragma once
+
+#include "segue/geometry/manifold.hpp"
+
+#include <Eigen/Core>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace segue {
+
+enum class Level { target = 1, velocity = 2 };
+
+// A quantity of the task: a value of the robot (e.g. "arm.wrist.position") that skills drive.
+struct QuantitySpec {
+   std::string name;
+   Geometry    geometry = Geometry::euclidean;
+   int         dim = 0; // ambient dimension of its value
+};
+
+// One output channel of a skill and the quantity it is bound to.
+struct ChannelSpec {
+   std::string name;
+   Geometry    geometry = Geometry::euclidean;
+   int         dim = 0;
+   Level       level = Level::target;
+   std::string quantity; // name of a QuantitySpec
+};
+
+struct SkillSpec {
+   std::string              name;
+   std::vector<ChannelSpec> channels;
+   int                      group = -1; // explicit softmax group, or −1: default grouping
+};
+
+// Thrown by compose() with a message that names the skill, channel and quantity at fault.
+struct CompositionError : std::invalid_argument {
+   using std::invalid_argument::invalid_argument;
+};
+
+struct BlendLayout {
+   struct Quantity {
+      std::string      name;
+      Geometry         geometry;
+      int              dim;
+      int              tangent_dim;
+      int              y_offset;
+      std::vector<int> channels; // indices into `channels`, in z order
+   };
+   struct Channel {
+      int   skill;
+      int   quantity;
+      Level level;
+      int   dim;           // ambient dimension (state values read, target values written)
+      int   tangent_dim;   // width of its block in z
+      int   z_offset;      // position in z
+      int   state_offset;  // position in the skill's state vector (ambient values)
+      int   output_offset; // position in the skill's output vector
+      int   output_size;   // dim for target level, tangent size for velocity level
+   };
+   struct Skill {
+      std::string      name;
+      int              z_offset;
+      int              z_dim;
+      int              group;
+      int              state_size;
+      int              output_size;
+      std::vector<int> channels;
+   };
+
+   std::vector<Quantity>         quantities;
+   std::vector<Skill>            skills;
+   std::vector<Channel>          channels;
+   std::vector<std::vector<int>> groups; // skill indices of each softmax group
+   int                           n_z = 0;
+   int                           n_y = 0;
+   Eigen::MatrixXd               E;         // n_z × n_y, 0/1
+   Eigen::MatrixXd               P;         // (n_z − n_y) × n_z
+   Eigen::MatrixXd               projector; // n_z × n_z
+
+   int quantity_index(const std::string &name) const; // −1 when absent
+   int skill_index(const std::string &name) const;    // −1 when absent
+};
+
+// Size of a velocity-level channel's output: the tangent dimension of its geometry.
+int output_size(Geometry geometry, int dim, Level level) noexcept;
+
+// Builds the layout. Default groups: connected components of skills linked by shared quantities
+// (METHOD.md §3); skills with an explicit group are grouped by it instead. Throws CompositionError on an
+// unknown quantity, a geometry or dimension mismatch, a quantity bound twice by one skill, a skill with
+// no channel, or a quantity no skill drives.
+BlendLayout compose(const std::vector<QuantitySpec> &quantities, const std::vector<SkillSpec> &skills);
+
+} // namespace segue

@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+file(GLOB bench_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f ${bench_files})
+  include(${f})
+endforeach()
