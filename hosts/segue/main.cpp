@@ -1,1 +1,97 @@
-int main() { return 0; }
+// The `segue` command line tool: dispatches to the sub-commands listed in commands.hpp.
+#include "commands.hpp"
+
+#include <segue/host/skill_info.hpp>
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace {
+
+using segue::cli::commands;
+
+// Command names are C identifiers in the table; on the command line '_' is spelled '-'
+// (check_plugin -> check-plugin).
+std::string display_name(const char *name) {
+   std::string out(name);
+   for (char &c : out)
+      if (c == '_')
+         c = '-';
+   return out;
+}
+
+std::string_view summary(const char *help) {
+   const std::string_view text(help);
+   return text.substr(0, text.find('\n'));
+}
+
+void print_usage(std::FILE *out) {
+   fmt::print(out, "usage: segue <command> [options]\n\ncommands:\n");
+   for (const auto &c : commands)
+      fmt::print(out, "  {:<14} {}\n", display_name(c.name), summary(c.help));
+   fmt::print(out, "  {:<14} {}\n", "help", "Show the help of a command: segue help <command>");
+   fmt::print(out, "\nExit codes: 0 success, 1 task failed, 2 bad input, 3 plugin misbehaved.\n");
+}
+
+const segue::cli::Command *find_command(std::string_view name) {
+   for (const auto &c : commands)
+      if (name == display_name(c.name))
+         return &c;
+   return nullptr;
+}
+
+int unknown_command(std::string_view name) {
+   std::vector<std::string> names;
+   for (const auto &c : commands)
+      names.push_back(display_name(c.name));
+   names.emplace_back("help");
+   const std::string suggestion = segue::host::did_you_mean(name, names);
+   if (suggestion.empty())
+      fmt::print(stderr, "segue: unknown command '{}'; run 'segue --help' for the list\n", name);
+   else
+      fmt::print(stderr, "segue: unknown command '{}'; did you mean '{}'?\n", name, suggestion);
+   return 2;
+}
+
+bool is_help_flag(const char *arg) {
+   return std::strcmp(arg, "--help") == 0 || std::strcmp(arg, "-h") == 0;
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+   if (argc < 2) {
+      print_usage(stderr);
+      return 2;
+   }
+   const std::string_view name = argv[1];
+   if (is_help_flag(argv[1])) {
+      print_usage(stdout);
+      return 0;
+   }
+   if (name == "help") {
+      if (argc < 3) {
+         print_usage(stdout);
+         return 0;
+      }
+      const auto *command = find_command(argv[2]);
+      if (command == nullptr)
+         return unknown_command(argv[2]);
+      fmt::print("{}\n", command->help);
+      return 0;
+   }
+   const auto *command = find_command(name);
+   if (command == nullptr)
+      return unknown_command(name);
+   for (int i = 2; i < argc; ++i)
+      if (is_help_flag(argv[i])) {
+         fmt::print("{}\n", command->help);
+         return 0;
+      }
+   return command->run(argc - 1, argv + 1);
+}

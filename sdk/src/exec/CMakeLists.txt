@@ -1,1 +1,3 @@
-segue_add_library(exec)
+segue_add_library(exec
+  SOURCES executor.cpp fixed_weights.cpp run.cpp
+  DEPENDS segue::robot segue::compose segue::qp segue::geometry Eigen3::Eigen)

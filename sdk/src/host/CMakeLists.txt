@@ -1,1 +1,10 @@
-segue_add_library(host)
+# Host side of the skill ABI: discovery, loading (Boost.DLL, header-only with std::filesystem),
+# descriptor checks, skill instances.
+segue_add_library(host
+  SOURCES plugin_library.cpp plugin_registry.cpp skill_info.cpp skill_instance.cpp
+  DEPENDS Boost::headers fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_compile_definitions(segue_host
+  PUBLIC BOOST_DLL_USE_STD_FS
+         SEGUE_INSTALL_PLUGIN_DIR="${SEGUE_INSTALL_PLUGIN_DIR}"
+         SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}"
+  PRIVATE SEGUE_VERSION_STRING="${PROJECT_VERSION}")

@@ -1,1 +1,1 @@
-segue_add_library(qp)
+segue_add_library(qp SOURCES active_set.cpp backward.cpp DEPENDS Eigen3::Eigen)

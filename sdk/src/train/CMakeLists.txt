@@ -1,1 +1,3 @@
-segue_add_library(train)
+segue_add_library(train
+  SOURCES adam.cpp kkt_loss.cpp trainer.cpp
+  DEPENDS segue::weights segue::qp fmt::fmt)

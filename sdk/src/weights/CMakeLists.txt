@@ -1,1 +1,3 @@
-segue_add_library(weights)
+segue_add_library(weights
+  SOURCES random.cpp mlp.cpp weight_model.cpp diagonal_weights.cpp full_weights.cpp
+  DEPENDS segue::compose Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt)

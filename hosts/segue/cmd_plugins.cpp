@@ -1,0 +1,89 @@
+// `segue plugins [--json] [--path P]...`: every skill found and every library rejected.
+#include "commands.hpp"
+
+#include <segue/host/plugin_registry.hpp>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+namespace segue::cli {
+namespace {
+
+std::string dim_text(const host::ChannelInfo &c) {
+   return c.dim == 0 ? std::string("config") : std::to_string(c.dim);
+}
+
+nlohmann::json to_json(const host::PluginRegistry &registry) {
+   nlohmann::json out;
+   out["search_path"] = registry.searched();
+   out["skills"] = nlohmann::json::array();
+   for (const auto &s : registry.skills()) {
+      nlohmann::json channels = nlohmann::json::array();
+      for (const auto &c : s.channels)
+         channels.push_back({{"name", c.name},
+                             {"geometry", host::geometry_name(c.geometry)},
+                             {"dim", c.dim == 0 ? nlohmann::json(nullptr) : nlohmann::json(c.dim)},
+                             {"level", host::level_name(c.level)}});
+      out["skills"].push_back({{"id", s.id},
+                               {"name", s.name},
+                               {"version", s.version},
+                               {"vendor", s.vendor},
+                               {"description", s.description},
+                               {"library", s.library_path},
+                               {"channels", channels}});
+   }
+   out["rejected"] = nlohmann::json::array();
+   for (const auto &r : registry.rejected())
+      out["rejected"].push_back({{"library", r.library_path}, {"reason", r.reason}});
+   return out;
+}
+
+void print_text(const host::PluginRegistry &registry) {
+   fmt::print("Skills ({}):\n", registry.skills().size());
+   for (const auto &s : registry.skills()) {
+      fmt::print("  {} {}  {}\n", s.id, s.version, s.library_path);
+      for (const auto &c : s.channels)
+         fmt::print("      {:<14} {:<16} dim {:<7} {}\n", c.name, host::geometry_name(c.geometry),
+                    dim_text(c), host::level_name(c.level));
+   }
+   fmt::print("Rejected libraries ({}):\n", registry.rejected().size());
+   for (const auto &r : registry.rejected())
+      fmt::print("  {}\n      {}\n", r.library_path, r.reason);
+   fmt::print("Searched: {}\n", fmt::join(registry.searched(), ":"));
+}
+
+} // namespace
+
+int cmd_plugins(int argc, char **argv) {
+   bool                     json = false;
+   std::vector<std::string> paths;
+   for (int i = 1; i < argc; ++i) {
+      if (std::strcmp(argv[i], "--json") == 0) {
+         json = true;
+      } else if (std::strcmp(argv[i], "--path") == 0 && i + 1 < argc) {
+         paths.emplace_back(argv[++i]);
+      } else {
+         fmt::print(stderr, "segue plugins: unexpected argument '{}' (see 'segue help plugins')\n",
+                    argv[i]);
+         return 2;
+      }
+   }
+   try {
+      const auto registry = host::PluginRegistry::discover(paths);
+      if (json)
+         fmt::print("{}\n", to_json(registry).dump(2));
+      else
+         print_text(registry);
+   } catch (const std::exception &e) {
+      fmt::print(stderr, "segue plugins: {}\n", e.what());
+      return 3;
+   }
+   return 0;
+}
+
+} // namespace segue::cli

@@ -1,0 +1,53 @@
+// `segue train MANIFEST -o MODEL [--seed N] [--json] [--quiet]`
+#include "commands.hpp"
+#include "task_cli.hpp"
+
+#include <segue/task/pipeline.hpp>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+namespace segue::cli {
+
+int cmd_train(int argc, char **argv) {
+   const auto args = parse_task_arguments(argc, argv, {"-o", "--seed", "--json", "--quiet", "--plugin-path"});
+   if (!args) return 2;
+   return guarded("train", [&] {
+      auto       task = task::load_task(args->manifest, args->plugin_paths);
+      const auto data = task::build_dataset(task);
+      const bool bar = !args->quiet && !args->json && ::isatty(STDERR_FILENO);
+      int        last_drawn = -1;
+      const auto progress = [&](const char *stage, int epoch, int epochs, double loss) {
+         if (!bar) return;
+         const int percent = epochs ? 100 * epoch / epochs : 100;
+         if (percent == last_drawn && epoch != epochs) return;
+         last_drawn = percent;
+         const int filled = percent * 30 / 100;
+         fmt::print(stderr, "\r{:<8} [{:<30}] {:>3}%  epoch {:>5}/{}  loss {:.6g}", stage,
+                    std::string(std::size_t(filled), '#'), percent, epoch, epochs, loss);
+         if (epoch == epochs) fmt::print(stderr, "\n");
+      };
+      const auto outcome = task::train_task(task, data, args->seed, progress);
+      task::write_model_file(args->output, outcome.model_file);
+      if (args->json) {
+         nlohmann::ordered_json j;
+         j["model"] = args->output;
+         j["train_seconds"] = outcome.seconds;
+         j["epochs"] = outcome.epochs;
+         j["final_loss"] = outcome.final_loss;
+         j["samples"] = data.phase.size();
+         j["weights"] = task.manifest.weights.type;
+         j["loss"] = task.manifest.training->loss;
+         fmt::print("{}\n", j.dump());
+      } else if (!args->quiet) {
+         fmt::print("trained {} W on {} samples: {} epochs in {:.2f} s, final loss {:.6g} -> {}\n",
+                    task.manifest.weights.type, data.phase.size(), outcome.epochs, outcome.seconds,
+                    outcome.final_loss, args->output);
+      }
+      return 0;
+   });
+}
+
+} // namespace segue::cli

@@ -1,0 +1,92 @@
+// The `segue` sub-commands. To add one: write `int cmd_NAME(int argc, char **argv)` in
+// cmd_NAME.cpp (picked up by CMake's glob) and add one SEGUE_COMMAND line below.
+// argv[0] is the command name; main() handles `segue help NAME` and `segue NAME --help` by
+// printing `help`, whose first line is the summary shown by `segue --help`.
+// Exit codes: 0 success, 1 task failed, 2 bad input, 3 a plugin misbehaved.
+#pragma once
+
+#define SEGUE_COMMANDS(SEGUE_COMMAND)                                                              \
+   SEGUE_COMMAND(plugins,                                                                          \
+                 "List the skills found on the plugin search path, and the rejected libraries.\n"  \
+                 "\n"                                                                              \
+                 "usage: segue plugins [--json] [--path FILE_OR_DIR]...\n"                         \
+                 "\n"                                                                              \
+                 "  --json         machine-readable output\n"                                      \
+                 "  --path P       also search P (a library or a directory), before\n"             \
+                 "                 SEGUE_PLUGIN_PATH, the install and the build directories\n"     \
+                 "\n"                                                                              \
+                 "Exits 0 even when some libraries are rejected; each rejection gives its reason.")   \
+   SEGUE_COMMAND(validate,                                                                         \
+                 "Check a task manifest: schema, plugins, bindings, demonstration files.\n"         \
+                 "\n"                                                                              \
+                 "usage: segue validate MANIFEST [--json] [--quiet] [--plugin-path P]...\n"         \
+                 "\n"                                                                              \
+                 "Loads the plugins, creates every skill with its config, composes the blend\n"     \
+                 "problem and reads the demonstrations, without training. Exit 0 valid, 2 bad\n"   \
+                 "input, 3 a plugin misbehaved.")                                                 \
+   SEGUE_COMMAND(train,                                                                            \
+                 "Learn the skill weights W(s) of a task from its demonstrations.\n"               \
+                 "\n"                                                                              \
+                 "usage: segue train MANIFEST -o MODEL [--seed N] [--json] [--quiet]\n"            \
+                 "\n"                                                                              \
+                 "  -o MODEL      the model file to write (atomically)\n"                          \
+                 "  --seed N      overrides /training/seed of the manifest\n"                      \
+                 "  --json        one JSON object on stdout: train_seconds, epochs, final_loss\n"  \
+                 "  --quiet       no progress bar, no summary\n"                                   \
+                 "\n"                                                                              \
+                 "A full-W manifest trains the diagonal model first, then the full model.")        \
+   SEGUE_COMMAND(run,                                                                              \
+                 "Execute a task with a trained model and evaluate its checks.\n"                  \
+                 "\n"                                                                              \
+                 "usage: segue run MANIFEST --model MODEL -o DIR [--json] [--quiet]\n"             \
+                 "\n"                                                                              \
+                 "Writes DIR/trajectory.csv (one row per step: phase, joints, quantities,\n"       \
+                 "skill weights) and DIR/metrics.json (every check: value, bound, pass).\n"        \
+                 "--json prints metrics.json's content on stdout. Exit 0 all checks pass,\n"       \
+                 "1 a check failed or the run stopped safely, 2 bad input, 3 a skill failed.")     \
+   SEGUE_COMMAND(bench,                                                                            \
+                 "Time the control step of a task and count its heap allocations.\n"               \
+                 "\n"                                                                              \
+                 "usage: segue bench MANIFEST --model MODEL [--steps N] [--json]\n"                \
+                 "\n"                                                                              \
+                 "Replays the task N times (default 20000 steps) and reports the median, p99\n"    \
+                 "and max step time (skills through the plugin ABI, W(s), QP, integration) and\n" \
+                 "the heap allocations per step. --json: step_us_median, step_us_p99,\n"          \
+                 "step_us_max, allocations_per_step.") \
+   SEGUE_COMMAND(check_plugin,                                                                     \
+                 "Run the conformance suite on a plugin library (docs/conformance.md).\n"           \
+                 "\n"                                                                              \
+                 "usage: segue check-plugin LIB [--json] [--only-failed] [--skill ID]\n"           \
+                 "                              [--config JSON]\n"                                \
+                 "                              [--timeout S] [--budget-us US] [--seed N]\n"       \
+                 "\n"                                                                              \
+                 "  --json         one JSON object instead of the text report\n"                  \
+                 "  --only-failed  report only FAILED, CRASHED and TIMEOUT checks\n"               \
+                 "  --skill ID     run the skill checks for this skill only\n"                     \
+                 "  --config JSON  create instances with this config, not the schema's examples\n" \
+                 "  --timeout S    per-check time limit in seconds (default 5)\n"                  \
+                 "  --budget-us US evaluate-time WARNING above this p99 (default 100)\n"          \
+                 "  --seed N       seed of every random input (default 1)\n"                      \
+                 "\n"                                                                              \
+                 "Every check runs in its own child process. Exits 1 if a check FAILED, CRASHED\n" \
+                 "or timed out, 2 on bad input, else 0.")
+
+namespace segue::cli {
+
+using CommandFunction = int (*)(int argc, char **argv);
+
+struct Command {
+   const char     *name;
+   const char     *help; // first line: summary
+   CommandFunction run;
+};
+
+#define SEGUE_DECLARE_COMMAND(name, help) int cmd_##name(int argc, char **argv);
+SEGUE_COMMANDS(SEGUE_DECLARE_COMMAND)
+#undef SEGUE_DECLARE_COMMAND
+
+#define SEGUE_COMMAND_ENTRY(name, help) Command{#name, help, &cmd_##name},
+inline constexpr Command commands[] = {SEGUE_COMMANDS(SEGUE_COMMAND_ENTRY)};
+#undef SEGUE_COMMAND_ENTRY
+
+} // namespace segue::cli

@@ -1,0 +1,85 @@
+#include "task_cli.hpp"
+
+#include <segue/task/errors.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cstring>
+#include <exception>
+
+namespace segue::cli {
+
+std::optional<TaskArguments>
+parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allowed) {
+   TaskArguments args;
+   const auto    allows = [&](const char *flag) {
+      return std::find(allowed.begin(), allowed.end(), flag) != allowed.end();
+   };
+   const auto bad = [&](const std::string &what) -> std::optional<TaskArguments> {
+      fmt::print(stderr, "segue {}: {}; see 'segue help {}'\n", argv[0], what, argv[0]);
+      return std::nullopt;
+   };
+   for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      const auto        value = [&]() -> const char * { return i + 1 < argc ? argv[++i] : nullptr; };
+      if ((arg == "-o" || arg == "--output") && allows("-o")) {
+         const char *v = value();
+         if (!v) return bad("-o needs a path");
+         args.output = v;
+      } else if (arg == "--model" && allows("--model")) {
+         const char *v = value();
+         if (!v) return bad("--model needs a model file");
+         args.model = v;
+      } else if (arg == "--seed" && allows("--seed")) {
+         const char   *v = value();
+         std::uint64_t seed = 0;
+         if (!v || std::from_chars(v, v + std::strlen(v), seed).ec != std::errc() ||
+             std::from_chars(v, v + std::strlen(v), seed).ptr != v + std::strlen(v))
+            return bad("--seed needs a non-negative integer");
+         args.seed = seed;
+      } else if (arg == "--steps" && allows("--steps")) {
+         const char *v = value();
+         int         steps = 0;
+         if (!v || std::from_chars(v, v + std::strlen(v), steps).ec != std::errc() || steps < 1)
+            return bad("--steps needs a positive integer");
+         args.steps = steps;
+      } else if (arg == "--plugin-path" && allows("--plugin-path")) {
+         const char *v = value();
+         if (!v) return bad("--plugin-path needs a file or folder");
+         args.plugin_paths.emplace_back(v);
+      } else if (arg == "--json" && allows("--json")) {
+         args.json = true;
+      } else if (arg == "--quiet" && allows("--quiet")) {
+         args.quiet = true;
+      } else if (!arg.empty() && arg[0] == '-') {
+         return bad(fmt::format("unknown option '{}'", arg));
+      } else if (args.manifest.empty()) {
+         args.manifest = arg;
+      } else {
+         return bad(fmt::format("unexpected argument '{}'", arg));
+      }
+   }
+   if (args.manifest.empty()) return bad("missing MANIFEST");
+   if (allows("--model") && args.model.empty()) return bad("missing --model MODEL");
+   if (allows("-o") && args.output.empty()) return bad("missing -o OUTPUT");
+   return args;
+}
+
+int guarded(const char *command, const std::function<int()> &body) {
+   try {
+      return body();
+   } catch (const task::InputError &e) {
+      fmt::print(stderr, "segue {}: error: {}\n", command, e.what());
+      return 2;
+   } catch (const task::PluginFailure &e) {
+      fmt::print(stderr, "segue {}: plugin error: {}\n", command, e.what());
+      return 3;
+   } catch (const std::exception &e) {
+      fmt::print(stderr, "segue {}: internal error: {}\n", command, e.what());
+      return 1;
+   }
+}
+
+} // namespace segue::cli

@@ -1,0 +1,30 @@
+// Shared by the task commands (train, run, bench, validate): argument parsing, and the mapping of
+// errors to exit codes (0 success, 1 task failed, 2 bad input, 3 plugin misbehaved).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace segue::cli {
+
+struct TaskArguments {
+   std::string                  manifest;
+   std::string                  model;  // --model
+   std::string                  output; // -o / --output
+   std::optional<std::uint64_t> seed;   // --seed
+   bool                         json = false;
+   bool                         quiet = false;
+   int                          steps = 0; // bench: --steps
+   std::vector<std::string>     plugin_paths; // --plugin-path
+};
+
+// Parses `argv[1..]` for the options listed in `allowed` ("--model", "-o", "--seed", "--json",
+// "--quiet", "--steps", "--plugin-path"); prints an error and returns nullopt on a bad command line.
+std::optional<TaskArguments> parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allowed);
+
+// Runs `body`, turning the task layer's exceptions into one-line errors on stderr and exit codes.
+int guarded(const char *command, const std::function<int()> &body);
+
+} // namespace segue::cli

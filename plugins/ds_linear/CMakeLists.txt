@@ -1,0 +1,2 @@
+segue_add_plugin(segue_ds_linear ds_linear.cpp)
+target_link_libraries(segue_ds_linear PRIVATE nlohmann_json::nlohmann_json)

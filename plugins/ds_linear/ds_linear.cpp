@@ -1,0 +1,220 @@
+// segue.ds_linear: a linear attractor dynamical system on a position (R^n) and an orientation
+// (unit quaternion or unit vector). Each evaluation returns the point one step of the discrete
+// linear DS ahead of the current state:
+//   position:    desired = x + gain * (attractor - x)
+//   orientation: desired = Exp_q(orientation_gain * Log_q(q*)) (geodesic; slerp(q, q*, gain))
+// gains in [0, 1]: 0 holds the current value, 1 returns the attractor itself.
+#include <segue/plugin.hpp>
+#include <segue/plugin/config.hpp>
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr const char *ds_linear_schema = R"json({
+  "$schema": "https://json-schema.org/draft/2020-12/schema",
+  "title": "segue.ds_linear config",
+  "type": "object",
+  "properties": {
+    "attractor": {"type": "array", "items": {"type": "number"}, "minItems": 1,
+                  "description": "position attractor x*"},
+    "gain": {"type": "number", "minimum": 0, "maximum": 1, "default": 1,
+             "description": "fraction of the position error removed per evaluation"},
+    "orientation": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 4,
+                    "description": "orientation attractor: unit vector (2 or 3) or unit quaternion (w, x, y, z)"},
+    "orientation_gain": {"type": "number", "minimum": 0, "maximum": 1, "default": 1},
+    "geometry": {"enum": ["unit_quaternion", "unit_vector"],
+                 "description": "orientation geometry; default from the length of orientation (4: unit_quaternion)"}
+  },
+  "required": ["attractor", "orientation"],
+  "additionalProperties": false
+})json";
+
+double gain_in_unit_interval(segue::config::Object &config, const char *key) {
+   const double g = config.number(key, 1.0);
+   if (g < 0.0 || g > 1.0)
+      throw segue::ConfigError(key, "expected a number in [0, 1], got " + std::to_string(g));
+   return g;
+}
+
+// Hamilton product, scalar-first.
+std::array<double, 4> multiply(const std::array<double, 4> &a, const std::array<double, 4> &b) {
+   return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+           a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+           a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+           a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+
+class DsLinear final : public segue::Skill {
+ public:
+   static constexpr segue::SkillMeta meta{
+       "segue.ds_linear",
+       "Linear attractor DS",
+       "1.0.0",
+       "Segue",
+       "Linear attractor dynamical system: desired position = x + gain * (attractor - x); "
+       "desired orientation = the geodesic point orientation_gain of the way to the orientation "
+       "attractor (unit quaternion or unit vector).",
+       ds_linear_schema,
+       ""};
+   static constexpr segue_channel_t channels[] = {
+       segue::channel(
+           "position", SEGUE_GEOMETRY_EUCLIDEAN, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET),
+       segue::channel(
+           "orientation", SEGUE_GEOMETRY_CONFIGURED, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET)};
+
+   explicit DsLinear(std::string_view config_json) {
+      const nlohmann::json  json = segue::config::Object::parse(config_json);
+      segue::config::Object config(json, "");
+      attractor_ = config.vector("attractor");
+      if (attractor_.empty() || attractor_.size() > 4096)
+         throw segue::ConfigError("attractor", "expected 1 or more numbers");
+      gain_ = gain_in_unit_interval(config, "gain");
+      orientation_gain_ = gain_in_unit_interval(config, "orientation_gain");
+
+      const std::vector<double> o = config.vector("orientation");
+      if (config.has("geometry")) {
+         const std::string g = config.string("geometry");
+         if (g == "unit_quaternion")
+            geometry_ = SEGUE_GEOMETRY_UNIT_QUATERNION;
+         else if (g == "unit_vector")
+            geometry_ = SEGUE_GEOMETRY_UNIT_VECTOR;
+         else
+            throw segue::ConfigError("geometry", "expected \"unit_quaternion\" or "
+                                                 "\"unit_vector\", got \"" +
+                                                     g + "\"");
+      } else {
+         geometry_ = o.size() == 4 ? SEGUE_GEOMETRY_UNIT_QUATERNION : SEGUE_GEOMETRY_UNIT_VECTOR;
+      }
+      if (geometry_ == SEGUE_GEOMETRY_UNIT_QUATERNION && o.size() != 4)
+         throw segue::ConfigError("orientation", "a unit quaternion needs 4 numbers (w, x, y, z), "
+                                                 "got " +
+                                                     std::to_string(o.size()));
+      if (geometry_ == SEGUE_GEOMETRY_UNIT_VECTOR && o.size() != 2 && o.size() != 3)
+         throw segue::ConfigError("orientation", "a unit vector needs 2 or 3 numbers, got " +
+                                                     std::to_string(o.size()));
+      double norm = 0.0;
+      for (double v : o)
+         norm += v * v;
+      norm = std::sqrt(norm);
+      if (std::abs(norm - 1.0) > 1e-6)
+         throw segue::ConfigError("orientation", "expected unit norm, got " + std::to_string(norm));
+      dim_ = o.size();
+      for (std::size_t i = 0; i < dim_; ++i)
+         target_[i] = o[i] / norm;
+      config.finish();
+
+      resolve_channel(0, SEGUE_GEOMETRY_EUCLIDEAN, static_cast<uint32_t>(attractor_.size()));
+      resolve_channel(1, geometry_, static_cast<uint32_t>(dim_));
+   }
+
+   segue_status_t evaluate(const segue::State &state,
+                           double,
+                           std::span<double> out,
+                           segue::ErrorSink &err) override {
+      const auto x = input(state, 0);
+      auto       p = output(out, 0);
+      for (std::size_t i = 0; i < x.size(); ++i)
+         p[i] = x[i] + gain_ * (attractor_[i] - x[i]);
+
+      const auto            in = input(state, 1);
+      std::array<double, 4> q{};
+      double                norm = 0.0;
+      for (std::size_t i = 0; i < dim_; ++i)
+         norm += in[i] * in[i];
+      norm = std::sqrt(norm);
+      if (!(norm > 1e-9))
+         return err.fail(SEGUE_ERR_INVALID_ARGUMENT,
+                         "segue.ds_linear: the orientation state has zero norm");
+      for (std::size_t i = 0; i < dim_; ++i)
+         q[i] = in[i] / norm;
+      auto o = output(out, 1);
+      if (geometry_ == SEGUE_GEOMETRY_UNIT_QUATERNION)
+         step_quaternion(q, o);
+      else if (dim_ == 2)
+         step_circle(q, o);
+      else
+         step_sphere(q, o);
+      return SEGUE_OK;
+   }
+
+ private:
+   // World-frame error r = q* q^-1 on the shortest path, then desired = exp(k log r) q.
+   void step_quaternion(const std::array<double, 4> &q, std::span<double> o) const noexcept {
+      std::array<double, 4> t = target_;
+      if (t[0] * q[0] + t[1] * q[1] + t[2] * q[2] + t[3] * q[3] < 0.0)
+         for (double &v : t)
+            v = -v;
+      const std::array<double, 4> r = multiply(t, {q[0], -q[1], -q[2], -q[3]});
+      const double                vn = std::sqrt(r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+      const double                angle = 2.0 * std::atan2(vn, r[0]); // in [0, pi]
+      std::array<double, 4>       step{1.0, 0.0, 0.0, 0.0};
+      if (vn > 0.0) {
+         const double half = 0.5 * orientation_gain_ * angle;
+         const double s = std::sin(half) / vn;
+         step = {std::cos(half), r[1] * s, r[2] * s, r[3] * s};
+      }
+      const std::array<double, 4> d = multiply(step, q);
+      for (std::size_t i = 0; i < 4; ++i)
+         o[i] = d[i];
+   }
+
+   // Rotate by the gain times the signed angle from v to v*.
+   void step_circle(const std::array<double, 4> &v, std::span<double> o) const noexcept {
+      const double angle =
+          std::atan2(v[0] * target_[1] - v[1] * target_[0], v[0] * target_[0] + v[1] * target_[1]);
+      const double a = orientation_gain_ * angle;
+      o[0] = std::cos(a) * v[0] - std::sin(a) * v[1];
+      o[1] = std::sin(a) * v[0] + std::cos(a) * v[1];
+   }
+
+   // Rodrigues rotation about v x v* by the gain times the angle between them.
+   void step_sphere(const std::array<double, 4> &v, std::span<double> o) const noexcept {
+      const std::array<double, 4> &t = target_;
+      std::array<double, 3>        axis = {v[1] * t[2] - v[2] * t[1], v[2] * t[0] - v[0] * t[2],
+                                           v[0] * t[1] - v[1] * t[0]};
+      double       s = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+      const double c = v[0] * t[0] + v[1] * t[1] + v[2] * t[2];
+      const double angle = std::atan2(s, c);
+      if (s < 1e-12) {
+         if (c > 0.0) { // already there
+            for (std::size_t i = 0; i < 3; ++i)
+               o[i] = v[i];
+            return;
+         }
+         // Antipodal: any perpendicular axis is a geodesic; take the one off the least-aligned
+         // coordinate axis so the choice is deterministic.
+         std::size_t k = 0;
+         for (std::size_t i = 1; i < 3; ++i)
+            if (std::abs(v[i]) < std::abs(v[k]))
+               k = i;
+         std::array<double, 3> e{0.0, 0.0, 0.0};
+         e[k] = 1.0;
+         axis = {v[1] * e[2] - v[2] * e[1], v[2] * e[0] - v[0] * e[2], v[0] * e[1] - v[1] * e[0]};
+         s = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+      }
+      for (double &a : axis)
+         a /= s;
+      const double a = orientation_gain_ * angle;
+      const double ca = std::cos(a), sa = std::sin(a);
+      // axis is perpendicular to v, so Rodrigues reduces to v cos a + (axis x v) sin a.
+      const std::array<double, 3> kxv = {axis[1] * v[2] - axis[2] * v[1],
+                                         axis[2] * v[0] - axis[0] * v[2],
+                                         axis[0] * v[1] - axis[1] * v[0]};
+      for (std::size_t i = 0; i < 3; ++i)
+         o[i] = v[i] * ca + kxv[i] * sa;
+   }
+
+   std::vector<double>   attractor_;
+   double                gain_ = 1.0, orientation_gain_ = 1.0;
+   segue_geometry_t      geometry_ = SEGUE_GEOMETRY_UNIT_QUATERNION;
+   std::size_t           dim_ = 4;
+   std::array<double, 4> target_{};
+};
+
+} // namespace
+
+SEGUE_EXPORT_SKILLS(DsLinear);

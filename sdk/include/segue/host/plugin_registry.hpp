@@ -1,0 +1,69 @@
+// Plugin discovery and loading: finds skill libraries on the search path, loads them with
+// Boost.DLL (RTLD_NOW | RTLD_LOCAL, absolute paths), checks them against the ABI, and creates
+// skill instances by id. A library that cannot be used is rejected with its reason; discovery
+// never throws for a bad library.
+#pragma once
+
+#include <segue/host/errors.hpp>
+#include <segue/host/skill_info.hpp>
+#include <segue/host/skill_instance.hpp>
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace segue::host {
+
+struct Rejection {
+   std::string library_path;
+   std::string reason;
+};
+
+// Where discover() looks, in this order (first found wins for a skill id).
+struct DiscoverOptions {
+   std::vector<std::string> paths;                  // explicit files or directories, searched first
+   bool                     use_env = true;         // SEGUE_PLUGIN_PATH (colon-separated)
+   bool                     use_install_dir = true; // SEGUE_INSTALL_PLUGIN_DIR
+   bool                     use_build_dir = true;   // SEGUE_BUILD_PLUGIN_DIR
+};
+
+class PluginRegistry {
+ public:
+   // Searches `extra_paths` (files or directories), then SEGUE_PLUGIN_PATH, then the install
+   // directory, then the build tree.
+   static PluginRegistry discover(const std::vector<std::string> &extra_paths = {});
+   static PluginRegistry discover(const DiscoverOptions &options);
+
+   // The ordered list of files/directories discover() would search.
+   static std::vector<std::string> search_path(const DiscoverOptions &options);
+
+   PluginRegistry(PluginRegistry &&) noexcept;
+   PluginRegistry &operator=(PluginRegistry &&) noexcept;
+   ~PluginRegistry();
+
+   // Every skill found, in discovery order.
+   const std::vector<SkillInfo> &skills() const noexcept { return skills_; }
+   // Every library rejected, in discovery order.
+   const std::vector<Rejection> &rejected() const noexcept { return rejected_; }
+   // What was searched.
+   const std::vector<std::string> &searched() const noexcept { return searched_; }
+
+   // The skill `id`, or nullptr.
+   const SkillInfo *find(std::string_view id) const noexcept;
+
+   // [thread-safe] Creates an instance of skill `id` configured by `config_json` (a JSON object).
+   // Throws SkillNotFoundError (unknown id, with a suggestion), ConfigError (the plugin's message,
+   // naming the key) or PluginError (the plugin failed otherwise or broke the ABI).
+   std::unique_ptr<SkillInstance> create(std::string_view id, const std::string &config_json) const;
+
+ private:
+   PluginRegistry();
+
+   std::vector<SkillInfo>                            skills_;
+   std::vector<std::shared_ptr<const PluginLibrary>> skill_library_; // parallel to skills_
+   std::vector<Rejection>                            rejected_;
+   std::vector<std::string>                          searched_;
+};
+
+} // namespace segue::host

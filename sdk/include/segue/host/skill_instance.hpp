@@ -1,0 +1,68 @@
+// A configured skill instance, evaluated every control step.
+#pragma once
+
+#include <segue/abi/segue.h>
+#include <segue/host/skill_info.hpp>
+
+#include <memory>
+
+namespace segue::host {
+
+class PluginLibrary; // internal: one loaded library (sdk/src/host)
+
+class SkillInstance {
+ public:
+   SkillInstance(const SkillInstance &) = delete;
+   SkillInstance &operator=(const SkillInstance &) = delete;
+   ~SkillInstance(); // destroys the plugin instance, then releases the library
+
+   // The instance's descriptor: every channel resolved.
+   const SkillInfo &info() const noexcept { return info_; }
+
+   // [instance-thread][realtime] No allocation. `state` holds the bound quantities' current
+   // values concatenated in channel order (info().state_size() values), `out` receives
+   // info().output_size() values. Returns SEGUE_OK, or an error code with a message in
+   // last_error(). On SEGUE_OK every output is finite (checked here). After SEGUE_ERR_INTERNAL
+   // the instance refuses further calls with SEGUE_ERR_BAD_STATE; destroy it.
+   segue_status_t evaluate(const double *state,
+                           int           state_size,
+                           double        phase,
+                           double        time,
+                           double        dt,
+                           double       *out,
+                           int           out_size) noexcept;
+
+   // [instance-thread] Back to the state right after create().
+   segue_status_t reset() noexcept;
+
+   // The message of the last failed call ("" if none). Valid until the next call.
+   const char *last_error() const noexcept { return error_.message; }
+
+   // [thread-safe] The plugin's extension `id`, or nullptr.
+   const void *extension(const char *id) const noexcept;
+
+   // The raw ABI object, for conformance tools. Owned by this instance.
+   const segue_skill_t *raw() const noexcept { return instance_; }
+
+ private:
+   friend class PluginRegistry;
+   SkillInstance(std::shared_ptr<const PluginLibrary> library,
+                 const segue_skill_t                 *instance,
+                 SkillInfo                            info);
+   segue_status_t fail(segue_status_t code, const char *format, ...) noexcept
+#if defined(__GNUC__)
+       __attribute__((format(printf, 3, 4)))
+#endif
+       ;
+
+   // Declared before instance_ so that the library outlives the instance made from it.
+   std::shared_ptr<const PluginLibrary> library_;
+   const segue_skill_t                 *instance_;
+   SkillInfo                            info_;
+   int                                  state_size_;
+   int                                  output_size_;
+   bool                                 failed_ = false;
+   segue_error_t                        error_{};
+};
+
+} // namespace segue::host

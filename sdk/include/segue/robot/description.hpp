@@ -1,0 +1,26 @@
+// Robot descriptions and quantity bindings read from JSON (format: docs/execution.md).
+//
+// Errors throw ModelError with a message that starts with the JSON pointer of the value at fault,
+// e.g.
+// "/robot/joints/3/length: expected a positive number"; `pointer` is where `json` sits in its
+// document.
+#pragma once
+
+#include "segue/robot/model.hpp"
+#include "segue/robot/task_map.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <memory>
+#include <string>
+
+namespace segue::robot {
+
+// {"type": "planar", "joints": [...], "frames": {...}, "limits": ..., "velocity_limit": ...}
+std::shared_ptr<RobotModel> parse_robot(const nlohmann::json &json,
+                                        const std::string    &pointer = "");
+
+// {"position": "wrist"} | {"orientation": "wrist"} | {"joints": ["lf0", "lf1"]}
+QuantityBinding parse_binding(const nlohmann::json &json, const std::string &pointer = "");
+
+} // namespace segue::robot

@@ -1,0 +1,28 @@
+// Numeric CSV tables with a header row: demonstrations in, trajectories out.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace segue::task {
+
+struct CsvTable {
+   std::string              file;
+   std::vector<std::string> columns;
+   Eigen::MatrixXd          rows; // one row per data line
+
+   // Index of a column; throws InputError naming the file and the column (with a did-you-mean).
+   int column(std::string_view name) const;
+};
+
+// Reads a numeric CSV file. Throws InputError ("<file>: line N: ...") on a missing file, an empty file,
+// a row with the wrong number of fields, or a field that is not a finite number.
+CsvTable read_csv(const std::string &path);
+
+// Writes atomically: a temporary file next to `path`, flushed and fsync'ed, then renamed over it.
+void write_file_atomically(const std::string &path, std::string_view contents);
+
+} // namespace segue::task

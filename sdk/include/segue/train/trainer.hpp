@@ -1,0 +1,90 @@
+// Training a WeightModel on demonstrations with the KKT loss of eq. (6) (METHOD.md §4).
+//
+// One Sample per demonstrated control step (several demonstrations: concatenate their samples). The
+// loss of one sample, with W = W(s; θ) and z* the blend QP's solution (Q = W, c = −W ẑ, P z = 0):
+//   Loss::paper      ‖Π W (z̃ − z*)‖²   (eq. 6, squared, with the projector Π of the layout)
+//   Loss::reference  ‖W (z̃ − z*)‖₂      (the reference code's variant: not squared, no projector)
+// Batch loss = mean over the batch; epoch loss = mean over the epoch's samples.
+//
+// Solver paths: closed forms where they exist, the differentiable QP otherwise.
+//   paper loss: Π W (z̃ − z*) = Π W (z̃ − ẑ) by stationarity, for any W: no QP at all;
+//   reference loss, diagonal W: z* per quantity = Σ_k w_k ẑ_k / Σ_k w_k (only shared-variable
+//   equalities exist in this problem);
+//   reference loss, full W, or SolverPath::qp: segue::qp::Solver forward + backward_blend.
+#pragma once
+
+#include "segue/compose/blend_layout.hpp"
+#include "segue/train/adam.hpp"
+#include "segue/weights/weight_model.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+namespace segue::train {
+
+struct Sample {
+   double          phase = 0.0; // s ∈ [0, 1]
+   Eigen::VectorXd z_hat;       // n_z: every skill's desired displacement, tangent coordinates
+   Eigen::VectorXd z_tilde; // n_z: the demonstrated displacement, E·ỹ (replicated per skill block)
+};
+
+enum class Loss { paper, reference };
+enum class SolverPath { automatic, closed_form, qp };
+
+const char *to_string(Loss loss) noexcept;
+const char *to_string(SolverPath path) noexcept;
+
+// Called after every epoch (1-based) with that epoch's mean loss; runs on the training thread.
+using ProgressCallback = std::function<void(int epoch, double loss)>;
+
+struct TrainOptions {
+   Loss             loss = Loss::paper;
+   int              epochs = 2000;
+   int              batch_size = 100;
+   std::uint64_t    seed = 1; // mini-batch shuffling (the model's initialisation has its own seed)
+   AdamOptions      adam;     // default lr 0.01, cosine decay to 5 %: stable for both losses
+   SolverPath       solver = SolverPath::automatic;
+   ProgressCallback progress;
+};
+
+struct TrainReport {
+   std::vector<double> loss_history; // per epoch: mean loss over the epoch's samples (before steps)
+   double              final_loss = 0.0; // mean loss over all samples with the final parameters
+   double              seconds = 0.0;    // wall time of train()
+   SolverPath          solver = SolverPath::closed_form; // the path actually used
+   int                 steps = 0;                        // Adam steps taken
+};
+
+// The path `requested` resolves to for this model and loss (automatic → closed form when one
+// exists). Throws std::invalid_argument when closed_form is requested but none exists (reference
+// loss, full W).
+SolverPath resolve_solver(SolverPath requested, Loss loss, const weights::WeightModel &model);
+
+// Trains `model` in place. Throws std::invalid_argument on inconsistent sizes (naming the sample)
+// and std::runtime_error if the QP path meets a QP it cannot solve.
+TrainReport train(weights::WeightModel   &model,
+                  const BlendLayout      &layout,
+                  std::span<const Sample> samples,
+                  const TrainOptions     &options);
+
+// Mean loss over `samples` for the current parameters.
+double mean_loss(const weights::WeightModel &model,
+                 const BlendLayout          &layout,
+                 std::span<const Sample>     samples,
+                 Loss                        loss,
+                 SolverPath                  solver = SolverPath::automatic);
+
+// Mean loss and its gradient dL/dθ (written to grad, size model.n_parameters()): exactly what one
+// training step on all samples as a single batch would use. For gradient checks and diagnostics.
+double mean_loss_gradient(const weights::WeightModel &model,
+                          const BlendLayout          &layout,
+                          std::span<const Sample>     samples,
+                          Loss                        loss,
+                          SolverPath                  solver,
+                          Eigen::Ref<Eigen::VectorXd> grad);
+
+} // namespace segue::train

@@ -1,0 +1,393 @@
+// Parent side of the suite: one child process per check, with a time limit.
+#include <segue/conformance/runner.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+extern char **environ;
+
+namespace segue::conformance {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ChildOutcome {
+   bool           timed_out = false;
+   bool           exited    = false;
+   int            exit_code = 0;
+   int            signal    = 0;
+   nlohmann::json verdict;     // the last JSON line the child wrote on the result fd (or null)
+   std::string    last_output; // the last non-empty line of its stdout/stderr
+   double         seconds = 0.0;
+};
+
+std::string last_line(const std::string &text) {
+   std::size_t end = text.find_last_not_of("\r\n \t");
+   if (end == std::string::npos)
+      return "";
+   std::size_t begin = text.find_last_of('\n', end);
+   begin             = begin == std::string::npos ? 0 : begin + 1;
+   std::string line  = text.substr(begin, end - begin + 1);
+   if (line.size() > 200)
+      line = line.substr(0, 200) + "...";
+   return line;
+}
+
+// fork + exec `argv` with the result pipe on fd 3 and stdout+stderr captured; kills the whole
+// process group after `timeout` seconds.
+ChildOutcome run_child(const std::vector<std::string> &args,
+                       const std::string              &preload,
+                       double                          timeout) {
+   ChildOutcome outcome;
+   int          result_pipe[2], output_pipe[2];
+   if (pipe2(result_pipe, O_CLOEXEC) != 0 || pipe2(output_pipe, O_CLOEXEC) != 0)
+      throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+
+   // Everything the child needs is prepared before fork (only async-signal-safe calls after).
+   std::vector<char *> argv;
+   for (const auto &a : args)
+      argv.push_back(const_cast<char *>(a.c_str()));
+   argv.push_back(nullptr);
+   std::vector<std::string> env_store;
+   std::string              old_preload;
+   for (char **e = environ; *e != nullptr; ++e) {
+      if (std::strncmp(*e, "LD_PRELOAD=", 11) == 0)
+         old_preload = *e + 11;
+      else
+         env_store.emplace_back(*e);
+   }
+   if (!preload.empty())
+      env_store.push_back("LD_PRELOAD=" + preload + (old_preload.empty() ? "" : ":" + old_preload));
+   else if (!old_preload.empty())
+      env_store.push_back("LD_PRELOAD=" + old_preload);
+   std::vector<char *> envp;
+   for (auto &e : env_store)
+      envp.push_back(e.data());
+   envp.push_back(nullptr);
+
+   const auto  t0  = std::chrono::steady_clock::now();
+   const pid_t pid = fork();
+   if (pid < 0)
+      throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+   if (pid == 0) {
+      setpgid(0, 0);
+      dup2(result_pipe[1], 3);
+      dup2(output_pipe[1], 1);
+      dup2(output_pipe[1], 2);
+      const int devnull = open("/dev/null", O_RDONLY);
+      if (devnull >= 0)
+         dup2(devnull, 0);
+      const rlimit no_core{0, 0};
+      setrlimit(RLIMIT_CORE, &no_core);
+      const rlimit memory{rlim_t{4} << 30, rlim_t{4} << 30}; // a fuzzed config may ask for a lot
+      setrlimit(RLIMIT_AS, &memory);
+      execve(argv[0], argv.data(), envp.data());
+      _exit(127);
+   }
+   setpgid(pid, pid); // also in the parent, so a kill right away reaches the group
+   close(result_pipe[1]);
+   close(output_pipe[1]);
+
+   std::string result_text, output_text;
+   pollfd      fds[2] = {{result_pipe[0], POLLIN, 0}, {output_pipe[0], POLLIN, 0}};
+   bool        open_fd[2] = {true, true};
+   int         status     = 0;
+   bool        reaped     = false;
+   const auto  deadline   = t0 + std::chrono::duration<double>(timeout);
+   while (open_fd[0] || open_fd[1] || !reaped) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= deadline) {
+         outcome.timed_out = true;
+         kill(-pid, SIGKILL);
+         kill(pid, SIGKILL);
+         break;
+      }
+      if (!reaped && waitpid(pid, &status, WNOHANG) == pid)
+         reaped = true;
+      if (!open_fd[0] && !open_fd[1]) {
+         if (!reaped)
+            usleep(2000);
+         continue;
+      }
+      const int wait_ms = static_cast<int>(std::min<double>(
+          50.0, std::chrono::duration<double, std::milli>(deadline - now).count() + 1));
+      const int ready = poll(fds, 2, reaped ? 0 : wait_ms);
+      if (ready < 0 && errno != EINTR)
+         break;
+      for (int i = 0; i < 2; ++i) {
+         if (!open_fd[i] || (fds[i].revents & (POLLIN | POLLHUP | POLLERR)) == 0)
+            continue;
+         char          buffer[4096];
+         const ssize_t n = read(fds[i].fd, buffer, sizeof buffer);
+         if (n > 0) {
+            std::string &dst = i == 0 ? result_text : output_text;
+            dst.append(buffer, static_cast<std::size_t>(n));
+            if (dst.size() > (1u << 20)) // a plugin printing endlessly: keep the tail
+               dst.erase(0, dst.size() - (1u << 19));
+         } else {
+            open_fd[i] = false;
+            fds[i].fd  = -1;
+         }
+      }
+      if (reaped && ready == 0) // child gone and nothing left to read right now
+         break;
+   }
+   close(result_pipe[0]);
+   close(output_pipe[0]);
+   if (!reaped)
+      waitpid(pid, &status, 0);
+   kill(-pid, SIGKILL); // grandchildren, if any
+   outcome.seconds =
+       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+   if (!outcome.timed_out) {
+      outcome.exited    = WIFEXITED(status);
+      outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 0;
+      outcome.signal    = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+   }
+   std::size_t pos = 0;
+   while (pos < result_text.size()) {
+      std::size_t nl   = result_text.find('\n', pos);
+      std::string line = result_text.substr(pos, nl == std::string::npos ? nl : nl - pos);
+      auto        j    = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_object())
+         outcome.verdict = std::move(j);
+      if (nl == std::string::npos)
+         break;
+      pos = nl + 1;
+   }
+   outcome.last_output = last_line(output_text);
+   return outcome;
+}
+
+std::string signal_text(int sig) {
+   const char *name = sigabbrev_np(sig);
+   const char *desc = sigdescr_np(sig);
+   return std::string("SIG") + (name ? name : std::to_string(sig)) + " (" + (desc ? desc : "?") +
+          ")";
+}
+
+Result to_result(const CheckInfo &check, const std::string &skill, const ChildOutcome &o,
+                 double timeout) {
+   Result r;
+   r.check   = check.id;
+   r.skill   = skill;
+   r.seconds = o.seconds;
+   r.hint    = check.hint;
+   const std::string output = o.last_output.empty() ? "" : "; last output: " + o.last_output;
+   if (o.timed_out) {
+      r.status = Status::timeout;
+      r.reason = "did not finish within " + std::to_string(static_cast<int>(timeout)) +
+                 " s and was killed (an endless loop or a deadlock in the plugin?)" + output;
+      r.hint   = "evaluate must run in bounded time; never block on a lock or I/O";
+      return r;
+   }
+   const bool have_verdict = o.verdict.is_object() && o.verdict.contains("status");
+   if (have_verdict) {
+      parse_status(o.verdict.value("status", "FAILED"), r.status);
+      r.reason = o.verdict.value("reason", "");
+      if (auto h = o.verdict.value("hint", ""); !h.empty())
+         r.hint = h;
+   }
+   if (o.signal != 0) {
+      r.status = Status::crashed;
+      r.reason = (have_verdict ? "after the check finished (" + r.reason + "), " : std::string()) +
+                 "the child was killed by " + signal_text(o.signal) + output;
+      if (o.signal == SIGABRT && o.last_output.find("terminate called") != std::string::npos)
+         r.hint = "an exception escaped into a noexcept frame: catch everything at the boundary";
+      else
+         r.hint = "debug it: gdb --args segue-check-child --library LIB --check " +
+                  r.check + (skill.empty() ? "" : " --skill " + skill);
+      return r;
+   }
+   if (!have_verdict) {
+      r.status = Status::crashed;
+      r.reason = o.exit_code == 127 ? std::string("could not execute the checker child")
+                                    : "the child exited with status " +
+                                          std::to_string(o.exit_code) +
+                                          " without a verdict (the plugin called exit()?)" + output;
+      return r;
+   }
+   if (r.status == Status::passed)
+      r.hint.clear();
+   return r;
+}
+
+
+bool good(Status s) { return s == Status::passed || s == Status::warning; }
+
+} // namespace
+
+bool Report::ok() const noexcept {
+   return std::none_of(results.begin(), results.end(),
+                       [](const Result &r) { return is_failure(r.status); });
+}
+
+int Report::count(Status status) const noexcept {
+   return static_cast<int>(std::count_if(results.begin(), results.end(),
+                                         [&](const Result &r) { return r.status == status; }));
+}
+
+std::string find_check_child() {
+   std::error_code ec;
+   if (const char *env = std::getenv("SEGUE_CHECK_CHILD"); env != nullptr && *env != '\0')
+      return fs::is_regular_file(env, ec) ? fs::absolute(env).string() : "";
+   std::vector<fs::path> candidates;
+   const fs::path        self = fs::read_symlink("/proc/self/exe", ec);
+   if (!ec) {
+      candidates.push_back(self.parent_path() / ".." / SEGUE_CONFORMANCE_INSTALL_LIBEXECDIR /
+                           "segue" / "segue-check-child");
+      candidates.push_back(self.parent_path() / "segue-check-child");
+   }
+   candidates.emplace_back(SEGUE_CHECK_CHILD_BUILD_PATH);
+   for (const auto &c : candidates)
+      if (fs::is_regular_file(c, ec))
+         return fs::weakly_canonical(c, ec).string();
+   return "";
+}
+
+std::string find_alloc_counter(const std::string &child_executable) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+   (void)child_executable;
+   return ""; // the sanitizer runtime must come first and owns malloc
+#else
+   std::error_code ec;
+   if (const char *env = std::getenv("SEGUE_ALLOC_COUNTER"); env != nullptr)
+      return (*env != '\0' && fs::is_regular_file(env, ec)) ? fs::absolute(env).string() : "";
+   if (child_executable.empty())
+      return "";
+   const fs::path c = fs::path(child_executable).parent_path() / "libsegue_alloc_counter.so";
+   return fs::is_regular_file(c, ec) ? c.string() : "";
+#endif
+}
+
+Report run_suite(const SuiteOptions &options) {
+   const auto t0 = std::chrono::steady_clock::now();
+   Report     report;
+   {
+      std::error_code ec;
+      if (!fs::exists(options.library, ec))
+         throw std::runtime_error(options.library + ": no such file");
+      if (!fs::is_regular_file(options.library, ec))
+         throw std::runtime_error(options.library + ": not a regular file");
+      report.library = fs::absolute(options.library).lexically_normal().string();
+   }
+   const std::string exe =
+       options.child_executable.empty() ? find_check_child() : options.child_executable;
+   if (exe.empty())
+      throw std::runtime_error("cannot find the helper segue-check-child (install it with the SDK, "
+                               "or set SEGUE_CHECK_CHILD to its path)");
+   const std::string counter =
+       options.alloc_counter.empty() ? find_alloc_counter(exe) : options.alloc_counter;
+
+   auto child_args = [&](const std::string &check, const std::string &skill) {
+      std::vector<std::string> a = {exe, "--library", report.library, "--result-fd",
+                                    "3", "--seed", std::to_string(options.seed), "--budget-us",
+                                    std::to_string(options.evaluate_budget_us)};
+      if (check.empty())
+         a.push_back("--enumerate");
+      else
+         a.insert(a.end(), {"--check", check});
+      if (!skill.empty())
+         a.insert(a.end(), {"--skill", skill});
+      if (!options.config.empty())
+         a.insert(a.end(), {"--config", options.config});
+      return a;
+   };
+
+   // Enumerate first (in a child too: init may crash), so a bad --skill fails before the run.
+   std::string  enumerate_error;
+   ChildOutcome listing = run_child(child_args("", ""), "", options.timeout_seconds);
+   if (listing.verdict.is_object() && listing.verdict.contains("skills")) {
+      std::set<std::string> seen;
+      for (const auto &id : listing.verdict["skills"])
+         if (id.is_string() && seen.insert(id.get<std::string>()).second)
+            report.skills.push_back(id.get<std::string>());
+   } else if (listing.verdict.is_object() && listing.verdict.contains("error"))
+      enumerate_error = listing.verdict["error"].get<std::string>();
+   else
+      enumerate_error = listing.timed_out ? std::string("timed out")
+                                          : listing.signal ? "killed by " + signal_text(listing.signal)
+                                                           : std::string("no answer");
+   if (!options.skill.empty()) {
+      if (std::find(report.skills.begin(), report.skills.end(), options.skill) ==
+              report.skills.end() &&
+          enumerate_error.empty()) {
+         std::string list;
+         for (const auto &s : report.skills)
+            list += (list.empty() ? "" : ", ") + s;
+         throw std::runtime_error("no skill '" + options.skill + "' in " + report.library +
+                                  " (skills: " + list + ")");
+      }
+      report.skills = {options.skill};
+   }
+
+   std::map<std::pair<std::string, std::string>, Status> done; // (check, skill) -> status
+   auto run_one = [&](const CheckInfo &check, const std::string &skill) {
+      Result r;
+      r.check = check.id;
+      r.skill = skill;
+      r.hint  = check.hint;
+      if (check.requires_check != nullptr) {
+         auto it = done.find({check.requires_check, skill});
+         if (it == done.end())
+            it = done.find({check.requires_check, ""});
+         if (it == done.end() || !good(it->second)) {
+            r.status = Status::skipped;
+            r.reason = std::string("requires ") + check.requires_check + ", which " +
+                       (it == done.end() ? std::string("did not run")
+                                         : std::string("is ") + status_name(it->second));
+            r.hint.clear();
+            done[{check.id, skill}] = r.status;
+            report.results.push_back(r);
+            return;
+         }
+      }
+      const std::string preload = check.needs_alloc_counter ? counter : "";
+      const ChildOutcome o =
+          run_child(child_args(check.id, skill), preload, options.timeout_seconds);
+      r = to_result(check, skill, o, options.timeout_seconds);
+      if (o.verdict.is_object() && o.verdict.contains("extra") &&
+          o.verdict["extra"].contains("abi_version"))
+         report.abi_version = o.verdict["extra"]["abi_version"].get<std::string>();
+      if (check.needs_alloc_counter && counter.empty() && r.status == Status::skipped)
+         r.reason += " (no libsegue_alloc_counter.so found)";
+      done[{check.id, skill}] = r.status;
+      report.results.push_back(std::move(r));
+   };
+
+   for (const auto &check : all_checks())
+      if (check.scope == Scope::library)
+         run_one(check, "");
+   if (report.skills.empty()) {
+      Result r;
+      r.check  = "config-example";
+      r.status = Status::skipped;
+      r.reason = "no skill checks: the skills could not be enumerated" +
+                 (enumerate_error.empty() ? std::string() : " (" + enumerate_error + ")");
+      report.results.push_back(r);
+   }
+   for (const auto &skill : report.skills)
+      for (const auto &check : all_checks())
+         if (check.scope == Scope::skill)
+            run_one(check, skill);
+
+   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+   return report;
+}
+
+} // namespace segue::conformance

@@ -1,0 +1,301 @@
+#include "segue/exec/executor.hpp"
+
+#include "segue/geometry/manifold.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+namespace segue::exec {
+
+const char *to_string(Fault fault) noexcept {
+   switch (fault) {
+   case Fault::none:
+      return "none";
+   case Fault::not_prepared:
+      return "not_prepared";
+   case Fault::bad_input:
+      return "bad_input";
+   case Fault::joint_limit:
+      return "joint_limit";
+   case Fault::non_finite_state:
+      return "non_finite_state";
+   case Fault::skill_error:
+      return "skill_error";
+   case Fault::skill_non_finite:
+      return "skill_non_finite";
+   case Fault::non_finite_weights:
+      return "non_finite_weights";
+   case Fault::qp_failed:
+      return "qp_failed";
+   }
+   return "unknown";
+}
+
+int exit_code(Fault fault) noexcept {
+   switch (fault) {
+   case Fault::none:
+      return 0;
+   case Fault::skill_error:
+   case Fault::skill_non_finite:
+      return 3;
+   default:
+      return 1;
+   }
+}
+
+namespace {
+
+std::vector<robot::TaskQuantity>
+task_quantities(const BlendLayout &layout, const std::vector<robot::QuantityBinding> &bindings) {
+   if (bindings.size() != layout.quantities.size())
+      throw std::invalid_argument("Executor: " + std::to_string(bindings.size()) +
+                                  " robot bindings for " +
+                                  std::to_string(layout.quantities.size()) + " quantities");
+   std::vector<robot::TaskQuantity> out;
+   for (std::size_t i = 0; i < bindings.size(); ++i) {
+      const auto &q = layout.quantities[i];
+      out.push_back({q.name, q.geometry, q.dim, bindings[i]});
+   }
+   return out;
+}
+
+template <class Derived> bool all_finite(const Eigen::DenseBase<Derived> &x) noexcept {
+   return x.allFinite();
+}
+
+} // namespace
+
+Executor::Executor(const BlendLayout                         &layout,
+                   std::shared_ptr<const robot::RobotModel>   robot,
+                   const std::vector<robot::QuantityBinding> &bindings,
+                   std::vector<SkillEvaluator *>              skills,
+                   WeightSource                              &weights,
+                   const ExecutorOptions                     &options)
+    : layout_(layout), task_(std::move(robot), task_quantities(layout, bindings)),
+      skills_(std::move(skills)), weights_(&weights), options_(options) {
+   if (skills_.size() != layout_.skills.size())
+      throw std::invalid_argument("Executor: " + std::to_string(skills_.size()) +
+                                  " skill evaluators for " + std::to_string(layout_.skills.size()) +
+                                  " skills in the layout");
+   for (std::size_t k = 0; k < skills_.size(); ++k)
+      if (!skills_[k])
+         throw std::invalid_argument("Executor: no evaluator for skill '" + layout_.skills[k].name +
+                                     "'");
+   if (!(options_.dt > 0.0) || !std::isfinite(options_.dt))
+      throw std::invalid_argument("Executor: dt must be a positive number of seconds");
+   if (!(options_.gain >= 0.0) || !std::isfinite(options_.gain))
+      throw std::invalid_argument("Executor: the gain K must be finite and ≥ 0");
+   if (!(options_.damping >= 0.0) || !std::isfinite(options_.damping))
+      throw std::invalid_argument("Executor: the damping λ must be finite and ≥ 0");
+   if (!(options_.limit_tolerance >= 0.0))
+      throw std::invalid_argument("Executor: limit_tolerance must be ≥ 0");
+}
+
+Executor::~Executor() = default;
+
+void Executor::prepare() {
+   const int n = dof(), n_z = layout_.n_z;
+   int       state = 0, output = 0;
+   state_base_.clear();
+   output_base_.clear();
+   for (const auto &skill : layout_.skills) {
+      state_base_.push_back(state);
+      output_base_.push_back(output);
+      state += skill.state_size;
+      output += skill.output_size;
+   }
+   state_ = Eigen::VectorXd::Zero(state);
+   output_ = Eigen::VectorXd::Zero(output);
+   J_ = Eigen::MatrixXd::Zero(n_z, n);
+   W_ = Eigen::MatrixXd::Zero(n_z, n_z);
+   WJ_ = Eigen::MatrixXd::Zero(n_z, n);
+   const qp::Sizes sizes{n, 0, 0, true};
+   problem_.resize(sizes);
+   solver_.prepare(sizes, options_.qp);
+   warm_.assign(std::size_t(2 * n), 0);
+   record_.q = Eigen::VectorXd::Zero(n);
+   record_.qdot = Eigen::VectorXd::Zero(n);
+   record_.values = Eigen::VectorXd::Zero(task_.value_size());
+   record_.skill_weights = Eigen::VectorXd::Zero(Eigen::Index(layout_.skills.size()));
+   record_.d = Eigen::VectorXd::Zero(n_z);
+   prepared_ = true;
+   reset();
+}
+
+void Executor::reset() noexcept {
+   step_ = 0;
+   warm_count_ = 0;
+   status_ = StepStatus{};
+   message_[0] = '\0';
+   record_.step = -1;
+}
+
+StepStatus
+Executor::fail(Fault fault, int skill, int constraint, Eigen::Ref<Eigen::VectorXd> qdot) noexcept {
+   qdot.setZero();
+   record_.qdot.setZero();
+   status_.fault = fault;
+   status_.skill = skill;
+   status_.constraint = constraint;
+   status_.message = message_.data();
+   return status_;
+}
+
+void Executor::quantity_values(const Eigen::Ref<const Eigen::VectorXd> &q,
+                               Eigen::Ref<Eigen::VectorXd>              out) noexcept {
+   task_.update(q);
+   out = task_.values();
+}
+
+StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
+                          double                                   phase,
+                          double                                   time,
+                          Eigen::Ref<Eigen::VectorXd>              qdot) noexcept {
+   const int n = dof();
+   if (!prepared_) {
+      qdot.setZero();
+      StepStatus s;
+      s.fault = Fault::not_prepared;
+      s.message = "Executor::step() called before prepare()";
+      return s;
+   }
+   const int t = step_++;
+   record_.step = t;
+   record_.phase = phase;
+   record_.time = time;
+   if (status_.fault != Fault::none) { // latched: hold zero until reset()
+      qdot.setZero();
+      record_.qdot.setZero();
+      return status_;
+   }
+   status_.step = t;
+   status_.qp_status = qp::Status::optimal;
+   const auto message = [this](const char *format, auto... args) noexcept {
+      std::snprintf(message_.data(), message_.size(), format, args...);
+   };
+
+   if (q.size() != n || qdot.size() != n) {
+      message("step %d: q has %d entries and qdot %d, the robot has %d joints", t, int(q.size()),
+              int(qdot.size()), n);
+      if (qdot.size() != n) {
+         status_.fault = Fault::bad_input;
+         status_.message = message_.data();
+         return status_;
+      }
+      return fail(Fault::bad_input, -1, -1, qdot);
+   }
+   record_.q = q;
+   const auto &names = task_.model().joint_names();
+   const auto &limits = task_.model().limits();
+   for (int j = 0; j < n; ++j) {
+      if (!std::isfinite(q[j])) {
+         message("step %d: measured joint '%s' is %g", t, names[std::size_t(j)].c_str(), q[j]);
+         return fail(Fault::bad_input, -1, j, qdot);
+      }
+      const auto  &l = limits[std::size_t(j)];
+      const double tol = options_.limit_tolerance;
+      if (options_.position_limits && (q[j] < l.lower - tol || q[j] > l.upper + tol)) {
+         message("step %d: joint '%s' at %.6g is beyond its limits [%.6g, %.6g] (tolerance %g)", t,
+                 names[std::size_t(j)].c_str(), q[j], l.lower, l.upper, tol);
+         return fail(Fault::joint_limit, -1, j, qdot);
+      }
+   }
+
+   // 1. Quantities and their Jacobians.
+   task_.update(q);
+   for (int i = 0; i < task_.size(); ++i) {
+      if (!all_finite(task_.value(i)) || !all_finite(task_.jacobian(i))) {
+         message("step %d: quantity '%s' is not finite at this q", t, task_.entry(i).name.c_str());
+         return fail(Fault::non_finite_state, -1, i, qdot);
+      }
+   }
+   record_.values = task_.values();
+
+   // 2. Skills, 3. desired displacement per step d and the stacked Jacobian J (z order).
+   for (std::size_t k = 0; k < skills_.size(); ++k) {
+      const BlendLayout::Skill &skill = layout_.skills[k];
+      double *const             state = state_.data() + state_base_[k];
+      double *const             out = output_.data() + output_base_[k];
+      for (const int c : skill.channels) {
+         const BlendLayout::Channel &ch = layout_.channels[std::size_t(c)];
+         Eigen::Map<Eigen::VectorXd>(state + ch.state_offset, ch.dim) = task_.value(ch.quantity);
+      }
+      const int code = skills_[k]->evaluate(state, skill.state_size, phase, time, options_.dt, out,
+                                            skill.output_size);
+      if (code != 0) {
+         const char *why = skills_[k]->last_error();
+         message("step %d: skill '%s' failed with code %d: %s", t, skill.name.c_str(), code,
+                 why ? why : "");
+         status_.code = code;
+         return fail(Fault::skill_error, int(k), -1, qdot);
+      }
+      for (int i = 0; i < skill.output_size; ++i) {
+         if (!std::isfinite(out[i])) {
+            message("step %d: skill '%s' output %d is %g", t, skill.name.c_str(), i, out[i]);
+            return fail(Fault::skill_non_finite, int(k), i, qdot);
+         }
+      }
+      for (const int c : skill.channels) {
+         const BlendLayout::Channel       &ch = layout_.channels[std::size_t(c)];
+         const auto                       &quantity = layout_.quantities[std::size_t(ch.quantity)];
+         Eigen::Map<const Eigen::VectorXd> output(out + ch.output_offset, ch.output_size);
+         auto                              d = record_.d.segment(ch.z_offset, ch.tangent_dim);
+         if (ch.level == Level::target) {
+            log_map(quantity.geometry, task_.value(ch.quantity), output, d);
+            d *= options_.gain;
+         } else {
+            d = options_.dt * output;
+         }
+         J_.middleRows(ch.z_offset, ch.tangent_dim) = task_.jacobian(ch.quantity);
+      }
+   }
+
+   // 4. W(s).
+   weights_->weights(phase, W_);
+   weights_->skill_weights(phase, record_.skill_weights);
+   if (!all_finite(W_)) {
+      message("step %d: W(s = %g) has a non-finite entry", t, phase);
+      return fail(Fault::non_finite_weights, -1, -1, qdot);
+   }
+
+   // 5. eq. (5): Q = JᵀWJ + λI, c = −JᵀW d, bounds from the position and velocity limits.
+   WJ_.noalias() = W_ * J_;
+   problem_.Q.noalias() = J_.transpose() * WJ_;
+   problem_.Q.diagonal().array() += options_.damping;
+   problem_.c.noalias() = -WJ_.transpose() * record_.d;
+   constexpr double infinity = std::numeric_limits<double>::infinity();
+   for (int j = 0; j < n; ++j) {
+      const auto  &l = limits[std::size_t(j)];
+      const double v = options_.velocity_limits ? l.velocity * options_.dt : infinity;
+      const double lo = options_.position_limits ? l.lower - q[j] : -infinity;
+      const double hi = options_.position_limits ? l.upper - q[j] : infinity;
+      // Clamping keeps lb ≤ ub when q overshoots a limit within the tolerance: the step moves back.
+      problem_.lb[j] = std::clamp(lo, -v, v);
+      problem_.ub[j] = std::clamp(hi, -v, v);
+   }
+   const qp::Status qp_status =
+       solver_.solve(problem_, std::span<const int>(warm_.data(), std::size_t(warm_count_)));
+   const qp::Result &result = solver_.result();
+   record_.qp_iterations = result.iterations;
+   if (qp_status != qp::Status::optimal || !all_finite(result.z)) {
+      message("step %d: the joint-space QP failed: %s", t, qp::to_string(qp_status));
+      status_.qp_status = qp_status;
+      warm_count_ = 0;
+      return fail(Fault::qp_failed, -1, -1, qdot);
+   }
+   warm_count_ = int(std::min(result.active.indices.size(), warm_.size()));
+   std::copy_n(result.active.indices.begin(), warm_count_, warm_.begin());
+
+   // 6. The command.
+   qdot = result.z / options_.dt;
+   record_.qdot = qdot;
+   status_.message = "";
+   return status_;
+}
+
+} // namespace segue::exec

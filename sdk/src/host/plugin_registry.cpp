@@ -1,0 +1,249 @@
+#include <segue/host/plugin_registry.hpp>
+
+#include "plugin_library.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <system_error>
+
+namespace fs = std::filesystem;
+
+namespace segue::host {
+namespace {
+
+#ifndef SEGUE_VERSION_STRING
+#define SEGUE_VERSION_STRING "0.0.0"
+#endif
+
+const void *SEGUE_ABI host_get_extension(const segue_host_t *, const char *) {
+   return nullptr;
+}
+
+// The host record every instance receives (no host extensions yet).
+const segue_host_t host_record = {SEGUE_ABI_VERSION_INIT, nullptr, "segue", SEGUE_VERSION_STRING,
+                                  &host_get_extension};
+
+bool looks_like_library(const fs::path &p) {
+   const std::string name = p.filename().string();
+   return name.size() > 3 && (name.ends_with(".so") || name.find(".so.") != std::string::npos);
+}
+
+std::vector<std::string> split_path_list(const char *text) {
+   std::vector<std::string> out;
+   if (text == nullptr)
+      return out;
+   std::string_view rest(text);
+   while (true) {
+      const auto        colon = rest.find(':');
+      const std::string item(rest.substr(0, colon));
+      if (!item.empty())
+         out.push_back(item);
+      if (colon == std::string_view::npos)
+         break;
+      rest.remove_prefix(colon + 1);
+   }
+   return out;
+}
+
+struct Candidate {
+   std::string path;
+   bool        explicit_file; // given by name (not found by a directory scan)
+};
+
+} // namespace
+
+PluginRegistry::PluginRegistry() = default;
+PluginRegistry::PluginRegistry(PluginRegistry &&) noexcept = default;
+PluginRegistry &PluginRegistry::operator=(PluginRegistry &&) noexcept = default;
+PluginRegistry::~PluginRegistry() = default;
+
+std::vector<std::string> PluginRegistry::search_path(const DiscoverOptions &options) {
+   std::vector<std::string> out = options.paths;
+   if (options.use_env)
+      for (auto &p : split_path_list(std::getenv("SEGUE_PLUGIN_PATH")))
+         out.push_back(p);
+#ifdef SEGUE_INSTALL_PLUGIN_DIR
+   if (options.use_install_dir)
+      out.emplace_back(SEGUE_INSTALL_PLUGIN_DIR);
+#endif
+#ifdef SEGUE_BUILD_PLUGIN_DIR
+   if (options.use_build_dir)
+      out.emplace_back(SEGUE_BUILD_PLUGIN_DIR);
+#endif
+   return out;
+}
+
+PluginRegistry PluginRegistry::discover(const std::vector<std::string> &extra_paths) {
+   DiscoverOptions options;
+   options.paths = extra_paths;
+   return discover(options);
+}
+
+PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
+   PluginRegistry registry;
+   registry.searched_ = search_path(options);
+
+   // 1. Collect candidate files in search order; every path made absolute and canonical so the
+   //    same file reached twice (symlink, repeated entry) is loaded once.
+   std::vector<Candidate> candidates;
+   std::set<std::string>  seen;
+   auto                   add = [&](const fs::path &p, bool explicit_file) {
+      std::error_code   ec;
+      fs::path          canonical = fs::canonical(p, ec);
+      const std::string key = ec ? fs::absolute(p).lexically_normal().string() : canonical.string();
+      if (seen.insert(key).second)
+         candidates.push_back({key, explicit_file});
+   };
+   const std::size_t explicit_count = options.paths.size();
+   for (std::size_t i = 0; i < registry.searched_.size(); ++i) {
+      const fs::path  entry(registry.searched_[i]);
+      std::error_code ec;
+      if (fs::is_directory(entry, ec)) {
+         std::vector<fs::path> files;
+         for (const auto &item : fs::directory_iterator(entry, ec)) {
+            std::error_code type_ec;
+            if (item.is_regular_file(type_ec) && looks_like_library(item.path()))
+               files.push_back(item.path());
+         }
+         std::sort(files.begin(), files.end());
+         for (const auto &f : files)
+            add(f, false);
+      } else if (fs::exists(entry, ec)) {
+         add(entry, true);
+      } else if (i < explicit_count) {
+         registry.rejected_.push_back(
+             {fs::absolute(entry).lexically_normal().string(), "no such file or directory"});
+      }
+      // Missing directories from SEGUE_PLUGIN_PATH and the defaults are skipped silently.
+   }
+
+   // 2. Load and check each candidate; first library to provide an id wins.
+   std::map<std::string, std::string> provider; // skill id -> library path
+   for (const auto &candidate : candidates) {
+      const std::string &path = candidate.path;
+      try {
+         auto                   library = std::make_shared<const PluginLibrary>(path);
+         const auto            &factory = library->factory();
+         const uint32_t         count = factory.get_skill_count(&factory);
+         std::vector<SkillInfo> found;
+         std::string            problem;
+         if (count == 0)
+            problem = "invalid descriptor: the library contains no skills";
+         else if (count > 1024)
+            problem = fmt::format("invalid descriptor: implausible skill count {}", count);
+         std::set<std::string> ids;
+         for (uint32_t i = 0; problem.empty() && i < count; ++i) {
+            const segue_descriptor_t *d = factory.get_skill_descriptor(&factory, i);
+            if (std::string why = check_descriptor(d, false); !why.empty()) {
+               problem = fmt::format("invalid descriptor (skill {}): {}", i, why);
+               break;
+            }
+            SkillInfo info = to_skill_info(d, path);
+            if (!ids.insert(info.id).second) {
+               problem = fmt::format("duplicate skill id '{}' within the library", info.id);
+               break;
+            }
+            if (auto it = provider.find(info.id); it != provider.end()) {
+               problem = fmt::format("duplicate skill id '{}': already provided by {} (this "
+                                     "library, {}, is ignored)",
+                                     info.id, it->second, path);
+               break;
+            }
+            found.push_back(std::move(info));
+         }
+         if (!problem.empty()) {
+            registry.rejected_.push_back({path, problem});
+            continue; // `library` is released: deinit + unload
+         }
+         for (auto &info : found) {
+            provider.emplace(info.id, path);
+            registry.skills_.push_back(std::move(info));
+            registry.skill_library_.push_back(library);
+         }
+      } catch (const LoadRejected &r) {
+         registry.rejected_.push_back({path, r.reason});
+      } catch (const std::exception &e) {
+         registry.rejected_.push_back({path, fmt::format("load error: {}", e.what())});
+      }
+   }
+   return registry;
+}
+
+const SkillInfo *PluginRegistry::find(std::string_view id) const noexcept {
+   for (const auto &s : skills_)
+      if (s.id == id)
+         return &s;
+   return nullptr;
+}
+
+std::unique_ptr<SkillInstance> PluginRegistry::create(std::string_view   id,
+                                                      const std::string &config_json) const {
+   std::size_t index = skills_.size();
+   for (std::size_t i = 0; i < skills_.size(); ++i)
+      if (skills_[i].id == id)
+         index = i;
+   if (index == skills_.size()) {
+      std::vector<std::string> ids;
+      for (const auto &s : skills_)
+         ids.push_back(s.id);
+      const std::string suggestion = did_you_mean(id, ids);
+      throw SkillNotFoundError(
+          suggestion.empty()
+              ? fmt::format("no skill '{}' was found (run 'segue plugins' to list the skills "
+                            "on the search path)",
+                            id)
+              : fmt::format("no skill '{}' was found; did you mean '{}'?", id, suggestion));
+   }
+   const SkillInfo &factory_info = skills_[index];
+   const auto      &library = skill_library_[index];
+   const auto      &factory = library->factory();
+
+   segue_error_t        err{};
+   const std::string    id_string(id);
+   const segue_skill_t *raw =
+       factory.create(&factory, &host_record, id_string.c_str(), config_json.c_str(), &err);
+   err.message[sizeof err.message - 1] = '\0';
+   if (raw == nullptr) {
+      std::string message = err.message[0] != '\0'
+                                ? std::string(err.message)
+                                : fmt::format("create failed with status {}", err.code);
+      if (err.code == SEGUE_ERR_INVALID_CONFIG)
+         throw ConfigError(fmt::format("{}: {}", factory_info.id, message));
+      throw PluginError(fmt::format("{} ({}): {}", factory_info.id, library->path(), message));
+   }
+
+   // The instance must honour the ABI before the host uses it.
+   auto broken = [&](const std::string &why) {
+      if (raw->destroy != nullptr)
+         raw->destroy(raw);
+      return PluginError(fmt::format("{} ({}): created an invalid instance: {}", factory_info.id,
+                                     library->path(), why));
+   };
+   if (raw->evaluate == nullptr || raw->reset == nullptr || raw->get_extension == nullptr ||
+       raw->destroy == nullptr)
+      throw broken("NULL function pointer in the instance table");
+   if (std::string why = check_descriptor(raw->descriptor, true); !why.empty())
+      throw broken(why);
+   SkillInfo info = to_skill_info(raw->descriptor, library->path());
+   if (info.id != factory_info.id)
+      throw broken(fmt::format("instance descriptor id is '{}'", info.id));
+   if (info.channels.size() != factory_info.channels.size())
+      throw broken("instance descriptor has a different number of channels");
+   for (std::size_t i = 0; i < info.channels.size(); ++i) {
+      const auto &a = factory_info.channels[i];
+      const auto &b = info.channels[i];
+      if (a.name != b.name || a.level != b.level ||
+          (a.geometry != SEGUE_GEOMETRY_CONFIGURED && a.geometry != b.geometry) ||
+          (a.dim != 0 && a.dim != b.dim))
+         throw broken(fmt::format("instance channel {} ('{}') contradicts the factory descriptor",
+                                  i, b.name));
+   }
+   return std::unique_ptr<SkillInstance>(new SkillInstance(library, raw, std::move(info)));
+}
+
+} // namespace segue::host

@@ -1,0 +1,91 @@
+#include <segue/host/skill_instance.hpp>
+
+#include "plugin_library.hpp"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+namespace segue::host {
+
+SkillInstance::SkillInstance(std::shared_ptr<const PluginLibrary> library,
+                             const segue_skill_t                 *instance,
+                             SkillInfo                            info)
+    : library_(std::move(library)), instance_(instance), info_(std::move(info)),
+      state_size_(info_.state_size()), output_size_(info_.output_size()) {}
+
+SkillInstance::~SkillInstance() {
+   if (instance_ != nullptr)
+      instance_->destroy(instance_);
+   // library_ is released after this body (and is declared first, so after every other member).
+}
+
+segue_status_t SkillInstance::fail(segue_status_t code, const char *format, ...) noexcept {
+   error_.code = code;
+   va_list args;
+   va_start(args, format);
+   std::vsnprintf(error_.message, sizeof error_.message, format, args);
+   va_end(args);
+   return code;
+}
+
+segue_status_t SkillInstance::evaluate(const double *state,
+                                       int           state_size,
+                                       double        phase,
+                                       double        time,
+                                       double        dt,
+                                       double       *out,
+                                       int           out_size) noexcept {
+   if (failed_)
+      return fail(SEGUE_ERR_BAD_STATE, "%s: the instance failed earlier and must be recreated",
+                  info_.id.c_str());
+   if (state_size != state_size_ || out_size != output_size_)
+      return fail(SEGUE_ERR_INVALID_ARGUMENT,
+                  "%s: evaluate got %d state and %d output values, expected %d and %d",
+                  info_.id.c_str(), state_size, out_size, state_size_, output_size_);
+   if ((state == nullptr && state_size > 0) || out == nullptr)
+      return fail(SEGUE_ERR_INVALID_ARGUMENT, "%s: evaluate got a NULL buffer", info_.id.c_str());
+   const segue_state_t s = {sizeof(segue_state_t), static_cast<uint32_t>(state_size), state, time,
+                            dt};
+   error_.code = SEGUE_OK;
+   error_.message[0] = '\0';
+   const segue_status_t status =
+       instance_->evaluate(instance_, &s, phase, out, static_cast<uint32_t>(out_size), &error_);
+   error_.message[sizeof error_.message - 1] = '\0';
+   if (status != SEGUE_OK) {
+      if (status == SEGUE_ERR_INTERNAL || status < 0 || status > SEGUE_ERR_NUMERICAL)
+         failed_ = true;
+      if (error_.message[0] == '\0')
+         fail(status, "%s: evaluate failed with status %d", info_.id.c_str(),
+              static_cast<int>(status));
+      error_.code = status;
+      return status;
+   }
+   for (int i = 0; i < out_size; ++i)
+      if (!std::isfinite(out[i]))
+         return fail(SEGUE_ERR_NUMERICAL, "%s: evaluate returned a non-finite output %d",
+                     info_.id.c_str(), i);
+   return SEGUE_OK;
+}
+
+segue_status_t SkillInstance::reset() noexcept {
+   error_.code = SEGUE_OK;
+   error_.message[0] = '\0';
+   const segue_status_t status = instance_->reset(instance_, &error_);
+   error_.message[sizeof error_.message - 1] = '\0';
+   if (status == SEGUE_OK) {
+      failed_ = false;
+      return SEGUE_OK;
+   }
+   if (error_.message[0] == '\0')
+      fail(status, "%s: reset failed with status %d", info_.id.c_str(), static_cast<int>(status));
+   return status;
+}
+
+const void *SkillInstance::extension(const char *id) const noexcept {
+   if (id == nullptr)
+      return nullptr;
+   return instance_->get_extension(instance_, id);
+}
+
+} // namespace segue::host

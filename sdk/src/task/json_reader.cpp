@@ -1,0 +1,196 @@
+#include "segue/task/json_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace segue::task {
+namespace {
+
+std::string escape_pointer_token(std::string_view key) {
+   std::string out;
+   for (char c : key) {
+      if (c == '~')
+         out += "~0";
+      else if (c == '/')
+         out += "~1";
+      else
+         out += c;
+   }
+   return out;
+}
+
+std::string_view type_name(const nlohmann::json &v) {
+   if (v.is_null()) return "null";
+   if (v.is_boolean()) return "a boolean";
+   if (v.is_number()) return "a number";
+   if (v.is_string()) return "a string";
+   if (v.is_array()) return "an array";
+   return "an object";
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+   std::vector<std::size_t> row(b.size() + 1);
+   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+   for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+         const std::size_t above = row[j];
+         row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+         diagonal = above;
+      }
+   }
+   return row[b.size()];
+}
+
+} // namespace
+
+std::string closest_match(std::string_view word, const std::vector<std::string> &candidates) {
+   std::string best;
+   std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+   for (const auto &c : candidates) {
+      const std::size_t d = edit_distance(word, c);
+      if (d < best_distance) {
+         best_distance = d;
+         best = c;
+      }
+   }
+   return best;
+}
+
+JsonNode::JsonNode(const nlohmann::json &value, std::string file, std::string pointer)
+    : value_(&value), file_(std::move(file)), pointer_(std::move(pointer)) {}
+
+void JsonNode::fail(std::string_view what) const {
+   throw InputError(fmt::format("{}: {}: {}", file_, pointer_.empty() ? "/" : pointer_, what));
+}
+
+bool JsonNode::has(std::string_view key) const {
+   return value_->is_object() && value_->contains(key);
+}
+
+JsonNode JsonNode::at(std::string_view key) const {
+   auto node = find(key);
+   if (!node) fail(fmt::format("missing required key '{}'", key));
+   return *node;
+}
+
+std::optional<JsonNode> JsonNode::find(std::string_view key) const {
+   if (!value_->is_object()) fail(fmt::format("expected an object, found {}", type_name(*value_)));
+   auto it = value_->find(key);
+   if (it == value_->end()) return std::nullopt;
+   return JsonNode(*it, file_, pointer_ + "/" + escape_pointer_token(key));
+}
+
+JsonNode JsonNode::operator[](std::size_t index) const {
+   return JsonNode((*value_)[index], file_, fmt::format("{}/{}", pointer_, index));
+}
+
+std::size_t JsonNode::size() const { return value_->size(); }
+
+void JsonNode::allow_only(std::initializer_list<std::string_view> allowed) const {
+   if (!value_->is_object()) fail(fmt::format("expected an object, found {}", type_name(*value_)));
+   for (auto it = value_->begin(); it != value_->end(); ++it) {
+      if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
+      std::vector<std::string> names(allowed.begin(), allowed.end());
+      const std::string        hint = closest_match(it.key(), names);
+      JsonNode(*it, file_, pointer_ + "/" + escape_pointer_token(it.key()))
+          .fail(hint.empty() ? fmt::format("unknown key '{}'", it.key())
+                             : fmt::format("unknown key '{}' (did you mean '{}'?)", it.key(), hint));
+   }
+}
+
+const JsonNode &JsonNode::expect_object() const {
+   if (!value_->is_object()) fail(fmt::format("expected an object, found {}", type_name(*value_)));
+   return *this;
+}
+
+const JsonNode &JsonNode::expect_array() const {
+   if (!value_->is_array()) fail(fmt::format("expected an array, found {}", type_name(*value_)));
+   return *this;
+}
+
+std::string JsonNode::as_string() const {
+   if (!value_->is_string()) fail(fmt::format("expected a string, found {}", type_name(*value_)));
+   return value_->get<std::string>();
+}
+
+double JsonNode::as_number() const {
+   if (!value_->is_number()) fail(fmt::format("expected a number, found {}", type_name(*value_)));
+   const double v = value_->get<double>();
+   if (!std::isfinite(v)) fail("expected a finite number");
+   return v;
+}
+
+int JsonNode::as_int() const {
+   if (!value_->is_number_integer())
+      fail(fmt::format("expected an integer, found {}", type_name(*value_)));
+   return value_->get<int>();
+}
+
+bool JsonNode::as_bool() const {
+   if (!value_->is_boolean()) fail(fmt::format("expected a boolean, found {}", type_name(*value_)));
+   return value_->get<bool>();
+}
+
+std::vector<double> JsonNode::as_numbers() const {
+   if (!value_->is_array())
+      fail(fmt::format("expected an array of numbers, found {}", type_name(*value_)));
+   std::vector<double> out;
+   for (std::size_t i = 0; i < size(); ++i) out.push_back((*this)[i].as_number());
+   return out;
+}
+
+std::vector<std::string> JsonNode::as_strings() const {
+   if (!value_->is_array())
+      fail(fmt::format("expected an array of strings, found {}", type_name(*value_)));
+   std::vector<std::string> out;
+   for (std::size_t i = 0; i < size(); ++i) out.push_back((*this)[i].as_string());
+   return out;
+}
+
+std::string JsonNode::get_string(std::string_view key, std::optional<std::string> fallback) const {
+   auto node = find(key);
+   if (!node && fallback) return *fallback;
+   return node ? node->as_string() : at(key).as_string();
+}
+
+double JsonNode::get_number(std::string_view key, std::optional<double> fallback) const {
+   auto node = find(key);
+   if (!node && fallback) return *fallback;
+   return node ? node->as_number() : at(key).as_number();
+}
+
+int JsonNode::get_int(std::string_view key, std::optional<int> fallback) const {
+   auto node = find(key);
+   if (!node && fallback) return *fallback;
+   return node ? node->as_int() : at(key).as_int();
+}
+
+bool JsonNode::get_bool(std::string_view key, std::optional<bool> fallback) const {
+   auto node = find(key);
+   if (!node && fallback) return *fallback;
+   return node ? node->as_bool() : at(key).as_bool();
+}
+
+nlohmann::json read_json_file(const std::string &path) {
+   std::ifstream in(path, std::ios::binary);
+   if (!in) throw InputError(fmt::format("{}: cannot open the file", path));
+   std::stringstream buffer;
+   buffer << in.rdbuf();
+   try {
+      return nlohmann::json::parse(buffer.str());
+   } catch (const nlohmann::json::parse_error &e) {
+      // e.byte is the offset of the error; turn it into a line number.
+      const std::string text = buffer.str();
+      const std::size_t end = std::min<std::size_t>(e.byte, text.size());
+      const auto        line = 1 + std::count(text.begin(), text.begin() + long(end), '\n');
+      throw InputError(fmt::format("{}: line {}: invalid JSON ({})", path, line, e.what()));
+   }
+}
+
+} // namespace segue::task

@@ -1,0 +1,341 @@
+#include "segue/task/pipeline.hpp"
+
+#include "segue/task/errors.hpp"
+#include "segue/task/json_reader.hpp"
+#include "segue/train/trainer.hpp"
+#include "segue/weights/diagonal_weights.hpp"
+#include "segue/weights/full_weights.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+
+namespace segue::task {
+namespace fs = std::filesystem;
+namespace {
+
+weights::Activation activation(const std::string &name) {
+   return name == "tanh" ? weights::Activation::tanh : weights::Activation::silu;
+}
+
+std::vector<train::Sample> to_samples(const Dataset &data) {
+   std::vector<train::Sample> samples(data.phase.size());
+   for (std::size_t i = 0; i < samples.size(); ++i) {
+      samples[i].phase = data.phase[i];
+      samples[i].z_hat = data.z_hat.col(long(i));
+      samples[i].z_tilde = data.z_tilde.col(long(i));
+   }
+   return samples;
+}
+
+train::TrainOptions train_options(const TrainingEntry &t, std::uint64_t seed, int epochs) {
+   train::TrainOptions o;
+   o.loss = t.loss == "reference" ? train::Loss::reference : train::Loss::paper;
+   o.epochs = epochs;
+   o.batch_size = t.batch;
+   o.seed = seed;
+   o.adam.learning_rate = t.learning_rate;
+   o.adam.schedule.decay = t.schedule == "constant" ? train::Decay::constant
+                           : t.schedule == "step"   ? train::Decay::step
+                                                    : train::Decay::cosine;
+   o.solver = t.solver == "qp"            ? train::SolverPath::qp
+              : t.solver == "closed_form" ? train::SolverPath::closed_form
+                                          : train::SolverPath::automatic;
+   return o;
+}
+
+// Mixes a user seed into independent streams (model initialisation, shuffling, second stage).
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
+   std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
+   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+   return z ^ (z >> 31);
+}
+
+// First difference between two JSON values, as "pointer: what" (empty when equal).
+std::string first_difference(const nlohmann::json &a, const nlohmann::json &b, const std::string &at) {
+   const bool both_numbers = a.is_number() && b.is_number(); // 6 and 6u are the same dimension
+   if ((a.type() != b.type() && !both_numbers) || (!a.is_structured() && a != b))
+      return fmt::format("{}: the model has {}, this task has {}", at.empty() ? "/" : at, a.dump(), b.dump());
+   if (a.is_object()) {
+      for (auto it = a.begin(); it != a.end(); ++it) {
+         if (!b.contains(it.key()))
+            return fmt::format("{}/{}: the model has {}, this task has nothing", at, it.key(), it->dump());
+         auto d = first_difference(*it, b.at(it.key()), at + "/" + it.key());
+         if (!d.empty()) return d;
+      }
+      for (auto it = b.begin(); it != b.end(); ++it)
+         if (!a.contains(it.key()))
+            return fmt::format("{}/{}: the model has nothing, this task has {}", at, it.key(), it->dump());
+   } else if (a.is_array()) {
+      if (a.size() != b.size())
+         return fmt::format("{}: the model has {} entries, this task has {}", at.empty() ? "/" : at,
+                            a.size(), b.size());
+      for (std::size_t i = 0; i < a.size(); ++i) {
+         auto d = first_difference(a[i], b[i], fmt::format("{}/{}", at, i));
+         if (!d.empty()) return d;
+      }
+   }
+   return {};
+}
+
+std::string csv_number(double v) { return fmt::format("{:.17g}", v); }
+
+} // namespace
+
+// ---- training ---------------------------------------------------------------------------------
+
+TrainOutcome train_task(Task                        &task,
+                        const Dataset               &data,
+                        std::optional<std::uint64_t> seed_override,
+                        const TrainProgress         &progress) {
+   const Manifest      &m = task.manifest;
+   const TrainingEntry &t = *m.training;
+   const std::uint64_t  seed = seed_override.value_or(t.seed);
+   const auto           samples = to_samples(data);
+   const auto           start = std::chrono::steady_clock::now();
+
+   TrainOutcome            outcome;
+   weights::DiagonalOptions diagonal_options;
+   diagonal_options.hidden = m.weights.hidden;
+   diagonal_options.activation = activation(m.weights.activation);
+   auto diagonal = std::make_unique<weights::DiagonalWeights>(task.layout, diagonal_options, derive_seed(seed, 0));
+
+   const auto stage = [&](weights::WeightModel &model, const char *name, int epochs, std::uint64_t stream) {
+      auto options = train_options(t, derive_seed(seed, stream), epochs);
+      if (progress)
+         options.progress = [&, name, epochs](int epoch, double loss) { progress(name, epoch, epochs, loss); };
+      train::TrainReport report;
+      try {
+         report = train::train(model, task.layout, samples, options);
+      } catch (const std::invalid_argument &e) {
+         throw InputError(fmt::format("{}: /training: {}", m.file, e.what()));
+      }
+      outcome.epochs += epochs;
+      outcome.final_loss = report.final_loss;
+      outcome.loss_history.insert(outcome.loss_history.end(), report.loss_history.begin(),
+                                  report.loss_history.end());
+   };
+   stage(*diagonal, "diagonal", t.epochs, 1);
+   if (m.weights.type == "full") {
+      weights::FullOptions full_options;
+      full_options.hidden = m.weights.hidden;
+      full_options.activation = activation(m.weights.activation);
+      full_options.v_max = m.weights.max_correlation;
+      auto full = std::make_unique<weights::FullWeights>(*diagonal, full_options, derive_seed(seed, 2));
+      stage(*full, "full", t.full_epochs, 3);
+      outcome.model = std::move(full);
+   } else {
+      outcome.model = std::move(diagonal);
+   }
+   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+   // No timings in the file: the same seed gives a byte-identical model.
+   nlohmann::json file;
+   file["format"] = "segue.model";
+   file["version"] = 1;
+   file["task"] = m.name;
+   file["fingerprint"] = fingerprint(task);
+   file["training"] = {{"loss", t.loss},
+                       {"epochs", t.epochs},
+                       {"full_epochs", m.weights.type == "full" ? t.full_epochs : 0},
+                       {"batch", t.batch},
+                       {"learning_rate", t.learning_rate},
+                       {"schedule", t.schedule},
+                       {"seed", seed},
+                       {"samples", samples.size()},
+                       {"final_loss", outcome.final_loss}};
+   file["weights"] = outcome.model->to_json();
+   outcome.model_file = std::move(file);
+   return outcome;
+}
+
+// ---- model files ------------------------------------------------------------------------------
+
+nlohmann::json fingerprint(const Task &task) {
+   const Manifest &m = task.manifest;
+   nlohmann::json  f;
+   f["quantities"] = nlohmann::json::array();
+   for (const auto &q : task.layout.quantities)
+      f["quantities"].push_back({{"name", q.name}, {"geometry", to_string(q.geometry)}, {"dim", q.dim}});
+   f["skills"] = nlohmann::json::array();
+   for (std::size_t k = 0; k < task.layout.skills.size(); ++k) {
+      const auto    &skill = task.layout.skills[k];
+      const auto    &info = task.skills[k]->info();
+      nlohmann::json channels = nlohmann::json::array();
+      for (int c : skill.channels) {
+         const auto &ch = task.layout.channels[std::size_t(c)];
+         channels.push_back({{"quantity", task.layout.quantities[std::size_t(ch.quantity)].name},
+                             {"level", ch.level == Level::target ? "target" : "velocity"},
+                             {"tangent_dim", ch.tangent_dim}});
+      }
+      f["skills"].push_back({{"name", skill.name},
+                             {"plugin", info.id},
+                             {"plugin_version", info.version},
+                             {"group", skill.group},
+                             {"channels", channels}});
+   }
+   f["weights"] = {{"type", m.weights.type},
+                   {"hidden", m.weights.hidden},
+                   {"activation", m.weights.activation}};
+   if (m.weights.type == "full") f["weights"]["max_correlation"] = m.weights.max_correlation;
+   return f;
+}
+
+void write_model_file(const std::string &path, const nlohmann::json &model_file) {
+   write_file_atomically(path, model_file.dump(1) + "\n");
+}
+
+std::unique_ptr<weights::WeightModel> load_model_file(const std::string &path, const Task &task) {
+   const nlohmann::json file = read_json_file(path);
+   const JsonNode       root(file, path);
+   if (root.get_string("format", std::string()) != "segue.model")
+      root.fail("not a Segue model file (expected \"format\": \"segue.model\")");
+   if (root.get_int("version", 0) != 1) root.at("version").fail("this segue reads model files of version 1");
+   const auto difference = first_difference(root.at("fingerprint").value(), fingerprint(task), "/fingerprint");
+   if (!difference.empty())
+      throw InputError(fmt::format("{}: made for another task: {} (retrain with `segue train {}`)", path,
+                                   difference, task.manifest.file));
+   try {
+      return weights::weight_model_from_json(root.at("weights").value(), task.layout);
+   } catch (const std::exception &e) {
+      throw InputError(fmt::format("{}: /weights: {}", path, e.what()));
+   }
+}
+
+// ---- execution --------------------------------------------------------------------------------
+
+int InstanceEvaluator::evaluate(const double *state,
+                                int           state_size,
+                                double        phase,
+                                double        time,
+                                double        dt,
+                                double       *out,
+                                int           out_size) noexcept {
+   return instance_->evaluate(state, state_size, phase, time, dt, out, out_size);
+}
+
+const char *InstanceEvaluator::last_error() const noexcept { return instance_->last_error(); }
+
+ModelWeights::ModelWeights(const weights::WeightModel &model)
+    : model_(&model), workspace_(model.make_workspace(1)) {}
+
+void ModelWeights::weights(double s, Eigen::Ref<Eigen::MatrixXd> W) noexcept {
+   model_->evaluate(s, W, *workspace_);
+}
+
+void ModelWeights::skill_weights(double s, Eigen::Ref<Eigen::VectorXd> w) noexcept {
+   model_->skill_weights(s, w, *workspace_);
+}
+
+std::unique_ptr<Execution> make_execution(Task &task, const weights::WeightModel &model) {
+   auto run = std::make_unique<Execution>();
+   run->evaluators.reserve(task.skills.size());
+   std::vector<exec::SkillEvaluator *> skills;
+   for (auto &instance : task.skills) {
+      run->evaluators.emplace_back(*instance);
+      skills.push_back(&run->evaluators.back());
+   }
+   run->weights = std::make_unique<ModelWeights>(model);
+   exec::ExecutorOptions options;
+   options.dt = task.manifest.execution.dt;
+   options.gain = task.manifest.execution.gain;
+   options.damping = task.manifest.execution.damping;
+   run->executor = std::make_unique<exec::Executor>(task.layout, task.robot, task.bindings, skills,
+                                                    *run->weights, options);
+   run->executor->prepare();
+   return run;
+}
+
+RunOutcome run_task(Task &task, const weights::WeightModel &model) {
+   const Manifest &m = task.manifest;
+   auto            execution = make_execution(task, model);
+   for (auto &instance : task.skills) instance->reset();
+   const Eigen::Map<const Eigen::VectorXd> q0(m.execution.q0.data(), long(m.execution.q0.size()));
+   RunOutcome                              outcome;
+   outcome.trajectory = exec::run(*execution->executor, q0, {m.execution.steps, m.execution.extra_steps});
+   const auto &traj = outcome.trajectory;
+
+   // One record row per completed step: the state after it (trajectory row t + 1).
+   const int steps = traj.completed;
+   auto     &record = outcome.record;
+   record.phase = traj.phase.head(steps);
+   record.q = traj.q.middleRows(1, steps);
+   record.skill_weights = traj.skill_weights.topRows(steps);
+   const auto &map = execution->executor->task_map();
+   for (int i = 0; i < map.size(); ++i)
+      record.quantities.push_back(traj.values.block(1, map.entry(i).value_offset, steps, map.entry(i).dim));
+
+   std::vector<CsvTable>        demos;
+   std::vector<Eigen::MatrixXd> learned;
+   if (m.training) {
+      auto workspace = model.make_workspace(1);
+      for (const auto &d : m.training->demonstrations) {
+         demos.push_back(read_csv(d.file));
+         const auto     &table = demos.back();
+         const int       phase_column = table.column(d.phase_column);
+         Eigen::MatrixXd w(table.rows.rows(), model.n_skills());
+         Eigen::VectorXd row(model.n_skills());
+         for (long r = 0; r < table.rows.rows(); ++r) {
+            model.skill_weights(table.rows(r, phase_column), row, *workspace);
+            w.row(r) = row.transpose();
+         }
+         learned.push_back(std::move(w));
+      }
+   }
+   outcome.checks = evaluate_checks(m, record, demos, learned);
+   return outcome;
+}
+
+nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome) {
+   nlohmann::ordered_json j;
+   const auto            &status = outcome.trajectory.status;
+   j["task"] = task.manifest.name;
+   j["steps"] = outcome.trajectory.completed;
+   j["planned_steps"] = task.manifest.execution.steps + task.manifest.execution.extra_steps;
+   j["status"] = {{"ok", status.ok()},
+                  {"fault", exec::to_string(status.fault)},
+                  {"step", status.step},
+                  {"skill", status.skill >= 0 ? nlohmann::ordered_json(task.layout.skills[std::size_t(status.skill)].name)
+                                               : nlohmann::ordered_json()},
+                  {"message", outcome.trajectory.message}};
+   nlohmann::ordered_json checks = nlohmann::ordered_json::object();
+   for (const auto &c : outcome.checks)
+      checks[c.name] = {{"value", std::isfinite(c.value) ? nlohmann::ordered_json(c.value) : nlohmann::ordered_json()},
+                        {"bound", c.bound ? nlohmann::ordered_json(*c.bound) : nlohmann::ordered_json()},
+                        {"pass", c.pass}};
+   j["checks"] = checks;
+   return j;
+}
+
+void write_run(const std::string &dir, const Task &task, const RunOutcome &outcome) {
+   std::error_code ec;
+   fs::create_directories(dir, ec);
+   if (ec) throw InputError(fmt::format("{}: cannot create the output folder: {}", dir, ec.message()));
+
+   const auto        &layout = task.layout;
+   const auto        &traj = outcome.trajectory;
+   const auto        &record = outcome.record;
+   std::ostringstream csv;
+   csv << "step,phase,time";
+   for (const auto &name : task.robot->joint_names()) csv << ",q_" << name;
+   for (std::size_t qi = 0; qi < layout.quantities.size(); ++qi)
+      for (int i = 0; i < layout.quantities[qi].dim; ++i) csv << ',' << layout.quantities[qi].name << '[' << i << ']';
+   for (const auto &s : layout.skills) csv << ",w_" << s.name;
+   csv << '\n';
+   for (int t = 0; t < record.steps(); ++t) {
+      csv << t << ',' << csv_number(record.phase[t]) << ',' << csv_number(traj.time[t]);
+      for (long j = 0; j < record.q.cols(); ++j) csv << ',' << csv_number(record.q(t, j));
+      for (const auto &values : record.quantities)
+         for (long i = 0; i < values.cols(); ++i) csv << ',' << csv_number(values(t, i));
+      for (long k = 0; k < record.skill_weights.cols(); ++k) csv << ',' << csv_number(record.skill_weights(t, k));
+      csv << '\n';
+   }
+   const auto metrics = metrics_json(task, outcome);
+   write_file_atomically((fs::path(dir) / "trajectory.csv").string(), csv.str());
+   write_file_atomically((fs::path(dir) / "metrics.json").string(), metrics.dump(1) + "\n");
+}
+
+} // namespace segue::task

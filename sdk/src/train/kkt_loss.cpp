@@ -1,0 +1,194 @@
+#include "kkt_loss.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace segue::train {
+
+KktLoss::KktLoss(const BlendLayout      &layout,
+                 std::span<const Sample> samples,
+                 Loss                    loss,
+                 SolverPath              path,
+                 bool                    diagonal_model,
+                 int                     capacity)
+    : Loss_(loss), path_(path), diagonal_(diagonal_model), n_z_(layout.n_z), n_y_(layout.n_y),
+      Pi_(layout.projector), P_(layout.P) {
+   const int N = int(samples.size());
+   z_hat_.resize(n_z_, N);
+   z_tilde_.resize(n_z_, N);
+   phases_.resize(N);
+   for (int i = 0; i < N; ++i) {
+      const auto &s = samples[i];
+      if (s.z_hat.size() != n_z_ || s.z_tilde.size() != n_z_)
+         throw std::invalid_argument(
+             fmt::format("sample {}: z_hat has {} and z_tilde {} entries; the layout has n_z = {}",
+                         i, s.z_hat.size(), s.z_tilde.size(), n_z_));
+      if (!s.z_hat.allFinite() || !s.z_tilde.allFinite() || !std::isfinite(s.phase))
+         throw std::invalid_argument(
+             fmt::format("sample {}: non-finite phase, z_hat or z_tilde", i));
+      z_hat_.col(i) = s.z_hat;
+      z_tilde_.col(i) = s.z_tilde;
+      phases_[i] = s.phase;
+   }
+   d_ = z_tilde_ - z_hat_;
+   batch_phases_.resize(capacity);
+   y_of_z_.assign(n_z_, 0);
+   for (int i = 0; i < n_z_; ++i)
+      for (int j = 0; j < n_y_; ++j)
+         if (layout.E(i, j) != 0.0)
+            y_of_z_[i] = j;
+   u_.resize(n_z_);
+   r_.resize(n_z_);
+   e_.resize(n_z_);
+   g_.resize(n_z_);
+   ysum_.resize(n_y_);
+   ynum_.resize(n_y_);
+   ystar_.resize(n_y_);
+   ybar_.resize(n_y_);
+   Wd_ = Eigen::MatrixXd::Zero(n_z_, n_z_);
+   dW_scratch_ = Eigen::MatrixXd::Zero(n_z_, n_z_);
+   if (path_ == SolverPath::qp) {
+      const qp::Sizes sizes{n_z_, int(P_.rows()), 0, false};
+      solver_.prepare(sizes);
+      problem_.resize(sizes);
+      problem_.A = P_;
+      problem_.b.setZero();
+      blend_grad_.resize(n_z_);
+   }
+}
+
+double KktLoss::evaluate(const weights::WeightModel      &model,
+                         std::span<const int>             indices,
+                         weights::WeightModel::Workspace &ws) {
+   const int B = int(indices.size());
+   for (int b = 0; b < B; ++b)
+      batch_phases_[b] = phases_[indices[b]];
+   model.forward_batch(std::span<const double>(batch_phases_.data(), B), ws);
+   double sum = 0.0;
+   for (int b = 0; b < B; ++b) {
+      const int i = indices[b];
+      if (path_ == SolverPath::qp) {
+         if (diagonal_) {
+            Wd_.diagonal() = ws.w_diag.col(b);
+            sum += sample_qp(Wd_, i, dW_scratch_, b);
+            ws.dw_diag.col(b) = g_; // sample_qp leaves diag(dL/dW) in g_ for diagonal models
+         } else {
+            sum += sample_qp(ws.W[b], i, ws.dW[b], b);
+         }
+      } else if (Loss_ == Loss::paper) {
+         if (diagonal_)
+            sum += sample_closed_paper_diag(ws.w_diag.col(b), i, ws.dw_diag.col(b));
+         else
+            sum += sample_closed_paper_full(ws.W[b], i, ws.dW[b]);
+      } else {
+         sum += sample_closed_reference_diag(ws.w_diag.col(b), i, ws.dw_diag.col(b));
+      }
+   }
+   return sum;
+}
+
+// eq. (6) by stationarity: r = Π W (z̃ − ẑ), L = ‖r‖², dL/dW = 2 r (z̃ − ẑ)ᵀ (Π r = r).
+double KktLoss::sample_closed_paper_diag(const Eigen::Ref<const Eigen::VectorXd> &w,
+                                         int                                      i,
+                                         Eigen::Ref<Eigen::VectorXd>              dw) {
+   u_ = w.cwiseProduct(d_.col(i));
+   r_.noalias() = Pi_ * u_;
+   dw = 2.0 * r_.cwiseProduct(d_.col(i));
+   return r_.squaredNorm();
+}
+
+double KktLoss::sample_closed_paper_full(const Eigen::MatrixXd &W, int i, Eigen::MatrixXd &dW) {
+   u_.noalias() = W * d_.col(i);
+   r_.noalias() = Pi_ * u_;
+   dW.noalias() = 2.0 * r_ * d_.col(i).transpose();
+   return r_.squaredNorm();
+}
+
+// Reference loss with diagonal W: z*_i = y*_{q(i)} = Σ w ẑ / Σ w over the entries of that quantity
+// component; L = ‖W (z̃ − z*)‖.
+double KktLoss::sample_closed_reference_diag(const Eigen::Ref<const Eigen::VectorXd> &w,
+                                             int                                      i,
+                                             Eigen::Ref<Eigen::VectorXd>              dw) {
+   const auto z_hat = z_hat_.col(i);
+   const auto z_tilde = z_tilde_.col(i);
+   ysum_.setZero();
+   ynum_.setZero();
+   for (int a = 0; a < n_z_; ++a) {
+      ysum_[y_of_z_[a]] += w[a];
+      ynum_[y_of_z_[a]] += w[a] * z_hat[a];
+   }
+   ystar_ = ynum_.cwiseQuotient(ysum_);
+   for (int a = 0; a < n_z_; ++a) {
+      e_[a] = z_tilde[a] - ystar_[y_of_z_[a]];
+      u_[a] = w[a] * e_[a];
+   }
+   const double L = u_.norm();
+   if (!(L > 0.0)) {
+      dw.setZero();
+      return 0.0;
+   }
+   ybar_.setZero();
+   for (int a = 0; a < n_z_; ++a) {
+      const double g = u_[a] / L;
+      dw[a] = g * e_[a];
+      ybar_[y_of_z_[a]] -= w[a] * g; // dL/dz*_a = −w_a g_a, summed per quantity component
+   }
+   for (int a = 0; a < n_z_; ++a) {
+      const int j = y_of_z_[a];
+      dw[a] += ybar_[j] * (z_hat[a] - ystar_[j]) / ysum_[j];
+   }
+   return L;
+}
+
+// Through the QP: z* from the solver, dL/dW = ∂L/∂W|explicit + backward_blend(∂L/∂z*).
+// For diagonal models the diagonal of dL/dW is left in g_.
+double KktLoss::sample_qp(const Eigen::MatrixXd &W, int i, Eigen::MatrixXd &dW, int position) {
+   problem_.Q = W;
+   problem_.c.noalias() = -W * z_hat_.col(i);
+   const qp::Status status = solver_.solve(problem_);
+   if (status != qp::Status::optimal)
+      throw std::runtime_error(fmt::format(
+          "training sample {} (batch position {}, phase {}): the blend QP failed ({}); check that "
+          "W is positive definite (weights not saturated to 0) or use the closed form",
+          i, position, phases_[i], qp::to_string(status)));
+   const auto &z_star = solver_.result().z;
+   e_ = z_tilde_.col(i) - z_star;
+   double L = 0.0;
+   if (Loss_ == Loss::paper) {
+      u_.noalias() = W * e_;
+      r_.noalias() = Pi_ * u_;
+      L = r_.squaredNorm();
+      g_.noalias() = -2.0 * W * r_; // dL/dz*
+      solver_.backward_blend(g_, W, z_hat_.col(i), blend_grad_);
+      if (diagonal_) {
+         g_ = 2.0 * r_.cwiseProduct(e_) + blend_grad_.dW.diagonal();
+      } else {
+         dW.noalias() = 2.0 * r_ * e_.transpose();
+         dW += blend_grad_.dW;
+      }
+   } else {
+      u_.noalias() = W * e_;
+      L = u_.norm();
+      if (!(L > 0.0)) {
+         if (diagonal_)
+            g_.setZero();
+         else
+            dW.setZero();
+         return 0.0;
+      }
+      r_ = u_ / L;            // dL/du
+      g_.noalias() = -W * r_; // dL/dz*
+      solver_.backward_blend(g_, W, z_hat_.col(i), blend_grad_);
+      if (diagonal_) {
+         g_ = r_.cwiseProduct(e_) + blend_grad_.dW.diagonal();
+      } else {
+         dW.noalias() = r_ * e_.transpose();
+         dW += blend_grad_.dW;
+      }
+   }
+   return L;
+}
+
+} // namespace segue::train

@@ -1,0 +1,159 @@
+#include "segue/train/trainer.hpp"
+
+#include "kkt_loss.hpp"
+
+#include "segue/weights/random.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+#include <stdexcept>
+
+namespace segue::train {
+
+const char *to_string(Loss loss) noexcept {
+   return loss == Loss::paper ? "paper" : "reference";
+}
+
+const char *to_string(SolverPath path) noexcept {
+   switch (path) {
+   case SolverPath::automatic:
+      return "auto";
+   case SolverPath::closed_form:
+      return "closed_form";
+   case SolverPath::qp:
+      return "qp";
+   }
+   return "auto";
+}
+
+SolverPath resolve_solver(SolverPath requested, Loss loss, const weights::WeightModel &model) {
+   const bool closed_exists = loss == Loss::paper || model.is_diagonal();
+   if (requested == SolverPath::closed_form && !closed_exists)
+      throw std::invalid_argument("solver closed_form: the reference loss with a full W has no "
+                                  "closed form; use auto or qp");
+   if (requested == SolverPath::automatic)
+      return closed_exists ? SolverPath::closed_form : SolverPath::qp;
+   return requested;
+}
+
+namespace {
+
+void check(const weights::WeightModel &model,
+           const BlendLayout          &layout,
+           std::span<const Sample>     s) {
+   if (model.n_z() != layout.n_z)
+      throw std::invalid_argument(fmt::format("the weight model has n_z = {} but the layout has {}",
+                                              model.n_z(), layout.n_z));
+   if (s.empty())
+      throw std::invalid_argument("no training samples");
+}
+
+} // namespace
+
+namespace {
+
+double loss_over_all(const weights::WeightModel &model,
+                     const BlendLayout          &layout,
+                     std::span<const Sample>     samples,
+                     Loss                        loss,
+                     SolverPath                  solver,
+                     Eigen::VectorXd            *grad) {
+   check(model, layout, samples);
+   const SolverPath path = resolve_solver(solver, loss, model);
+   const int        N = int(samples.size()), capacity = std::min(N, 256);
+   KktLoss          kkt(layout, samples, loss, path, model.is_diagonal(), capacity);
+   auto             ws = model.make_workspace(capacity);
+   std::vector<int> indices(N);
+   std::iota(indices.begin(), indices.end(), 0);
+   if (grad != nullptr)
+      grad->setZero(model.n_parameters());
+   double sum = 0.0;
+   for (int start = 0; start < N; start += capacity) {
+      const int n = std::min(capacity, N - start);
+      sum += kkt.evaluate(model, std::span<const int>(indices.data() + start, n), *ws);
+      if (grad != nullptr)
+         model.backward_batch(*ws, *grad);
+   }
+   if (grad != nullptr)
+      *grad /= double(N);
+   return sum / N;
+}
+
+} // namespace
+
+double mean_loss(const weights::WeightModel &model,
+                 const BlendLayout          &layout,
+                 std::span<const Sample>     samples,
+                 Loss                        loss,
+                 SolverPath                  solver) {
+   return loss_over_all(model, layout, samples, loss, solver, nullptr);
+}
+
+double mean_loss_gradient(const weights::WeightModel &model,
+                          const BlendLayout          &layout,
+                          std::span<const Sample>     samples,
+                          Loss                        loss,
+                          SolverPath                  solver,
+                          Eigen::Ref<Eigen::VectorXd> grad) {
+   Eigen::VectorXd g;
+   const double    value = loss_over_all(model, layout, samples, loss, solver, &g);
+   grad = g;
+   return value;
+}
+
+TrainReport train(weights::WeightModel   &model,
+                  const BlendLayout      &layout,
+                  std::span<const Sample> samples,
+                  const TrainOptions     &options) {
+   const auto start_time = std::chrono::steady_clock::now();
+   check(model, layout, samples);
+   if (options.epochs < 0 || options.batch_size < 1)
+      throw std::invalid_argument(
+          fmt::format("epochs = {}, batch_size = {}: need epochs ≥ 0 and batch_size ≥ 1",
+                      options.epochs, options.batch_size));
+   TrainReport report;
+   report.solver = resolve_solver(options.solver, options.loss, model);
+
+   const int N = int(samples.size());
+   const int B = std::min(options.batch_size, N);
+   const int batches = (N + B - 1) / B;
+   KktLoss   kkt(layout, samples, options.loss, report.solver, model.is_diagonal(), B);
+   auto      ws = model.make_workspace(B);
+
+   const int       n_theta = model.n_parameters();
+   Eigen::VectorXd theta(n_theta), grad(n_theta);
+   model.get_parameters(theta);
+   Adam adam(n_theta, options.adam, options.epochs * batches);
+
+   weights::Random  shuffle_random(options.seed);
+   std::vector<int> order(N);
+   std::iota(order.begin(), order.end(), 0);
+   report.loss_history.reserve(options.epochs);
+
+   for (int epoch = 0; epoch < options.epochs; ++epoch) {
+      shuffle_random.shuffle(order);
+      double epoch_sum = 0.0;
+      for (int batch = 0; batch < batches; ++batch) {
+         const int first = batch * B, n = std::min(B, N - first);
+         grad.setZero();
+         epoch_sum += kkt.evaluate(model, std::span<const int>(order.data() + first, n), *ws);
+         model.backward_batch(*ws, grad);
+         grad /= double(n); // batch loss = mean over the batch
+         adam.step(theta, grad);
+         model.set_parameters(theta);
+      }
+      report.loss_history.push_back(epoch_sum / N);
+      if (options.progress)
+         options.progress(epoch + 1, report.loss_history.back());
+   }
+   report.steps = adam.steps_taken();
+   report.final_loss = mean_loss(model, layout, samples, options.loss, report.solver);
+   report.seconds =
+       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+   return report;
+}
+
+} // namespace segue::train

@@ -1,0 +1,139 @@
+#include "segue/weights/weight_model.hpp"
+
+#include "segue/weights/diagonal_weights.hpp"
+#include "segue/weights/full_weights.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <stdexcept>
+
+namespace segue::weights {
+
+SkillBlocks SkillBlocks::from_layout(const BlendLayout &layout) {
+   SkillBlocks blocks;
+   int         z = 0;
+   for (const auto &skill : layout.skills) {
+      if (skill.z_offset != z)
+         throw std::invalid_argument(fmt::format(
+             "skill '{}': z blocks must be contiguous in skill order (offset {}, expected {})",
+             skill.name, skill.z_offset, z));
+      blocks.names.push_back(skill.name);
+      blocks.z_offset.push_back(skill.z_offset);
+      blocks.z_dim.push_back(skill.z_dim);
+      blocks.group.push_back(skill.group);
+      z += skill.z_dim;
+   }
+   blocks.groups = layout.groups;
+   blocks.n_z = layout.n_z;
+   if (z != layout.n_z)
+      throw std::invalid_argument(
+          fmt::format("layout: skill blocks cover {} of n_z = {} entries", z, layout.n_z));
+   return blocks;
+}
+
+void WeightModel::evaluate(double s, Eigen::Ref<Eigen::MatrixXd> W, Workspace &ws) const noexcept {
+   const double phase[1] = {s};
+   forward_batch(phase, ws);
+   if (is_diagonal()) {
+      W.setZero();
+      W.diagonal() = ws.w_diag.col(0);
+   } else {
+      W = ws.W[0];
+   }
+}
+
+void WeightModel::skill_weights(double                      s,
+                                Eigen::Ref<Eigen::VectorXd> w,
+                                Workspace                  &ws) const noexcept {
+   const double phase[1] = {s};
+   forward_batch(phase, ws);
+   batch_skill_weights(ws, 0, w);
+}
+
+void WeightModel::gradient(double                                   s,
+                           const Eigen::Ref<const Eigen::MatrixXd> &dL_dW,
+                           Eigen::Ref<Eigen::VectorXd>              grad,
+                           Workspace                               &ws) const noexcept {
+   const double phase[1] = {s};
+   forward_batch(phase, ws);
+   if (is_diagonal())
+      ws.dw_diag.col(0) = dL_dW.diagonal();
+   else
+      ws.dW[0] = dL_dW;
+   backward_batch(ws, grad);
+}
+
+nlohmann::json WeightModel::json_header() const {
+   nlohmann::json skills = nlohmann::json::array();
+   for (int k = 0; k < n_skills(); ++k)
+      skills.push_back(
+          {{"name", blocks_.names[k]}, {"z_dim", blocks_.z_dim[k]}, {"group", blocks_.group[k]}});
+   return {{"format", "segue.weights"}, {"version", 1}, {"type", type()}, {"skills", skills}};
+}
+
+namespace {
+
+void check_header(const nlohmann::json &json, const SkillBlocks &blocks) {
+   if (!json.is_object() || json.value("format", "") != "segue.weights")
+      throw std::invalid_argument(
+          "/format: not a Segue weight model; expected \"format\": \"segue.weights\"");
+   if (!json.contains("version") || !json["version"].is_number_integer() ||
+       json["version"].get<int>() != 1)
+      throw std::invalid_argument(
+          "/version: unsupported weight-model version; this build reads version 1");
+   if (!json.contains("skills") || !json["skills"].is_array())
+      throw std::invalid_argument("/skills: missing; expected the list of skills the model was "
+                                  "trained for");
+   const auto &skills = json["skills"];
+   if (int(skills.size()) != blocks.n_skills())
+      throw std::invalid_argument(
+          fmt::format("/skills: the model has {} skills, the task has {}; retrain for this task",
+                      skills.size(), blocks.n_skills()));
+   for (int k = 0; k < blocks.n_skills(); ++k) {
+      const auto &s = skills[k];
+      const auto  name = s.value("name", std::string());
+      if (name != blocks.names[k])
+         throw std::invalid_argument(fmt::format(
+             "/skills/{}/name: model skill '{}' where the task has '{}'; retrain or reorder", k,
+             name, blocks.names[k]));
+      if (s.value("z_dim", -1) != blocks.z_dim[k])
+         throw std::invalid_argument(
+             fmt::format("/skills/{}/z_dim: {} in the model, {} in the task for skill '{}'", k,
+                         s.value("z_dim", -1), blocks.z_dim[k], name));
+      if (s.value("group", -1) != blocks.group[k])
+         throw std::invalid_argument(
+             fmt::format("/skills/{}/group: {} in the model, {} in the task for skill '{}'", k,
+                         s.value("group", -1), blocks.group[k], name));
+   }
+}
+
+DiagonalWeights
+diagonal_from(const nlohmann::json &json, const SkillBlocks &blocks, const std::string &where) {
+   if (!json.contains("network"))
+      throw std::invalid_argument(fmt::format("{}/network: missing", where));
+   return DiagonalWeights(blocks, Mlp::from_json(json["network"], where + "/network"),
+                          json.value("logit_floor", -30.0));
+}
+
+} // namespace
+
+std::unique_ptr<WeightModel> weight_model_from_json(const nlohmann::json &json,
+                                                    const BlendLayout    &layout) {
+   const SkillBlocks blocks = SkillBlocks::from_layout(layout);
+   check_header(json, blocks);
+   const std::string type = json.value("type", "");
+   if (type == "diagonal")
+      return std::make_unique<DiagonalWeights>(diagonal_from(json, blocks, ""));
+   if (type == "full") {
+      if (!json.contains("diagonal") || !json.contains("offdiag"))
+         throw std::invalid_argument("/diagonal, /offdiag: a full model needs both networks");
+      return std::make_unique<FullWeights>(Mlp::from_json(json["offdiag"], "/offdiag"),
+                                           diagonal_from(json["diagonal"], blocks, "/diagonal"),
+                                           json.value("v_max", 0.9));
+   }
+   throw std::invalid_argument(
+       fmt::format("/type: unknown weight model '{}'; expected \"diagonal\" or \"full\"", type));
+}
+
+} // namespace segue::weights

@@ -1,0 +1,149 @@
+// Counts every heap allocation of the process while control steps run: expected zero (STYLE.md §4).
+#include "skills.hpp"
+
+#include "segue/exec/executor.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdlib>
+#include <new>
+
+namespace {
+
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+
+void note() noexcept {
+   if (counting.load(std::memory_order_relaxed))
+      allocations.fetch_add(1, std::memory_order_relaxed);
+}
+
+} // namespace
+
+// malloc/free interposed through the next definitions in link order (glibc's).
+extern "C" {
+void *__libc_malloc(std::size_t);
+void *__libc_calloc(std::size_t, std::size_t);
+void *__libc_realloc(void *, std::size_t);
+void  __libc_free(void *);
+void *__libc_memalign(std::size_t, std::size_t);
+
+void *malloc(std::size_t size) {
+   note();
+   return __libc_malloc(size);
+}
+void *calloc(std::size_t n, std::size_t size) {
+   note();
+   return __libc_calloc(n, size);
+}
+void *realloc(void *p, std::size_t size) {
+   note();
+   return __libc_realloc(p, size);
+}
+void *aligned_alloc(std::size_t alignment, std::size_t size) {
+   note();
+   return __libc_memalign(alignment, size);
+}
+void *memalign(std::size_t alignment, std::size_t size) {
+   note();
+   return __libc_memalign(alignment, size);
+}
+int posix_memalign(void **out, std::size_t alignment, std::size_t size) {
+   note();
+   *out = __libc_memalign(alignment, size);
+   return *out ? 0 : ENOMEM;
+}
+void free(void *p) {
+   if (p)
+      note();
+   __libc_free(p);
+}
+}
+
+void *operator new(std::size_t size) {
+   note();
+   if (void *p = __libc_malloc(size ? size : 1))
+      return p;
+   throw std::bad_alloc();
+}
+void *operator new[](std::size_t size) {
+   return operator new(size);
+}
+void operator delete(void *p) noexcept {
+   if (p)
+      note();
+   __libc_free(p);
+}
+void operator delete[](void *p) noexcept {
+   operator delete(p);
+}
+void operator delete(void *p, std::size_t) noexcept {
+   operator delete(p);
+}
+void operator delete[](void *p, std::size_t) noexcept {
+   operator delete(p);
+}
+
+using namespace segue;
+
+namespace {
+
+long allocations_over_steps(std::shared_ptr<robot::PlanarTree> robot, const Eigen::VectorXd &q0) {
+   test::PaperTask     task = test::paper_task();
+   test::PoseAttractor pick({-8.5, 8.5}, test::pi), place({-5.5, -8.5}, -test::pi / 2);
+   test::JointTarget   close(test::gripper_close), open(test::gripper_open);
+   exec::FixedWeights  weights(task.layout, {0.7, 0.3, 0.4, 0.6});
+   exec::Executor      executor(task.layout, robot, task.bindings, {&pick, &place, &close, &open},
+                                weights);
+   executor.prepare();
+   Eigen::VectorXd q = q0, qdot(q0.size());
+   allocations = 0;
+   counting = true;
+   bool ok = true;
+   for (int t = 0; t < 200; ++t) {
+      ok = executor.step(q, t / 199.0, t * 0.01, qdot).ok() && ok;
+      q += 0.01 * qdot;
+   }
+   counting = false;
+   REQUIRE(ok);
+   return allocations.load();
+}
+
+} // namespace
+
+TEST_CASE("the interposer sees allocations") {
+   counting = true;
+   allocations = 0;
+   auto *p = new std::vector<int>(100);
+   delete p;
+   counting = false;
+   CHECK(allocations.load() >= 2);
+}
+
+TEST_CASE("a control step of the teacher allocates nothing") {
+   CHECK(allocations_over_steps(robot::paper_teacher(), test::teacher_q0()) == 0);
+}
+
+TEST_CASE("a control step of the student allocates nothing") {
+   CHECK(allocations_over_steps(robot::paper_student(), test::student_q0()) == 0);
+}
+
+TEST_CASE("a faulted step allocates nothing either") {
+   test::PaperTask     task = test::paper_task();
+   test::PoseAttractor pick({-8.5, 8.5}, test::pi), place({-5.5, -8.5}, -test::pi / 2);
+   test::JointTarget   close(test::gripper_close), open(test::gripper_open, 1e-3);
+   exec::FixedWeights  weights(task.layout, {0.7, 0.3, 0.4, 0.6});
+   exec::Executor      executor(task.layout, robot::paper_teacher(), task.bindings,
+                                {&pick, &place, &close, &open}, weights);
+   executor.prepare();
+   Eigen::VectorXd q = test::teacher_q0(), qdot(10);
+   allocations = 0;
+   counting = true;
+   const exec::StepStatus s = executor.step(q, 0, 0, qdot);
+   executor.step(q, 0, 0, qdot);
+   counting = false;
+   CHECK(s.fault == exec::Fault::skill_error);
+   CHECK(allocations.load() == 0);
+}

@@ -1,0 +1,20 @@
+# Runs COMMAND with ARGS ("|"-separated) and checks the exit code, regexes on stdout/stderr, and
+# optionally that stdout is JSON with at least JSON_MIN_SKILLS entries in "skills".
+string(REPLACE "|" ";" args "${ARGS}")
+execute_process(COMMAND ${COMMAND} ${args} RESULT_VARIABLE code OUTPUT_VARIABLE out
+                ERROR_VARIABLE err)
+if(NOT "${code}" STREQUAL "${CODE}")
+  message(FATAL_ERROR "exit code ${code}, expected ${CODE}\nstdout:\n${out}\nstderr:\n${err}")
+endif()
+if(STDOUT AND NOT out MATCHES "${STDOUT}")
+  message(FATAL_ERROR "stdout does not match '${STDOUT}':\n${out}")
+endif()
+if(STDERR AND NOT err MATCHES "${STDERR}")
+  message(FATAL_ERROR "stderr does not match '${STDERR}':\n${err}")
+endif()
+if(JSON_MIN_SKILLS)
+  string(JSON n ERROR_VARIABLE json_error LENGTH "${out}" skills)
+  if(json_error OR n LESS JSON_MIN_SKILLS)
+    message(FATAL_ERROR "expected JSON with >= ${JSON_MIN_SKILLS} skills (${json_error}):\n${out}")
+  endif()
+endif()

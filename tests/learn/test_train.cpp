@@ -1,0 +1,175 @@
+#include "fixtures.hpp"
+
+#include "segue/train/trainer.hpp"
+#include "segue/weights/weights.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+using namespace segue;
+using namespace segue::weights;
+using namespace segue::train;
+using segue::learn_test::numeric_gradient;
+using segue::learn_test::relative_error;
+
+namespace {
+
+// Samples whose z̃ is NOT an exact blend (noise added), so the loss and its gradient are not ~0.
+std::vector<Sample> noisy_samples(const BlendLayout &layout, int N, std::uint64_t seed) {
+   auto   samples = learn_test::synthetic_samples(layout, N, seed);
+   Random random(seed + 100);
+   for (auto &s : samples) {
+      Eigen::VectorXd y(layout.n_y);
+      for (int i = 0; i < y.size(); ++i)
+         y[i] = 0.02 * random.normal();
+      s.z_tilde += layout.E * y;
+   }
+   return samples;
+}
+
+double loss_gradient_error(const WeightModel         &model,
+                           const BlendLayout         &layout,
+                           const std::vector<Sample> &samples,
+                           Loss                       loss,
+                           SolverPath                 path) {
+   Eigen::VectorXd grad(model.n_parameters()), theta(model.n_parameters());
+   mean_loss_gradient(model, layout, samples, loss, path, grad);
+   model.get_parameters(theta);
+   auto       probe = model.clone();
+   const auto numeric = numeric_gradient(
+       [&](const Eigen::VectorXd &t) {
+          probe->set_parameters(t);
+          return mean_loss(*probe, layout, samples, loss, path);
+       },
+       theta, 1e-5);
+   return relative_error(grad, numeric);
+}
+
+double weight_rmse(const WeightModel &model, int N = 200) {
+   auto            ws = model.make_workspace();
+   Eigen::VectorXd w(model.n_skills());
+   double          sum = 0.0;
+   for (int t = 0; t < N; ++t) {
+      const double s = double(t) / (N - 1);
+      model.skill_weights(s, w, *ws);
+      const auto teacher = learn_test::teacher_weights(s);
+      for (int k = 0; k < model.n_skills(); ++k)
+         sum += (w[k] - teacher[k]) * (w[k] - teacher[k]);
+   }
+   return std::sqrt(sum / (N * model.n_skills()));
+}
+
+} // namespace
+
+TEST_CASE("End-to-end loss gradients match finite differences", "[learn][train]") {
+   const auto      layout = learn_test::pickplace_layout();
+   const auto      samples = noisy_samples(layout, 12, 3);
+   DiagonalWeights diagonal(layout, {}, 5);
+   FullWeights     full(diagonal, {.v_max = 0.9, .output_scale = 1.0, .norm_bias = 0.0}, 6);
+   for (Loss loss : {Loss::paper, Loss::reference}) {
+      CAPTURE(to_string(loss));
+      CHECK(loss_gradient_error(diagonal, layout, samples, loss, SolverPath::closed_form) < 1e-5);
+      CHECK(loss_gradient_error(diagonal, layout, samples, loss, SolverPath::qp) < 1e-5);
+      CHECK(loss_gradient_error(full, layout, samples, loss, SolverPath::qp) < 1e-5);
+   }
+   CHECK(loss_gradient_error(full, layout, samples, Loss::paper, SolverPath::closed_form) < 1e-5);
+}
+
+TEST_CASE("Closed form and QP give the same loss history", "[learn][train]") {
+   const auto      layout = learn_test::pickplace_layout();
+   const auto      samples = noisy_samples(layout, 60, 4);
+   DiagonalWeights diagonal(layout, {}, 7);
+   FullWeights     full(diagonal, {.output_scale = 1.0, .norm_bias = 0.0}, 8);
+   TrainOptions    options;
+   options.epochs = 30;
+   options.batch_size = 16;
+   auto compare = [&](const WeightModel &start, Loss loss) {
+      options.loss = loss;
+      auto a = start.clone(), b = start.clone();
+      options.solver = SolverPath::closed_form;
+      const auto closed = segue::train::train(*a, layout, samples, options);
+      options.solver = SolverPath::qp;
+      const auto qp = segue::train::train(*b, layout, samples, options);
+      CHECK(closed.solver == SolverPath::closed_form);
+      CHECK(qp.solver == SolverPath::qp);
+      REQUIRE(closed.loss_history.size() == qp.loss_history.size());
+      double worst = 0.0;
+      for (std::size_t e = 0; e < closed.loss_history.size(); ++e)
+         worst = std::max(worst, std::abs(closed.loss_history[e] - qp.loss_history[e]) /
+                                     std::abs(closed.loss_history[e]));
+      CHECK(worst < 1e-9);
+      CHECK(closed.loss_history.back() < closed.loss_history.front());
+   };
+   SECTION("diagonal, paper loss") {
+      compare(diagonal, Loss::paper);
+   }
+   SECTION("diagonal, reference loss") {
+      compare(diagonal, Loss::reference);
+   }
+   SECTION("full, paper loss") {
+      compare(full, Loss::paper);
+   }
+   SECTION("full, reference loss has no closed form") {
+      auto m = full.clone();
+      options.loss = Loss::reference;
+      options.solver = SolverPath::closed_form;
+      CHECK_THROWS_WITH(segue::train::train(*m, layout, samples, options),
+                        Catch::Contains("no closed form"));
+      CHECK(resolve_solver(SolverPath::automatic, Loss::reference, full) == SolverPath::qp);
+   }
+}
+
+TEST_CASE("Same seed, byte-identical model", "[learn][train]") {
+   const auto   layout = learn_test::pickplace_layout();
+   const auto   samples = noisy_samples(layout, 50, 5);
+   TrainOptions options;
+   options.epochs = 20;
+   options.batch_size = 16;
+   options.seed = 42;
+   auto run = [&](std::uint64_t init_seed, std::uint64_t shuffle_seed) {
+      DiagonalWeights diagonal(layout, {}, init_seed);
+      options.seed = shuffle_seed;
+      segue::train::train(diagonal, layout, samples, options);
+      FullWeights full(diagonal, {}, init_seed + 1);
+      segue::train::train(full, layout, samples, options);
+      return full.to_json().dump();
+   };
+   const auto first = run(1, 42);
+   CHECK(first == run(1, 42));
+   CHECK(first != run(1, 43));
+   CHECK(first != run(2, 42));
+}
+
+TEST_CASE("Progress is reported once per epoch", "[learn][train]") {
+   const auto      layout = learn_test::pickplace_layout();
+   const auto      samples = noisy_samples(layout, 30, 6);
+   DiagonalWeights model(layout, {}, 1);
+   TrainOptions    options;
+   options.epochs = 7;
+   std::vector<int> epochs;
+   options.progress = [&](int epoch, double) { epochs.push_back(epoch); };
+   const auto report = segue::train::train(model, layout, samples, options);
+   CHECK(epochs == std::vector<int>{1, 2, 3, 4, 5, 6, 7});
+   CHECK(report.loss_history.size() == 7);
+   CHECK(report.steps == 7); // 30 samples, one batch of ≤ 100 per epoch
+}
+
+TEST_CASE("Known weights are recovered from their own blends", "[learn][train]") {
+   // z̃ is the exact blend of random skill outputs with sigmoid weights: the diagonal model should
+   // find the teacher's profile (the loss optimum is exactly the teacher).
+   const auto layout = learn_test::pickplace_layout();
+   const auto samples = learn_test::synthetic_samples(layout, 399, 11);
+   for (Loss loss : {Loss::paper, Loss::reference}) {
+      CAPTURE(to_string(loss));
+      DiagonalWeights model(layout, {}, 3);
+      TrainOptions    options;
+      options.loss = loss;
+      options.epochs = 600;
+      const double before = weight_rmse(model);
+      const auto   report = segue::train::train(model, layout, samples, options);
+      const double after = weight_rmse(model);
+      INFO("weight RMSE " << before << " → " << after << ", final loss " << report.final_loss);
+      CHECK(after < 0.03);
+      CHECK(report.final_loss < 0.01 * report.loss_history.front());
+   }
+}
