@@ -44,6 +44,15 @@
                  "skill weights) and DIR/metrics.json (every check: value, bound, pass).\n"        \
                  "--json prints metrics.json's content on stdout. Exit 0 all checks pass,\n"       \
                  "1 a check failed or the run stopped safely, 2 bad input, 3 a skill failed.")     \
+   SEGUE_COMMAND(generate,                                                                         \
+                 "Make a demonstration with a known answer: the task's skills run with given weights.\n" \
+                 "\n"                                                                              \
+                 "usage: segue generate MANIFEST --profile PROFILE.csv -o DEMO.csv\n"              \
+                 "\n"                                                                              \
+                 "PROFILE.csv has a phase column 's' and a column 'w_<skill>' per skill; the\n"     \
+                 "weights are interpolated in s, W = diag(w_k I). Runs /execution from its q0 and\n" \
+                 "writes step, s, q_<joint>..., the quantities under the manifest's demonstration\n" \
+                 "column names, and w_<skill>... (the ground truth for weight_rmse checks).")      \
    SEGUE_COMMAND(bench,                                                                            \
                  "Time the control step of a task and count its heap allocations.\n"               \
                  "\n"                                                                              \

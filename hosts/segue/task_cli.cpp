@@ -49,6 +49,10 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
          const char *v = value();
          if (!v) return bad("--plugin-path needs a file or folder");
          args.plugin_paths.emplace_back(v);
+      } else if (arg == "--profile" && allows("--profile")) {
+         const char *v = value();
+         if (!v) return bad("--profile needs a CSV file");
+         args.profile = v;
       } else if (arg == "--json" && allows("--json")) {
          args.json = true;
       } else if (arg == "--quiet" && allows("--quiet")) {
@@ -64,6 +68,7 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
    if (args.manifest.empty()) return bad("missing MANIFEST");
    if (allows("--model") && args.model.empty()) return bad("missing --model MODEL");
    if (allows("-o") && args.output.empty()) return bad("missing -o OUTPUT");
+   if (allows("--profile") && args.profile.empty()) return bad("missing --profile PROFILE.csv");
    return args;
 }
 

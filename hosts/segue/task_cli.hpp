@@ -13,6 +13,7 @@ struct TaskArguments {
    std::string                  manifest;
    std::string                  model;  // --model
    std::string                  output; // -o / --output
+   std::string                  profile; // generate: --profile
    std::optional<std::uint64_t> seed;   // --seed
    bool                         json = false;
    bool                         quiet = false;
@@ -21,7 +22,7 @@ struct TaskArguments {
 };
 
 // Parses `argv[1..]` for the options listed in `allowed` ("--model", "-o", "--seed", "--json",
-// "--quiet", "--steps", "--plugin-path"); prints an error and returns nullopt on a bad command line.
+// "--quiet", "--steps", "--plugin-path", "--profile"); prints an error and returns nullopt on a bad command line.
 std::optional<TaskArguments> parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allowed);
 
 // Runs `body`, turning the task layer's exceptions into one-line errors on stderr and exit codes.

@@ -39,12 +39,13 @@ std::vector<CheckOutcome> evaluate_checks(const Manifest                     &ma
    for (const auto &check : manifest.checks) {
       CheckOutcome out{check.name, 0.0, check.max, true};
       const int    qi = check.quantity.empty() ? -1 : quantity_index(manifest, check.quantity);
-      if (steps == 0) {
+      const int    last = check.at_step >= 0 ? check.at_step : steps - 1;
+      if (steps == 0 || last >= steps) { // the run stopped before the step the check looks at
          out.value = std::numeric_limits<double>::quiet_NaN();
       } else if (check.type == "min_distance" || check.type == "final_distance") {
          const Eigen::VectorXd p = as_vector(check.point);
          if (check.type == "final_distance") {
-            out.value = distance_at(manifest, run, qi, steps - 1, p);
+            out.value = distance_at(manifest, run, qi, last, p);
          } else {
             out.value = std::numeric_limits<double>::infinity();
             for (int t = 0; t < steps; ++t) out.value = std::min(out.value, distance_at(manifest, run, qi, t, p));
@@ -52,7 +53,7 @@ std::vector<CheckOutcome> evaluate_checks(const Manifest                     &ma
          if (check.degrees) out.value *= 180.0 / std::numbers::pi;
       } else if (check.type == "final_within") {
          const Eigen::VectorXd target = as_vector(check.point);
-         out.value = (run.quantities[qi].row(steps - 1).transpose() - target).cwiseAbs().maxCoeff();
+         out.value = (run.quantities[qi].row(last).transpose() - target).cwiseAbs().maxCoeff();
          if (!out.bound) out.bound = check.tolerance;
       } else if (check.type == "grasp_window") {
          const int             near = quantity_index(manifest, check.near_quantity);

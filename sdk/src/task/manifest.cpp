@@ -216,15 +216,17 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
       return v;
    };
    if (c.type == "min_distance" || c.type == "final_distance") {
-      node.allow_only({"name", "type", "max", "quantity", "point", "unit"});
+      node.allow_only({"name", "type", "max", "quantity", "point", "unit", "step"});
       c.quantity = quantity("quantity");
+      if (c.type == "final_distance") c.at_step = node.get_int("step", -1);
       c.point = sized("point", c.quantity);
       const auto unit = node.get_string("unit", std::string("native"));
       if (unit != "native" && unit != "deg") node.at("unit").fail("expected 'native' or 'deg'");
       c.degrees = unit == "deg";
    } else if (c.type == "final_within") {
-      node.allow_only({"name", "type", "max", "quantity", "target", "tolerance"});
+      node.allow_only({"name", "type", "max", "quantity", "target", "tolerance", "step"});
       c.quantity = quantity("quantity");
+      c.at_step = node.get_int("step", -1);
       c.point = sized("target", c.quantity);
       c.tolerance = node.get_number("tolerance", c.tolerance);
    } else if (c.type == "grasp_window") {
@@ -262,6 +264,7 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
           "weight_rmse or path_rmse)",
           c.type));
    }
+   if (c.at_step < -1) node.at("step").fail("expected a step index >= 0");
    if (c.type == "weight_rmse" || c.type == "path_rmse") {
       const int n = m.training ? int(m.training->demonstrations.size()) : 0;
       if (c.demonstration < 0 || c.demonstration >= n)

@@ -76,6 +76,7 @@ struct CheckEntry {
    std::string            near_quantity;    // grasp_window: closest approach of this quantity ...
    std::vector<double>    near_point;       // ... to this point
    int                    window = 10;      // grasp_window: ± steps around the closest approach
+   int                    at_step = -1;     // final_distance, final_within: this step instead of the last
    int                    demonstration = 0; // weight_rmse, path_rmse: index into training demonstrations
    std::map<std::string, std::string> weight_columns; // weight_rmse: skill name → teacher column
 };
