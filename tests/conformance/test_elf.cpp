@@ -20,7 +20,7 @@ TEST_CASE("read_dynamic_info lists exports and DT_NEEDED of a plugin", "[elf]") 
 
 TEST_CASE("read_dynamic_info rejects what is not an ELF64 shared object", "[elf]") {
    const std::string path = "conformance_not_elf.so";
-   std::ofstream(path) << "#!/bin/sh\necho not a library\n";
+   std::ofstream(path) << "#!/bin/sh\necho not a library\n" << std::string(100, '#') << "\n";
    CHECK_THROWS_WITH(read_dynamic_info(path), Catch::Contains("no ELF magic"));
    std::ofstream(path, std::ios::binary) << std::string("\x7f" "ELF\x02\x01\x01", 7);
    CHECK_THROWS_WITH(read_dynamic_info(path), Catch::Contains("too small"));

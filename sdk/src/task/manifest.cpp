@@ -332,8 +332,8 @@ Manifest load_manifest(const std::string &path) {
    if (auto weights = root.find("weights")) {
       weights->allow_only({"type", "hidden", "activation", "max_correlation"});
       m.weights.type = weights->get_string("type", m.weights.type);
-      if (m.weights.type != "diagonal" && m.weights.type != "full")
-         weights->at("type").fail("expected 'diagonal' or 'full'");
+      if (m.weights.type != "diagonal" && m.weights.type != "full" && m.weights.type != "baseline")
+         weights->at("type").fail("expected 'diagonal', 'full' or 'baseline'");
       if (auto hidden = weights->find("hidden")) {
          m.weights.hidden.clear();
          for (double h : hidden->as_numbers()) {

@@ -5,6 +5,7 @@
 #include "segue/train/trainer.hpp"
 #include "segue/weights/diagonal_weights.hpp"
 #include "segue/weights/full_weights.hpp"
+#include "segue/weights/phase_table_weights.hpp"
 
 #include <fmt/format.h>
 
@@ -118,17 +119,28 @@ TrainOutcome train_task(Task                        &task,
       outcome.loss_history.insert(outcome.loss_history.end(), report.loss_history.begin(),
                                   report.loss_history.end());
    };
-   stage(*diagonal, "diagonal", t.epochs, 1);
+   if (m.weights.type == "baseline") {
+      // The paper's baseline: the loss minimised independently at every demonstrated phase.
+      try {
+         outcome.model = std::make_unique<weights::PhaseTableWeights>(
+             weights::PhaseTableWeights::fit(task.layout, data.phase, data.z_hat, data.z_tilde));
+      } catch (const std::invalid_argument &e) {
+         throw InputError(fmt::format("{}: /training: {}", m.file, e.what()));
+      }
+      outcome.final_loss = train::mean_loss(*outcome.model, task.layout, samples, train::Loss::paper);
+   } else {
+      stage(*diagonal, "diagonal", t.epochs, 1);
+      outcome.model = std::move(diagonal);
+   }
    if (m.weights.type == "full") {
+      const auto &trained = static_cast<const weights::DiagonalWeights &>(*outcome.model);
       weights::FullOptions full_options;
       full_options.hidden = m.weights.hidden;
       full_options.activation = activation(m.weights.activation);
       full_options.v_max = m.weights.max_correlation;
-      auto full = std::make_unique<weights::FullWeights>(*diagonal, full_options, derive_seed(seed, 2));
+      auto full = std::make_unique<weights::FullWeights>(trained, full_options, derive_seed(seed, 2));
       stage(*full, "full", t.full_epochs, 3);
       outcome.model = std::move(full);
-   } else {
-      outcome.model = std::move(diagonal);
    }
    outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -139,7 +151,7 @@ TrainOutcome train_task(Task                        &task,
    file["task"] = m.name;
    file["fingerprint"] = fingerprint(task);
    file["training"] = {{"loss", t.loss},
-                       {"epochs", t.epochs},
+                       {"epochs", m.weights.type == "baseline" ? 0 : t.epochs},
                        {"full_epochs", m.weights.type == "full" ? t.full_epochs : 0},
                        {"batch", t.batch},
                        {"learning_rate", t.learning_rate},

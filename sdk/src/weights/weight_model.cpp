@@ -2,6 +2,7 @@
 
 #include "segue/weights/diagonal_weights.hpp"
 #include "segue/weights/full_weights.hpp"
+#include "segue/weights/phase_table_weights.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -132,8 +133,10 @@ std::unique_ptr<WeightModel> weight_model_from_json(const nlohmann::json &json,
                                            diagonal_from(json["diagonal"], blocks, "/diagonal"),
                                            json.value("v_max", 0.9));
    }
-   throw std::invalid_argument(
-       fmt::format("/type: unknown weight model '{}'; expected \"diagonal\" or \"full\"", type));
+   if (type == "phase_table")
+      return std::make_unique<PhaseTableWeights>(PhaseTableWeights::from_json(json, blocks));
+   throw std::invalid_argument(fmt::format(
+       "/type: unknown weight model '{}'; expected \"diagonal\", \"full\" or \"phase_table\"", type));
 }
 
 } // namespace segue::weights

@@ -29,7 +29,7 @@ struct SkillEntry {
 };
 
 struct WeightsEntry {
-   std::string      type = "diagonal"; // diagonal | full
+   std::string      type = "diagonal"; // diagonal | full | baseline (per-phase fit, no network)
    std::vector<int> hidden{20, 20};
    std::string      activation = "silu";
    double           max_correlation = 0.9; // full W: v_max of eq. 9's contraction norm
