@@ -4,3 +4,5 @@ file(GLOB segue_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cm
 add_executable(segue main.cpp allocation_counter.cpp task_cli.cpp ${segue_command_sources})
 target_link_libraries(segue PRIVATE segue::sdk fmt::fmt nlohmann_json::nlohmann_json)
 segue_strict_warnings(segue)
+# `segue check-plugin` runs each check in the helper segue-check-child (sdk/src/conformance).
+add_dependencies(segue segue-check-child)

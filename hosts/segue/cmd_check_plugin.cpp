@@ -18,8 +18,8 @@ int cmd_check_plugin(int argc, char **argv) {
    conformance::SuiteOptions options;
    bool                      json = false, only_failed = false;
    for (int i = 1; i < argc; ++i) {
-      const std::string_view a    = argv[i];
-      auto                   next = [&](const char *what) -> const char * {
+      const std::string_view a = argv[i];
+      auto                   next = [&](const char *what) -> const char                   *{
          if (i + 1 >= argc) {
             fmt::print(stderr, "segue check-plugin: {} needs {}\n", a, what);
             std::exit(2);
@@ -27,9 +27,9 @@ int cmd_check_plugin(int argc, char **argv) {
          return argv[++i];
       };
       auto number = [&](const char *what) {
-         const char *text = next(what);
-         char       *end  = nullptr;
-         const double v   = std::strtod(text, &end);
+         const char  *text = next(what);
+         char        *end = nullptr;
+         const double v = std::strtod(text, &end);
          if (end == text || *end != '\0' || !(v > 0)) {
             fmt::print(stderr, "segue check-plugin: {} expects a positive number, got '{}'\n", a,
                        text);
@@ -52,8 +52,8 @@ int cmd_check_plugin(int argc, char **argv) {
       else if (a == "--seed")
          options.seed = static_cast<unsigned>(number("a seed"));
       else if (!a.empty() && a[0] == '-') {
-         fmt::print(stderr, "segue check-plugin: unknown option '{}'; see 'segue help check-plugin'\n",
-                    a);
+         fmt::print(stderr,
+                    "segue check-plugin: unknown option '{}'; see 'segue help check-plugin'\n", a);
          return 2;
       } else if (options.library.empty())
          options.library = std::string(a);

@@ -29,6 +29,7 @@ constexpr const char *ds_linear_schema = R"json({
     "geometry": {"enum": ["unit_quaternion", "unit_vector"],
                  "description": "orientation geometry; default from the length of orientation (4: unit_quaternion)"}
   },
+  "examples": [{"attractor": [0.5, -0.2, 0.3], "gain": 0.5, "orientation": [1.0, 0.0, 0.0, 0.0], "orientation_gain": 0.5}],
   "required": ["attractor", "orientation"],
   "additionalProperties": false
 })json";

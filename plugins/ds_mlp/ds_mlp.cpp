@@ -31,6 +31,7 @@ constexpr const char *ds_mlp_schema = R"json({
     "orientation": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 4,
                     "description": "constant orientation target: unit vector (2 or 3 values) or unit quaternion (w, x, y, z)"}
   },
+  "examples": [{"network": {"activation": "leaky_relu(0.01)", "layers": [{"weight": [[0.5, -0.25], [0.1, 0.3]], "bias": [0.0, 0.1]}, {"weight": [[-1.0, 0.2], [0.3, -1.0]], "bias": [0.0, 0.0]}]}, "goal": [1.0, 2.0], "speed": 0.2, "orientation": [0.0, -1.0]}],
   "required": ["goal", "orientation"],
   "oneOf": [{"required": ["network"]}, {"required": ["network_file"]}],
   "additionalProperties": false

@@ -26,6 +26,7 @@ constexpr const char *gripper_schema = R"json({
     "max_velocity": {"type": "number", "exclusiveMinimum": 0,
                      "description": "rad/s; desired = q + clamp(target - q, +-max_velocity*dt)"}
   },
+  "examples": [{"targets": {"open": [0.0, 0.0], "close": [1.0, -1.0]}, "target": "close", "max_velocity": 2.0}],
   "required": ["targets"],
   "additionalProperties": false
 })json";

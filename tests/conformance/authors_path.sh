@@ -23,6 +23,8 @@ test -x "$segue"
 test -f "$prefix/lib/cmake/segue/segueConfig.cmake"
 test -f "$prefix/lib/cmake/segue/segueConfigVersion.cmake"
 test -f "$prefix/lib/pkgconfig/segue.pc"
+test -x "$prefix/libexec/segue/segue-check-child"
+test -f "$prefix/libexec/segue/libsegue_alloc_counter.so"
 
 step "build the template with find_package(segue CONFIG)"
 cmake -S "$template_dir" -B "$work/build" -DCMAKE_PREFIX_PATH="$prefix" > "$work/configure.log" ||

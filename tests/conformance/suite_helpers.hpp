@@ -11,9 +11,9 @@ namespace segue::conformance::test {
 
 inline Report run(const std::string &library, double timeout = 5.0) {
    SuiteOptions options;
-   options.library          = library;
+   options.library = library;
    options.child_executable = SEGUE_TEST_CHECK_CHILD;
-   options.timeout_seconds  = timeout;
+   options.timeout_seconds = timeout;
    return run_suite(options);
 }
 

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -19,10 +20,13 @@ TEST_CASE("read_dynamic_info lists exports and DT_NEEDED of a plugin", "[elf]") 
 }
 
 TEST_CASE("read_dynamic_info rejects what is not an ELF64 shared object", "[elf]") {
-   const std::string path = "conformance_not_elf.so";
+   const std::string path =
+       (std::filesystem::temp_directory_path() / "segue_conformance_not_elf.so").string();
    std::ofstream(path) << "#!/bin/sh\necho not a library\n" << std::string(100, '#') << "\n";
    CHECK_THROWS_WITH(read_dynamic_info(path), Catch::Contains("no ELF magic"));
-   std::ofstream(path, std::ios::binary) << std::string("\x7f" "ELF\x02\x01\x01", 7);
+   std::ofstream(path, std::ios::binary) << std::string("\x7f"
+                                                        "ELF\x02\x01\x01",
+                                                        7);
    CHECK_THROWS_WITH(read_dynamic_info(path), Catch::Contains("too small"));
    CHECK_THROWS_WITH(read_dynamic_info("/nonexistent/lib.so"), Catch::Contains("cannot open"));
 }

@@ -68,8 +68,8 @@ TEST_CASE("rogue_none, the gallery's well-behaved base, passes every check", "[r
 TEST_CASE("every rogue is caught by its check and never crashes the checker", "[rogues]") {
    for (const auto &e : gallery) {
       DYNAMIC_SECTION("rogue_" << e.rogue << " -> " << e.check) {
-         const Report  report = test::run(library(e.rogue), e.status == Status::timeout ? 1.0 : 5.0);
-         const Result *r      = test::find(report, e.check);
+         const Report report = test::run(library(e.rogue), e.status == Status::timeout ? 1.0 : 5.0);
+         const Result *r = test::find(report, e.check);
          REQUIRE(r != nullptr);
          INFO(r->check << ": " << status_name(r->status) << " -- " << r->reason);
          CHECK(r->status == e.status);
@@ -81,7 +81,7 @@ TEST_CASE("every rogue is caught by its check and never crashes the checker", "[
          for (const auto &other : report.results) {
             if (other.check == e.check)
                break;
-            if (std::string(",") .append(e.also).append(",").find("," + other.check + ",") !=
+            if (std::string(",").append(e.also).append(",").find("," + other.check + ",") !=
                 std::string::npos)
                continue;
             INFO("earlier check " << other.check << ": " << status_name(other.status) << " -- "

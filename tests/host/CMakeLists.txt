@@ -86,7 +86,9 @@ target_compile_definitions(test_host PRIVATE
   SEGUE_TEST_PLUGIN_DIR="${test_plugin_dir}"
   SEGUE_TEST_ROGUE_DIR="${rogue_dir}"
   SEGUE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  SEGUE_TEST_SKILLS_DIR="${PROJECT_SOURCE_DIR}/samples/pick_and_place/skills")
+  SEGUE_TEST_SKILLS_DIR="${PROJECT_SOURCE_DIR}/samples/pick_and_place/skills"
+  SEGUE_INSTALL_PLUGIN_DIR="${SEGUE_INSTALL_PLUGIN_DIR}"
+  SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
 segue_strict_warnings(test_host)
 add_dependencies(test_host segue_gripper segue_ds_mlp segue_ds_linear ${test_libraries})
 catch_discover_tests(test_host TEST_PREFIX "host.")

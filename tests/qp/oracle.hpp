@@ -69,12 +69,15 @@ inline std::optional<Eigen::VectorXd> enumerate_optimum(const Problem &p, double
    }
    const Eigen::LLT<Eigen::MatrixXd> llt(p.Q);
    const Eigen::VectorXd             z0 = -llt.solve(p.c);
-   const Eigen::MatrixXd             Y = llt.solve(rows.C.transpose()); // Q⁻¹Cᵀ
-   const Eigen::MatrixXd             M = rows.C * Y;
-   const Eigen::VectorXd             r0 = rows.C * z0 - rows.d;
-   std::optional<Eigen::VectorXd>    best;
-   double                            best_obj = 0.0;
-   const int                         n_in = static_cast<int>(in.size());
+   if (m == 0) {
+      return z0;
+   }
+   const Eigen::MatrixXd          Y = llt.solve(rows.C.transpose()); // Q⁻¹Cᵀ
+   const Eigen::MatrixXd          M = rows.C * Y;
+   const Eigen::VectorXd          r0 = rows.C * z0 - rows.d;
+   std::optional<Eigen::VectorXd> best;
+   double                         best_obj = 0.0;
+   const int                      n_in = static_cast<int>(in.size());
    for (long mask = 0; mask < (1L << n_in); ++mask) {
       std::vector<int> S = eq;
       for (int j = 0; j < n_in; ++j) {

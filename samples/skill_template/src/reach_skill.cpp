@@ -59,7 +59,7 @@ class Reach final : public segue::Skill {
                            double /*phase*/,
                            std::span<double> out,
                            segue::ErrorSink &) override {
-      const auto x       = input(state, 0);
+      const auto x = input(state, 0);
       auto       desired = output(out, 0);
       for (std::size_t i = 0; i < x.size(); ++i)
          desired[i] = x[i] + gain_ * (goal_[i] - x[i]);

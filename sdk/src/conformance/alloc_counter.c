@@ -22,9 +22,15 @@ static atomic_int   enabled;
 static atomic_ulong allocations;
 static atomic_ulong frees;
 
-EXPORT void segue_alloc_counter_enable(int on) { atomic_store(&enabled, on); }
-EXPORT unsigned long segue_alloc_counter_allocations(void) { return atomic_load(&allocations); }
-EXPORT unsigned long segue_alloc_counter_frees(void) { return atomic_load(&frees); }
+EXPORT void segue_alloc_counter_enable(int on) {
+   atomic_store(&enabled, on);
+}
+EXPORT unsigned long segue_alloc_counter_allocations(void) {
+   return atomic_load(&allocations);
+}
+EXPORT unsigned long segue_alloc_counter_frees(void) {
+   return atomic_load(&frees);
+}
 
 static void count_alloc(void) {
    if (atomic_load_explicit(&enabled, memory_order_relaxed))

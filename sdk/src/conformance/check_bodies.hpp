@@ -12,11 +12,11 @@
 namespace segue::conformance::detail {
 
 struct Context {
-   std::string   library;   // absolute path
-   std::string   skill;     // skill checks only
-   double        budget_us = 100.0;
-   std::uint64_t seed      = 1;
-   nlohmann::json extra;    // extra fields for the parent (e.g. "abi_version")
+   std::string    library; // absolute path
+   std::string    skill;   // skill checks only
+   double         budget_us = 100.0;
+   std::uint64_t  seed = 1;
+   nlohmann::json extra; // extra fields for the parent (e.g. "abi_version")
 };
 
 // Library checks (library_checks.cpp) and skill checks (skill_checks.cpp), by check id.

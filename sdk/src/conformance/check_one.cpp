@@ -52,9 +52,9 @@ int check_one_main(int argc, const char *const *argv) {
    detail::Context context;
    std::string     check_id;
    bool            enumerate = false;
-   int             fd        = 1;
+   int             fd = 1;
    for (int i = 0; i < argc; ++i) {
-      const std::string a    = argv[i];
+      const std::string a = argv[i];
       auto              next = [&]() -> std::string {
          if (i + 1 >= argc) {
             std::fprintf(stderr, "segue-check-child: %s needs a value\n", a.c_str());
@@ -94,8 +94,8 @@ int check_one_main(int argc, const char *const *argv) {
       nlohmann::json out;
       try {
          detail::Session s(context.library);
-         out["skills"]        = nlohmann::json::array();
-         const uint32_t n     = s.count();
+         out["skills"] = nlohmann::json::array();
+         const uint32_t n = s.count();
          for (uint32_t i = 0; i < n && i < 4096; ++i) {
             const segue_descriptor_t *d = s.descriptor(i);
             if (d != nullptr && d->struct_size >= SEGUE_DESCRIPTOR_SIZE_MIN && d->id != nullptr)
@@ -116,15 +116,14 @@ int check_one_main(int argc, const char *const *argv) {
       return 2;
    }
    const auto      t0 = std::chrono::steady_clock::now();
-   detail::Verdict v  = run(*check, context);
-   nlohmann::json  out{{"check", check->id},
-                      {"skill", context.skill},
-                      {"status", status_name(v.status)},
-                      {"reason", v.reason},
-                      {"hint", v.hint},
-                      {"seconds", std::chrono::duration<double>(
-                                      std::chrono::steady_clock::now() - t0)
-                                      .count()}};
+   detail::Verdict v = run(*check, context);
+   nlohmann::json  out{
+       {"check", check->id},
+       {"skill", context.skill},
+       {"status", status_name(v.status)},
+       {"reason", v.reason},
+       {"hint", v.hint},
+       {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
    if (!context.extra.is_null())
       out["extra"] = context.extra;
    write_line(fd, out);

@@ -11,22 +11,25 @@ constexpr Scope S = Scope::skill;
 // Run order matters: a check runs only if its `requires_check` passed (or warned).
 constexpr std::array checks = {
     // ---- library ----
-    CheckInfo{"exports-only-entry", L, "the library exports exactly one symbol, segue_entry (.dynsym)",
-              "build with -fvisibility=hidden and the version script (segue_add_skill_plugin does both)",
-              nullptr, false},
+    CheckInfo{
+        "exports-only-entry", L, "the library exports exactly one symbol, segue_entry (.dynsym)",
+        "build with -fvisibility=hidden and the version script (segue_add_skill_plugin does both)",
+        nullptr, false},
     CheckInfo{"linked-libraries", L, "DT_NEEDED names only the C/C++ runtime libraries",
               "link dependencies statically or check they exist on every target machine", nullptr,
               false},
     CheckInfo{"load-rtld-now", L, "dlopen(RTLD_NOW | RTLD_LOCAL) succeeds and segue_entry resolves",
-              "link with -Wl,--no-undefined to find unresolved symbols at build time", nullptr, false},
+              "link with -Wl,--no-undefined to find unresolved symbols at build time", nullptr,
+              false},
     CheckInfo{"entry-version", L, "segue_entry.abi_version has the host's major version",
               "rebuild the plugin against this SDK's headers", "load-rtld-now", false},
     CheckInfo{"entry-null-pointers", L, "no NULL function pointer in the entry or the factory",
-              "fill every member of segue_entry_t and segue_skill_factory_t", "entry-version", false},
+              "fill every member of segue_entry_t and segue_skill_factory_t", "entry-version",
+              false},
     CheckInfo{"init-deinit-refcount", L,
               "init returns true; init/deinit pairs nest; init works again after the last deinit",
-              "count init calls (see SEGUE_EXPORT_SKILLS in segue/plugin.hpp)", "entry-null-pointers",
-              false},
+              "count init calls (see SEGUE_EXPORT_SKILLS in segue/plugin.hpp)",
+              "entry-null-pointers", false},
     CheckInfo{"query-nonexistent-factory", L, "get_factory returns NULL for unknown factory ids",
               "compare the id with strcmp against SEGUE_SKILL_FACTORY_ID, exactly",
               "entry-null-pointers", false},
@@ -75,21 +78,23 @@ constexpr std::array checks = {
               "error record untouched",
               "index outputs with the channel offsets; never write through the const state",
               "evaluate-phase-sweep", false},
-    CheckInfo{"evaluate-invalid-arguments", S,
-              "wrong sizes, NULL pointers, a short state struct, non-finite state values and phases "
-              "outside [0, 1] give SEGUE_ERR_INVALID_ARGUMENT, and the instance stays usable",
-              "check sizes and phase first (segue/plugin.hpp's trampoline does)",
-              "evaluate-phase-sweep", false},
+    CheckInfo{
+        "evaluate-invalid-arguments", S,
+        "wrong sizes, NULL pointers, a short state struct, non-finite state values and phases "
+        "outside [0, 1] give SEGUE_ERR_INVALID_ARGUMENT, and the instance stays usable",
+        "check sizes and phase first (segue/plugin.hpp's trampoline does)", "evaluate-phase-sweep",
+        false},
     CheckInfo{"evaluate-input-fuzz", S,
               "extreme and random states never crash evaluate; SEGUE_OK always comes with finite "
               "outputs, an error always with a message",
               "handle zero-length quaternions, huge and subnormal values", "evaluate-phase-sweep",
               false},
-    CheckInfo{"determinism", S,
-              "two instances fed the same calls, interleaved, give bit-identical outputs (no shared "
-              "state)",
-              "keep all mutable state in the instance, none in globals or statics",
-              "evaluate-phase-sweep", false},
+    CheckInfo{
+        "determinism", S,
+        "two instances fed the same calls, interleaved, give bit-identical outputs (no shared "
+        "state)",
+        "keep all mutable state in the instance, none in globals or statics",
+        "evaluate-phase-sweep", false},
     CheckInfo{"reset-reproducibility", S, "after reset() the same calls reproduce the outputs",
               "reset every filter, timer and internal phase in reset()", "evaluate-phase-sweep",
               false},
@@ -113,12 +118,18 @@ constexpr std::array checks = {
 
 const char *status_name(Status status) noexcept {
    switch (status) {
-   case Status::passed: return "PASSED";
-   case Status::failed: return "FAILED";
-   case Status::warning: return "WARNING";
-   case Status::skipped: return "SKIPPED";
-   case Status::crashed: return "CRASHED";
-   case Status::timeout: return "TIMEOUT";
+   case Status::passed:
+      return "PASSED";
+   case Status::failed:
+      return "FAILED";
+   case Status::warning:
+      return "WARNING";
+   case Status::skipped:
+      return "SKIPPED";
+   case Status::crashed:
+      return "CRASHED";
+   case Status::timeout:
+      return "TIMEOUT";
    }
    return "UNKNOWN";
 }
@@ -133,7 +144,9 @@ bool parse_status(std::string_view name, Status &status) noexcept {
    return false;
 }
 
-std::span<const CheckInfo> all_checks() noexcept { return checks; }
+std::span<const CheckInfo> all_checks() noexcept {
+   return checks;
+}
 
 const CheckInfo *find_check(std::string_view id) noexcept {
    for (const auto &c : checks)

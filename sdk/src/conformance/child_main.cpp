@@ -2,4 +2,6 @@
 // Started by `segue check-plugin` (runner.cpp); see segue/conformance/child.hpp.
 #include <segue/conformance/child.hpp>
 
-int main(int argc, char **argv) { return segue::conformance::check_one_main(argc - 1, argv + 1); }
+int main(int argc, char **argv) {
+   return segue::conformance::check_one_main(argc - 1, argv + 1);
+}

@@ -33,7 +33,7 @@ class Image {
       if (base > bytes_.size() || size > bytes_.size() - base || offset >= size)
          fail("string table entry out of range");
       const char *begin = bytes_.data() + base + offset;
-      const void *nul   = std::memchr(begin, '\0', size - offset);
+      const void *nul = std::memchr(begin, '\0', size - offset);
       if (nul == nullptr)
          fail("unterminated string in string table");
       return std::string(begin, static_cast<const char *>(nul));
@@ -86,9 +86,9 @@ DynamicInfo read_dynamic_info(const std::string &path) {
          if (s.sh_entsize != sizeof(Elf64_Sym))
             image.fail(".dynsym entry size " + std::to_string(s.sh_entsize));
          const auto &strtab = linked_strtab(s);
-         const auto  count  = s.sh_size / sizeof(Elf64_Sym);
+         const auto  count = s.sh_size / sizeof(Elf64_Sym);
          for (std::uint64_t k = 1; k < count; ++k) { // entry 0 is the null symbol
-            const auto sym  = image.at<Elf64_Sym>(s.sh_offset + k * sizeof(Elf64_Sym));
+            const auto sym = image.at<Elf64_Sym>(s.sh_offset + k * sizeof(Elf64_Sym));
             const auto bind = ELF64_ST_BIND(sym.st_info);
             const auto type = ELF64_ST_TYPE(sym.st_info);
             if (sym.st_shndx == SHN_UNDEF)
@@ -105,7 +105,7 @@ DynamicInfo read_dynamic_info(const std::string &path) {
          }
       } else if (s.sh_type == SHT_DYNAMIC) {
          const auto &strtab = linked_strtab(s);
-         const auto  count  = s.sh_size / sizeof(Elf64_Dyn);
+         const auto  count = s.sh_size / sizeof(Elf64_Dyn);
          for (std::uint64_t k = 0; k < count; ++k) {
             const auto dyn = image.at<Elf64_Dyn>(s.sh_offset + k * sizeof(Elf64_Dyn));
             if (dyn.d_tag == DT_NULL)

@@ -12,7 +12,9 @@
 namespace segue::conformance::detail {
 namespace {
 
-Verdict pass(std::string reason) { return Verdict{Status::passed, std::move(reason), ""}; }
+Verdict pass(std::string reason) {
+   return Verdict{Status::passed, std::move(reason), ""};
+}
 
 std::string join(const std::vector<std::string> &items, std::size_t max, const char *sep = ", ") {
    std::string out;
@@ -50,7 +52,7 @@ Verdict linked_libraries(Context &c) {
       fail(e.what());
    }
    static const std::set<std::string> runtime = {
-       "libc.so.6",      "libm.so.6",  "libstdc++.so.6", "libgcc_s.so.1",
+       "libc.so.6",       "libm.so.6",  "libstdc++.so.6", "libgcc_s.so.1",
        "libpthread.so.0", "libdl.so.2", "librt.so.1",     "ld-linux-x86-64.so.2"};
    std::vector<std::string> extra;
    for (const auto &n : info.needed)
@@ -69,21 +71,21 @@ Verdict load_rtld_now(Context &c) {
 }
 
 Verdict entry_version(Context &c) {
-   Library lib(c.library);
-   const segue_version_t v    = lib.entry().abi_version;
+   Library               lib(c.library);
+   const segue_version_t v = lib.entry().abi_version;
    const segue_version_t host = SEGUE_ABI_VERSION_INIT;
-   c.extra["abi_version"]     = version_string(v);
+   c.extra["abi_version"] = version_string(v);
    if (!segue_version_is_compatible(v))
       fail("plugin ABI " + version_string(v) + ", host ABI " + version_string(host) +
            ": the major versions differ, so the layouts are incompatible");
-   std::string note = v.minor > host.minor ? " (newer minor: fields beyond the host's are ignored)"
-                                           : "";
+   std::string note =
+       v.minor > host.minor ? " (newer minor: fields beyond the host's are ignored)" : "";
    return pass("plugin ABI " + version_string(v) + ", host ABI " + version_string(host) + note);
 }
 
 Verdict entry_null_pointers(Context &c) {
-   Library              lib(c.library);
-   const segue_entry_t &e = lib.entry();
+   Library                  lib(c.library);
+   const segue_entry_t     &e = lib.entry();
    std::vector<std::string> nulls;
    if (e.init == nullptr)
       nulls.push_back("segue_entry.init");
@@ -116,9 +118,9 @@ Verdict entry_null_pointers(Context &c) {
 
 Verdict init_deinit_refcount(Context &c) {
    Library              lib(c.library);
-   const segue_entry_t &e        = lib.entry();
-   auto                 init     = [&] { return guarded("init", [&] { return e.init(c.library.c_str()); }); };
-   auto                 factory  = [&] {
+   const segue_entry_t &e = lib.entry();
+   auto init = [&] { return guarded("init", [&] { return e.init(c.library.c_str()); }); };
+   auto factory = [&] {
       return guarded("get_factory", [&] { return e.get_factory(SEGUE_SKILL_FACTORY_ID); });
    };
    auto deinit = [&] { guarded("deinit", [&] { e.deinit(); }); };
@@ -153,7 +155,7 @@ Verdict query_nonexistent_factory(Context &c) {
                                    "SEGUE.SKILL-FACTORY/1",
                                    "segue.skill-factory/1 ",
                                    "clap.plugin-factory"};
-   std::mt19937_64 rng(c.seed);
+   std::mt19937_64          rng(c.seed);
    for (int i = 0; i < 10; ++i) {
       std::string id;
       const auto  n = rng() % 40 + 1;
@@ -190,8 +192,8 @@ Verdict descriptor_fields(Context &c) {
    }
    for (uint32_t index : {n, n + 1, n + 100, UINT32_MAX})
       if (s.descriptor(index) != nullptr) {
-         problems.push_back(format("get_skill_descriptor(%u) with count %u returned non-NULL",
-                                   index, n));
+         problems.push_back(
+             format("get_skill_descriptor(%u) with count %u returned non-NULL", index, n));
          break;
       }
    if (!problems.empty())
@@ -200,11 +202,12 @@ Verdict descriptor_fields(Context &c) {
 }
 
 Verdict create_unknown_id(Context &c) {
-   Session                  s(c.library);
-   std::set<std::string>    real;
-   const uint32_t           n = s.count();
+   Session               s(c.library);
+   std::set<std::string> real;
+   const uint32_t        n = s.count();
    for (uint32_t i = 0; i < n && i < 4096; ++i)
-      if (const auto *d = s.descriptor(i); d && d->struct_size >= SEGUE_DESCRIPTOR_SIZE_MIN && d->id)
+      if (const auto *d = s.descriptor(i);
+          d && d->struct_size >= SEGUE_DESCRIPTOR_SIZE_MIN && d->id)
          real.insert(d->id);
    std::vector<std::string> ids = {"", "org.segue.conformance.no-such-skill"};
    for (const auto &id : real) {
@@ -240,9 +243,9 @@ Verdict scan_time(Context &c) {
          for (uint32_t i = 0; i < n && i < 4096; ++i)
             (void)s.descriptor(i);
       }
-      best = std::min(best, std::chrono::duration<double, std::milli>(
-                                std::chrono::steady_clock::now() - t0)
-                                .count());
+      best = std::min(
+          best,
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
    }
    if (best > 100.0)
       return Verdict{Status::warning, format("scan takes %.1f ms (limit 100 ms)", best), ""};
@@ -251,7 +254,7 @@ Verdict scan_time(Context &c) {
 
 Verdict reload(Context &c) {
    uint32_t first_count = 0;
-   int      created     = 0;
+   int      created = 0;
    for (int cycle = 0; cycle < 50; ++cycle) {
       Session        s(c.library);
       const uint32_t n = s.count();
@@ -269,7 +272,7 @@ Verdict reload(Context &c) {
          created += inst ? 1 : 0;
       }
    }
-   void *still      = dlopen(c.library.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD);
+   void       *still = dlopen(c.library.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD);
    std::string note = still ? " (the library stays mapped after dlclose)" : "";
    if (still)
       dlclose(still);

@@ -48,14 +48,22 @@ std::string version_string(const segue_version_t &v) {
 
 std::string status_code_name(segue_status_t code) {
    switch (code) {
-   case SEGUE_OK: return "SEGUE_OK";
-   case SEGUE_ERR_INVALID_ARGUMENT: return "SEGUE_ERR_INVALID_ARGUMENT";
-   case SEGUE_ERR_INVALID_CONFIG: return "SEGUE_ERR_INVALID_CONFIG";
-   case SEGUE_ERR_BAD_STATE: return "SEGUE_ERR_BAD_STATE";
-   case SEGUE_ERR_UNSUPPORTED: return "SEGUE_ERR_UNSUPPORTED";
-   case SEGUE_ERR_INTERNAL: return "SEGUE_ERR_INTERNAL";
-   case SEGUE_ERR_NUMERICAL: return "SEGUE_ERR_NUMERICAL";
-   default: return format("status %d", code);
+   case SEGUE_OK:
+      return "SEGUE_OK";
+   case SEGUE_ERR_INVALID_ARGUMENT:
+      return "SEGUE_ERR_INVALID_ARGUMENT";
+   case SEGUE_ERR_INVALID_CONFIG:
+      return "SEGUE_ERR_INVALID_CONFIG";
+   case SEGUE_ERR_BAD_STATE:
+      return "SEGUE_ERR_BAD_STATE";
+   case SEGUE_ERR_UNSUPPORTED:
+      return "SEGUE_ERR_UNSUPPORTED";
+   case SEGUE_ERR_INTERNAL:
+      return "SEGUE_ERR_INTERNAL";
+   case SEGUE_ERR_NUMERICAL:
+      return "SEGUE_ERR_NUMERICAL";
+   default:
+      return format("status %d", code);
    }
 }
 
@@ -73,7 +81,8 @@ Library::Library(const std::string &path) : path_(path) {
       dlclose(handle_);
       handle_ = nullptr;
       fail("the library has no symbol segue_entry",
-           "define it with SEGUE_EXPORT_SKILLS(...) or `SEGUE_EXPORT const segue_entry_t segue_entry`");
+           "define it with SEGUE_EXPORT_SKILLS(...) or `SEGUE_EXPORT const segue_entry_t "
+           "segue_entry`");
    }
 }
 
@@ -95,10 +104,10 @@ const void *SEGUE_ABI host_get_extension(const segue_host_t *host, const char *)
 } // namespace
 
 TestHost::TestHost() {
-   host.abi_version   = SEGUE_ABI_VERSION_INIT;
-   host.host_data     = reinterpret_cast<void *>(sentinel);
-   host.name          = "segue check-plugin";
-   host.version       = "conformance";
+   host.abi_version = SEGUE_ABI_VERSION_INIT;
+   host.host_data = reinterpret_cast<void *>(sentinel);
+   host.name = "segue check-plugin";
+   host.version = "conformance";
    host.get_extension = &host_get_extension;
 }
 
@@ -162,7 +171,7 @@ const segue_skill_t *Session::create(const char         *id,
 Instance &Instance::operator=(Instance &&o) noexcept {
    if (this != &o) {
       reset_ptr();
-      p_   = o.p_;
+      p_ = o.p_;
       o.p_ = nullptr;
    }
    return *this;
@@ -181,7 +190,9 @@ std::string &config_override() {
 }
 } // namespace
 
-void set_config_override(std::string config) { config_override() = std::move(config); }
+void set_config_override(std::string config) {
+   config_override() = std::move(config);
+}
 
 std::vector<std::string> example_configs(const segue_descriptor_t &d) {
    if (!config_override().empty())
@@ -275,14 +286,13 @@ segue_status_t evaluate(const segue_skill_t &instance,
                         uint32_t             out_size,
                         segue_error_t       *err) {
    const segue_state_t state{sizeof(segue_state_t), values_size, values, time, 0.01};
-   return guarded("evaluate", [&] {
-      return instance.evaluate(&instance, &state, phase, out, out_size, err);
-   });
+   return guarded("evaluate",
+                  [&] { return instance.evaluate(&instance, &state, phase, out, out_size, err); });
 }
 
 Sequence make_sequence(const Layout &layout, std::size_t length, std::uint64_t seed) {
-   std::mt19937_64 rng(seed);
-   Sequence        s;
+   std::mt19937_64     rng(seed);
+   Sequence            s;
    std::vector<double> x, step;
    random_state(layout, rng, x);
    for (std::size_t k = 0; k < length; ++k) {
@@ -313,10 +323,9 @@ std::vector<double> run_sequence(const segue_skill_t &instance,
    std::vector<double> all(sequence.phases.size() * layout.out_size);
    for (std::size_t k = 0; k < sequence.phases.size(); ++k) {
       segue_error_t  err{};
-      segue_status_t s =
-          evaluate(instance, sequence.states[k].data(), layout.state_size, sequence.phases[k],
-                   0.01 * static_cast<double>(k), all.data() + k * layout.out_size,
-                   layout.out_size, &err);
+      segue_status_t s = evaluate(instance, sequence.states[k].data(), layout.state_size,
+                                  sequence.phases[k], 0.01 * static_cast<double>(k),
+                                  all.data() + k * layout.out_size, layout.out_size, &err);
       if (s != SEGUE_OK)
          fail(format("%s: evaluate call %zu (phase %.3f) returned %s: %s", who, k,
                      sequence.phases[k], status_code_name(s).c_str(),
@@ -457,8 +466,8 @@ std::vector<std::string> descriptor_problems(const segue_descriptor_t *d, bool i
             p.push_back(format("channel %u: ", i) + np);
          if (c->name != nullptr && c->name[0] != '\0' && !names.insert(c->name).second)
             p.push_back(format("channel %u: duplicate name ", i) + quote(c->name));
-         const bool known_geometry = c->geometry >= SEGUE_GEOMETRY_EUCLIDEAN &&
-                                     c->geometry <= SEGUE_GEOMETRY_UNIT_VECTOR;
+         const bool known_geometry =
+             c->geometry >= SEGUE_GEOMETRY_EUCLIDEAN && c->geometry <= SEGUE_GEOMETRY_UNIT_VECTOR;
          if (!known_geometry && !(c->geometry == SEGUE_GEOMETRY_CONFIGURED && !instance))
             p.push_back(format("channel %u: geometry %d is not valid%s", i, c->geometry,
                                instance ? " in an instance (must be resolved)" : ""));
@@ -471,8 +480,8 @@ std::vector<std::string> descriptor_problems(const segue_descriptor_t *d, bool i
          else if (known_geometry && c->dim != SEGUE_DIM_CONFIGURED &&
                   segue_channel_output_size(c->geometry, c->dim, c->level) == 0 &&
                   (c->level == SEGUE_LEVEL_TARGET || c->level == SEGUE_LEVEL_VELOCITY))
-            p.push_back(format("channel %u: dim %u does not fit geometry %d", i, c->dim,
-                               c->geometry));
+            p.push_back(
+                format("channel %u: dim %u does not fit geometry %d", i, c->dim, c->geometry));
       }
    }
    if (SEGUE_DESCRIPTOR_HAS(d, url))

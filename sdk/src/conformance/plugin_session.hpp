@@ -32,8 +32,7 @@ template <class F> auto guarded(const char *what, F &&f) -> decltype(f()) {
    try {
       return f();
    } catch (...) {
-      throw Verdict{Status::failed,
-                    std::string("an exception crossed the C ABI out of ") + what,
+      throw Verdict{Status::failed, std::string("an exception crossed the C ABI out of ") + what,
                     "catch every exception at the boundary (SEGUE_EXPORT_SKILLS does it for you)"};
    }
 }
@@ -43,22 +42,22 @@ class Library {
  public:
    explicit Library(const std::string &path);
    ~Library();
-   Library(const Library &)            = delete;
-   Library &operator=(const Library &) = delete;
+   Library(const Library &) = delete;
+   Library             &operator=(const Library &) = delete;
    const segue_entry_t &entry() const noexcept { return *entry_; }
    const std::string   &path() const noexcept { return path_; }
 
  private:
    std::string          path_;
    void                *handle_ = nullptr;
-   const segue_entry_t *entry_  = nullptr;
+   const segue_entry_t *entry_ = nullptr;
 };
 
 // An instrumented host: counts get_extension calls, carries a host_data sentinel.
 struct TestHost {
    TestHost();
-   segue_host_t host{};
-   int          calls = 0;
+   segue_host_t                    host{};
+   int                             calls = 0;
    static constexpr std::uintptr_t sentinel = 0xDEADCAFEu;
 };
 
@@ -67,7 +66,7 @@ class Session {
  public:
    explicit Session(const std::string &path);
    ~Session();
-   Session(const Session &)            = delete;
+   Session(const Session &) = delete;
    Session &operator=(const Session &) = delete;
 
    const Library               &library() const noexcept { return library_; }
@@ -81,12 +80,12 @@ class Session {
                                const char         *config,
                                segue_error_t      *err,
                                const segue_host_t *host = nullptr) const;
-   TestHost &host() noexcept { return host_; }
+   TestHost            &host() noexcept { return host_; }
 
  private:
    Library                      library_;
    const segue_skill_factory_t *factory_ = nullptr;
-   bool                         inited_  = false;
+   bool                         inited_ = false;
    TestHost                     host_;
 };
 
@@ -119,7 +118,7 @@ Instance create_example(const Session &session, const segue_descriptor_t &descri
 struct Layout {
    std::vector<segue_channel_t> channels;
    uint32_t                     state_size = 0;
-   uint32_t                     out_size   = 0;
+   uint32_t                     out_size = 0;
 };
 Layout layout_of(const segue_skill_t &instance);
 void   default_state(const Layout &layout, std::vector<double> &values);

@@ -28,9 +28,9 @@ namespace fs = std::filesystem;
 
 struct ChildOutcome {
    bool           timed_out = false;
-   bool           exited    = false;
+   bool           exited = false;
    int            exit_code = 0;
-   int            signal    = 0;
+   int            signal = 0;
    nlohmann::json verdict;     // the last JSON line the child wrote on the result fd (or null)
    std::string    last_output; // the last non-empty line of its stdout/stderr
    double         seconds = 0.0;
@@ -41,8 +41,8 @@ std::string last_line(const std::string &text) {
    if (end == std::string::npos)
       return "";
    std::size_t begin = text.find_last_of('\n', end);
-   begin             = begin == std::string::npos ? 0 : begin + 1;
-   std::string line  = text.substr(begin, end - begin + 1);
+   begin = begin == std::string::npos ? 0 : begin + 1;
+   std::string line = text.substr(begin, end - begin + 1);
    if (line.size() > 200)
       line = line.substr(0, 200) + "...";
    return line;
@@ -50,9 +50,8 @@ std::string last_line(const std::string &text) {
 
 // fork + exec `argv` with the result pipe on fd 3 and stdout+stderr captured; kills the whole
 // process group after `timeout` seconds.
-ChildOutcome run_child(const std::vector<std::string> &args,
-                       const std::string              &preload,
-                       double                          timeout) {
+ChildOutcome
+run_child(const std::vector<std::string> &args, const std::string &preload, double timeout) {
    ChildOutcome outcome;
    int          result_pipe[2], output_pipe[2];
    if (pipe2(result_pipe, O_CLOEXEC) != 0 || pipe2(output_pipe, O_CLOEXEC) != 0)
@@ -80,7 +79,7 @@ ChildOutcome run_child(const std::vector<std::string> &args,
       envp.push_back(e.data());
    envp.push_back(nullptr);
 
-   const auto  t0  = std::chrono::steady_clock::now();
+   const auto  t0 = std::chrono::steady_clock::now();
    const pid_t pid = fork();
    if (pid < 0)
       throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
@@ -106,9 +105,9 @@ ChildOutcome run_child(const std::vector<std::string> &args,
    std::string result_text, output_text;
    pollfd      fds[2] = {{result_pipe[0], POLLIN, 0}, {output_pipe[0], POLLIN, 0}};
    bool        open_fd[2] = {true, true};
-   int         status     = 0;
-   bool        reaped     = false;
-   const auto  deadline   = t0 + std::chrono::duration<double>(timeout);
+   int         status = 0;
+   bool        reaped = false;
+   const auto  deadline = t0 + std::chrono::duration<double>(timeout);
    while (open_fd[0] || open_fd[1] || !reaped) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= deadline) {
@@ -141,7 +140,7 @@ ChildOutcome run_child(const std::vector<std::string> &args,
                dst.erase(0, dst.size() - (1u << 19));
          } else {
             open_fd[i] = false;
-            fds[i].fd  = -1;
+            fds[i].fd = -1;
          }
       }
       if (reaped && ready == 0) // child gone and nothing left to read right now
@@ -152,18 +151,17 @@ ChildOutcome run_child(const std::vector<std::string> &args,
    if (!reaped)
       waitpid(pid, &status, 0);
    kill(-pid, SIGKILL); // grandchildren, if any
-   outcome.seconds =
-       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
    if (!outcome.timed_out) {
-      outcome.exited    = WIFEXITED(status);
+      outcome.exited = WIFEXITED(status);
       outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 0;
-      outcome.signal    = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+      outcome.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
    }
    std::size_t pos = 0;
    while (pos < result_text.size()) {
-      std::size_t nl   = result_text.find('\n', pos);
+      std::size_t nl = result_text.find('\n', pos);
       std::string line = result_text.substr(pos, nl == std::string::npos ? nl : nl - pos);
-      auto        j    = nlohmann::json::parse(line, nullptr, false);
+      auto        j = nlohmann::json::parse(line, nullptr, false);
       if (j.is_object())
          outcome.verdict = std::move(j);
       if (nl == std::string::npos)
@@ -181,19 +179,19 @@ std::string signal_text(int sig) {
           ")";
 }
 
-Result to_result(const CheckInfo &check, const std::string &skill, const ChildOutcome &o,
-                 double timeout) {
+Result
+to_result(const CheckInfo &check, const std::string &skill, const ChildOutcome &o, double timeout) {
    Result r;
-   r.check   = check.id;
-   r.skill   = skill;
+   r.check = check.id;
+   r.skill = skill;
    r.seconds = o.seconds;
-   r.hint    = check.hint;
+   r.hint = check.hint;
    const std::string output = o.last_output.empty() ? "" : "; last output: " + o.last_output;
    if (o.timed_out) {
       r.status = Status::timeout;
       r.reason = "did not finish within " + std::to_string(static_cast<int>(timeout)) +
                  " s and was killed (an endless loop or a deadlock in the plugin?)" + output;
-      r.hint   = "evaluate must run in bounded time; never block on a lock or I/O";
+      r.hint = "evaluate must run in bounded time; never block on a lock or I/O";
       return r;
    }
    const bool have_verdict = o.verdict.is_object() && o.verdict.contains("status");
@@ -210,16 +208,16 @@ Result to_result(const CheckInfo &check, const std::string &skill, const ChildOu
       if (o.signal == SIGABRT && o.last_output.find("terminate called") != std::string::npos)
          r.hint = "an exception escaped into a noexcept frame: catch everything at the boundary";
       else
-         r.hint = "debug it: gdb --args segue-check-child --library LIB --check " +
-                  r.check + (skill.empty() ? "" : " --skill " + skill);
+         r.hint = "debug it: gdb --args segue-check-child --library LIB --check " + r.check +
+                  (skill.empty() ? "" : " --skill " + skill);
       return r;
    }
    if (!have_verdict) {
       r.status = Status::crashed;
-      r.reason = o.exit_code == 127 ? std::string("could not execute the checker child")
-                                    : "the child exited with status " +
-                                          std::to_string(o.exit_code) +
-                                          " without a verdict (the plugin called exit()?)" + output;
+      r.reason = o.exit_code == 127
+                     ? std::string("could not execute the checker child")
+                     : "the child exited with status " + std::to_string(o.exit_code) +
+                           " without a verdict (the plugin called exit()?)" + output;
       return r;
    }
    if (r.status == Status::passed)
@@ -227,8 +225,9 @@ Result to_result(const CheckInfo &check, const std::string &skill, const ChildOu
    return r;
 }
 
-
-bool good(Status s) { return s == Status::passed || s == Status::warning; }
+bool good(Status s) {
+   return s == Status::passed || s == Status::warning;
+}
 
 } // namespace
 
@@ -295,8 +294,14 @@ Report run_suite(const SuiteOptions &options) {
        options.alloc_counter.empty() ? find_alloc_counter(exe) : options.alloc_counter;
 
    auto child_args = [&](const std::string &check, const std::string &skill) {
-      std::vector<std::string> a = {exe, "--library", report.library, "--result-fd",
-                                    "3", "--seed", std::to_string(options.seed), "--budget-us",
+      std::vector<std::string> a = {exe,
+                                    "--library",
+                                    report.library,
+                                    "--result-fd",
+                                    "3",
+                                    "--seed",
+                                    std::to_string(options.seed),
+                                    "--budget-us",
                                     std::to_string(options.evaluate_budget_us)};
       if (check.empty())
          a.push_back("--enumerate");
@@ -321,8 +326,8 @@ Report run_suite(const SuiteOptions &options) {
       enumerate_error = listing.verdict["error"].get<std::string>();
    else
       enumerate_error = listing.timed_out ? std::string("timed out")
-                                          : listing.signal ? "killed by " + signal_text(listing.signal)
-                                                           : std::string("no answer");
+                        : listing.signal  ? "killed by " + signal_text(listing.signal)
+                                          : std::string("no answer");
    if (!options.skill.empty()) {
       if (std::find(report.skills.begin(), report.skills.end(), options.skill) ==
               report.skills.end() &&
@@ -341,7 +346,7 @@ Report run_suite(const SuiteOptions &options) {
       Result r;
       r.check = check.id;
       r.skill = skill;
-      r.hint  = check.hint;
+      r.hint = check.hint;
       if (check.requires_check != nullptr) {
          auto it = done.find({check.requires_check, skill});
          if (it == done.end())
@@ -357,7 +362,7 @@ Report run_suite(const SuiteOptions &options) {
             return;
          }
       }
-      const std::string preload = check.needs_alloc_counter ? counter : "";
+      const std::string  preload = check.needs_alloc_counter ? counter : "";
       const ChildOutcome o =
           run_child(child_args(check.id, skill), preload, options.timeout_seconds);
       r = to_result(check, skill, o, options.timeout_seconds);
@@ -375,7 +380,7 @@ Report run_suite(const SuiteOptions &options) {
          run_one(check, "");
    if (report.skills.empty()) {
       Result r;
-      r.check  = "config-example";
+      r.check = "config-example";
       r.status = Status::skipped;
       r.reason = "no skill checks: the skills could not be enumerated" +
                  (enumerate_error.empty() ? std::string() : " (" + enumerate_error + ")");

@@ -12,7 +12,9 @@
 namespace segue::conformance::detail {
 namespace {
 
-Verdict pass(std::string reason) { return Verdict{Status::passed, std::move(reason), ""}; }
+Verdict pass(std::string reason) {
+   return Verdict{Status::passed, std::move(reason), ""};
+}
 
 // Everything a skill check starts from.
 struct Subject {
@@ -51,7 +53,7 @@ std::string first_non_unit(const Layout &l, const double *out) {
 // ---- config --------------------------------------------------------------------------------
 
 Verdict config_example(Context &c) {
-   Subject s(c);
+   Subject    s(c);
    const auto configs = example_configs(*s.factory);
    for (const auto &config : configs) {
       segue_error_t err{};
@@ -85,9 +87,9 @@ Verdict config_example(Context &c) {
 
 Verdict host_usage(Context &c) {
    Subject        s(c);
-   TestHost      &h        = s.session.host();
+   TestHost      &h = s.session.host();
    const auto     snapshot = h.host;
-   const Instance inst     = create_example(s.session, *s.factory);
+   const Instance inst = create_example(s.session, *s.factory);
    if (h.calls != 0)
       fail(format("create() called host.get_extension %d time(s)", h.calls));
    if (std::memcmp(&snapshot, &h.host, sizeof snapshot) != 0)
@@ -98,8 +100,8 @@ Verdict host_usage(Context &c) {
 Verdict descriptor_consistency(Context &c) {
    Subject                   s(c);
    const Instance            inst = create_example(s.session, *s.factory);
-   const segue_descriptor_t *d    = inst->descriptor;
-   auto problems = descriptor_problems(d, true);
+   const segue_descriptor_t *d = inst->descriptor;
+   auto                      problems = descriptor_problems(d, true);
    if (problems.empty()) {
       const segue_descriptor_t *f = s.factory;
       if (std::strcmp(d->id, f->id) != 0)
@@ -157,14 +159,11 @@ Verdict config_invalid(Context &c) {
    struct Case {
       std::string config, what, key;
    };
-   std::vector<Case> cases = {{"", "an empty string", ""},
-                              {"not json", "text that is not JSON", ""},
-                              {"{", "truncated JSON", ""},
-                              {"{\"a\":}", "malformed JSON", ""},
-                              {"[]", "an array", ""},
-                              {"42", "a number", ""},
-                              {"null", "null", ""},
-                              {"\"{}\"", "a string", ""}};
+   std::vector<Case> cases = {
+       {"", "an empty string", ""}, {"not json", "text that is not JSON", ""},
+       {"{", "truncated JSON", ""}, {"{\"a\":}", "malformed JSON", ""},
+       {"[]", "an array", ""},      {"42", "a number", ""},
+       {"null", "null", ""},        {"\"{}\"", "a string", ""}};
    nlohmann::json base = nlohmann::json::parse(example_configs(*s.factory).front());
    if (s.factory->config_schema_json != nullptr && s.factory->config_schema_json[0] != '\0') {
       const auto schema = nlohmann::json::parse(s.factory->config_schema_json, nullptr, false);
@@ -176,15 +175,15 @@ Verdict config_invalid(Context &c) {
             if (bad.is_null())
                continue;
             nlohmann::json config = base;
-            config[key]           = bad;
+            config[key] = bad;
             cases.push_back({config.dump(), "key '" + key + "' with a wrong type", key});
          }
       if (schema.is_object() && schema.contains("additionalProperties") &&
           schema["additionalProperties"] == false) {
-         nlohmann::json config           = base;
+         nlohmann::json config = base;
          config["segue_conformance_key"] = 1;
-         cases.push_back({config.dump(), "an unknown key the schema forbids",
-                          "segue_conformance_key"});
+         cases.push_back(
+             {config.dump(), "an unknown key the schema forbids", "segue_conformance_key"});
       }
    }
    for (const auto &k : cases) {
@@ -208,14 +207,18 @@ Verdict config_invalid(Context &c) {
 
 nlohmann::json random_json(std::mt19937_64 &rng, int depth) {
    switch (rng() % (depth > 2 ? 5 : 7)) {
-   case 0: return nullptr;
-   case 1: return (rng() & 1) != 0;
+   case 0:
+      return nullptr;
+   case 1:
+      return (rng() & 1) != 0;
    case 2: {
       static const double extremes[] = {0.0, -1.0, 1e308, -1e308, 1e-310, 3.5, -7.0, 1e9, 2.0};
       return extremes[rng() % std::size(extremes)];
    }
-   case 3: return static_cast<std::int64_t>(rng() % 2000) - 1000;
-   case 4: return std::string(rng() % 8, static_cast<char>('a' + rng() % 26));
+   case 3:
+      return static_cast<std::int64_t>(rng() % 2000) - 1000;
+   case 4:
+      return std::string(rng() % 8, static_cast<char>('a' + rng() % 26));
    case 5: {
       nlohmann::json a = nlohmann::json::array();
       for (unsigned i = rng() % 6; i > 0; --i)
@@ -242,8 +245,8 @@ Verdict config_fuzz(Context &c) {
          for (unsigned k = rng() % 48; k > 0; --k)
             config += static_cast<char>(1 + rng() % 255);
       } else if (i % 3 == 1 && base.is_object() && !base.empty()) { // one key mutated or removed
-         nlohmann::json m   = base;
-         auto           it  = m.begin();
+         nlohmann::json m = base;
+         auto           it = m.begin();
          std::advance(it, static_cast<long>(rng() % m.size()));
          if (rng() % 4 == 0)
             m.erase(it);
@@ -262,7 +265,8 @@ Verdict config_fuzz(Context &c) {
       if (!inst) {
          ++rejected;
          if (err.code == SEGUE_OK || err.message[0] == '\0')
-            fail("create(" + quote(config, 80) + ") returned NULL without an error code and message" +
+            fail("create(" + quote(config, 80) +
+                 ") returned NULL without an error code and message" +
                  format(" (seed %llu)", static_cast<unsigned long long>(c.seed)));
          continue;
       }
@@ -271,7 +275,8 @@ Verdict config_fuzz(Context &c) {
       std::vector<double> x, out(l.out_size);
       default_state(l, x);
       segue_error_t  e{};
-      segue_status_t st = evaluate(*inst, x.data(), l.state_size, 0.5, 0.0, out.data(), l.out_size, &e);
+      segue_status_t st =
+          evaluate(*inst, x.data(), l.state_size, 0.5, 0.0, out.data(), l.out_size, &e);
       if (st == SEGUE_OK && !first_non_finite(out.data(), l.out_size).empty())
          fail("accepted config " + quote(config, 80) + " then returned SEGUE_OK with " +
               first_non_finite(out.data(), l.out_size));
@@ -283,8 +288,8 @@ Verdict config_fuzz(Context &c) {
 Verdict query_nonexistent_extension(Context &c) {
    Subject        s(c);
    const Instance inst = create_example(s.session, *s.factory);
-   for (const char *id : {"", "segue.no-such-extension/1", "segue.lyapunov/999", "x",
-                          "SEGUE.RECONFIGURE/1"})
+   for (const char *id :
+        {"", "segue.no-such-extension/1", "segue.lyapunov/999", "x", "SEGUE.RECONFIGURE/1"})
       if (guarded("get_extension", [&] { return inst->get_extension(inst.get(), id); }))
          fail("get_extension(" + quote(id) + ") returned non-NULL for an unknown id");
    return pass("unknown extension ids give NULL");
@@ -295,7 +300,7 @@ Verdict query_nonexistent_extension(Context &c) {
 Verdict evaluate_phase_sweep(Context &c) {
    Subject             s(c);
    const Instance      inst = create_example(s.session, *s.factory);
-   const Layout        l    = layout_of(*inst);
+   const Layout        l = layout_of(*inst);
    std::mt19937_64     rng(c.seed);
    std::vector<double> x, out(l.out_size);
    int                 calls = 0;
@@ -310,7 +315,8 @@ Verdict evaluate_phase_sweep(Context &c) {
          segue_status_t st = evaluate(*inst, x.data(), l.state_size, phase, 0.01 * calls,
                                       out.data(), l.out_size, &err);
          ++calls;
-         const std::string where = format("phase %.2f, %s state", phase, k ? "a random" : "the default");
+         const std::string where =
+             format("phase %.2f, %s state", phase, k ? "a random" : "the default");
          if (st != SEGUE_OK)
             fail("evaluate(" + where + ") returned " + status_code_name(st) + ": " +
                  quote(err.message, 120));
@@ -324,15 +330,17 @@ Verdict evaluate_phase_sweep(Context &c) {
 }
 
 constexpr std::size_t kGuard = 16;
-std::uint64_t         canary_bits(std::size_t i) { return 0x7FF8DEADBEEF0000ull + i; }
+std::uint64_t         canary_bits(std::size_t i) {
+           return 0x7FF8DEADBEEF0000ull + i;
+}
 
 Verdict evaluate_output_bounds(Context &c) {
-   Subject         s(c);
-   const Instance  inst = create_example(s.session, *s.factory);
-   const Layout    l    = layout_of(*inst);
-   std::mt19937_64 rng(c.seed);
+   Subject             s(c);
+   const Instance      inst = create_example(s.session, *s.factory);
+   const Layout        l = layout_of(*inst);
+   std::mt19937_64     rng(c.seed);
    std::vector<double> out(l.out_size + 2 * kGuard), state(l.state_size + 2 * kGuard), x;
-   auto fill = [](std::vector<double> &v) {
+   auto                fill = [](std::vector<double> &v) {
       for (std::size_t i = 0; i < v.size(); ++i) {
          const std::uint64_t b = canary_bits(i);
          std::memcpy(&v[i], &b, sizeof b);
@@ -369,8 +377,9 @@ Verdict evaluate_output_bounds(Context &c) {
             std::size_t j = 0;
             while (std::memcmp(&state[j], &state_before[j], sizeof(double)) == 0)
                ++j;
-            fail(format("evaluate modified the input: state->values[%ld] changed from %.17g to %.17g",
-                        static_cast<long>(j) - static_cast<long>(kGuard), state_before[j], state[j]),
+            fail(format(
+                     "evaluate modified the input: state->values[%ld] changed from %.17g to %.17g",
+                     static_cast<long>(j) - static_cast<long>(kGuard), state_before[j], state[j]),
                  "state->values is const and owned by the host: copy it before changing it");
          }
          if (std::memcmp(&err, &err_before, sizeof err) != 0)
@@ -385,7 +394,7 @@ Verdict evaluate_output_bounds(Context &c) {
 Verdict evaluate_invalid_arguments(Context &c) {
    Subject             s(c);
    const Instance      inst = create_example(s.session, *s.factory);
-   const Layout        l    = layout_of(*inst);
+   const Layout        l = layout_of(*inst);
    std::vector<double> x, out(l.out_size + 2);
    default_state(l, x);
    x.resize(l.state_size + 2, 0.0);
@@ -399,7 +408,7 @@ Verdict evaluate_invalid_arguments(Context &c) {
       int         poison = -1; // index of a state value set to NaN (or inf if < -1)
       double      poison_value = 0.0;
    };
-   const uint32_t    S  = sizeof(segue_state_t), n = l.state_size, m = l.out_size;
+   const uint32_t    S = sizeof(segue_state_t), n = l.state_size, m = l.out_size;
    std::vector<Case> cases = {
        {"out_size one too small", false, false, false, false, S, n, m - 1},
        {"out_size one too large", false, false, false, false, S, n, m + 1},
@@ -418,16 +427,17 @@ Verdict evaluate_invalid_arguments(Context &c) {
       cases.push_back({"values_size one too small", false, false, false, false, S, n - 1, m});
       cases.push_back({"NULL values with values_size > 0", false, false, true, false, S, n, m});
       cases.push_back({"a NaN state value", false, false, false, false, S, n, m, 0.5, 0, nan});
-      cases.push_back({"an infinite state value", false, false, false, false, S, n, m, 0.5, 0, inf});
+      cases.push_back(
+          {"an infinite state value", false, false, false, false, S, n, m, 0.5, 0, inf});
    }
    for (const auto &k : cases) {
       std::vector<double> values = x;
       if (k.poison >= 0)
          values[static_cast<std::size_t>(k.poison)] = k.poison_value;
-      const segue_state_t state{k.struct_size, k.values_size, k.null_values ? nullptr : values.data(),
-                                0.0, 0.01};
-      segue_error_t  err{};
-      segue_status_t st = guarded("evaluate", [&] {
+      const segue_state_t state{k.struct_size, k.values_size,
+                                k.null_values ? nullptr : values.data(), 0.0, 0.01};
+      segue_error_t       err{};
+      segue_status_t      st = guarded("evaluate", [&] {
          return inst->evaluate(inst.get(), k.null_state ? nullptr : &state, k.phase,
                                k.null_out ? nullptr : out.data(), k.out_size,
                                k.null_err ? nullptr : &err);
@@ -443,30 +453,40 @@ Verdict evaluate_invalid_arguments(Context &c) {
    segue_status_t st = evaluate(*inst, x.data(), n, 0.5, 0.0, out.data(), m, &err);
    if (st != SEGUE_OK)
       fail("after rejected calls a valid evaluate returned " + status_code_name(st) + ": " +
-           quote(err.message, 120), "a rejected call must not break the instance");
+               quote(err.message, 120),
+           "a rejected call must not break the instance");
    return pass(format("%zu invalid calls rejected with SEGUE_ERR_INVALID_ARGUMENT; instance still "
-                      "usable", cases.size()));
+                      "usable",
+                      cases.size()));
 }
 
 Verdict evaluate_input_fuzz(Context &c) {
-   Subject             s(c);
-   const Instance      inst = create_example(s.session, *s.factory);
-   const Layout        l    = layout_of(*inst);
-   std::mt19937_64     rng(c.seed);
-   std::vector<double> x(l.state_size), out(l.out_size);
-   static const double extremes[] = {0.0,   -0.0,   1e300, -1e300, 1e-310, -1e-310, 1e10,
-                                     -1e10, 1e-300, std::numeric_limits<double>::max(),
-                                     std::numeric_limits<double>::lowest(),
-                                     std::numeric_limits<double>::min()};
+   Subject                                s(c);
+   const Instance                         inst = create_example(s.session, *s.factory);
+   const Layout                           l = layout_of(*inst);
+   std::mt19937_64                        rng(c.seed);
+   std::vector<double>                    x(l.state_size), out(l.out_size);
+   static const double                    extremes[] = {0.0,
+                                                        -0.0,
+                                                        1e300,
+                                                        -1e300,
+                                                        1e-310,
+                                                        -1e-310,
+                                                        1e10,
+                                                        -1e10,
+                                                        1e-300,
+                                                        std::numeric_limits<double>::max(),
+                                                        std::numeric_limits<double>::lowest(),
+                                                        std::numeric_limits<double>::min()};
    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-   int ok = 0, errors = 0;
+   int                                    ok = 0, errors = 0;
    for (int i = 0; i < 500; ++i) {
       for (auto &v : x)
          v = rng() % 3 == 0 ? extremes[rng() % std::size(extremes)] : uni(rng) * 10.0;
       const double   phase = i % 10 == 0 ? 0.0 : (i % 10 == 1 ? 1.0 : (rng() % 1000) / 999.0);
       segue_error_t  err{};
-      segue_status_t st = evaluate(*inst, x.data(), l.state_size, phase, 0.01 * i, out.data(),
-                                   l.out_size, &err);
+      segue_status_t st =
+          evaluate(*inst, x.data(), l.state_size, phase, 0.01 * i, out.data(), l.out_size, &err);
       if (st == SEGUE_OK) {
          ++ok;
          if (auto bad = first_non_finite(out.data(), l.out_size); !bad.empty())
@@ -481,22 +501,23 @@ Verdict evaluate_input_fuzz(Context &c) {
                  " for an extreme state without filling the error record");
       }
    }
-   return pass(format("500 extreme/random states: %d OK with finite outputs, %d clean errors", ok,
-                      errors));
+   return pass(
+       format("500 extreme/random states: %d OK with finite outputs, %d clean errors", ok, errors));
 }
 
 Verdict determinism(Context &c) {
    Subject        s(c);
    const Instance reference = create_example(s.session, *s.factory);
-   const Layout   l         = layout_of(*reference);
-   const Sequence seq       = make_sequence(l, 200, c.seed);
-   const auto     expected  = run_sequence(*reference, l, seq, "instance 1");
-   const Instance a = create_example(s.session, *s.factory), b = create_example(s.session, *s.factory);
+   const Layout   l = layout_of(*reference);
+   const Sequence seq = make_sequence(l, 200, c.seed);
+   const auto     expected = run_sequence(*reference, l, seq, "instance 1");
+   const Instance a = create_example(s.session, *s.factory),
+                  b = create_example(s.session, *s.factory);
    std::vector<double> out_a(expected.size()), out_b(expected.size());
    for (std::size_t k = 0; k < seq.phases.size(); ++k) {
       for (int which = 0; which < 2; ++which) {
          const Instance &inst = which ? b : a;
-         double         *out  = (which ? out_b : out_a).data() + k * l.out_size;
+         double         *out = (which ? out_b : out_a).data() + k * l.out_size;
          segue_error_t   err{};
          if (evaluate(*inst, seq.states[k].data(), l.state_size, seq.phases[k], 0.01 * k, out,
                       l.out_size, &err) != SEGUE_OK)
@@ -513,8 +534,8 @@ Verdict determinism(Context &c) {
 Verdict reset_reproducibility(Context &c) {
    Subject        s(c);
    const Instance inst = create_example(s.session, *s.factory);
-   const Layout   l    = layout_of(*inst);
-   const Sequence seq  = make_sequence(l, 200, c.seed);
+   const Layout   l = layout_of(*inst);
+   const Sequence seq = make_sequence(l, 200, c.seed);
    const auto     first = run_sequence(*inst, l, seq, "before reset");
    segue_error_t  err{};
    if (auto st = guarded("reset", [&] { return inst->reset(inst.get(), &err); }); st != SEGUE_OK)
@@ -531,16 +552,16 @@ Verdict concurrent_instances(Context &c) {
    std::vector<Instance> insts;
    for (int t = 0; t < threads; ++t)
       insts.push_back(create_example(s.session, *s.factory));
-   const Layout          l = layout_of(*insts[0]);
-   std::vector<Sequence> seqs;
+   const Layout                     l = layout_of(*insts[0]);
+   std::vector<Sequence>            seqs;
    std::vector<std::vector<double>> serial, parallel(threads);
    for (int t = 0; t < threads; ++t) {
       seqs.push_back(make_sequence(l, 2000, c.seed + static_cast<unsigned>(t)));
       const Instance fresh = create_example(s.session, *s.factory);
       serial.push_back(run_sequence(*fresh, l, seqs[t], "serial run"));
    }
-   std::atomic<int>         ready{0};
-   std::vector<std::thread> pool;
+   std::atomic<int>                ready{0};
+   std::vector<std::thread>        pool;
    std::vector<std::exception_ptr> errors(threads);
    for (int t = 0; t < threads; ++t)
       pool.emplace_back([&, t] {
@@ -566,12 +587,12 @@ Verdict concurrent_instances(Context &c) {
 
 Verdict lifecycle_stress(Context &c) {
    Subject             s(c);
-   const std::string   config  = example_configs(*s.factory).front();
+   const std::string   config = example_configs(*s.factory).front();
    const AllocCounter *counter = alloc_counter();
    Layout              l;
    {
       const Instance probe = create_example(s.session, *s.factory);
-      l                    = layout_of(*probe);
+      l = layout_of(*probe);
    }
    std::vector<double> x, out(l.out_size);
    default_state(l, x);
@@ -595,15 +616,16 @@ Verdict lifecycle_stress(Context &c) {
    }
    if (counter == nullptr)
       return pass(format("%d create/evaluate/destroy cycles (leaks not counted: no allocation "
-                         "counter)", cycles));
+                         "counter)",
+                         cycles));
    counter->enable(0);
    const long net = static_cast<long>(counter->allocations()) - static_cast<long>(counter->frees());
    if (net >= (cycles - warmup) / 2)
       fail(format("%ld allocations were never freed over %d create/destroy cycles (~%.1f per "
                   "cycle)",
                   net, cycles - warmup, static_cast<double>(net) / (cycles - warmup)));
-   return pass(format("%d create/evaluate/destroy cycles; %ld net allocations after warm-up",
-                      cycles, net));
+   return pass(
+       format("%d create/evaluate/destroy cycles; %ld net allocations after warm-up", cycles, net));
 }
 
 Verdict realtime_allocation(Context &c) {
@@ -612,18 +634,18 @@ Verdict realtime_allocation(Context &c) {
       return Verdict{Status::skipped, "the allocation counter is not preloaded",
                      "build target segue_alloc_counter, or set SEGUE_ALLOC_COUNTER to its path "
                      "(not available in sanitizer builds)"};
-   Subject             s(c);
-   const Instance      inst = create_example(s.session, *s.factory);
-   const Layout        l    = layout_of(*inst);
-   std::mt19937_64     rng(c.seed);
-   std::vector<double> x, out(l.out_size);
+   Subject                          s(c);
+   const Instance                   inst = create_example(s.session, *s.factory);
+   const Layout                     l = layout_of(*inst);
+   std::mt19937_64                  rng(c.seed);
+   std::vector<double>              x, out(l.out_size);
    std::vector<std::vector<double>> states;
    for (int k = 0; k < 4; ++k) {
       k == 0 ? default_state(l, x) : random_state(l, rng, x);
       states.push_back(x);
    }
    segue_error_t err{};
-   int           calls  = 0;
+   int           calls = 0;
    const auto    before = counter->allocations();
    const auto    frees0 = counter->frees();
    counter->enable(1);
@@ -642,8 +664,8 @@ Verdict realtime_allocation(Context &c) {
 Verdict evaluate_time(Context &c) {
    Subject             s(c);
    const Instance      inst = create_example(s.session, *s.factory);
-   const Layout        l    = layout_of(*inst);
-   const Sequence      seq  = make_sequence(l, 200, c.seed);
+   const Layout        l = layout_of(*inst);
+   const Sequence      seq = make_sequence(l, 200, c.seed);
    std::vector<double> out(l.out_size), us;
    constexpr int       calls = 3000;
    us.reserve(calls);
@@ -661,8 +683,8 @@ Verdict evaluate_time(Context &c) {
    }
    std::sort(us.begin(), us.end());
    const double p50 = us[us.size() / 2], p99 = us[us.size() * 99 / 100], max = us.back();
-   const auto   text = format("p50 %.2f us, p99 %.2f us, max %.1f us over %d calls (budget %.0f us)",
-                              p50, p99, max, calls, c.budget_us);
+   const auto text = format("p50 %.2f us, p99 %.2f us, max %.1f us over %d calls (budget %.0f us)",
+                            p50, p99, max, calls, c.budget_us);
    if (p99 > c.budget_us)
       return Verdict{Status::warning, text, ""};
    return pass(text);

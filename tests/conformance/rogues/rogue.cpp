@@ -29,13 +29,21 @@ const char *const kSchema = R"json({
   "examples": [{"goal": [0.5, -0.25, 1.0]}]
 })json";
 
-const segue_channel_t  kChannel    = {sizeof(segue_channel_t), "position", SEGUE_GEOMETRY_EUCLIDEAN,
-                                      kDim, SEGUE_LEVEL_TARGET};
+const segue_channel_t  kChannel = {sizeof(segue_channel_t), "position", SEGUE_GEOMETRY_EUCLIDEAN,
+                                   kDim, SEGUE_LEVEL_TARGET};
 const segue_channel_t *kChannels[] = {&kChannel};
 
-const segue_descriptor_t kDescriptor = {
-    sizeof(segue_descriptor_t), "org.segue.rogue.follow", "Rogue follow", "1.0.0", "Segue tests",
-    "conformance test plugin", kSchema, 1, kChannels, nullptr, nullptr};
+const segue_descriptor_t kDescriptor = {sizeof(segue_descriptor_t),
+                                        "org.segue.rogue.follow",
+                                        "Rogue follow",
+                                        "1.0.0",
+                                        "Segue tests",
+                                        "conformance test plugin",
+                                        kSchema,
+                                        1,
+                                        kChannels,
+                                        nullptr,
+                                        nullptr};
 #ifdef ROGUE_DUPLICATE_IDS
 const segue_descriptor_t *const kDescriptors[] = {&kDescriptor, &kDescriptor};
 #else
@@ -151,7 +159,9 @@ segue_status_t SEGUE_ABI follow_evaluate(const segue_skill_t *self,
    return SEGUE_OK;
 }
 
-const void *SEGUE_ABI follow_get_extension(const segue_skill_t *, const char *) { return nullptr; }
+const void *SEGUE_ABI follow_get_extension(const segue_skill_t *, const char *) {
+   return nullptr;
+}
 
 void SEGUE_ABI follow_destroy(const segue_skill_t *self) {
 #ifndef ROGUE_LEAK
@@ -161,7 +171,9 @@ void SEGUE_ABI follow_destroy(const segue_skill_t *self) {
 #endif
 }
 
-uint32_t SEGUE_ABI count(const segue_skill_factory_t *) { return kCount; }
+uint32_t SEGUE_ABI count(const segue_skill_factory_t *) {
+   return kCount;
+}
 
 const segue_descriptor_t *SEGUE_ABI descriptor(const segue_skill_factory_t *, uint32_t index) {
    return index < kCount ? kDescriptors[index] : nullptr;
@@ -219,12 +231,12 @@ const segue_skill_t *SEGUE_ABI create(const segue_skill_factory_t *,
    for (uint32_t i = 0; i < kDim; ++i)
       g_y[i] = 0.0; // "reset" the shared filter: a second instance clobbers the first
 #endif
-   f->abi.descriptor    = &kDescriptor;
-   f->abi.plugin_data   = f;
-   f->abi.reset         = &follow_reset;
-   f->abi.evaluate      = &follow_evaluate;
+   f->abi.descriptor = &kDescriptor;
+   f->abi.plugin_data = f;
+   f->abi.reset = &follow_reset;
+   f->abi.evaluate = &follow_evaluate;
    f->abi.get_extension = &follow_get_extension;
-   f->abi.destroy       = &follow_destroy;
+   f->abi.destroy = &follow_destroy;
    return &f->abi;
 }
 
@@ -252,15 +264,20 @@ const void *SEGUE_ABI entry_get_factory(const char *id) {
 } // namespace
 
 #ifdef ROGUE_EXTRA_EXPORT
-extern "C" SEGUE_EXPORT int rogue_helper_function(void) { return 42; }
+extern "C" SEGUE_EXPORT int rogue_helper_function(void) {
+   return 42;
+}
 #endif
 #ifdef ROGUE_UNDEFINED_SYMBOL
-extern "C" int rogue_function_that_exists_nowhere(void);
-extern "C" SEGUE_EXPORT int rogue_uses_missing(void) { return rogue_function_that_exists_nowhere(); }
+extern "C" int              rogue_function_that_exists_nowhere(void);
+extern "C" SEGUE_EXPORT int rogue_uses_missing(void) {
+   return rogue_function_that_exists_nowhere();
+}
 #endif
 
 #ifdef ROGUE_WRONG_ABI_MAJOR
-#define ROGUE_VERSION {SEGUE_ABI_VERSION_MAJOR + 1, 0, 0}
+#define ROGUE_VERSION                                                                              \
+   { SEGUE_ABI_VERSION_MAJOR + 1, 0, 0 }
 #else
 #define ROGUE_VERSION SEGUE_ABI_VERSION_INIT
 #endif

@@ -32,7 +32,7 @@ constexpr bool is_failure(Status s) noexcept {
 enum class Scope { library, skill };
 
 struct CheckInfo {
-   const char *id;          // kebab-case, stable: scripts and docs refer to it
+   const char *id; // kebab-case, stable: scripts and docs refer to it
    Scope       scope;
    const char *description; // one line: the rule
    const char *hint;        // one line: what to do when it fails
@@ -50,11 +50,11 @@ const CheckInfo *find_check(std::string_view id) noexcept;
 
 // One check's verdict (for a skill check, on one skill).
 struct Result {
-   std::string check;   // CheckInfo::id
-   std::string skill;   // "" for a library check
+   std::string check; // CheckInfo::id
+   std::string skill; // "" for a library check
    Status      status = Status::skipped;
-   std::string reason;  // one line: what was found
-   std::string hint;    // one line: what to do ("" when PASSED)
+   std::string reason; // one line: what was found
+   std::string hint;   // one line: what to do ("" when PASSED)
    double      seconds = 0.0;
 };
 

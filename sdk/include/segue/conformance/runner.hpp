@@ -11,16 +11,16 @@
 namespace segue::conformance {
 
 struct SuiteOptions {
-   std::string library;            // path of the plugin library (made absolute)
-   std::string skill;              // only this skill's checks ("" = every skill)
-   std::string config;             // use this config instead of the schemas' examples ("" = not)
-   std::string child_executable;   // segue-check-child ("" = find_check_child())
+   std::string library;          // path of the plugin library (made absolute)
+   std::string skill;            // only this skill's checks ("" = every skill)
+   std::string config;           // use this config instead of the schemas' examples ("" = not)
+   std::string child_executable; // segue-check-child ("" = find_check_child())
    // LD_PRELOAD shim that counts allocations (libsegue_alloc_counter.so); "" = look it up with
    // find_alloc_counter(); if none is found the allocation checks are SKIPPED.
    std::string alloc_counter;
-   double      timeout_seconds   = 5.0;   // per check
+   double      timeout_seconds = 5.0;      // per check
    double      evaluate_budget_us = 100.0; // evaluate-time: p99 above this is a WARNING
-   unsigned    seed              = 1;     // for every random input
+   unsigned    seed = 1;                   // for every random input
 };
 
 struct Report {

@@ -82,7 +82,9 @@ struct Result {
    ActiveSet       active;      // equalities first, then the active inequalities and bounds
 };
 
-// ∂ℓ/∂(data) for a scalar loss ℓ(z*), from the KKT system at the final active set.
+// ∂ℓ/∂(data) for a scalar loss ℓ(z*), from the KKT system at the final (strongly) active set C:
+// with [Q Cᵀ; C 0][v; w] = [∂ℓ/∂z*; 0]: dc = −v, dQ = −½(v z*ᵀ + z* vᵀ), db, dh, dub = w on active
+// rows, dlb = −w (the row is −z ≤ −lb). See docs/qp.md.
 struct Gradient {
    Eigen::MatrixXd dQ;  // n × n, symmetric
    Eigen::VectorXd dc;  // n
@@ -111,8 +113,9 @@ class Solver {
    // Cold solve. [realtime] after prepare(): no allocation.
    Status solve(const Problem &problem) noexcept;
    // Warm solve from a previous active set (e.g. the last control step's result().active.indices
-   // copied by the caller). Equalities are always added first; unknown or out-of-range indices are
-   // ignored; the result is the same optimum as a cold solve. [realtime]
+   // copied by the caller). Equalities are always in the working set (never dropped); equality,
+   // unknown, out-of-range, duplicate or infinite-bound indices are ignored; a wrong guess costs
+   // time, not correctness: the result is the same optimum as a cold solve. [realtime]
    Status solve(const Problem &problem, std::span<const int> warm_active) noexcept;
 
    const Result &result() const noexcept { return result_; }
