@@ -4,7 +4,8 @@
 function(segue_strict_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
   if(SEGUE_NATIVE)
-    target_compile_options(${target} PRIVATE -march=native)
+    # g++ 12 raises a false -Wmaybe-uninitialized inside avx512fintrin.h through Eigen.
+    target_compile_options(${target} PRIVATE -march=native -Wno-maybe-uninitialized)
   endif()
 endfunction()
 
