@@ -13,7 +13,7 @@ set(SEGUE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/segue)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sdk/include/segue DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # ---- SDK libraries: exported as segue::abi, segue::qp, ..., segue::sdk ----
-set(segue_modules qp geometry compose robot host conformance weights train exec task)
+set(segue_modules qp geometry compose robot host conformance weights train exec task report)
 set(segue_export_targets segue_abi segue_sdk)
 set(segue_pc_libs "")
 foreach(module ${segue_modules})

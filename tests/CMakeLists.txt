@@ -1,6 +1,6 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
-foreach(area qp host conformance learn exec task)
+foreach(area qp host conformance learn exec robot task report faults skills)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -38,12 +38,30 @@
    SEGUE_COMMAND(run,                                                                              \
                  "Execute a task with a trained model and evaluate its checks.\n"                  \
                  "\n"                                                                              \
-                 "usage: segue run MANIFEST --model MODEL -o DIR [--json] [--quiet]\n"             \
+                 "usage: segue run MANIFEST --model MODEL -o DIR [--report] [--json] [--quiet]\n"  \
                  "\n"                                                                              \
                  "Writes DIR/trajectory.csv (one row per step: phase, joints, quantities,\n"       \
                  "skill weights) and DIR/metrics.json (every check: value, bound, pass).\n"        \
+                 "--report also writes DIR/report.html (see 'segue help report').\n"              \
                  "--json prints metrics.json's content on stdout. Exit 0 all checks pass,\n"       \
                  "1 a check failed or the run stopped safely, 2 bad input, 3 a skill failed.")     \
+   SEGUE_COMMAND(report,                                                                           \
+                 "Write DIR/report.html: the plots of a run, one self-contained HTML file.\n"      \
+                 "\n"                                                                              \
+                 "usage: segue report DIR [--manifest MANIFEST] [--model MODEL] [--quiet]\n"       \
+                 "\n"                                                                              \
+                 "  DIR            the output folder of 'segue run' (trajectory.csv, metrics.json)\n" \
+                 "  --manifest M   the task manifest (default: the one metrics.json records)\n"   \
+                 "  --model MODEL  the model file, named in the report's header\n"               \
+                 "\n"                                                                              \
+                 "Plots (inline SVG, no scripts): the skill weights over the phase stacked per\n"  \
+                 "softmax group, each quantity demonstrated vs reproduced, joint values against\n" \
+                 "their limits, snapshots of a planar arm, and the checks with pass/fail\n"        \
+                 "(docs/reports.md).\n"                                                           \
+                 "\n"                                                                              \
+                 "example: segue report out/teacher_diagonal\n"                                   \
+                 "\n"                                                                              \
+                 "Exit 0 written, 2 bad input (missing or unreadable run files, bad manifest).")   \
    SEGUE_COMMAND(generate,                                                                         \
                  "Make a demonstration with a known answer: the task's skills run with given weights.\n" \
                  "\n"                                                                              \
@@ -78,7 +96,20 @@
                  "  --seed N       seed of every random input (default 1)\n"                      \
                  "\n"                                                                              \
                  "Every check runs in its own child process. Exits 1 if a check FAILED, CRASHED\n" \
-                 "or timed out, 2 on bad input, else 0.")
+                 "or timed out, 2 on bad input, else 0.")                                       \
+   SEGUE_COMMAND(fit,                                                                              \
+                 "Learn a skill from demonstrations (the segue.fit/1 extension) and write it.\n"   \
+                 "\n"                                                                              \
+                 "usage: segue fit PLUGIN_ID DEMO.csv... -o SKILL.json [--config JSON|FILE]\n"     \
+                 "                 [--columns A,B,...] [--time-column T] [--plugin-path P]...\n"  \
+                 "                 [--json]\n"                                                     \
+                 "\n"                                                                              \
+                 "  --config C      creation config (hyper-parameters, dim), inline or a file\n"   \
+                 "  --columns A,..  the value columns, in channel order (default: all but time)\n" \
+                 "  --time-column T the time column in seconds (default t, or time)\n"            \
+                 "\n"                                                                              \
+                 "Writes the learned config, which the skill's create() accepts. Exit 0 done,\n"   \
+                 "2 bad input (demonstrations, config), 3 the plugin failed.")
 
 namespace segue::cli {
 

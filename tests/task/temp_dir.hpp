@@ -12,8 +12,10 @@ namespace segue::task::test {
 class TempDir {
  public:
    TempDir() {
-      std::string pattern = (std::filesystem::temp_directory_path() / "segue-task-test-XXXXXX").string();
-      if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+      std::string pattern =
+          (std::filesystem::temp_directory_path() / "segue-task-test-XXXXXX").string();
+      if (::mkdtemp(pattern.data()) == nullptr)
+         throw std::runtime_error("mkdtemp failed");
       path_ = pattern;
    }
    ~TempDir() {

@@ -41,8 +41,18 @@ std::vector<SkillSpec> skills() {
 
 std::set<std::set<int>> as_sets(const std::vector<std::vector<int>> &groups) {
    std::set<std::set<int>> out;
-   for (const auto &g : groups) out.insert(std::set<int>(g.begin(), g.end()));
+   for (const auto &g : groups)
+      out.insert(std::set<int>(g.begin(), g.end()));
    return out;
+}
+
+std::string composition_error(const std::vector<QuantitySpec> &q, const std::vector<SkillSpec> &s) {
+   try {
+      segue::compose(q, s);
+   } catch (const CompositionError &e) {
+      return e.what();
+   }
+   return "(no CompositionError)";
 }
 
 } // namespace
@@ -94,7 +104,8 @@ TEST_CASE("compose: E maps each quantity's y block onto every channel bound to i
    }
    for (const auto &ch : l.channels) {
       const auto &q = l.quantities[std::size_t(ch.quantity)];
-      for (int i = 0; i < q.tangent_dim; ++i) CHECK(l.E(ch.z_offset + i, q.y_offset + i) == 1.0);
+      for (int i = 0; i < q.tangent_dim; ++i)
+         CHECK(l.E(ch.z_offset + i, q.y_offset + i) == 1.0);
    }
    // y offsets are consecutive in quantity order
    int y = 0;
@@ -139,10 +150,10 @@ TEST_CASE("compose: the projector is the orthogonal projector onto P's null spac
 }
 
 TEST_CASE("compose: a task where no quantity is shared has P empty and Π = I") {
-   const BlendLayout l = segue::compose(
-       {{"a", Geometry::euclidean, 3}, {"b", Geometry::unit_vector, 3}},
-       {{"A", {{"x", Geometry::euclidean, 3, Level::target, "a"}}, -1},
-        {"B", {{"y", Geometry::unit_vector, 3, Level::velocity, "b"}}, -1}});
+   const BlendLayout l =
+       segue::compose({{"a", Geometry::euclidean, 3}, {"b", Geometry::unit_vector, 3}},
+                      {{"A", {{"x", Geometry::euclidean, 3, Level::target, "a"}}, -1},
+                       {"B", {{"y", Geometry::unit_vector, 3, Level::velocity, "b"}}, -1}});
    CHECK(l.P.rows() == 0);
    CHECK(l.n_z == l.n_y);
    CHECK(l.projector.isIdentity(0.0));
@@ -153,20 +164,23 @@ TEST_CASE("compose: default softmax groups are the connected components of share
    const BlendLayout l = segue::compose(quantities(), skills());
    CHECK(as_sets(l.groups) == std::set<std::set<int>>{{0, 2}, {1, 3}, {4}});
    for (std::size_t g = 0; g < l.groups.size(); ++g)
-      for (int k : l.groups[g]) CHECK(l.skills[std::size_t(k)].group == int(g));
+      for (int k : l.groups[g])
+         CHECK(l.skills[std::size_t(k)].group == int(g));
 
    // a chain a–b, b–c joins all three even though a and c share nothing
-   const BlendLayout chain = segue::compose(
-       {{"q1", Geometry::euclidean, 1}, {"q2", Geometry::euclidean, 1}, {"q3", Geometry::euclidean, 1}},
-       {{"a", {{"c", Geometry::euclidean, 1, Level::target, "q1"}}, -1},
-        {"c",
-         {{"c", Geometry::euclidean, 1, Level::target, "q3"},
-          {"d", Geometry::euclidean, 1, Level::target, "q2"}},
-         -1},
-        {"b",
-         {{"c", Geometry::euclidean, 1, Level::target, "q1"},
-          {"d", Geometry::euclidean, 1, Level::target, "q2"}},
-         -1}});
+   const BlendLayout chain =
+       segue::compose({{"q1", Geometry::euclidean, 1},
+                       {"q2", Geometry::euclidean, 1},
+                       {"q3", Geometry::euclidean, 1}},
+                      {{"a", {{"c", Geometry::euclidean, 1, Level::target, "q1"}}, -1},
+                       {"c",
+                        {{"c", Geometry::euclidean, 1, Level::target, "q3"},
+                         {"d", Geometry::euclidean, 1, Level::target, "q2"}},
+                        -1},
+                       {"b",
+                        {{"c", Geometry::euclidean, 1, Level::target, "q1"},
+                         {"d", Geometry::euclidean, 1, Level::target, "q2"}},
+                        -1}});
    CHECK(as_sets(chain.groups) == std::set<std::set<int>>{{0, 1, 2}});
 }
 
@@ -178,8 +192,8 @@ TEST_CASE("compose: explicit groups override the components") {
    CHECK(as_sets(l.groups) == std::set<std::set<int>>{{0, 3}, {1}, {2}, {4}});
 }
 
-// Two default-grouped skills sharing a quantity are one component even when the first skill bound to
-// that quantity carries an explicit group.
+// Two default-grouped skills sharing a quantity are one component even when the first skill bound
+// to that quantity carries an explicit group.
 TEST_CASE("compose: an explicitly grouped skill does not split the others' component", "[bug]") {
    const ChannelSpec q{"c", Geometry::euclidean, 1, Level::target, "q"};
    const BlendLayout l = segue::compose({{"q", Geometry::euclidean, 1}},
@@ -192,31 +206,32 @@ TEST_CASE("compose: errors name the skill, channel and quantity at fault") {
    auto       s = skills();
    SECTION("undeclared quantity") {
       s[1].channels[0].quantity = "gripper";
-      CHECK_THROWS_MATCHES(segue::compose(q, s), CompositionError,
-                           Catch::Matchers::Contains("'close'") && Catch::Matchers::Contains("'gripper'"));
+      CHECK_THAT(composition_error(q, s),
+                 Catch::Matchers::Contains("'close'") && Catch::Matchers::Contains("'gripper'"));
    }
    SECTION("geometry mismatch") {
-      s[0].channels[1].quantity = "pos"; // orientation (S^1) onto a euclidean quantity; pos bound twice
+      s[0].channels[1].quantity =
+          "pos"; // orientation (S^1) onto a euclidean quantity; pos bound twice
       s[0].channels[0].quantity = "ori";
-      CHECK_THROWS_MATCHES(segue::compose(q, s), CompositionError,
-                           Catch::Matchers::Contains("'pick'") && Catch::Matchers::Contains("'ori'"));
+      CHECK_THAT(composition_error(q, s),
+                 Catch::Matchers::Contains("'pick'") && Catch::Matchers::Contains("'ori'"));
    }
    SECTION("dimension mismatch") {
       s[1].channels[0].dim = 5;
-      CHECK_THROWS_MATCHES(segue::compose(q, s), CompositionError,
-                           Catch::Matchers::Contains("'joints'") && Catch::Matchers::Contains("'grip'"));
+      CHECK_THAT(composition_error(q, s),
+                 Catch::Matchers::Contains("'joints'") && Catch::Matchers::Contains("'grip'"));
    }
    SECTION("a quantity bound twice by one skill") {
       s[1].channels.push_back(s[1].channels[0]);
-      CHECK_THROWS_MATCHES(segue::compose(q, s), CompositionError,
-                           Catch::Matchers::Contains("twice") && Catch::Matchers::Contains("'grip'"));
+      CHECK_THAT(composition_error(q, s),
+                 Catch::Matchers::Contains("twice") && Catch::Matchers::Contains("'grip'"));
    }
    SECTION("a quantity nobody drives") {
       s.pop_back();
-      CHECK_THROWS_MATCHES(segue::compose(q, s), CompositionError, Catch::Matchers::Contains("'quat'"));
+      CHECK_THAT(composition_error(q, s), Catch::Matchers::Contains("'quat'"));
    }
    SECTION("a skill without channels") {
       s[4].channels.clear();
-      CHECK_THROWS_MATCHES(segue::compose(q, s), CompositionError, Catch::Matchers::Contains("'spin'"));
+      CHECK_THAT(composition_error(q, s), Catch::Matchers::Contains("'spin'"));
    }
 }

@@ -10,13 +10,13 @@
 
 #include <filesystem>
 
+using Catch::Matchers::Contains;
+using Catch::Matchers::Equals;
+using Catch::Matchers::StartsWith;
 using segue::task::InputError;
 using segue::task::JsonNode;
 using segue::task::test::read_all;
 using segue::task::test::TempDir;
-using Catch::Matchers::Contains;
-using Catch::Matchers::Equals;
-using Catch::Matchers::StartsWith;
 
 namespace {
 
@@ -42,19 +42,23 @@ TEST_CASE("json reader: closest_match suggests near names and nothing for far on
 }
 
 TEST_CASE("json reader: an unknown key names its pointer and the closest allowed key") {
-   const auto doc = nlohmann::json::parse(R"({"execution": {"steps": 10, "dtt": 0.1}})");
+   const auto     doc = nlohmann::json::parse(R"({"execution": {"steps": 10, "dtt": 0.1}})");
    const JsonNode root(doc, "m.json");
    const auto     execution = root.at("execution");
    CHECK(execution.pointer() == "/execution");
-   CHECK_THAT(message_of([&] { execution.allow_only({"steps", "dt", "gain"}); }),
+   CHECK_THAT(message_of([&] {
+                 execution.allow_only({"steps", "dt", "gain"});
+              }),
               Equals("m.json: /execution/dtt: unknown key 'dtt' (did you mean 'dt'?)"));
-   CHECK_THAT(message_of([&] { execution.allow_only({"steps", "gain"}); }),
+   CHECK_THAT(message_of([&] {
+                 execution.allow_only({"steps", "gain"});
+              }),
               Equals("m.json: /execution/dtt: unknown key 'dtt'"));
    CHECK_NOTHROW(execution.allow_only({"steps", "dtt"}));
 }
 
 TEST_CASE("json reader: pointers escape '~' and '/' in keys (RFC 6901)") {
-   const auto doc = nlohmann::json::parse(R"({"quantities": {"arm/wrist~1": {"dim": "two"}}})");
+   const auto     doc = nlohmann::json::parse(R"({"quantities": {"arm/wrist~1": {"dim": "two"}}})");
    const JsonNode root(doc, "m.json");
    const auto     dim = root.at("quantities").at("arm/wrist~1").at("dim");
    CHECK(dim.pointer() == "/quantities/arm~1wrist~01/dim");
@@ -89,7 +93,8 @@ TEST_CASE("json reader: array elements, missing keys, types and the root pointer
 TEST_CASE("json reader: a syntax error names the file and the line of the bad token") {
    TempDir dir;
    // line 4 holds the stray ']'
-   const auto path = dir.write("bad.json", "{\n  \"a\": 1,\n  \"b\": [1, 2,\n  ],\n  \"c\": 3\n}\n");
+   const auto path =
+       dir.write("bad.json", "{\n  \"a\": 1,\n  \"b\": [1, 2,\n  ],\n  \"c\": 3\n}\n");
    const auto message = message_of([&] { (void)segue::task::read_json_file(path); });
    CHECK_THAT(message, StartsWith(path + ": line 4: invalid JSON"));
    CHECK(message.find('\n') == std::string::npos);
@@ -97,8 +102,9 @@ TEST_CASE("json reader: a syntax error names the file and the line of the bad to
    const auto truncated = dir.write("cut.json", "{\n  \"a\": {\n    \"b\": 1\n");
    CHECK_THAT(message_of([&] { (void)segue::task::read_json_file(truncated); }),
               StartsWith(truncated + ": line "));
-   CHECK_THAT(message_of([&] { (void)segue::task::read_json_file((dir.path() / "none.json").string()); }),
-              Contains("none.json: cannot open the file"));
+   CHECK_THAT(
+       message_of([&] { (void)segue::task::read_json_file((dir.path() / "none.json").string()); }),
+       Contains("none.json: cannot open the file"));
 }
 
 TEST_CASE("read_csv: reads numbers under their header, tolerating spaces, CRLF and blank lines") {
@@ -112,14 +118,14 @@ TEST_CASE("read_csv: reads numbers under their header, tolerating spaces, CRLF a
    CHECK(table.rows(0, 2) == -2e-3);
    CHECK(table.rows(1, 0) == 0.5);
    CHECK(table.column("y") == 2);
-   CHECK_THAT(message_of([&] { (void)table.column("z"); }),
-              Equals(path + ": column 'z': no such column (did you mean 'x'?)"));
+   CHECK_THAT(message_of([&] { (void)table.column("xx"); }),
+              Equals(path + ": column 'xx': no such column (did you mean 'x'?)"));
    CHECK_THAT(message_of([&] { (void)table.column("phase"); }),
               Equals(path + ": column 'phase': no such column"));
 }
 
 TEST_CASE("read_csv: every bad field is reported with its physical line number and column") {
-   TempDir dir;
+   TempDir           dir;
    const std::string header = "s,x,y\n";
    SECTION("not a number") {
       const auto path = dir.write("a.csv", header + "0,1,2\n0.1,abc,2\n");
@@ -131,13 +137,16 @@ TEST_CASE("read_csv: every bad field is reported with its physical line number a
       CHECK_THAT(message_of([&] { (void)segue::task::read_csv(path); }),
                  Equals(path + ": line 4: column 'y': 'nan' is not a finite number"));
       const auto inf = dir.write("c.csv", header + "0,inf,2\n");
-      CHECK_THAT(message_of([&] { (void)segue::task::read_csv(inf); }), Contains("line 2: column 'x'"));
+      CHECK_THAT(message_of([&] { (void)segue::task::read_csv(inf); }),
+                 Contains("line 2: column 'x'"));
    }
    SECTION("trailing garbage and empty fields") {
       const auto path = dir.write("d.csv", header + "0,1.0x,2\n");
-      CHECK_THAT(message_of([&] { (void)segue::task::read_csv(path); }), Contains("line 2: column 'x'"));
+      CHECK_THAT(message_of([&] { (void)segue::task::read_csv(path); }),
+                 Contains("line 2: column 'x'"));
       const auto empty = dir.write("e.csv", header + "0,,2\n");
-      CHECK_THAT(message_of([&] { (void)segue::task::read_csv(empty); }), Contains("line 2: column 'x'"));
+      CHECK_THAT(message_of([&] { (void)segue::task::read_csv(empty); }),
+                 Contains("line 2: column 'x'"));
    }
    SECTION("wrong number of fields") {
       const auto path = dir.write("f.csv", header + "0,1,2\n0.1,1\n");
@@ -149,7 +158,8 @@ TEST_CASE("read_csv: every bad field is reported with its physical line number a
       CHECK_THAT(message_of([&] { (void)segue::task::read_csv(path); }),
                  Equals(path + ": line 1: empty column name"));
       const auto empty = dir.write("h.csv", "\n\n");
-      CHECK_THAT(message_of([&] { (void)segue::task::read_csv(empty); }), Equals(empty + ": the file is empty"));
+      CHECK_THAT(message_of([&] { (void)segue::task::read_csv(empty); }),
+                 Equals(empty + ": the file is empty"));
       const auto none = (dir.path() / "none.csv").string();
       CHECK_THAT(message_of([&] { (void)segue::task::read_csv(none); }),
                  Equals(none + ": cannot open the file"));
@@ -157,18 +167,20 @@ TEST_CASE("read_csv: every bad field is reported with its physical line number a
 }
 
 TEST_CASE("write_file_atomically: replaces the target whole and leaves no temporary file") {
-   TempDir    dir;
-   const auto target = (dir.path() / "model.json").string();
+   TempDir           dir;
+   const auto        target = (dir.path() / "model.json").string();
    const std::string big(1 << 20, 'a');
    segue::task::write_file_atomically(target, big);
    CHECK(read_all(target) == big);
-   // a shorter content replaces the longer one entirely (no stale tail, as a plain overwrite might leave)
+   // a shorter content replaces the longer one entirely (no stale tail, as a plain overwrite might
+   // leave)
    segue::task::write_file_atomically(target, "short\n");
    CHECK(read_all(target) == "short\n");
    // rename, not rewrite in place: a reader that opened the old file still reads it complete
    std::ifstream reader(target, std::ios::binary);
    segue::task::write_file_atomically(target, big);
-   const std::string old_seen{std::istreambuf_iterator<char>(reader), std::istreambuf_iterator<char>()};
+   const std::string old_seen{std::istreambuf_iterator<char>(reader),
+                              std::istreambuf_iterator<char>()};
    CHECK(old_seen == "short\n");
    CHECK(read_all(target) == big);
    std::vector<std::string> names;

@@ -3,8 +3,10 @@
 #include "segue/geometry/manifold.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -32,6 +34,10 @@ const char *to_string(Fault fault) noexcept {
       return "non_finite_weights";
    case Fault::qp_failed:
       return "qp_failed";
+   case Fault::skill_overrun:
+      return "skill_overrun";
+   case Fault::no_skill_left:
+      return "no_skill_left";
    }
    return "unknown";
 }
@@ -42,6 +48,8 @@ int exit_code(Fault fault) noexcept {
       return 0;
    case Fault::skill_error:
    case Fault::skill_non_finite:
+   case Fault::skill_overrun:
+   case Fault::no_skill_left:
       return 3;
    default:
       return 1;
@@ -94,6 +102,8 @@ Executor::Executor(const BlendLayout                         &layout,
       throw std::invalid_argument("Executor: the damping λ must be finite and ≥ 0");
    if (!(options_.limit_tolerance >= 0.0))
       throw std::invalid_argument("Executor: limit_tolerance must be ≥ 0");
+   if (!(options_.skill_time_budget >= 0.0))
+      throw std::invalid_argument("Executor: skill_time_budget must be ≥ 0 (0: no budget)");
 }
 
 Executor::~Executor() = default;
@@ -123,6 +133,10 @@ void Executor::prepare() {
    record_.values = Eigen::VectorXd::Zero(task_.value_size());
    record_.skill_weights = Eigen::VectorXd::Zero(Eigen::Index(layout_.skills.size()));
    record_.d = Eigen::VectorXd::Zero(n_z);
+   excluded_.assign(layout_.skills.size(), 0);
+   exclusions_.assign(layout_.skills.size(), Exclusion{});
+   scale_ = Eigen::VectorXd::Ones(n_z);
+   group_sum_ = Eigen::VectorXd::Zero(Eigen::Index(layout_.groups.size()));
    prepared_ = true;
    reset();
 }
@@ -133,6 +147,35 @@ void Executor::reset() noexcept {
    status_ = StepStatus{};
    message_[0] = '\0';
    record_.step = -1;
+   std::fill(excluded_.begin(), excluded_.end(), 0);
+   exclusion_count_ = 0;
+}
+
+void Executor::exclude(int k, Fault fault, int code, int step) noexcept {
+   excluded_[std::size_t(k)] = 1;
+   Exclusion &e = exclusions_[std::size_t(exclusion_count_++)];
+   e.skill = k;
+   e.step = step;
+   e.fault = fault;
+   e.code = code;
+   const std::size_t length = std::min(std::strlen(message_.data()), e.message.size() - 1);
+   std::memcpy(e.message.data(), message_.data(), length); // truncated, always terminated
+   e.message[length] = '\0';
+}
+
+void Executor::renormalise_weights() noexcept {
+   const auto &w = record_.skill_weights;
+   group_sum_.setZero();
+   for (std::size_t k = 0; k < layout_.skills.size(); ++k)
+      if (!excluded_[k]) group_sum_[layout_.skills[k].group] += w[Eigen::Index(k)];
+   for (std::size_t k = 0; k < layout_.skills.size(); ++k) {
+      const auto  &skill = layout_.skills[k];
+      const double factor = excluded_[k] ? 0.0 : 1.0 / std::max(group_sum_[skill.group], 1e-12);
+      scale_.segment(skill.z_offset, skill.z_dim).setConstant(std::sqrt(factor));
+      record_.skill_weights[Eigen::Index(k)] *= factor;
+   }
+   W_.array().colwise() *= scale_.array();
+   W_.array().rowwise() *= scale_.transpose().array();
 }
 
 StepStatus
@@ -217,28 +260,55 @@ StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
    record_.values = task_.values();
 
    // 2. Skills, 3. desired displacement per step d and the stacked Jacobian J (z order).
+   bool newly_excluded = false;
    for (std::size_t k = 0; k < skills_.size(); ++k) {
       const BlendLayout::Skill &skill = layout_.skills[k];
       double *const             state = state_.data() + state_base_[k];
       double *const             out = output_.data() + output_base_[k];
+      if (excluded_[k]) {
+         record_.d.segment(skill.z_offset, skill.z_dim).setZero();
+         continue;
+      }
       for (const int c : skill.channels) {
          const BlendLayout::Channel &ch = layout_.channels[std::size_t(c)];
          Eigen::Map<Eigen::VectorXd>(state + ch.state_offset, ch.dim) = task_.value(ch.quantity);
       }
-      const int code = skills_[k]->evaluate(state, skill.state_size, phase, time, options_.dt, out,
-                                            skill.output_size);
+      const auto start = std::chrono::steady_clock::now();
+      const int  code = skills_[k]->evaluate(state, skill.state_size, phase, time, options_.dt, out,
+                                             skill.output_size);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      Fault fault = Fault::none;
+      int   output_index = -1;
       if (code != 0) {
          const char *why = skills_[k]->last_error();
          message("step %d: skill '%s' failed with code %d: %s", t, skill.name.c_str(), code,
                  why ? why : "");
-         status_.code = code;
-         return fail(Fault::skill_error, int(k), -1, qdot);
-      }
-      for (int i = 0; i < skill.output_size; ++i) {
-         if (!std::isfinite(out[i])) {
-            message("step %d: skill '%s' output %d is %g", t, skill.name.c_str(), i, out[i]);
-            return fail(Fault::skill_non_finite, int(k), i, qdot);
+         fault = Fault::skill_error;
+      } else {
+         for (int i = 0; i < skill.output_size && fault == Fault::none; ++i) {
+            if (!std::isfinite(out[i])) {
+               message("step %d: skill '%s' output %d is %g", t, skill.name.c_str(), i, out[i]);
+               fault = Fault::skill_non_finite;
+               output_index = i;
+            }
          }
+      }
+      if (fault == Fault::none && options_.skill_time_budget > 0.0 &&
+          seconds > options_.skill_time_budget) {
+         message("step %d: skill '%s' took %.1f us, over its budget of %.1f us", t,
+                 skill.name.c_str(), seconds * 1e6, options_.skill_time_budget * 1e6);
+         fault = Fault::skill_overrun;
+      }
+      if (fault != Fault::none) {
+         if (!options_.exclude_faulty_skills) {
+            status_.code = code;
+            return fail(fault, int(k), output_index, qdot);
+         }
+         exclude(int(k), fault, code, t);
+         newly_excluded = true;
+         record_.d.segment(skill.z_offset, skill.z_dim).setZero();
+         continue;
       }
       for (const int c : skill.channels) {
          const BlendLayout::Channel       &ch = layout_.channels[std::size_t(c)];
@@ -255,13 +325,30 @@ StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
       }
    }
 
-   // 4. W(s).
+   // A quantity every skill of which is excluded cannot be driven: hold still from now on.
+   if (newly_excluded) {
+      for (std::size_t i = 0; i < layout_.quantities.size(); ++i) {
+         const auto &channels = layout_.quantities[i].channels;
+         const bool  left = std::any_of(channels.begin(), channels.end(), [&](int c) {
+            return !excluded_[std::size_t(layout_.channels[std::size_t(c)].skill)];
+         });
+         if (left) continue;
+         const Exclusion &last = exclusions_[std::size_t(exclusion_count_ - 1)];
+         message("step %d: no skill left for quantity '%s' (%s)", t,
+                 layout_.quantities[i].name.c_str(), last.message.data());
+         status_.code = last.code;
+         return fail(Fault::no_skill_left, last.skill, int(i), qdot);
+      }
+   }
+
+   // 4. W(s), renormalised over the skills left when some were excluded.
    weights_->weights(phase, W_);
    weights_->skill_weights(phase, record_.skill_weights);
    if (!all_finite(W_)) {
       message("step %d: W(s = %g) has a non-finite entry", t, phase);
       return fail(Fault::non_finite_weights, -1, -1, qdot);
    }
+   if (exclusion_count_ > 0) renormalise_weights();
 
    // 5. eq. (5): Q = JᵀWJ + λI, c = −JᵀW d, bounds from the position and velocity limits.
    WJ_.noalias() = W_ * J_;

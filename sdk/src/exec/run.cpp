@@ -46,6 +46,8 @@ run(Executor &executor, const Eigen::Ref<const Eigen::VectorXd> &q0, const RunOp
       q += dt * qdot;
    }
    out.completed = t;
+   const auto excluded = executor.exclusions();
+   out.exclusions.assign(excluded.begin(), excluded.end());
    out.q.row(t) = q.transpose();
    Eigen::VectorXd last(values);
    executor.quantity_values(q, last);

@@ -1,7 +1,7 @@
 # Host side of the skill ABI: discovery, loading (Boost.DLL, header-only with std::filesystem),
 # descriptor checks, skill instances.
 segue_add_library(host
-  SOURCES plugin_library.cpp plugin_registry.cpp skill_info.cpp skill_instance.cpp
+  SOURCES plugin_library.cpp plugin_registry.cpp skill_info.cpp skill_instance.cpp fit.cpp
   DEPENDS Boost::headers fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(segue_host
   PUBLIC BOOST_DLL_USE_STD_FS

@@ -1,6 +1,7 @@
 #include "segue/robot/description.hpp"
 
 #include "segue/robot/planar_tree.hpp"
+#include "segue/robot/urdf_chain.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -203,15 +204,96 @@ struct Parser {
    }
 };
 
+// {"type": "urdf", "file", "base", "tip" | "chains": [{"tip", "base"?}], "frames",
+// "velocity_limit"}
+std::shared_ptr<RobotModel>
+parse_urdf(const json &j, const std::string &pointer, const std::filesystem::path &base_folder) {
+   expect_object(j, pointer,
+                 {"name", "type", "file", "base", "tip", "chains", "frames", "velocity_limit"});
+   if (j.contains("name"))
+      string(j["name"], child(pointer, "name"));
+   if (!j.contains("file"))
+      fail(pointer, "missing \"file\": the URDF file (relative to the robot description's folder)");
+   std::filesystem::path file = string(j["file"], child(pointer, "file"));
+   if (file.is_relative() && !base_folder.empty())
+      file = base_folder / file;
+
+   UrdfOptions options;
+   // Where each UrdfError field sits in the document.
+   std::map<std::string, std::string> where{
+       {"file", child(pointer, "file")}, {"", child(pointer, "file")}, {"chains", pointer}};
+   if (j.contains("base")) {
+      options.base = string(j["base"], child(pointer, "base"));
+      where["base"] = child(pointer, "base");
+   }
+   if (j.contains("tip") == j.contains("chains"))
+      fail(pointer, "give either \"tip\": link (one chain) or \"chains\": [{\"tip\": link}, ...]");
+   if (j.contains("tip")) {
+      options.tips.push_back(string(j["tip"], child(pointer, "tip")));
+      where["chains/0/tip"] = child(pointer, "tip");
+   } else {
+      const json       &list = j["chains"];
+      const std::string list_pointer = child(pointer, "chains");
+      if (!list.is_array() || list.empty())
+         fail(list_pointer, "expected a non-empty array of {\"tip\": link, \"base\"?: link}");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+         const std::string at = child(list_pointer, i);
+         expect_object(list[i], at, {"base", "tip"});
+         if (!list[i].contains("tip"))
+            fail(at, "a chain needs a \"tip\" link");
+         options.tips.push_back(string(list[i]["tip"], child(at, "tip")));
+         where[fmt::format("chains/{}/tip", i)] = child(at, "tip");
+         if (!list[i].contains("base"))
+            continue;
+         const std::string base = string(list[i]["base"], child(at, "base"));
+         if (options.base.empty()) {
+            options.base = base;
+            where["base"] = child(at, "base");
+         } else if (base != options.base) {
+            fail(child(at, "base"),
+                 fmt::format("'{}' differs from the base '{}' at {}: all chains start from one "
+                             "base link",
+                             base, options.base, where["base"]));
+         }
+      }
+   }
+   if (options.base.empty())
+      fail(pointer, "missing \"base\": the link the chains start from");
+   if (j.contains("velocity_limit"))
+      options.default_velocity = positive(j["velocity_limit"], child(pointer, "velocity_limit"));
+   if (j.contains("frames")) {
+      const json       &f = j["frames"];
+      const std::string frames_pointer = child(pointer, "frames");
+      if (!f.is_object())
+         fail(frames_pointer,
+              fmt::format("expected an object {{\"frame\": \"link\"}}, got {}", type_name(f)));
+      for (const auto &item : f.items()) {
+         const std::string at = child(frames_pointer, item.key());
+         options.frames.push_back({item.key(), string(item.value(), at)});
+         where["frames/" + item.key()] = at;
+      }
+   }
+   try {
+      return UrdfChain::load(file, options);
+   } catch (const UrdfError &e) {
+      const auto it = where.find(e.field);
+      fail(it != where.end() ? it->second : pointer, e.what());
+   }
+}
+
 } // namespace
 
-std::shared_ptr<RobotModel> parse_robot(const json &j, const std::string &pointer) {
+std::shared_ptr<RobotModel>
+parse_robot(const json &j, const std::string &pointer, const std::filesystem::path &base_folder) {
+   if (j.is_object() && j.contains("type") && j["type"] == "urdf")
+      return parse_urdf(j, pointer, base_folder);
    expect_object(j, pointer, {"name", "type", "limits", "velocity_limit", "joints", "frames"});
    if (!j.contains("type"))
-      fail(pointer, "missing \"type\" (supported: \"planar\")");
+      fail(pointer, "missing \"type\" (supported: \"planar\", \"urdf\")");
    if (j["type"] != "planar")
       fail(child(pointer, "type"),
-           fmt::format("unsupported robot type {} (supported: \"planar\")", j["type"].dump()));
+           fmt::format("unsupported robot type {} (supported: \"planar\", \"urdf\")",
+                       j["type"].dump()));
    if (j.contains("name"))
       string(j["name"], child(pointer, "name"));
    Defaults defaults;

@@ -180,7 +180,8 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
 }
 
 ExecutionEntry parse_execution(const JsonNode &node) {
-   node.allow_only({"steps", "extra_steps", "dt", "gain", "damping", "q0"});
+   node.allow_only({"steps", "extra_steps", "dt", "gain", "damping", "q0", "skill_time_budget_us",
+                    "exclude_faulty_skills"});
    ExecutionEntry e;
    e.steps = node.get_int("steps", e.steps);
    if (e.steps < 2) node.at("steps").fail("expected at least 2 steps");
@@ -192,6 +193,9 @@ ExecutionEntry parse_execution(const JsonNode &node) {
    if (e.gain <= 0.0 || e.gain > 1.0) node.at("gain").fail("expected a number in (0, 1]");
    e.damping = node.get_number("damping", e.damping);
    if (e.damping < 0.0) node.at("damping").fail("expected a non-negative number");
+   e.skill_time_budget_us = node.get_number("skill_time_budget_us", e.skill_time_budget_us);
+   if (e.skill_time_budget_us < 0.0) node.at("skill_time_budget_us").fail("expected a non-negative number (0: no budget)");
+   e.exclude_faulty_skills = node.get_bool("exclude_faulty_skills", e.exclude_faulty_skills);
    e.q0 = node.at("q0").as_numbers();
    return e;
 }

@@ -255,6 +255,8 @@ std::unique_ptr<Execution> make_execution(Task &task, const weights::WeightModel
    options.dt = task.manifest.execution.dt;
    options.gain = task.manifest.execution.gain;
    options.damping = task.manifest.execution.damping;
+   options.skill_time_budget = task.manifest.execution.skill_time_budget_us * 1e-6;
+   options.exclude_faulty_skills = task.manifest.execution.exclude_faulty_skills;
    run->executor = std::make_unique<exec::Executor>(task.layout, task.robot, task.bindings, skills,
                                                     *run->weights, options);
    run->executor->prepare();
@@ -305,6 +307,7 @@ nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome)
    nlohmann::ordered_json j;
    const auto            &status = outcome.trajectory.status;
    j["task"] = task.manifest.name;
+   j["manifest"] = fs::absolute(task.manifest.file).lexically_normal().string(); // for `segue report DIR`
    j["steps"] = outcome.trajectory.completed;
    j["planned_steps"] = task.manifest.execution.steps + task.manifest.execution.extra_steps;
    j["status"] = {{"ok", status.ok()},
@@ -313,6 +316,13 @@ nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome)
                   {"skill", status.skill >= 0 ? nlohmann::ordered_json(task.layout.skills[std::size_t(status.skill)].name)
                                                : nlohmann::ordered_json()},
                   {"message", outcome.trajectory.message}};
+   nlohmann::ordered_json excluded = nlohmann::ordered_json::array();
+   for (const auto &e : outcome.trajectory.exclusions)
+      excluded.push_back({{"skill", task.layout.skills[std::size_t(e.skill)].name},
+                          {"step", e.step},
+                          {"fault", exec::to_string(e.fault)},
+                          {"message", std::string(e.message.data())}});
+   j["excluded"] = excluded;
    nlohmann::ordered_json checks = nlohmann::ordered_json::object();
    for (const auto &c : outcome.checks)
       checks[c.name] = {{"value", std::isfinite(c.value) ? nlohmann::ordered_json(c.value) : nlohmann::ordered_json()},

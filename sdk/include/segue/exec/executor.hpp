@@ -16,10 +16,12 @@
 //   6. q̇ = Δq / dt.
 // Without limits this is the reference's q ← q + K · (weighted least-squares step).
 //
-// Safety: a skill error, a non-finite value anywhere (q, a quantity, a skill output, W, the
-// solution) or a QP that is not solved to optimality never reaches the robot: the command is zero
-// joint velocity, the status names the fault, the skill or constraint, and the step; the executor
-// then latches and commands zero until reset().
+// Safety: a non-finite value anywhere (q, a quantity, W, the solution) or a QP that is not solved
+// to optimality never reaches the robot: the command is zero joint velocity, the status names the
+// fault, the constraint and the step; the executor then latches and commands zero until reset().
+// A skill that fails, returns a non-finite output or overruns its time budget is excluded from then
+// on (exclusions()) and the other skills of its group take over; when no skill is left for a
+// quantity the executor latches zero (Fault::no_skill_left).
 #pragma once
 
 #include "segue/compose/blend_layout.hpp"
@@ -33,6 +35,7 @@
 
 #include <array>
 #include <memory>
+#include <span>
 #include <vector>
 
 namespace segue::exec {
@@ -47,9 +50,11 @@ enum class Fault : int {
    skill_non_finite, // a skill output is NaN or infinite (skill, constraint = the output index)
    non_finite_weights, // W(s) has a non-finite entry
    qp_failed,          // the QP was not solved to optimality (qp_status) or gave a non-finite step
+   skill_overrun,      // a skill's evaluate took longer than ExecutorOptions::skill_time_budget
+   no_skill_left,      // every skill driving a quantity has been excluded (constraint = the quantity)
 };
 const char *to_string(Fault fault) noexcept;
-// The CLI's exit code for a fault: 0 none, 3 a skill's fault, 1 anything else (the task's).
+// The CLI's exit code for a fault: 0 none, 3 a skill's fault (or no skill left), 1 anything else.
 int exit_code(Fault fault) noexcept;
 
 // The outcome of one step. When faulted, `step` is the step where the fault first happened and
@@ -74,7 +79,23 @@ struct ExecutorOptions {
    // A measured q may overshoot a position limit by this much (sensor noise); the step is then
    // bounded to move back toward the range. Beyond it the step faults with joint_limit.
    double      limit_tolerance = 1e-3;
+   // A skill that fails, returns a non-finite value or overruns its budget is excluded from then on
+   // and the other skills of its softmax group take over (their weights renormalised); when no skill
+   // is left for a quantity the executor latches a zero command (no_skill_left). false: the first
+   // skill fault latches a zero command.
+   bool exclude_faulty_skills = true;
+   // [s] longest evaluate() accepted, measured when the call returns; 0: no budget.
+   double      skill_time_budget = 0.0;
    qp::Options qp;
+};
+
+// A skill taken out of the blend, and why. Preallocated: at most one per skill.
+struct Exclusion {
+   int                   skill = -1;
+   int                   step = -1;
+   Fault                 fault = Fault::none; // skill_error, skill_non_finite or skill_overrun
+   int                   code = 0;            // the skill's error code for skill_error
+   std::array<char, 256> message{};
 };
 
 // What a trajectory log needs from the last step, preallocated in prepare(): read it after step().
@@ -118,6 +139,10 @@ class Executor {
                    Eigen::Ref<Eigen::VectorXd>              qdot) noexcept;
 
    const StepRecord &record() const noexcept { return record_; }
+   // Skills excluded since prepare()/reset(), in the order it happened.
+   std::span<const Exclusion> exclusions() const noexcept {
+      return {exclusions_.data(), std::size_t(exclusion_count_)};
+   }
    const StepStatus &status() const noexcept { return status_; }
 
    // The quantities' values at any q (e.g. the final state of a run), in record().values layout.
@@ -134,6 +159,10 @@ class Executor {
  private:
    StepStatus
    fail(Fault fault, int skill, int constraint, Eigen::Ref<Eigen::VectorXd> qdot) noexcept;
+   // Excludes skill k (see ExecutorOptions::exclude_faulty_skills); message_ holds the reason.
+   void exclude(int k, Fault fault, int code, int step) noexcept;
+   // W ← D W D, D scaling each remaining skill by 1/Σ(remaining weights of its group), 0 if excluded.
+   void renormalise_weights() noexcept;
 
    BlendLayout                   layout_;
    robot::TaskMap                task_;
@@ -156,6 +185,12 @@ class Executor {
    qp::Solver       solver_;
    std::vector<int> warm_;
    int              warm_count_ = 0;
+
+   std::vector<unsigned char> excluded_; // per skill
+   std::vector<Exclusion>     exclusions_;
+   int                        exclusion_count_ = 0;
+   Eigen::VectorXd            scale_; // n_z: per-entry √factor of renormalise_weights()
+   Eigen::VectorXd            group_sum_;
 };
 
 } // namespace segue::exec

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <vector>
 
 namespace segue::exec {
 
@@ -28,6 +29,7 @@ struct Trajectory {
    int             completed = 0; // steps that ran without a fault
    StepStatus      status;        // ok, or the fault that stopped the run (its step = completed)
    std::string     message;       // copy of status.message
+   std::vector<Exclusion> exclusions; // skills excluded during the run (the run went on without them)
 };
 
 // Resets the executor (prepare() if needed), then steps from q0 until N + extra steps or a fault.

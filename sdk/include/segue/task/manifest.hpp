@@ -61,6 +61,8 @@ struct ExecutionEntry {
    double              dt = 0.01;
    double              gain = 0.05;
    double              damping = 1e-6;
+   double              skill_time_budget_us = 0.0; // 0: no budget
+   bool                exclude_faulty_skills = true;
    std::vector<double> q0;
 };
 

@@ -1,0 +1,182 @@
+// `segue fit PLUGIN_ID DEMO.csv... -o SKILL.json [--config JSON|FILE] [--columns A,B,..]
+//  [--time-column T] [--plugin-path P]... [--json]`
+#include "commands.hpp"
+
+#include <segue/host/fit.hpp>
+#include <segue/host/plugin_registry.hpp>
+#include <segue/task/csv_table.hpp>
+#include <segue/task/errors.hpp>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace segue::cli {
+
+namespace {
+
+struct FitArguments {
+   std::string              skill_id, output, config = "{}", time_column = "t";
+   std::vector<std::string> demos, columns, plugin_paths;
+   bool                     json = false;
+};
+
+std::vector<std::string> split(const std::string &text) {
+   std::vector<std::string> out;
+   std::stringstream        in(text);
+   for (std::string item; std::getline(in, item, ',');)
+      if (!item.empty())
+         out.push_back(item);
+   return out;
+}
+
+// Inline JSON if it starts with '{', else a file to read.
+std::string config_text(const std::string &value) {
+   const auto first = value.find_first_not_of(" \t\r\n");
+   if (first != std::string::npos && value[first] == '{')
+      return value;
+   std::ifstream in(value);
+   if (!in)
+      throw task::InputError(fmt::format("--config: '{}' is neither a JSON object nor a readable "
+                                         "file",
+                                         value));
+   std::stringstream text;
+   text << in.rdbuf();
+   return text.str();
+}
+
+// The time column and the value columns (in the skill's channel order) of one demonstration.
+host::Demonstration read_demo(const std::string &path, const FitArguments &args, int width) {
+   const task::CsvTable table = task::read_csv(path);
+   int                  time = -1;
+   for (int i = 0; i < int(table.columns.size()); ++i)
+      if (table.columns[std::size_t(i)] == args.time_column ||
+          (args.time_column == "t" && table.columns[std::size_t(i)] == "time"))
+         time = i;
+   if (time < 0)
+      time = table.column(args.time_column); // throws with a did-you-mean
+   std::vector<int> value_columns;
+   if (!args.columns.empty()) {
+      for (const auto &c : args.columns)
+         value_columns.push_back(table.column(c));
+   } else {
+      for (int i = 0; i < int(table.columns.size()); ++i)
+         if (i != time)
+            value_columns.push_back(i);
+   }
+   if (int(value_columns.size()) != width)
+      throw task::InputError(fmt::format(
+          "{}: {} value columns, the skill's channels need {} (choose them with --columns)", path,
+          value_columns.size(), width));
+   host::Demonstration demo;
+   for (Eigen::Index r = 0; r < table.rows.rows(); ++r) {
+      demo.time.push_back(table.rows(r, time));
+      for (int c : value_columns)
+         demo.values.push_back(table.rows(r, c));
+   }
+   return demo;
+}
+
+} // namespace
+
+int cmd_fit(int argc, char **argv) {
+   FitArguments args;
+   for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      const auto        value = [&]() -> const char * {
+         if (i + 1 >= argc)
+            return nullptr;
+         return argv[++i];
+      };
+      if (a == "--json") {
+         args.json = true;
+      } else if (a == "-o" || a == "--output" || a == "--config" || a == "--columns" ||
+                 a == "--time-column" || a == "--plugin-path") {
+         const char *v = value();
+         if (v == nullptr) {
+            fmt::print(stderr, "segue fit: error: {} needs a value\n", a);
+            return 2;
+         }
+         if (a == "-o" || a == "--output")
+            args.output = v;
+         else if (a == "--config")
+            args.config = v;
+         else if (a == "--columns")
+            args.columns = split(v);
+         else if (a == "--time-column")
+            args.time_column = v;
+         else
+            args.plugin_paths.push_back(v);
+      } else if (!a.empty() && a[0] == '-') {
+         fmt::print(stderr, "segue fit: error: unknown option '{}' (see segue help fit)\n", a);
+         return 2;
+      } else if (args.skill_id.empty()) {
+         args.skill_id = a;
+      } else {
+         args.demos.push_back(a);
+      }
+   }
+   if (args.skill_id.empty() || args.demos.empty() || args.output.empty()) {
+      fmt::print(stderr, "segue fit: error: usage: segue fit PLUGIN_ID DEMO.csv... -o SKILL.json "
+                         "[--config JSON|FILE]\n");
+      return 2;
+   }
+   try {
+      const auto registry = host::PluginRegistry::discover(args.plugin_paths);
+      const auto config = config_text(args.config);
+      auto       skill = registry.create(args.skill_id, config);
+      if (!host::supports_fit(*skill)) {
+         fmt::print(stderr, "segue fit: error: skill '{}' cannot learn from demonstrations (no "
+                            "\"segue.fit/1\" extension)\n",
+                    args.skill_id);
+         return 2;
+      }
+      std::vector<host::Demonstration> demos;
+      std::size_t                      samples = 0;
+      for (const auto &path : args.demos) {
+         demos.push_back(read_demo(path, args, skill->info().state_size()));
+         samples += demos.back().time.size();
+      }
+      const std::string learned = host::fit(*skill, demos);
+      // The learned config must create the same skill again (round trip).
+      (void)registry.create(args.skill_id, learned);
+      task::write_file_atomically(args.output,
+                                  nlohmann::json::parse(learned).dump(2) + std::string("\n"));
+      if (args.json) {
+         nlohmann::ordered_json j;
+         j["skill"] = args.skill_id;
+         j["output"] = args.output;
+         j["demonstrations"] = demos.size();
+         j["samples"] = samples;
+         fmt::print("{}\n", j.dump());
+      } else {
+         fmt::print("fitted {} on {} demonstration(s), {} samples -> {}\n", args.skill_id,
+                    demos.size(), samples, args.output);
+      }
+      return 0;
+   } catch (const task::InputError &e) {
+      fmt::print(stderr, "segue fit: error: {}\n", e.what());
+      return 2;
+   } catch (const host::DemonstrationError &e) {
+      fmt::print(stderr, "segue fit: error: {}\n", e.what());
+      return 2;
+   } catch (const host::ConfigError &e) {
+      fmt::print(stderr, "segue fit: error: {}\n", e.what());
+      return 2;
+   } catch (const host::SkillNotFoundError &e) {
+      fmt::print(stderr, "segue fit: error: {}\n", e.what());
+      return 2;
+   } catch (const host::PluginError &e) {
+      fmt::print(stderr, "segue fit: plugin error: {}\n", e.what());
+      return 3;
+   } catch (const std::exception &e) {
+      fmt::print(stderr, "segue fit: internal error: {}\n", e.what());
+      return 1;
+   }
+}
+
+} // namespace segue::cli

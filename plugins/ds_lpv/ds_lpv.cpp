@@ -1,0 +1,787 @@
+// segue.ds_lpv: a learned LPV dynamical system with a quadratic Lyapunov function (P-QLF LPV-DS,
+// Figueroa & Billard 2018), fitted without an SDP solver (docs/skills.md):
+//   xdot = R * sum_k gamma_k(xi) A_k xi,   xi = R^T (x - p),   A_k^T P + P A_k < 0 for every k
+// so V(x) = xi^T P xi decreases along every trajectory for any convex weights gamma (GMM
+// posteriors on position): globally asymptotically stable at p by construction. The output is
+// a velocity (SEGUE_LEVEL_VELOCITY), saturated at max_speed (a positive scaling keeps Vdot < 0).
+// Orientation variant: the same DS in the tangent space at the attractor q*,
+// xi = Log(q (x) q*^-1) (world-frame rotation vector), angular velocity w = J_l(xi) * xidot.
+#include <segue/plugin.hpp>
+#include <segue/plugin/config.hpp>
+#include <segue/plugin/fit.hpp>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr const char *ds_lpv_schema = R"json({
+  "$schema": "https://json-schema.org/draft/2020-12/schema",
+  "title": "segue.ds_lpv config",
+  "type": "object",
+  "properties": {
+    "geometry": {"enum": ["euclidean", "unit_quaternion"], "default": "euclidean"},
+    "dim": {"type": "integer", "minimum": 2, "maximum": 3,
+            "description": "2 or 3 (euclidean); optional when a model is given"},
+    "attractor": {"type": "array", "items": {"type": "number"},
+                  "description": "moves the attractor: position (dim) or unit quaternion (w, x, y, z); default the model's"},
+    "rotation": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4,
+                 "description": "rotates the DS frame (unit quaternion w, x, y, z; dim 2: about z)"},
+    "max_speed": {"type": "number", "exclusiveMinimum": 0,
+                  "description": "speed saturation (m/s or rad/s); default the model's"},
+    "components": {"type": "integer", "minimum": 1, "maximum": 32, "default": 5},
+    "seed": {"type": "integer", "minimum": 0, "default": 1},
+    "rate": {"type": "number", "exclusiveMinimum": 0,
+             "description": "fit: guaranteed decay rate of V in 1/s (default 1 / demo duration)"},
+    "model": {"type": "object", "description": "learned model (from segue fit)"}
+  },
+  "examples": [
+    {"dim": 2, "attractor": [0.5, 0.2], "max_speed": 1.0},
+    {"geometry": "unit_quaternion", "attractor": [1.0, 0.0, 0.0, 0.0]}
+  ],
+  "additionalProperties": false
+})json";
+
+using Quaternion = std::array<double, 4>;
+
+Quaternion multiply(const Quaternion &a, const Quaternion &b) noexcept {
+   return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+           a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+           a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+           a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+Quaternion conjugate(const Quaternion &q) noexcept { return {q[0], -q[1], -q[2], -q[3]}; }
+
+// Rotation vector of a unit quaternion on the shortest path (|result| <= pi).
+std::array<double, 3> log_map(Quaternion q) noexcept {
+   if (q[0] < 0.0)
+      for (double &v : q)
+         v = -v;
+   const double vn = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+   if (vn < 1e-15)
+      return {2.0 * q[1], 2.0 * q[2], 2.0 * q[3]};
+   const double s = 2.0 * std::atan2(vn, q[0]) / vn;
+   return {q[1] * s, q[2] * s, q[3] * s};
+}
+
+std::array<double, 9> rotation_matrix(const Quaternion &q) noexcept {
+   const double w = q[0], x = q[1], y = q[2], z = q[3];
+   return {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+           2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+           2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+}
+
+struct Model {
+   std::size_t         dim = 0, components = 0;
+   std::vector<double> attractor;          // position (dim) or quaternion (4)
+   std::vector<double> P;                  // dim x dim, row-major
+   std::vector<double> priors;             // K
+   std::vector<double> means, covariances; // K x dim, K x dim x dim
+   std::vector<double> A;                  // K x dim x dim
+   double              max_speed = 0.0;    // 0: none
+};
+
+using Matrix = Eigen::MatrixXd;
+using Vector = Eigen::VectorXd;
+
+Matrix as_matrix(const double *data, std::size_t d) {
+   Matrix m(d, d);
+   for (std::size_t r = 0; r < d; ++r)
+      for (std::size_t c = 0; c < d; ++c)
+         m(Eigen::Index(r), Eigen::Index(c)) = data[r * d + c];
+   return m;
+}
+std::vector<double> flatten(const Matrix &m) {
+   std::vector<double> out;
+   for (Eigen::Index r = 0; r < m.rows(); ++r)
+      for (Eigen::Index c = 0; c < m.cols(); ++c)
+         out.push_back(m(r, c));
+   return out;
+}
+
+// ---- Learning (fit only; allocates) ----
+
+struct Gmm {
+   std::vector<double> priors;
+   std::vector<Vector> means;
+   std::vector<Matrix> covariances;
+};
+
+// Posteriors h_k(x_n) by log-sum-exp; rows = samples.
+Matrix posteriors(const Gmm &g, const Matrix &X) {
+   const std::size_t K = g.priors.size();
+   Matrix            H(X.rows(), Eigen::Index(K));
+   std::vector<Matrix> inverse(K);
+   std::vector<double> log_norm(K);
+   for (std::size_t k = 0; k < K; ++k) {
+      Eigen::LLT<Matrix> llt(g.covariances[k]);
+      inverse[k] = llt.solve(Matrix::Identity(X.cols(), X.cols()));
+      const Matrix L = llt.matrixL();
+      log_norm[k] = std::log(g.priors[k]) - L.diagonal().array().log().sum();
+   }
+   for (Eigen::Index n = 0; n < X.rows(); ++n) {
+      double top = -std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < K; ++k) {
+         const Vector e = X.row(n).transpose() - g.means[k];
+         H(n, Eigen::Index(k)) = log_norm[k] - 0.5 * e.dot(inverse[k] * e);
+         top = std::max(top, H(n, Eigen::Index(k)));
+      }
+      double sum = 0.0;
+      for (std::size_t k = 0; k < K; ++k)
+         sum += (H(n, Eigen::Index(k)) = std::exp(H(n, Eigen::Index(k)) - top));
+      H.row(n) /= sum;
+   }
+   return H;
+}
+
+// EM on positions with a k-means++ start (seeded) and a covariance floor.
+Gmm fit_gmm(const Matrix &X, std::size_t K, unsigned seed) {
+   const Eigen::Index N = X.rows(), d = X.cols();
+   std::mt19937       rng(seed);
+   const Vector       mu = X.colwise().mean();
+   const double       scale = (X.rowwise() - mu.transpose()).squaredNorm() / double(N * d);
+   const double       floor = 1e-4 * scale + 1e-12;
+   Gmm                g;
+   std::vector<Vector> centres{X.row(std::uniform_int_distribution<Eigen::Index>(0, N - 1)(rng))};
+   while (centres.size() < K) {
+      std::vector<double> dist(N);
+      for (Eigen::Index n = 0; n < N; ++n) {
+         double best = std::numeric_limits<double>::infinity();
+         for (const auto &c : centres)
+            best = std::min(best, (X.row(n).transpose() - c).squaredNorm());
+         dist[std::size_t(n)] = best;
+      }
+      std::discrete_distribution<Eigen::Index> pick(dist.begin(), dist.end());
+      centres.push_back(X.row(pick(rng)).transpose());
+   }
+   // A few Lloyd iterations, then EM.
+   std::vector<Eigen::Index> label(N, 0);
+   for (int it = 0; it < 10; ++it) {
+      for (Eigen::Index n = 0; n < N; ++n) {
+         double best = std::numeric_limits<double>::infinity();
+         for (std::size_t k = 0; k < K; ++k) {
+            const double dd = (X.row(n).transpose() - centres[k]).squaredNorm();
+            if (dd < best) {
+               best = dd;
+               label[std::size_t(n)] = Eigen::Index(k);
+            }
+         }
+      }
+      for (std::size_t k = 0; k < K; ++k) {
+         Vector s = Vector::Zero(d);
+         int    count = 0;
+         for (Eigen::Index n = 0; n < N; ++n)
+            if (label[std::size_t(n)] == Eigen::Index(k)) {
+               s += X.row(n).transpose();
+               ++count;
+            }
+         if (count > 0)
+            centres[k] = s / count;
+      }
+   }
+   Matrix H = Matrix::Zero(N, Eigen::Index(K));
+   for (Eigen::Index n = 0; n < N; ++n)
+      H(n, label[std::size_t(n)]) = 1.0;
+   for (int it = 0; it < 60; ++it) {
+      g = Gmm{};
+      for (std::size_t k = 0; k < K; ++k) {
+         const double w = H.col(Eigen::Index(k)).sum() + 1e-10;
+         Vector       m = (X.transpose() * H.col(Eigen::Index(k))) / w;
+         Matrix       S = Matrix::Identity(d, d) * floor;
+         for (Eigen::Index n = 0; n < N; ++n) {
+            const Vector e = X.row(n).transpose() - m;
+            S += H(n, Eigen::Index(k)) * e * e.transpose() / w;
+         }
+         g.priors.push_back(std::max(w / double(N), 1e-6));
+         g.means.push_back(m);
+         g.covariances.push_back(S);
+      }
+      H = posteriors(g, X);
+   }
+   return g;
+}
+
+// P = 0.9 LL^T / tr(LL^T) + (0.1 / d) I (trace 1, eigenvalue floor 0.1 / d), L from the CLF-DM
+// cost (violations of grad V . xdot < 0 squared, alignment mildly rewarded), by Nelder-Mead.
+Matrix fit_lyapunov(const Matrix &X, const Matrix &Xdot) {
+   const Eigen::Index d = X.cols();
+   const auto         to_P = [d](const Vector &theta) {
+      Matrix       L = Matrix::Zero(d, d);
+      Eigen::Index i = 0;
+      for (Eigen::Index r = 0; r < d; ++r)
+         for (Eigen::Index c = 0; c <= r; ++c)
+            L(r, c) = theta[i++];
+      const Matrix LLt = L * L.transpose();
+      const double tr = std::max(LLt.trace(), 1e-12);
+      return Matrix(0.9 * LLt / tr + (0.1 / double(d)) * Matrix::Identity(d, d));
+   };
+   const auto cost = [&](const Vector &theta) {
+      const Matrix P = to_P(theta);
+      double       J = 0.0;
+      for (Eigen::Index n = 0; n < X.rows(); ++n) {
+         const Vector grad = 2.0 * P * X.row(n).transpose();
+         const double c =
+             grad.dot(Xdot.row(n)) / (grad.norm() * Xdot.row(n).norm() + 1e-9);
+         J += c > 0.0 ? c * c : -0.01 * c * c;
+      }
+      return J;
+   };
+   const Eigen::Index  m = d * (d + 1) / 2;
+   std::vector<Vector> simplex;
+   Vector              start = Vector::Zero(m);
+   for (Eigen::Index r = 0, i = 0; r < d; ++r)
+      for (Eigen::Index c = 0; c <= r; ++c, ++i)
+         start[i] = r == c ? 1.0 : 0.0;
+   simplex.push_back(start);
+   for (Eigen::Index i = 0; i < m; ++i) {
+      Vector v = start;
+      v[i] += 0.5;
+      simplex.push_back(v);
+   }
+   std::vector<double> f;
+   for (const auto &v : simplex)
+      f.push_back(cost(v));
+   for (int it = 0; it < 600; ++it) {
+      std::vector<std::size_t> order(simplex.size());
+      for (std::size_t i = 0; i < order.size(); ++i)
+         order[i] = i;
+      std::sort(order.begin(), order.end(), [&](auto a, auto b) { return f[a] < f[b]; });
+      std::vector<Vector> s2;
+      std::vector<double> f2;
+      for (auto i : order) {
+         s2.push_back(simplex[i]);
+         f2.push_back(f[i]);
+      }
+      simplex = s2;
+      f = f2;
+      Vector centroid = Vector::Zero(m);
+      for (std::size_t i = 0; i + 1 < simplex.size(); ++i)
+         centroid += simplex[i] / double(simplex.size() - 1);
+      const Vector reflected = centroid + (centroid - simplex.back());
+      const double fr = cost(reflected);
+      if (fr < f.front()) {
+         const Vector expanded = centroid + 2.0 * (centroid - simplex.back());
+         const double fe = cost(expanded);
+         simplex.back() = fe < fr ? expanded : reflected;
+         f.back() = std::min(fe, fr);
+      } else if (fr < f[f.size() - 2]) {
+         simplex.back() = reflected;
+         f.back() = fr;
+      } else {
+         const Vector contracted = centroid + 0.5 * (simplex.back() - centroid);
+         const double fc = cost(contracted);
+         if (fc < f.back()) {
+            simplex.back() = contracted;
+            f.back() = fc;
+         } else {
+            for (std::size_t i = 1; i < simplex.size(); ++i) {
+               simplex[i] = simplex[0] + 0.5 * (simplex[i] - simplex[0]);
+               f[i] = cost(simplex[i]);
+            }
+         }
+      }
+   }
+   const auto best = std::min_element(f.begin(), f.end()) - f.begin();
+   return to_P(simplex[std::size_t(best)]);
+}
+
+// Frobenius projection onto {A : A + A^T <= -2 eps I}: clip the symmetric part's eigenvalues.
+Matrix project_stable(const Matrix &A, double eps) {
+   const Matrix                         S = 0.5 * (A + A.transpose());
+   const Matrix                         W = 0.5 * (A - A.transpose());
+   Eigen::SelfAdjointEigenSolver<Matrix> es(S);
+   const Vector                         lambda = es.eigenvalues().cwiseMin(-eps);
+   return es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose() + W;
+}
+
+// Whitened projected gradient (FISTA) on sum_n |sum_k h_kn A_k z_n - zdot_n|^2.
+std::vector<Matrix> fit_dynamics(const Matrix &Z, const Matrix &Zdot, const Matrix &H, double eps) {
+   const Eigen::Index N = Z.rows(), d = Z.cols(), K = H.cols();
+   Matrix             Phi(N, K * d);
+   for (Eigen::Index k = 0; k < K; ++k)
+      Phi.middleCols(k * d, d) = Z.array().colwise() * H.col(k).array();
+   const double L =
+       2.0 * Eigen::SelfAdjointEigenSolver<Matrix>(Phi.transpose() * Phi).eigenvalues().maxCoeff() +
+       1e-12;
+   // Theta (K d x d): A_k^T stacked, so that Phi * Theta = predicted zdot (rows).
+   const Matrix PtP = Phi.transpose() * Phi, PtY = Phi.transpose() * Zdot;
+   Matrix       Theta(K * d, d), Y, previous;
+   for (Eigen::Index k = 0; k < K; ++k)
+      Theta.middleRows(k * d, d) = -eps * Matrix::Identity(d, d);
+   Y = Theta;
+   double t = 1.0;
+   for (int it = 0; it < 4000; ++it) {
+      previous = Theta;
+      const Matrix G = 2.0 * (PtP * Y - PtY);
+      Theta = Y - G / L;
+      for (Eigen::Index k = 0; k < K; ++k)
+         Theta.middleRows(k * d, d) =
+             project_stable(Matrix(Theta.middleRows(k * d, d).transpose()), eps).transpose();
+      const double t_next = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * t * t));
+      Y = Theta + ((t - 1.0) / t_next) * (Theta - previous);
+      t = t_next;
+   }
+   std::vector<Matrix> A;
+   for (Eigen::Index k = 0; k < K; ++k)
+      A.push_back(Theta.middleRows(k * d, d).transpose());
+   return A;
+}
+
+class DsLpv final : public segue::Skill, public segue::Fittable {
+ public:
+   static constexpr segue::SkillMeta meta{
+       "segue.ds_lpv",
+       "Learned stable LPV-DS",
+       "1.0.0",
+       "Segue",
+       "LPV dynamical system xdot = sum_k gamma_k(x) A_k (x - x*) with a quadratic Lyapunov "
+       "function, learned from demonstrations (segue.fit/1); globally asymptotically stable; "
+       "position (R^2, R^3) or unit-quaternion orientation; velocity output.",
+       ds_lpv_schema,
+       ""};
+   static constexpr segue_channel_t channels[] = {segue::channel(
+       "state", SEGUE_GEOMETRY_CONFIGURED, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_VELOCITY)};
+
+   explicit DsLpv(std::string_view config_json) : config_text_(config_json) {
+      configure(config_json);
+      resolve_channel(0, quaternion_ ? SEGUE_GEOMETRY_UNIT_QUATERNION : SEGUE_GEOMETRY_EUCLIDEAN,
+                      quaternion_ ? 4u : static_cast<uint32_t>(d_));
+   }
+
+   segue_status_t evaluate(const segue::State &state,
+                           double,
+                           std::span<double> out,
+                           segue::ErrorSink &err) override {
+      const auto            in = input(state, 0);
+      std::array<double, 3> world{}, xi{}, v{};
+      if (quaternion_) {
+         Quaternion   q{in[0], in[1], in[2], in[3]};
+         const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+         if (!(n > 1e-9) || !std::isfinite(n))
+            return err.fail(SEGUE_ERR_INVALID_ARGUMENT,
+                            "segue.ds_lpv: the orientation state is not a quaternion (norm %g)",
+                            n);
+         for (double &c : q)
+            c /= n;
+         world = log_map(multiply(q, target_conj_));
+      } else {
+         for (std::size_t i = 0; i < d_; ++i)
+            world[i] = in[i] - attractor_[i];
+      }
+      for (std::size_t r = 0; r < d_; ++r) { // xi = R^T world
+         xi[r] = 0.0;
+         for (std::size_t c = 0; c < d_; ++c)
+            xi[r] += R_[c * 3 + r] * world[c];
+      }
+      // gamma_k by log-sum-exp.
+      double top = -std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < K_; ++k) {
+         const double *S = &inverse_cov_[k * 9];
+         double        e[3], quad = 0.0;
+         for (std::size_t i = 0; i < d_; ++i)
+            e[i] = xi[i] - means_[k * 3 + i];
+         for (std::size_t i = 0; i < d_; ++i)
+            for (std::size_t j = 0; j < d_; ++j)
+               quad += e[i] * S[i * 3 + j] * e[j];
+         log_gamma_[k] = log_norm_[k] - 0.5 * quad;
+         top = std::max(top, log_gamma_[k]);
+      }
+      if (!std::isfinite(top))
+         return err.fail(SEGUE_ERR_NUMERICAL, "segue.ds_lpv: state too far out (%g) for the "
+                                              "mixture weights",
+                         xi[0]);
+      double sum = 0.0;
+      for (std::size_t k = 0; k < K_; ++k)
+         sum += (log_gamma_[k] = std::exp(log_gamma_[k] - top));
+      std::array<double, 3> xidot{};
+      for (std::size_t k = 0; k < K_; ++k) {
+         const double  g = log_gamma_[k] / sum;
+         const double *A = &A_[k * 9];
+         for (std::size_t i = 0; i < d_; ++i)
+            for (std::size_t j = 0; j < d_; ++j)
+               xidot[i] += g * A[i * 3 + j] * xi[j];
+      }
+      for (std::size_t r = 0; r < d_; ++r) { // back to the world frame
+         v[r] = 0.0;
+         for (std::size_t c = 0; c < d_; ++c)
+            v[r] += R_[r * 3 + c] * xidot[c];
+      }
+      if (quaternion_) { // w = J_l(xi) xidot
+         const double th2 = world[0] * world[0] + world[1] * world[1] + world[2] * world[2];
+         const double th = std::sqrt(th2);
+         double       a = 0.5, b = 1.0 / 6.0;
+         if (th > 1e-6) {
+            a = (1.0 - std::cos(th)) / th2;
+            b = (th - std::sin(th)) / (th2 * th);
+         }
+         const auto cross = [](const std::array<double, 3> &p, const std::array<double, 3> &q) {
+            return std::array<double, 3>{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2],
+                                         p[0] * q[1] - p[1] * q[0]};
+         };
+         const auto c1 = cross(world, v), c2 = cross(world, c1);
+         for (std::size_t i = 0; i < 3; ++i)
+            v[i] += a * c1[i] + b * c2[i];
+      }
+      double speed = 0.0;
+      for (std::size_t i = 0; i < d_; ++i)
+         speed += v[i] * v[i];
+      speed = std::sqrt(speed);
+      if (!std::isfinite(speed))
+         return err.fail(SEGUE_ERR_NUMERICAL, "segue.ds_lpv: state out of range (speed overflow)");
+      const double scale = (max_speed_ > 0.0 && speed > max_speed_) ? max_speed_ / speed : 1.0;
+      for (std::size_t i = 0; i < d_; ++i)
+         out[i] = v[i] * scale;
+      return SEGUE_OK;
+   }
+
+   const void *extension(std::string_view id) const noexcept override {
+      return id == SEGUE_FIT_EXTENSION_ID ? segue::fit_extension() : nullptr;
+   }
+
+   std::string fit(std::span<const segue::Demonstration> demos) override {
+      const std::size_t d = d_;
+      // Samples in the model frame (attractor at the origin).
+      std::vector<std::vector<std::array<double, 3>>> paths;
+      Quaternion                                      goal{1.0, 0.0, 0.0, 0.0};
+      std::array<double, 3>                           end{};
+      double                                          duration = 0.0;
+      std::size_t                                     total = 0;
+      for (const auto &demo : demos) {
+         duration += demo.duration() / double(demos.size());
+         total += demo.size();
+         const auto last = demo.sample(demo.size() - 1);
+         if (quaternion_) {
+            for (std::size_t i = 0; i < demo.size(); ++i) {
+               const auto   q = demo.sample(i);
+               const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+               if (std::abs(n - 1.0) > 1e-3)
+                  throw segue::DemonstrationError::at(demo.index, i, "state",
+                                                      "not a unit quaternion (norm " +
+                                                          std::to_string(n) +
+                                                          ", expected 1 +- 1e-3)");
+            }
+            if (demo.index == demos[0].index)
+               goal = {last[0], last[1], last[2], last[3]};
+         } else {
+            for (std::size_t i = 0; i < d; ++i)
+               end[i] += last[i] / double(demos.size());
+         }
+      }
+      const std::size_t needed = 2 * components_ * (d + 1);
+      if (total < needed)
+         throw segue::DemonstrationError::at(
+             demos[0].index, std::to_string(total) + " samples in all demonstrations, the model "
+                                                     "needs at least " +
+                                 std::to_string(needed) + " (2 (dim + 1) per component)");
+      Matrix X(total, d), Xdot(total, d);
+      double max_speed = 0.0;
+      {
+         Eigen::Index row = 0;
+         for (const auto &demo : demos) {
+            std::vector<std::array<double, 3>> xs(demo.size());
+            for (std::size_t i = 0; i < demo.size(); ++i) {
+               const auto s = demo.sample(i);
+               if (quaternion_)
+                  xs[i] = log_map(multiply({s[0], s[1], s[2], s[3]}, conjugate(goal)));
+               else
+                  for (std::size_t c = 0; c < d; ++c)
+                     xs[i][c] = s[c] - end[c];
+            }
+            for (std::size_t i = 0; i < demo.size(); ++i) {
+               const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == demo.size() ? i : i + 1;
+               const double      dt = demo.time[b] - demo.time[a];
+               double            speed = 0.0;
+               for (std::size_t c = 0; c < d; ++c) {
+                  X(row, Eigen::Index(c)) = xs[i][c];
+                  Xdot(row, Eigen::Index(c)) = (xs[b][c] - xs[a][c]) / dt;
+                  speed += Xdot(row, Eigen::Index(c)) * Xdot(row, Eigen::Index(c));
+               }
+               max_speed = std::max(max_speed, std::sqrt(speed));
+               ++row;
+            }
+         }
+      }
+      // Keep at most ~3000 samples (evenly strided) for speed.
+      const std::size_t stride = std::max<std::size_t>(1, total / 3000);
+      Matrix            Xs((total + stride - 1) / stride, d), Xds(Xs.rows(), d);
+      for (Eigen::Index i = 0; i < Xs.rows(); ++i) {
+         Xs.row(i) = X.row(i * Eigen::Index(stride));
+         Xds.row(i) = Xdot.row(i * Eigen::Index(stride));
+      }
+      const Gmm    gmm = fit_gmm(Xs, components_, seed_);
+      const Matrix H = posteriors(gmm, Xs);
+      const Matrix P = fit_lyapunov(Xs, Xds);
+      Eigen::SelfAdjointEigenSolver<Matrix> es(P);
+      const Matrix P_half = es.operatorSqrt(), P_half_inv = es.operatorInverseSqrt();
+      const double eps = 0.5 * (rate_ > 0.0 ? rate_ : 1.0 / duration);
+      const Matrix Z = Xs * P_half, Zdot = Xds * P_half; // rows: (P^1/2 x)^T (P symmetric)
+      const std::vector<Matrix> At = fit_dynamics(Z, Zdot, H, eps);
+
+      nlohmann::json model;
+      model["type"] = "segue.ds_lpv/1";
+      model["geometry"] = quaternion_ ? "unit_quaternion" : "euclidean";
+      model["dim"] = quaternion_ ? 4 : d;
+      model["attractor"] = quaternion_ ? std::vector<double>(goal.begin(), goal.end())
+                                       : std::vector<double>(end.begin(), end.begin() + long(d));
+      model["P"] = flatten(P);
+      model["max_speed"] = 1.5 * max_speed;
+      model["rate"] = 2.0 * eps;
+      nlohmann::json priors = nlohmann::json::array(), means = nlohmann::json::array(),
+                     covs = nlohmann::json::array(), A = nlohmann::json::array();
+      for (std::size_t k = 0; k < components_; ++k) {
+         priors.push_back(gmm.priors[k]);
+         means.push_back(std::vector<double>(gmm.means[k].data(), gmm.means[k].data() + d));
+         covs.push_back(flatten(gmm.covariances[k]));
+         A.push_back(flatten(P_half_inv * At[k] * P_half)); // A_k = P^-1/2 A~_k P^1/2
+      }
+      model["priors"] = priors;
+      model["means"] = means;
+      model["covariances"] = covs;
+      model["A"] = A;
+      nlohmann::json config = nlohmann::json::parse(config_text_);
+      config["model"] = model;
+      const std::string text = config.dump();
+      configure(text); // re-checks stability; throws ConfigError (-> NUMERICAL) otherwise
+      config_text_ = text;
+      return text;
+   }
+
+ private:
+   void configure(std::string_view text) {
+      const nlohmann::json  json = segue::config::Object::parse(text);
+      segue::config::Object config(json, "");
+      bool                  quaternion = false;
+      if (config.has("geometry")) {
+         const std::string g = config.string("geometry");
+         if (g == "unit_quaternion")
+            quaternion = true;
+         else if (g != "euclidean")
+            throw segue::ConfigError("geometry",
+                                     "expected \"euclidean\" or \"unit_quaternion\", got \"" + g +
+                                         "\"");
+      }
+      std::size_t d = quaternion ? 3 : 0;
+      if (config.has("dim")) {
+         const long v = config.integer("dim");
+         if (quaternion ? v != 4 : (v != 2 && v != 3))
+            throw segue::ConfigError("dim", quaternion ? "a unit quaternion has dim 4, got " +
+                                                             std::to_string(v)
+                                                       : "expected 2 or 3, got " +
+                                                             std::to_string(v));
+         if (!quaternion)
+            d = std::size_t(v);
+      }
+      const std::size_t components = std::size_t(integer_in(config, "components", 5, 1, 32));
+      const unsigned    seed = unsigned(integer_in(config, "seed", 1, 0, 1L << 31));
+      double            rate = 0.0;
+      if (config.has("rate")) {
+         rate = config.number("rate");
+         if (!(rate > 0.0))
+            throw segue::ConfigError("rate", "expected a number > 0 (1/s)");
+      }
+
+      Model m;
+      if (config.has("model")) {
+         m = read_model(config.object("model"), quaternion, d);
+         d = m.dim;
+      } else {
+         if (d == 0)
+            throw segue::ConfigError("dim", "missing: give dim 2 or 3 (or a learned model)");
+         // Untrained: xdot = -(x - x*) (one component, P = I / d).
+         m.dim = d;
+         m.components = 1;
+         m.attractor.assign(quaternion ? 4 : d, 0.0);
+         if (quaternion)
+            m.attractor[0] = 1.0;
+         m.P = flatten(Matrix::Identity(d, d) / double(d));
+         m.priors = {1.0};
+         m.means.assign(d, 0.0);
+         m.covariances = flatten(Matrix::Identity(d, d));
+         m.A = flatten(-Matrix::Identity(d, d));
+      }
+      std::vector<double> attractor = m.attractor;
+      if (config.has("attractor")) {
+         attractor = config.vector("attractor", quaternion ? 4 : d);
+         if (quaternion)
+            normalize_unit(attractor, "attractor");
+      }
+      std::array<double, 9> R{1, 0, 0, 0, 1, 0, 0, 0, 1};
+      if (config.has("rotation")) {
+         std::vector<double> q = config.vector("rotation", 4);
+         normalize_unit(q, "rotation");
+         if (d == 2 && (std::abs(q[1]) > 1e-9 || std::abs(q[2]) > 1e-9))
+            throw segue::ConfigError("rotation", "a 2-D DS rotates about z only: x and y must be "
+                                                 "0");
+         R = rotation_matrix({q[0], q[1], q[2], q[3]});
+         if (d == 2) // keep the 2 x 2 block in the 3-stride layout
+            R = {R[0], R[1], 0, R[3], R[4], 0, 0, 0, 1};
+      }
+      double max_speed = m.max_speed;
+      if (config.has("max_speed")) {
+         max_speed = config.number("max_speed");
+         if (!(max_speed > 0.0))
+            throw segue::ConfigError("max_speed", "expected a number > 0");
+      }
+      config.ignore("model");
+      config.finish();
+
+      // Commit: runtime tables in a fixed 3-stride layout.
+      quaternion_ = quaternion;
+      d_ = d;
+      K_ = m.components;
+      components_ = components;
+      seed_ = seed;
+      rate_ = rate;
+      max_speed_ = max_speed;
+      R_ = R;
+      attractor_.fill(0.0);
+      for (std::size_t i = 0; i < attractor.size() && i < 4; ++i)
+         attractor_[i] = attractor[i];
+      target_conj_ = conjugate({attractor_[0], attractor_[1], attractor_[2], attractor_[3]});
+      means_.assign(K_ * 3, 0.0);
+      inverse_cov_.assign(K_ * 9, 0.0);
+      A_.assign(K_ * 9, 0.0);
+      log_norm_.assign(K_, 0.0);
+      log_gamma_.assign(K_, 0.0);
+      for (std::size_t k = 0; k < K_; ++k) {
+         const Matrix       S = as_matrix(&m.covariances[k * d * d], d);
+         Eigen::LLT<Matrix> llt(S);
+         const Matrix       Si = llt.solve(Matrix::Identity(d, d));
+         const Matrix       L = llt.matrixL();
+         log_norm_[k] = std::log(m.priors[k]) - L.diagonal().array().log().sum();
+         for (std::size_t i = 0; i < d; ++i) {
+            means_[k * 3 + i] = m.means[k * d + i];
+            for (std::size_t j = 0; j < d; ++j) {
+               inverse_cov_[k * 9 + i * 3 + j] = Si(Eigen::Index(i), Eigen::Index(j));
+               A_[k * 9 + i * 3 + j] = m.A[k * d * d + i * d + j];
+            }
+         }
+      }
+   }
+
+   // Reads and checks a model: sizes, SPD covariances and P, and A_k^T P + P A_k < 0.
+   static Model read_model(segue::config::Object model, bool quaternion, std::size_t dim) {
+      Model             m;
+      const std::string type = model.string("type");
+      if (type != "segue.ds_lpv/1")
+         throw segue::ConfigError("model.type", "expected \"segue.ds_lpv/1\", got \"" + type +
+                                                    "\" (a model of another skill?)");
+      const std::string g = model.string("geometry");
+      if ((g == "unit_quaternion") != quaternion)
+         throw segue::ConfigError("model.geometry",
+                                  "the model was learned for " + g + ", but geometry is " +
+                                      (quaternion ? "unit_quaternion" : "euclidean"));
+      const long md = model.integer("dim");
+      const long expected = quaternion ? 4 : long(dim);
+      if (dim != 0 && md != expected)
+         throw segue::ConfigError("model.dim", "the model was learned for dim " +
+                                                   std::to_string(md) + ", but dim is " +
+                                                   std::to_string(expected));
+      if (quaternion ? md != 4 : (md != 2 && md != 3))
+         throw segue::ConfigError("model.dim", "invalid dimension " + std::to_string(md));
+      const std::size_t d = quaternion ? 3 : std::size_t(md);
+      m.dim = d;
+      m.attractor = model.vector("attractor", quaternion ? 4 : d);
+      if (quaternion)
+         normalize_unit(m.attractor, "model.attractor");
+      m.P = model.vector("P", d * d);
+      m.max_speed = model.number("max_speed", 0.0);
+      if (m.max_speed < 0.0)
+         throw segue::ConfigError("model.max_speed", "expected a number >= 0");
+      model.ignore("rate");
+      m.priors = model.vector("priors");
+      m.components = m.priors.size();
+      if (m.components < 1 || m.components > 64)
+         throw segue::ConfigError("model.priors", "expected 1 to 64 component weights");
+      for (std::size_t k = 0; k < m.components; ++k)
+         if (!(m.priors[k] > 0.0))
+            throw segue::ConfigError("model.priors[" + std::to_string(k) + "]",
+                                     "expected a weight > 0");
+      const auto list = [&](const char *key, std::size_t per) {
+         const auto &v = model.at(key);
+         if (!v.is_array() || v.size() != m.components)
+            throw segue::ConfigError(std::string("model.") + key,
+                                     "expected " + std::to_string(m.components) +
+                                         " arrays (one per component)");
+         std::vector<double> out;
+         for (std::size_t k = 0; k < m.components; ++k) {
+            const auto row = segue::config::Object::to_vector(
+                v[k], std::string("model.") + key + "[" + std::to_string(k) + "]", per);
+            out.insert(out.end(), row.begin(), row.end());
+         }
+         return out;
+      };
+      m.means = list("means", d);
+      m.covariances = list("covariances", d * d);
+      m.A = list("A", d * d);
+      model.finish();
+
+      const Matrix P = as_matrix(m.P.data(), d);
+      if ((P - P.transpose()).norm() > 1e-9 * (1.0 + P.norm()) ||
+          Eigen::SelfAdjointEigenSolver<Matrix>(P).eigenvalues().minCoeff() <= 0.0)
+         throw segue::ConfigError("model.P", "expected a symmetric positive definite matrix");
+      for (std::size_t k = 0; k < m.components; ++k) {
+         const Matrix S = as_matrix(&m.covariances[k * d * d], d);
+         if ((S - S.transpose()).norm() > 1e-9 * (1.0 + S.norm()) ||
+             Eigen::SelfAdjointEigenSolver<Matrix>(S).eigenvalues().minCoeff() <= 0.0)
+            throw segue::ConfigError("model.covariances[" + std::to_string(k) + "]",
+                                     "expected a symmetric positive definite matrix");
+         const Matrix A = as_matrix(&m.A[k * d * d], d);
+         const Matrix Q = A.transpose() * P + P * A;
+         const double top = Eigen::SelfAdjointEigenSolver<Matrix>(0.5 * (Q + Q.transpose()))
+                                .eigenvalues()
+                                .maxCoeff();
+         if (!(top < 0.0))
+            throw segue::ConfigError("model.A[" + std::to_string(k) + "]",
+                                     "not stable in the Lyapunov metric P (largest eigenvalue of "
+                                     "A^T P + P A is " +
+                                         std::to_string(top) + ", must be < 0)");
+      }
+      return m;
+   }
+
+   static void normalize_unit(std::vector<double> &q, const std::string &key) {
+      const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      if (std::abs(n - 1.0) > 1e-6)
+         throw segue::ConfigError(key, "expected a unit quaternion (w, x, y, z), norm " +
+                                           std::to_string(n));
+      for (double &v : q)
+         v /= n;
+   }
+
+   static long integer_in(segue::config::Object &o, const char *key, long fallback, long lo,
+                          long hi) {
+      if (!o.has(key)) {
+         o.ignore(key);
+         return fallback;
+      }
+      const long v = o.integer(key);
+      if (v < lo || v > hi)
+         throw segue::ConfigError(o.key(key), "expected an integer in [" + std::to_string(lo) +
+                                                  ", " + std::to_string(hi) + "], got " +
+                                                  std::to_string(v));
+      return v;
+   }
+
+   std::string           config_text_;
+   bool                  quaternion_ = false;
+   std::size_t           d_ = 0, K_ = 0, components_ = 5;
+   unsigned              seed_ = 1;
+   double                rate_ = 0.0, max_speed_ = 0.0;
+   std::array<double, 9> R_{};
+   std::array<double, 4> attractor_{};
+   Quaternion            target_conj_{1.0, 0.0, 0.0, 0.0};
+   std::vector<double>   means_, inverse_cov_, A_, log_norm_; // 3 / 9 stride per component
+   std::vector<double>   log_gamma_;                          // evaluate's buffer
+};
+
+} // namespace
+
+SEGUE_EXPORT_SKILLS(DsLpv);

@@ -1,0 +1,575 @@
+// segue.vmp: via-point movement primitive (Zhou, Gao, Asfour, IROS 2019) on R^n or on unit
+// quaternions. Time-driven: the output is the desired point y(x) at the canonical phase
+// x = 1 - s (s the host's phase, t = s * duration):
+//   y(x) = h(x) + f(x),   f(x) = Psi(x)^T w,   psi_k = exp(-(x - c_k)^2 / (2 sigma^2))
+//   q(x) = h_q(x) (x) f_q(x)                   (orientation: SLERP elementary, composition)
+// h passes through the virtual via-points y_hat = y* - f(x*) (q_hat = q* (x) f_q(x*)^-1), so the
+// trajectory goes exactly through the start (x = 1), the goal (x = 0) and every via-point while
+// keeping the learned shape f. Learning: ridge regression of the residual to the demo's own
+// elementary trajectory, a Gaussian N(mean, covariance) over the weights across demonstrations.
+#include <segue/plugin.hpp>
+#include <segue/plugin/config.hpp>
+#include <segue/plugin/fit.hpp>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr const char *vmp_schema = R"json({
+  "$schema": "https://json-schema.org/draft/2020-12/schema",
+  "title": "segue.vmp config",
+  "type": "object",
+  "properties": {
+    "geometry": {"enum": ["euclidean", "unit_quaternion"], "default": "euclidean"},
+    "dim": {"type": "integer", "minimum": 1, "maximum": 64,
+            "description": "euclidean dimension; optional when a model is given"},
+    "duration": {"type": "number", "exclusiveMinimum": 0,
+                 "description": "T [s], t = s * T; default the model's (demo mean) or 1"},
+    "kernels": {"type": "integer", "minimum": 2, "maximum": 200, "default": 20},
+    "width": {"type": "number", "exclusiveMinimum": 0, "default": 0.05,
+              "description": "RBF standard deviation in phase units"},
+    "ridge": {"type": "number", "minimum": 0, "default": 1e-6},
+    "samples": {"type": "integer", "minimum": 10, "maximum": 100000, "default": 200,
+                "description": "resampled points per demonstration when fitting"},
+    "elementary": {"enum": ["minimum_jerk", "linear"], "default": "minimum_jerk"},
+    "start": {"type": "array", "items": {"type": "number"},
+              "description": "new start (default: the model's mean start)"},
+    "goal": {"type": "array", "items": {"type": "number"},
+             "description": "new goal (default: the model's mean goal)"},
+    "via_points": {"type": "array",
+                   "items": {"type": "object",
+                             "properties": {"phase": {"type": "number", "minimum": 0, "maximum": 1},
+                                            "point": {"type": "array", "items": {"type": "number"}}},
+                             "required": ["phase", "point"]}},
+    "model": {"type": "object", "description": "learned model (from segue fit)"}
+  },
+  "examples": [
+    {"dim": 3, "duration": 2.0, "start": [0.0, 0.0, 0.0], "goal": [0.3, 0.1, -0.2],
+     "via_points": [{"phase": 0.5, "point": [0.2, 0.2, 0.0]}]},
+    {"geometry": "unit_quaternion", "start": [1.0, 0.0, 0.0, 0.0], "goal": [0.0, 0.0, 0.0, 1.0]}
+  ],
+  "additionalProperties": false
+})json";
+
+using Quaternion = std::array<double, 4>; // w, x, y, z
+
+Quaternion multiply(const Quaternion &a, const Quaternion &b) noexcept {
+   return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+           a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+           a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+           a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+Quaternion conjugate(const Quaternion &q) noexcept { return {q[0], -q[1], -q[2], -q[3]}; }
+double     dot(const Quaternion &a, const Quaternion &b) noexcept {
+       return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+}
+// Normalised; identity if (near) zero.
+Quaternion normalized(const Quaternion &q) noexcept {
+   const double n = std::sqrt(dot(q, q));
+   if (!(n > 1e-12))
+      return {1.0, 0.0, 0.0, 0.0};
+   return {q[0] / n, q[1] / n, q[2] / n, q[3] / n};
+}
+// Shortest-path SLERP from a to b.
+Quaternion slerp(const Quaternion &a, Quaternion b, double t) noexcept {
+   double c = dot(a, b);
+   if (c < 0.0) {
+      c = -c;
+      for (double &v : b)
+         v = -v;
+   }
+   if (c > 1.0 - 1e-12) {
+      Quaternion q;
+      for (int i = 0; i < 4; ++i)
+         q[i] = a[i] + t * (b[i] - a[i]);
+      return normalized(q);
+   }
+   const double theta = std::acos(std::min(1.0, c));
+   const double s = std::sin(theta);
+   const double wa = std::sin((1.0 - t) * theta) / s, wb = std::sin(t * theta) / s;
+   return {wa * a[0] + wb * b[0], wa * a[1] + wb * b[1], wa * a[2] + wb * b[2],
+           wa * a[3] + wb * b[3]};
+}
+
+// A virtual via-point of the elementary trajectory at canonical phase x.
+struct ViaPoint {
+   double              x;
+   std::vector<double> point; // euclidean: dim values; quaternion: 4
+};
+
+class Vmp final : public segue::Skill, public segue::Fittable {
+ public:
+   static constexpr segue::SkillMeta meta{
+       "segue.vmp",
+       "Via-point movement primitive",
+       "1.0.0",
+       "Segue",
+       "VMP: desired point y(x) = h(x) + f(x) at x = 1 - phase (orientation: h_q (x) f_q), with "
+       "learned RBF shape f, passing exactly through start, goal and via-points.",
+       vmp_schema,
+       ""};
+   static constexpr segue_channel_t channels[] = {segue::channel(
+       "trajectory", SEGUE_GEOMETRY_CONFIGURED, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET)};
+
+   explicit Vmp(std::string_view config_json) : config_text_(config_json) {
+      configure(config_json);
+      resolve_channel(0, quaternion_ ? SEGUE_GEOMETRY_UNIT_QUATERNION : SEGUE_GEOMETRY_EUCLIDEAN,
+                      static_cast<uint32_t>(dim_));
+   }
+
+   segue_status_t
+   evaluate(const segue::State &, double phase, std::span<double> out, segue::ErrorSink &) override {
+      const double x = 1.0 - phase;
+      // Basis at x (K <= 200, on the stack-free preallocated buffer).
+      for (std::size_t k = 0; k < kernels_; ++k) {
+         const double d = x - centers_[k];
+         psi_[k] = std::exp(-d * d * inv_two_sigma2_);
+      }
+      // Segment of the sorted virtual via-points (x descending) that holds x.
+      std::size_t a = 0;
+      while (a + 2 < virtual_.size() && x < virtual_[a + 1].x)
+         ++a;
+      const ViaPoint &pa = virtual_[a], &pb = virtual_[a + 1];
+      const double    alpha = std::clamp((pa.x - x) / (pa.x - pb.x), 0.0, 1.0);
+      const double    m = blend(alpha);
+      if (!quaternion_) {
+         for (std::size_t d = 0; d < dim_; ++d) {
+            double f = 0.0;
+            for (std::size_t k = 0; k < kernels_; ++k)
+               f += psi_[k] * mean_[d * kernels_ + k];
+            out[d] = pa.point[d] + m * (pb.point[d] - pa.point[d]) + f;
+         }
+         return SEGUE_OK;
+      }
+      const Quaternion h = slerp(to_quaternion(pa.point), to_quaternion(pb.point), m);
+      const Quaternion q = normalized(multiply(h, shape_quaternion_from_psi()));
+      for (std::size_t i = 0; i < 4; ++i)
+         out[i] = q[i];
+      return SEGUE_OK;
+   }
+
+   const void *extension(std::string_view id) const noexcept override {
+      return id == SEGUE_FIT_EXTENSION_ID ? segue::fit_extension() : nullptr;
+   }
+
+   std::string fit(std::span<const segue::Demonstration> demos) override {
+      const std::size_t n_samples = samples_;
+      const std::size_t D = components();
+      Eigen::MatrixXd   Psi(n_samples, kernels_);
+      Eigen::VectorXd   xs(n_samples);
+      for (std::size_t j = 0; j < n_samples; ++j) {
+         xs[j] = 1.0 - double(j) / double(n_samples - 1);
+         for (std::size_t k = 0; k < kernels_; ++k) {
+            const double d = xs[j] - centers_[k];
+            Psi(j, k) = std::exp(-d * d * inv_two_sigma2_);
+         }
+      }
+      const Eigen::MatrixXd lhs =
+          Psi.transpose() * Psi + ridge_ * Eigen::MatrixXd::Identity(kernels_, kernels_);
+      const Eigen::LDLT<Eigen::MatrixXd> solver(lhs);
+
+      std::vector<Eigen::MatrixXd> weights; // per demo: K x D
+      std::vector<double>          start_sum(D, 0.0), goal_sum(D, 0.0);
+      double                       duration_sum = 0.0;
+      Quaternion                   reference{1.0, 0.0, 0.0, 0.0};
+      for (const auto &demo : demos) {
+         if (demo.size() < kernels_)
+            throw segue::DemonstrationError::at(
+                demo.index, std::to_string(demo.size()) + " samples, the model needs at least " +
+                                std::to_string(kernels_) + " (one per kernel; lower 'kernels')");
+         check_quaternions(demo);
+         const Eigen::MatrixXd Y = resample(demo, n_samples); // n_samples x D
+         if (demos.size() > 0 && demo.index == demos[0].index && quaternion_)
+            reference = row_quaternion(Y, 0);
+         Eigen::MatrixXd F(n_samples, D);
+         const auto      y0 = Y.row(0), g = Y.row(n_samples - 1);
+         for (std::size_t j = 0; j < n_samples; ++j) {
+            const double m = blend(1.0 - xs[j]);
+            if (!quaternion_) {
+               F.row(j) = Y.row(j) - (y0 + m * (g - y0));
+            } else {
+               const Quaternion h =
+                   slerp(row_quaternion(Y, 0), row_quaternion(Y, n_samples - 1), m);
+               Quaternion fq = multiply(conjugate(h), row_quaternion(Y, j));
+               if (fq[0] < 0.0)
+                  for (double &v : fq)
+                     v = -v;
+               // Residual around the identity, so that zero weights mean "no shape".
+               F.row(j) << fq[0] - 1.0, fq[1], fq[2], fq[3];
+            }
+         }
+         weights.push_back(solver.solve(Psi.transpose() * F));
+         for (std::size_t d = 0; d < D; ++d) {
+            double s = Y(0, Eigen::Index(d)), e = Y(Eigen::Index(n_samples - 1), Eigen::Index(d));
+            if (quaternion_) { // align signs with the first demonstration
+               const double sign_s = dot(row_quaternion(Y, 0), reference) < 0.0 ? -1.0 : 1.0;
+               const double sign_e =
+                   dot(row_quaternion(Y, n_samples - 1), reference) < 0.0 ? -1.0 : 1.0;
+               s *= sign_s;
+               e *= sign_e;
+            }
+            start_sum[d] += s;
+            goal_sum[d] += e;
+         }
+         duration_sum += demo.duration();
+      }
+      const double    n = double(demos.size());
+      nlohmann::json  model;
+      Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(kernels_, D);
+      for (const auto &w : weights)
+         mean += w / n;
+      nlohmann::json mean_json = nlohmann::json::array(), cov_json = nlohmann::json::array();
+      for (std::size_t d = 0; d < D; ++d) {
+         Eigen::MatrixXd cov = 1e-10 * Eigen::MatrixXd::Identity(kernels_, kernels_);
+         for (const auto &w : weights) {
+            const Eigen::VectorXd e = w.col(Eigen::Index(d)) - mean.col(Eigen::Index(d));
+            cov += e * e.transpose() / std::max(1.0, n - 1.0);
+         }
+         mean_json.push_back(std::vector<double>(mean.col(Eigen::Index(d)).data(),
+                                                 mean.col(Eigen::Index(d)).data() + kernels_));
+         std::vector<double> flat(kernels_ * kernels_);
+         for (std::size_t r = 0; r < kernels_; ++r)
+            for (std::size_t c = 0; c < kernels_; ++c)
+               flat[r * kernels_ + c] = cov(Eigen::Index(r), Eigen::Index(c));
+         cov_json.push_back(flat);
+      }
+      std::vector<double> start(D), goal(D);
+      for (std::size_t d = 0; d < D; ++d) {
+         start[d] = start_sum[d] / n;
+         goal[d] = goal_sum[d] / n;
+      }
+      if (quaternion_) {
+         start = as_vector(normalized(to_quaternion(start)));
+         goal = as_vector(normalized(to_quaternion(goal)));
+      }
+      model["type"] = "segue.vmp/1";
+      model["geometry"] = quaternion_ ? "unit_quaternion" : "euclidean";
+      model["dim"] = dim_;
+      model["kernels"] = kernels_;
+      model["width"] = sigma_;
+      model["centers"] = centers_;
+      model["elementary"] = minimum_jerk_ ? "minimum_jerk" : "linear";
+      model["duration"] = duration_sum / n;
+      model["start"] = start;
+      model["goal"] = goal;
+      model["mean"] = mean_json;
+      model["covariance"] = cov_json;
+
+      nlohmann::json config = nlohmann::json::parse(config_text_);
+      config["model"] = model;
+      // Explicit start/goal/via-points/duration of the creation config are kept (adaptation).
+      const std::string text = config.dump();
+      configure(text); // throws ConfigError if the model is unusable; then nothing changed below
+      config_text_ = text;
+      return text;
+   }
+
+ private:
+   // Parses and checks the whole config first, then commits: a failed fit keeps the old model.
+   void configure(std::string_view text) {
+      const nlohmann::json  json = segue::config::Object::parse(text);
+      segue::config::Object config(json, "");
+
+      bool quaternion = false;
+      if (config.has("geometry")) {
+         const std::string g = config.string("geometry");
+         if (g == "unit_quaternion")
+            quaternion = true;
+         else if (g != "euclidean")
+            throw segue::ConfigError("geometry",
+                                     "expected \"euclidean\" or \"unit_quaternion\", got \"" + g +
+                                         "\"");
+      }
+      std::size_t dim = quaternion ? 4 : 0;
+      if (config.has("dim")) {
+         const long d = config.integer("dim");
+         if (d < 1 || d > 64)
+            throw segue::ConfigError("dim", "expected an integer in [1, 64], got " +
+                                                std::to_string(d));
+         if (quaternion && d != 4)
+            throw segue::ConfigError("dim", "a unit quaternion has dim 4, got " +
+                                                std::to_string(d));
+         dim = std::size_t(d);
+      }
+      std::size_t kernels = std::size_t(integer_in(config, "kernels", 20, 2, 200));
+      double      sigma = config.number("width", 0.05);
+      if (!(sigma > 0.0))
+         throw segue::ConfigError("width", "expected a number > 0");
+      const double ridge = config.number("ridge", 1e-6);
+      if (!(ridge >= 0.0))
+         throw segue::ConfigError("ridge", "expected a number >= 0");
+      const std::size_t samples = std::size_t(integer_in(config, "samples", 200, 10, 100000));
+      bool              minimum_jerk = true;
+      if (config.has("elementary")) {
+         const std::string e = config.string("elementary");
+         if (e == "linear")
+            minimum_jerk = false;
+         else if (e != "minimum_jerk")
+            throw segue::ConfigError("elementary",
+                                     "expected \"minimum_jerk\" or \"linear\", got \"" + e + "\"");
+      }
+
+      // Model (optional).
+      std::vector<double> centers, mean, model_start, model_goal;
+      double              duration = 1.0;
+      if (config.has("model")) {
+         segue::config::Object model = config.object("model");
+         const std::string     type = model.string("type");
+         if (type != "segue.vmp/1")
+            throw segue::ConfigError("model.type", "expected \"segue.vmp/1\", got \"" + type +
+                                                       "\" (a model of another skill?)");
+         const std::string g = model.string("geometry");
+         if ((g == "unit_quaternion") != quaternion)
+            throw segue::ConfigError("model.geometry",
+                                     "the model was learned for " + g + ", but geometry is " +
+                                         (quaternion ? "unit_quaternion" : "euclidean"));
+         const long md = model.integer("dim");
+         if (dim != 0 && md != long(dim))
+            throw segue::ConfigError("model.dim", "the model was learned for dim " +
+                                                      std::to_string(md) + ", but dim is " +
+                                                      std::to_string(dim));
+         if (md < 1 || md > 64 || (quaternion && md != 4))
+            throw segue::ConfigError("model.dim", "invalid dimension " + std::to_string(md));
+         dim = std::size_t(md);
+         kernels = std::size_t(integer_in(model, "kernels", 20, 2, 200));
+         sigma = model.number("width");
+         if (!(sigma > 0.0))
+            throw segue::ConfigError("model.width", "expected a number > 0");
+         centers = model.vector("centers", kernels);
+         const std::string e = model.string("elementary");
+         if (!config.has("elementary"))
+            minimum_jerk = e != "linear";
+         duration = model.number("duration");
+         if (!(duration > 0.0))
+            throw segue::ConfigError("model.duration", "expected a number > 0");
+         model_start = model.vector("start", dim);
+         model_goal = model.vector("goal", dim);
+         const std::size_t D = dim;
+         const auto       &mj = model.at("mean");
+         if (!mj.is_array() || mj.size() != D)
+            throw segue::ConfigError("model.mean", "expected " + std::to_string(D) +
+                                                       " arrays of " + std::to_string(kernels) +
+                                                       " weights (one per dimension)");
+         for (std::size_t d = 0; d < D; ++d) {
+            const auto row = segue::config::Object::to_vector(
+                mj[d], "model.mean[" + std::to_string(d) + "]", kernels);
+            mean.insert(mean.end(), row.begin(), row.end());
+         }
+         model.ignore("covariance");
+         model.finish();
+      } else {
+         if (dim == 0)
+            throw segue::ConfigError("dim", "missing: give dim (or a learned model)");
+         centers.resize(kernels);
+         for (std::size_t k = 0; k < kernels; ++k) // 20 % past both ends of [0, 1]
+            centers[k] = 1.2 - 1.4 * double(k) / double(kernels - 1);
+         mean.assign(dim * kernels, 0.0);
+         model_start.assign(dim, 0.0);
+         model_goal.assign(dim, 0.0);
+         if (quaternion)
+            model_start[0] = model_goal[0] = 1.0;
+      }
+      bool explicit_duration = false;
+      if (config.has("duration")) {
+         duration = config.number("duration");
+         explicit_duration = true;
+         if (!(duration > 0.0))
+            throw segue::ConfigError("duration", "expected a number > 0 (seconds)");
+      }
+      std::vector<double> start =
+          config.has("start") ? point(config, "start", dim, quaternion) : model_start;
+      std::vector<double> goal =
+          config.has("goal") ? point(config, "goal", dim, quaternion) : model_goal;
+
+      std::vector<std::pair<double, std::vector<double>>> vias;
+      if (config.has("via_points")) {
+         const auto &v = config.at("via_points");
+         if (!v.is_array())
+            throw segue::ConfigError("via_points", "expected an array of {phase, point}, got " +
+                                                       segue::config::describe(v));
+         for (std::size_t i = 0; i < v.size(); ++i) {
+            segue::config::Object via(v[i], "via_points[" + std::to_string(i) + "]");
+            const double          s = via.number("phase");
+            if (s < 0.0 || s > 1.0)
+               throw segue::ConfigError(via.key("phase"), "expected a phase in [0, 1]");
+            vias.emplace_back(1.0 - s, point(via, "point", dim, quaternion));
+            via.finish();
+         }
+      }
+      config.ignore("model");
+      config.finish();
+
+      // Commit.
+      quaternion_ = quaternion;
+      dim_ = dim;
+      kernels_ = kernels;
+      sigma_ = sigma;
+      inv_two_sigma2_ = 1.0 / (2.0 * sigma * sigma);
+      ridge_ = ridge;
+      samples_ = samples;
+      minimum_jerk_ = minimum_jerk;
+      centers_ = centers;
+      mean_ = mean;
+      duration_ = duration;
+      explicit_duration_ = explicit_duration;
+      psi_.assign(kernels_, 0.0);
+      // Virtual via-points: start at x = 1, goal at x = 0, via-points in between; a via-point at
+      // the phase of another replaces it (the last one given wins).
+      std::vector<std::pair<double, std::vector<double>>> all{{1.0, start}, {0.0, goal}};
+      for (auto &v : vias) {
+         auto same = std::find_if(all.begin(), all.end(),
+                                  [&](const auto &p) { return std::abs(p.first - v.first) < 1e-12; });
+         if (same != all.end())
+            same->second = v.second;
+         else
+            all.push_back(v);
+      }
+      std::sort(all.begin(), all.end(), [](const auto &l, const auto &r) { return l.first > r.first; });
+      virtual_.clear();
+      for (const auto &[x, p] : all)
+         virtual_.push_back({x, virtual_point(x, p)});
+   }
+
+   static long integer_in(segue::config::Object &o, const char *key, long fallback, long lo,
+                          long hi) {
+      if (!o.has(key)) {
+         o.ignore(key);
+         return fallback;
+      }
+      const long v = o.integer(key);
+      if (v < lo || v > hi)
+         throw segue::ConfigError(o.key(key), "expected an integer in [" + std::to_string(lo) +
+                                                  ", " + std::to_string(hi) + "], got " +
+                                                  std::to_string(v));
+      return v;
+   }
+
+   static std::vector<double>
+   point(segue::config::Object &o, const char *key, std::size_t dim, bool quaternion) {
+      std::vector<double> p = o.vector(key, dim);
+      if (quaternion) {
+         const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
+         if (std::abs(n - 1.0) > 1e-6)
+            throw segue::ConfigError(o.key(key), "expected a unit quaternion (w, x, y, z), norm " +
+                                                     std::to_string(n));
+         for (double &v : p)
+            v /= n;
+      }
+      return p;
+   }
+
+   double blend(double alpha) const noexcept {
+      if (!minimum_jerk_)
+         return alpha;
+      const double a3 = alpha * alpha * alpha;
+      return a3 * (10.0 - 15.0 * alpha + 6.0 * alpha * alpha);
+   }
+
+   std::size_t components() const noexcept { return quaternion_ ? 4 : dim_; }
+
+   // f(x) for euclidean; f_q(x) (normalised, identity-centred) for quaternions.
+   std::vector<double> shape(double x) const {
+      std::vector<double> f(components(), 0.0);
+      for (std::size_t k = 0; k < kernels_; ++k) {
+         const double d = x - centers_[k];
+         const double p = std::exp(-d * d * inv_two_sigma2_);
+         for (std::size_t c = 0; c < f.size(); ++c)
+            f[c] += p * mean_[c * kernels_ + k];
+      }
+      if (quaternion_) {
+         f[0] += 1.0;
+         f = as_vector(normalized(to_quaternion(f)));
+      }
+      return f;
+   }
+   Quaternion shape_quaternion_from_psi() const noexcept {
+      Quaternion f{1.0, 0.0, 0.0, 0.0};
+      for (std::size_t c = 0; c < 4; ++c)
+         for (std::size_t k = 0; k < kernels_; ++k)
+            f[c] += psi_[k] * mean_[c * kernels_ + k];
+      return normalized(f);
+   }
+
+   // y_hat = y* - f(x*);  q_hat = q* (x) f_q(x*)^-1.
+   std::vector<double> virtual_point(double x, const std::vector<double> &p) const {
+      const std::vector<double> f = shape(x);
+      if (!quaternion_) {
+         std::vector<double> v(p.size());
+         for (std::size_t d = 0; d < p.size(); ++d)
+            v[d] = p[d] - f[d];
+         return v;
+      }
+      return as_vector(multiply(to_quaternion(p), conjugate(to_quaternion(f))));
+   }
+
+   void check_quaternions(const segue::Demonstration &demo) const {
+      if (!quaternion_)
+         return;
+      for (std::size_t i = 0; i < demo.size(); ++i) {
+         const auto   q = demo.sample(i);
+         const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+         if (std::abs(n - 1.0) > 1e-3)
+            throw segue::DemonstrationError::at(demo.index, i, "trajectory",
+                                                "not a unit quaternion (norm " +
+                                                    std::to_string(n) + ", expected 1 +- 1e-3)");
+      }
+   }
+
+   // The demonstration on n points uniform in normalised time (quaternions: sign-continuous,
+   // normalised linear interpolation).
+   Eigen::MatrixXd resample(const segue::Demonstration &demo, std::size_t n) const {
+      const std::size_t D = components();
+      Eigen::MatrixXd   raw(demo.size(), D);
+      for (std::size_t i = 0; i < demo.size(); ++i)
+         for (std::size_t d = 0; d < D; ++d)
+            raw(Eigen::Index(i), Eigen::Index(d)) = demo.sample(i)[d];
+      if (quaternion_)
+         for (Eigen::Index i = 0; i < raw.rows(); ++i) {
+            if (i > 0 && raw.row(i).dot(raw.row(i - 1)) < 0.0)
+               raw.row(i) *= -1.0;
+            raw.row(i).normalize();
+         }
+      Eigen::MatrixXd   out(n, D);
+      const double      t0 = demo.time.front(), T = demo.duration();
+      std::size_t       seg = 0;
+      for (std::size_t j = 0; j < n; ++j) {
+         const double t = t0 + T * double(j) / double(n - 1);
+         while (seg + 2 < demo.size() && demo.time[seg + 1] < t)
+            ++seg;
+         const double a = std::clamp((t - demo.time[seg]) / (demo.time[seg + 1] - demo.time[seg]),
+                                     0.0, 1.0);
+         out.row(Eigen::Index(j)) = (1.0 - a) * raw.row(Eigen::Index(seg)) +
+                                    a * raw.row(Eigen::Index(seg + 1));
+         if (quaternion_)
+            out.row(Eigen::Index(j)).normalize();
+      }
+      return out;
+   }
+
+   static Quaternion row_quaternion(const Eigen::MatrixXd &Y, std::size_t j) {
+      const auto r = Y.row(Eigen::Index(j));
+      return {r[0], r[1], r[2], r[3]};
+   }
+   static Quaternion to_quaternion(const std::vector<double> &v) noexcept {
+      return {v[0], v[1], v[2], v[3]};
+   }
+   static std::vector<double> as_vector(const Quaternion &q) { return {q[0], q[1], q[2], q[3]}; }
+
+   std::string           config_text_;
+   bool                  quaternion_ = false, minimum_jerk_ = true, explicit_duration_ = false;
+   std::size_t           dim_ = 0, kernels_ = 0, samples_ = 200;
+   double                sigma_ = 0.05, inv_two_sigma2_ = 0.0, ridge_ = 1e-6, duration_ = 1.0;
+   std::vector<double>   centers_, mean_; // mean_: component-major, K per component
+   std::vector<ViaPoint> virtual_;        // sorted by x, descending
+   mutable std::vector<double> psi_;      // evaluate's basis buffer, sized at configure
+};
+
+} // namespace
+
+SEGUE_EXPORT_SKILLS(Vmp);

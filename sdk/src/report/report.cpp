@@ -1,0 +1,431 @@
+#include "segue/report/report.hpp"
+
+#include "svg_plot.hpp"
+
+#include "segue/compose/blend_layout.hpp"
+#include "segue/robot/description.hpp"
+#include "segue/robot/planar_tree.hpp"
+#include "segue/task/csv_table.hpp"
+#include "segue/task/errors.hpp"
+#include "segue/task/json_reader.hpp"
+#include "segue/task/manifest.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+namespace segue::report {
+namespace fs = std::filesystem;
+namespace {
+
+const char *const palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                               "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+std::string color(std::size_t i) { return palette[i % std::size(palette)]; }
+
+const char *const style = R"(
+body { font: 14px/1.4 system-ui, -apple-system, "Segoe UI", "DejaVu Sans", sans-serif; color: #222;
+       margin: 24px 32px; background: #fff; }
+h1 { font-size: 22px; margin: 0 0 6px; }
+h2 { font-size: 17px; margin: 28px 0 8px; border-bottom: 1px solid #ddd; padding-bottom: 4px; }
+.meta { color: #555; margin: 2px 0; font-size: 13px; }
+.meta code { font-size: 12px; }
+.badge { display: inline-block; padding: 2px 10px; border-radius: 10px; font-weight: 600; color: #fff; }
+.badge.ok { background: #2e7d32; } .badge.bad { background: #c62828; }
+table.checks { border-collapse: collapse; margin-top: 6px; }
+table.checks th, table.checks td { border: 1px solid #ddd; padding: 4px 10px; text-align: left; }
+table.checks td.num { text-align: right; font-variant-numeric: tabular-nums; }
+table.checks th { background: #f5f5f5; }
+td.pass { color: #2e7d32; font-weight: 600; } td.fail { color: #c62828; font-weight: 700; }
+td.reported { color: #777; }
+.plots { display: flex; flex-wrap: wrap; gap: 14px 22px; align-items: flex-start; }
+figure { margin: 0; }
+figcaption { font-size: 12px; color: #444; }
+.legend span.key { display: inline-block; margin-right: 12px; white-space: nowrap; }
+.legend i { display: inline-block; width: 14px; height: 10px; margin-right: 4px; vertical-align: -1px; }
+.legend i.dash { height: 0; border-top: 2px dashed; margin-bottom: 3px; }
+svg.plot { background: #fff; }
+svg.plot rect.frame { fill: none; stroke: #999; stroke-width: 1; }
+svg.plot line.grid { stroke: #eee; stroke-width: 1; }
+svg.plot text { font: 11px system-ui, "DejaVu Sans", sans-serif; fill: #444; }
+svg.plot text.title { font-size: 13px; font-weight: 600; fill: #222; }
+svg.plot text.label { font-size: 10px; fill: #222; }
+)";
+
+std::vector<double> column(const task::CsvTable &table, const std::string &name) {
+   const int           c = table.column(name);
+   std::vector<double> v(std::size_t(table.rows.rows()));
+   for (long r = 0; r < table.rows.rows(); ++r) v[std::size_t(r)] = table.rows(r, c);
+   return v;
+}
+
+std::string number(const nlohmann::json &v) {
+   return v.is_number() ? fmt::format("{:.6g}", v.get<double>()) : std::string("—");
+}
+
+struct LegendKey {
+   std::string color;
+   std::string text;
+   bool        dashed = false;
+};
+
+std::string legend(const std::vector<LegendKey> &keys) {
+   std::string out = R"(<div class="legend">)";
+   for (const auto &k : keys)
+      out += fmt::format(R"(<span class="key"><i class="{}" style="{}:{}"></i>{}</span>)",
+                         k.dashed ? "dash" : "", k.dashed ? "border-color" : "background", k.color,
+                         escape_html(k.text));
+   return out + "</div>";
+}
+
+std::string figure(const SvgPlot &plot, const std::string &caption) {
+   // The figure as wide as its plot, so that a long legend wraps instead of widening the row.
+   return fmt::format("<figure style=\"width:{:.0f}px\">\n", plot.width()) + plot.render() + "<figcaption>" + caption +
+          "</figcaption>\n</figure>\n";
+}
+
+struct Demonstration {
+   const task::DemonstrationEntry *entry;
+   task::CsvTable                  table;
+};
+
+struct Inputs {
+   std::string                            dir;
+   std::string                            manifest_path;
+   std::string                            model_path;
+   task::Manifest                         manifest;
+   nlohmann::json                         metrics;
+   task::CsvTable                         run;
+   std::vector<Demonstration>             demos;
+   std::shared_ptr<robot::RobotModel>     robot;
+   BlendLayout                            layout;
+};
+
+// Softmax groups as the weight model has them: compose() on the manifest's bindings (the channels'
+// geometry and size are those of their quantities, which a valid task guarantees).
+BlendLayout layout_of(const task::Manifest &m) {
+   std::vector<SkillSpec> skills;
+   for (const auto &s : m.skills) {
+      SkillSpec spec{s.name, {}, s.group};
+      for (const auto &[channel, quantity] : s.bind)
+         for (const auto &q : m.quantities)
+            if (q.spec.name == quantity)
+               spec.channels.push_back({channel, q.spec.geometry, q.spec.dim, Level::target, quantity});
+      skills.push_back(std::move(spec));
+   }
+   try {
+      return compose(m.quantity_specs(), skills);
+   } catch (const CompositionError &e) {
+      throw task::InputError(fmt::format("{}: {}", m.file, e.what()));
+   }
+}
+
+Inputs read_inputs(const std::string &dir, const ReportOptions &options) {
+   Inputs in;
+   in.dir = dir;
+   const std::string metrics_file = (fs::path(dir) / "metrics.json").string();
+   in.metrics = task::read_json_file(metrics_file);
+   in.manifest_path = options.manifest;
+   if (in.manifest_path.empty()) {
+      if (!in.metrics.contains("manifest") || !in.metrics["manifest"].is_string())
+         throw task::InputError(fmt::format(
+             "{}: no \"manifest\" recorded (written by an older segue run?); give --manifest MANIFEST",
+             metrics_file));
+      in.manifest_path = in.metrics["manifest"].get<std::string>();
+   }
+   in.model_path = options.model;
+   if (in.model_path.empty() && in.metrics.contains("model") && in.metrics["model"].is_string())
+      in.model_path = in.metrics["model"].get<std::string>();
+   in.manifest = task::load_manifest(in.manifest_path);
+   in.run = task::read_csv((fs::path(dir) / "trajectory.csv").string());
+   if (in.manifest.training)
+      for (const auto &d : in.manifest.training->demonstrations) in.demos.push_back({&d, task::read_csv(d.file)});
+   try {
+      in.robot = robot::parse_robot(in.manifest.robot);
+   } catch (const std::exception &e) {
+      throw task::InputError(fmt::format("{}: {}", in.manifest.robot_file, e.what()));
+   }
+   in.layout = layout_of(in.manifest);
+   return in;
+}
+
+// ---- sections ---------------------------------------------------------------------------------
+
+std::string header_section(const Inputs &in) {
+   const auto &checks = in.metrics.value("checks", nlohmann::json::object());
+   int         bounded = 0, passed = 0;
+   for (auto it = checks.begin(); it != checks.end(); ++it)
+      if (!(*it)["bound"].is_null()) {
+         ++bounded;
+         passed += (*it)["pass"].get<bool>() ? 1 : 0;
+      }
+   const auto &status = in.metrics.value("status", nlohmann::json::object());
+   const bool  ok = status.value("ok", false) && passed == bounded;
+   std::string out = fmt::format("<h1>{}</h1>\n", escape_html(in.manifest.name));
+   out += fmt::format(R"(<p class="meta"><span class="badge {}">{}</span> {} of {} bounded checks pass; {} of {} steps{}</p>)"
+                      "\n",
+                      ok ? "ok" : "bad", ok ? "PASS" : "FAIL", passed, bounded, number(in.metrics.value("steps", nlohmann::json())),
+                      number(in.metrics.value("planned_steps", nlohmann::json())),
+                      status.value("ok", true) ? std::string()
+                                               : escape_html(fmt::format(" — stopped: {}", status.value("message", std::string()))));
+   out += fmt::format(R"(<p class="meta">manifest <code>{}</code></p>)"
+                      "\n",
+                      escape_html(fs::absolute(in.manifest_path).lexically_normal().string()));
+   if (!in.model_path.empty())
+      out += fmt::format(R"(<p class="meta">model <code>{}</code></p>)"
+                         "\n",
+                         escape_html(in.model_path));
+   out += fmt::format(R"(<p class="meta">run <code>{}</code> · weights {} · robot {}</p>)"
+                      "\n",
+                      escape_html(fs::absolute(in.dir).lexically_normal().string()),
+                      escape_html(in.manifest.weights.type),
+                      escape_html(in.manifest.robot.value("name", in.manifest.robot_file)));
+   return out;
+}
+
+std::string checks_section(const Inputs &in) {
+   std::string out = "<h2>Task checks</h2>\n";
+   if (in.manifest.checks.empty()) return out + "<p>The manifest declares no checks.</p>\n";
+   out += "<table class=\"checks\">\n<tr><th>check</th><th>type</th><th>on</th><th>value</th><th>bound</th>"
+          "<th>result</th></tr>\n";
+   const auto &checks = in.metrics.value("checks", nlohmann::json::object());
+   for (const auto &c : in.manifest.checks) {
+      const auto  it = checks.find(c.name);
+      std::string value = "—", bound = "—", result = "missing", css = "fail";
+      if (it != checks.end()) {
+         value = number((*it)["value"]);
+         bound = (*it)["bound"].is_null() ? "(reported)" : "≤ " + number((*it)["bound"]);
+         const bool pass = (*it)["pass"].get<bool>();
+         result = (*it)["bound"].is_null() ? "reported" : (pass ? "pass" : "FAIL");
+         css = (*it)["bound"].is_null() ? "reported" : (pass ? "pass" : "fail");
+      }
+      out += fmt::format(R"(<tr><td>{}</td><td>{}</td><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="{}">{}</td></tr>)"
+                         "\n",
+                         escape_html(c.name), escape_html(c.type), escape_html(c.quantity.empty() ? "weights" : c.quantity),
+                         value, bound, css, result);
+   }
+   return out + "</table>\n";
+}
+
+// The teacher's weights when a weight_rmse check names demonstration columns for every skill of the group.
+const task::CheckEntry *teacher_weights(const Inputs &in, const std::vector<int> &group) {
+   for (const auto &c : in.manifest.checks) {
+      if (c.type != "weight_rmse" || std::size_t(c.demonstration) >= in.demos.size()) continue;
+      const bool covers = std::all_of(group.begin(), group.end(), [&](int k) {
+         return c.weight_columns.count(in.layout.skills[std::size_t(k)].name) > 0;
+      });
+      if (covers) return &c;
+   }
+   return nullptr;
+}
+
+std::string weights_section(const Inputs &in) {
+   std::string out = "<h2>Learned skill weights over the phase</h2>\n<div class=\"plots\">\n";
+   const auto  phase = column(in.run, "phase");
+   for (std::size_t g = 0; g < in.layout.groups.size(); ++g) {
+      const auto &group = in.layout.groups[g];
+      SvgPlot     plot("weights", fmt::format("weights-{}", g), 640, 270);
+      std::string names;
+      std::vector<double>    lower(phase.size(), 0.0);
+      std::vector<LegendKey> keys;
+      double                 top = 1.0;
+      for (std::size_t i = 0; i < group.size(); ++i) {
+         const auto &name = in.layout.skills[std::size_t(group[i])].name;
+         names += (i ? " + " : "") + name;
+         const auto          w = column(in.run, "w_" + name);
+         std::vector<double> upper(lower);
+         for (std::size_t t = 0; t < upper.size(); ++t) upper[t] += w[t];
+         plot.band(phase, lower, upper, color(std::size_t(group[i])));
+         for (double u : upper) top = std::max(top, u);
+         keys.push_back({color(std::size_t(group[i])), name});
+         lower = std::move(upper);
+      }
+      if (const auto *teacher = teacher_weights(in, group)) {
+         const auto         &demo = in.demos[std::size_t(teacher->demonstration)];
+         const auto          s = column(demo.table, demo.entry->phase_column);
+         std::vector<double> cumulative(s.size(), 0.0);
+         for (std::size_t i = 0; i + 1 < group.size(); ++i) {
+            const auto w = column(demo.table, teacher->weight_columns.at(in.layout.skills[std::size_t(group[i])].name));
+            for (std::size_t t = 0; t < s.size(); ++t) cumulative[t] += w[t];
+            plot.line(s, cumulative, {"#111", 1.6, "5 3", 0.9});
+         }
+         keys.push_back({"#111", fmt::format("teacher (demonstration {}, dashed)", teacher->demonstration), true});
+      }
+      plot.set_title(fmt::format("softmax group {}: {}", g, names));
+      plot.set_labels("phase s", "weight (stacked)");
+      plot.set_x_range(0.0, 1.0);
+      plot.set_y_range(0.0, top);
+      out += figure(plot, legend(keys));
+   }
+   return out + "</div>\n";
+}
+
+std::vector<std::string> run_columns(const BlendLayout::Quantity &q) {
+   std::vector<std::string> names;
+   for (int i = 0; i < q.dim; ++i) names.push_back(fmt::format("{}[{}]", q.name, i));
+   return names;
+}
+
+// The points the checks measure a 2-D quantity against, each labelled with the checks that use it.
+std::map<std::pair<double, double>, std::string> check_points(const task::Manifest &m, const std::string &quantity) {
+   std::map<std::pair<double, double>, std::string> points;
+   const auto add = [&](const std::vector<double> &p, const std::string &name) {
+      if (p.size() != 2) return;
+      auto &label = points[{p[0], p[1]}];
+      label += (label.empty() ? "" : ", ") + name;
+   };
+   for (const auto &c : m.checks) {
+      if (c.quantity == quantity && (c.type == "min_distance" || c.type == "final_distance")) add(c.point, c.name);
+      if (c.near_quantity == quantity) add(c.near_point, c.name);
+   }
+   return points;
+}
+
+std::string quantities_section(const Inputs &in) {
+   std::string out = "<h2>Quantities: demonstrated vs reproduced</h2>\n<div class=\"plots\">\n";
+   const auto  phase = column(in.run, "phase");
+   for (const auto &entry : in.manifest.quantities) {
+      const int   qi = in.layout.quantity_index(entry.spec.name);
+      const auto &q = in.layout.quantities[std::size_t(qi)];
+      const auto  names = run_columns(q);
+      const bool  planar_position = q.geometry == Geometry::euclidean && q.dim == 2 && entry.robot.contains("position");
+      SvgPlot     plot("quantity", "quantity-" + q.name, 420, 330);
+      std::vector<LegendKey> keys;
+      if (planar_position) {
+         for (std::size_t d = 0; d < in.demos.size(); ++d) {
+            const auto &cols = in.demos[d].entry->columns.at(q.name);
+            plot.line(column(in.demos[d].table, cols[0]), column(in.demos[d].table, cols[1]),
+                      {color(1 + d), 1.6, "6 4", 0.9});
+            keys.push_back({color(1 + d), fmt::format("demonstration {}", d), true});
+         }
+         const auto x = column(in.run, names[0]), y = column(in.run, names[1]);
+         plot.line(x, y, {color(0), 2.2, "", 1.0});
+         keys.insert(keys.begin(), {color(0), "reproduced (filled dot: end)"});
+         if (!x.empty()) {
+            plot.marker(x.front(), y.front(), "#fff", "start");
+            plot.marker(x.back(), y.back(), color(0));
+         }
+         for (const auto &[point, label] : check_points(in.manifest, q.name))
+            plot.marker(point.first, point.second, "#d62728", label);
+         plot.set_equal_aspect();
+         plot.set_labels(names[0], names[1]);
+         plot.set_title(q.name + ": x–y path");
+      } else {
+         for (int i = 0; i < q.dim; ++i) {
+            for (std::size_t d = 0; d < in.demos.size(); ++d) {
+               const auto &cols = in.demos[d].entry->columns.at(q.name);
+               plot.line(column(in.demos[d].table, in.demos[d].entry->phase_column),
+                         column(in.demos[d].table, cols[std::size_t(i)]), {color(std::size_t(i)), 1.4, "6 4", 0.75});
+            }
+            plot.line(phase, column(in.run, names[std::size_t(i)]), {color(std::size_t(i)), 2.0, "", 1.0});
+            keys.push_back({color(std::size_t(i)), fmt::format("[{}]", i)});
+         }
+         if (!in.demos.empty()) keys.push_back({"#555", "demonstrated (dashed), reproduced (solid)", true});
+         plot.set_x_range(0.0, 1.0);
+         plot.set_labels("phase s", q.name);
+         plot.set_title(q.name + " over the phase");
+      }
+      out += figure(plot, legend(keys));
+   }
+   return out + "</div>\n";
+}
+
+std::string arm_section(const Inputs &in) {
+   const auto *tree = dynamic_cast<const robot::PlanarTree *>(in.robot.get());
+   if (!tree) return {};
+   const auto &joints = tree->joints();
+   const auto &names = in.robot->joint_names();
+   std::vector<std::vector<double>> q;
+   for (const auto &name : names) q.push_back(column(in.run, "q_" + name));
+   const std::size_t steps = q.empty() ? 0 : q[0].size();
+   if (steps == 0) return {};
+
+   SvgPlot plot("arm", "arm", 660, 520);
+   // Snapshots evenly spread over the run, light to dark; planar forward kinematics: each joint's
+   // angle adds to its parent's, its link of `length` starts at the end of the parent's link.
+   const int                snapshots = int(std::min<std::size_t>(8, steps));
+   std::vector<std::size_t> at;
+   for (int k = 0; k < snapshots; ++k)
+      at.push_back(snapshots == 1 ? 0 : std::size_t(std::lround(double(k) * double(steps - 1) / (snapshots - 1))));
+   for (int k = 0; k < snapshots; ++k) {
+      const double        f = snapshots == 1 ? 1.0 : double(k) / (snapshots - 1);
+      const int           shade = int(std::lround(200 - 170 * f));
+      const std::string   c = fmt::format("#{:02x}{:02x}{:02x}", shade / 2, shade / 2 + 20, std::min(255, shade + 55));
+      std::vector<double> angle(joints.size()), end_x(joints.size()), end_y(joints.size());
+      for (std::size_t j = 0; j < joints.size(); ++j) {
+         const int    parent = tree->parent_index(int(j));
+         const double base_angle = parent < 0 ? 0.0 : angle[std::size_t(parent)];
+         const double x0 = parent < 0 ? 0.0 : end_x[std::size_t(parent)];
+         const double y0 = parent < 0 ? 0.0 : end_y[std::size_t(parent)];
+         angle[j] = base_angle + q[j][at[std::size_t(k)]];
+         end_x[j] = x0 + joints[j].length * std::cos(angle[j]);
+         end_y[j] = y0 + joints[j].length * std::sin(angle[j]);
+         plot.segment(x0, y0, end_x[j], end_y[j], {c, 3.0, "", 0.9});
+      }
+   }
+   std::vector<LegendKey> keys{{"#64b4ff", "first snapshot"}, {"#0f233d", "last snapshot"}};
+   for (const auto &entry : in.manifest.quantities) {
+      if (!entry.robot.contains("position") || entry.spec.dim != 2) continue;
+      const auto names2 = run_columns(in.layout.quantities[std::size_t(in.layout.quantity_index(entry.spec.name))]);
+      plot.line(column(in.run, names2[0]), column(in.run, names2[1]), {"#ff7f0e", 1.5, "", 0.9});
+      keys.push_back({"#ff7f0e", entry.spec.name + " path"});
+      for (const auto &[point, label] : check_points(in.manifest, entry.spec.name))
+         plot.marker(point.first, point.second, "#d62728", label);
+   }
+   plot.marker(0.0, 0.0, "#222", "base", 4.0);
+   plot.set_equal_aspect();
+   plot.set_labels("x", "y");
+   plot.set_title(fmt::format("{} snapshots of the arm along the run (steps {})", snapshots,
+                              fmt::format("{}", fmt::join(at, ", "))));
+   return "<h2>The arm along the run</h2>\n<div class=\"plots\">\n" + figure(plot, legend(keys)) + "</div>\n";
+}
+
+std::string joints_section(const Inputs &in) {
+   std::string out = "<h2>Joint values against their limits</h2>\n<div class=\"plots\">\n";
+   const auto  time = column(in.run, "time");
+   const auto &names = in.robot->joint_names();
+   const auto &limits = in.robot->limits();
+   for (std::size_t j = 0; j < names.size(); ++j) {
+      const auto q = column(in.run, "q_" + names[j]);
+      SvgPlot    plot("joint", "joint-" + names[j], 240, 180);
+      plot.line(time, q, {color(0), 1.8, "", 1.0});
+      plot.horizontal(limits[j].lower, {"#d62728", 1.2, "4 3", 1.0});
+      plot.horizontal(limits[j].upper, {"#d62728", 1.2, "4 3", 1.0});
+      double margin = INFINITY;
+      for (double v : q) margin = std::min({margin, v - limits[j].lower, limits[j].upper - v});
+      plot.set_title(fmt::format("{}: margin {:.3g} rad", names[j], margin));
+      plot.set_labels("time [s]", "q [rad]");
+      out += figure(plot, "");
+   }
+   return out + "</div>\n<p class=\"meta\">Dashed red: the joint's position limits. Margin: the smallest distance to a "
+                "limit over the run.</p>\n";
+}
+
+} // namespace
+
+std::string render_report(const std::string &dir, const ReportOptions &options) {
+   const Inputs in = read_inputs(dir, options);
+   std::string  html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+   html += fmt::format("<title>segue report: {}</title>\n<style>{}</style>\n</head>\n<body>\n",
+                       escape_html(in.manifest.name), style);
+   html += header_section(in);
+   html += checks_section(in);
+   html += weights_section(in);
+   html += quantities_section(in);
+   html += arm_section(in);
+   html += joints_section(in);
+   html += "<p class=\"meta\">Written by <code>segue report</code>. Plots: inline SVG; no scripts.</p>\n";
+   return html + "</body>\n</html>\n";
+}
+
+std::string write_report(const std::string &dir, const ReportOptions &options) {
+   const std::string path = (fs::path(dir) / "report.html").string();
+   task::write_file_atomically(path, render_report(dir, options));
+   return path;
+}
+
+} // namespace segue::report

@@ -1,0 +1,37 @@
+# The manifest schema against `segue validate` (python3-jsonschema as the oracle), and the HTML report
+# rendered by a real browser (headless Chromium). Both use Debian's /usr/bin/python3 when present, so
+# that the oracle is Debian's python3-jsonschema, not whatever a virtualenv puts first on PATH.
+find_program(SEGUE_TEST_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SEGUE_TEST_PYTHON3)
+  find_program(SEGUE_TEST_PYTHON3 NAMES python3 REQUIRED)
+endif()
+
+# samples/skill_template's plugin, built here so that its task.json validates like the other samples.
+segue_add_plugin(report_reach_skill ${PROJECT_SOURCE_DIR}/samples/skill_template/src/reach_skill.cpp)
+target_link_libraries(report_reach_skill PRIVATE nlohmann_json::nlohmann_json)
+set_target_properties(report_reach_skill PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/template_plugin)
+
+add_test(NAME "report: manifest schema agrees with segue validate"
+  COMMAND ${SEGUE_TEST_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_manifests.py
+          --segue $<TARGET_FILE:segue>
+          --schema ${PROJECT_SOURCE_DIR}/docs/manifest.schema.json
+          --source-dir ${PROJECT_SOURCE_DIR}
+          --catalogue ${CMAKE_CURRENT_SOURCE_DIR}/catalogue.json
+          --work ${CMAKE_CURRENT_BINARY_DIR}/schema
+          --plugin-path $<TARGET_FILE:report_reach_skill>)
+
+# The browser the report test renders with; the set-up (.ci/bootstrap) installs Debian's chromium
+# when it is missing, and fails without root or sudo.
+add_test(NAME "report: browser set-up"
+  COMMAND sh -c "command -v chromium >/dev/null || ${PROJECT_SOURCE_DIR}/.ci/bootstrap")
+set_tests_properties("report: browser set-up" PROPERTIES FIXTURES_SETUP segue_chromium)
+
+add_test(NAME "report: renders in headless Chromium"
+  COMMAND ${SEGUE_TEST_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py
+          --segue $<TARGET_FILE:segue>
+          --manifest ${PROJECT_SOURCE_DIR}/samples/pick_and_place/teacher_diagonal.json
+          --work ${CMAKE_CURRENT_BINARY_DIR}/render
+          --screenshot ${CMAKE_CURRENT_BINARY_DIR}/report_screenshot.png)
+set_tests_properties("report: renders in headless Chromium" PROPERTIES
+  FIXTURES_REQUIRED segue_chromium TIMEOUT 600)

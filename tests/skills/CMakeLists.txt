@@ -1,0 +1,36 @@
+# Skill library tests (tests/skills): fit + quality targets of ds_lpv, vmp, dmp on generated
+# demonstration families, bad-input errors, and the demonstration generator.
+set(skill_plugins segue_ds_lpv segue_vmp)
+foreach(p segue_dmp)
+  if(TARGET ${p})
+    list(APPEND skill_plugins ${p})
+  endif()
+endforeach()
+
+# The fit extension header compiles on its own as C11 and C++20 (tests/host only globs abi/*.h).
+foreach(lang c cpp)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/abi_ext/fit.${lang}
+       CONTENT "#include <segue/abi/ext/fit.h>\ntypedef int segue_header_check_fit;\n")
+endforeach()
+add_test(NAME abi.ext_fit_h_compiles_as_c11
+         COMMAND ${CMAKE_C_COMPILER} -std=c11 -Wall -Wextra -pedantic -Werror -fsyntax-only
+                 -I${PROJECT_SOURCE_DIR}/sdk/include ${CMAKE_CURRENT_BINARY_DIR}/abi_ext/fit.c)
+add_test(NAME abi.ext_fit_h_compiles_as_cxx20
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -Wall -Wextra -pedantic -Werror -fsyntax-only
+                 -I${PROJECT_SOURCE_DIR}/sdk/include ${CMAKE_CURRENT_BINARY_DIR}/abi_ext/fit.cpp)
+
+add_executable(generate_demos generate_demos.cpp)
+segue_strict_warnings(generate_demos)
+
+add_executable(test_skills test_main.cpp test_skills.cpp)
+target_link_libraries(test_skills PRIVATE segue::host Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_compile_definitions(test_skills PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
+segue_strict_warnings(test_skills)
+add_dependencies(test_skills ${skill_plugins})
+catch_discover_tests(test_skills TEST_PREFIX "skills.")
+
+add_executable(skills_report skills_report.cpp)
+target_link_libraries(skills_report PRIVATE segue::host nlohmann_json::nlohmann_json)
+target_compile_definitions(skills_report PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
+segue_strict_warnings(skills_report)
+add_dependencies(skills_report ${skill_plugins})

@@ -1,0 +1,249 @@
+// Quality measures of the learned skills on the synthetic demonstration families
+// (demo_shapes.hpp): shared by the tests (which assert the targets) and the report
+// (which prints docs/skills.md's tables).
+#pragma once
+
+#include "demo_shapes.hpp"
+
+#include <segue/host/fit.hpp>
+#include <segue/host/plugin_registry.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace segue::skills_test {
+
+inline host::PluginRegistry &registry() {
+   static host::PluginRegistry r = [] {
+      host::DiscoverOptions o;
+      o.paths = {SEGUE_BUILD_PLUGIN_DIR};
+      o.use_env = o.use_install_dir = o.use_build_dir = false;
+      return host::PluginRegistry::discover(o);
+   }();
+   return r;
+}
+
+inline std::vector<host::Demonstration> to_host(const std::vector<Demo> &demos) {
+   std::vector<host::Demonstration> out;
+   for (const auto &d : demos)
+      out.push_back({d.time, d.values});
+   return out;
+}
+
+// Bounding-box diagonal of every sample.
+inline double workspace_size(const std::vector<Demo> &demos) {
+   const std::size_t   dim = demos[0].dim;
+   std::vector<double> lo(dim, 1e300), hi(dim, -1e300);
+   for (const auto &d : demos)
+      for (std::size_t i = 0; i < d.size(); ++i)
+         for (std::size_t k = 0; k < dim; ++k) {
+            lo[k] = std::min(lo[k], d.at(i, k));
+            hi[k] = std::max(hi[k], d.at(i, k));
+         }
+   double s = 0.0;
+   for (std::size_t k = 0; k < dim; ++k)
+      s += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+   return std::sqrt(s);
+}
+
+struct Fitted {
+   std::unique_ptr<host::SkillInstance> skill;
+   nlohmann::json                       config;
+};
+
+inline Fitted fit_skill(const std::string &id, const std::string &config,
+                        const std::vector<Demo> &demos) {
+   Fitted f;
+   auto   skill = registry().create(id, config);
+   f.config = nlohmann::json::parse(host::fit(*skill, to_host(demos)));
+   f.skill = registry().create(id, f.config.dump());
+   return f;
+}
+
+inline std::vector<double> eval(host::SkillInstance &s, const std::vector<double> &state,
+                                double phase, double t = 0.0, double dt = 0.01) {
+   std::vector<double> out(std::size_t(s.info().output_size()));
+   if (s.evaluate(state.data(), int(state.size()), phase, t, dt, out.data(), int(out.size())) !=
+       SEGUE_OK)
+      throw std::runtime_error(std::string("evaluate failed: ") + s.last_error());
+   return out;
+}
+
+// Euclidean DS rollout with RK4; returns the path.
+inline std::vector<std::vector<double>> rollout(host::SkillInstance &s, std::vector<double> x,
+                                                double horizon, double dt = 0.01) {
+   std::vector<std::vector<double>> path{x};
+   const std::size_t                n = x.size();
+   for (double t = 0.0; t < horizon; t += dt) {
+      const auto add = [&](const std::vector<double> &a, const std::vector<double> &b, double h) {
+         std::vector<double> r(n);
+         for (std::size_t i = 0; i < n; ++i)
+            r[i] = a[i] + h * b[i];
+         return r;
+      };
+      const auto k1 = eval(s, x, 0.0), k2 = eval(s, add(x, k1, dt / 2), 0.0),
+                 k3 = eval(s, add(x, k2, dt / 2), 0.0), k4 = eval(s, add(x, k3, dt), 0.0);
+      for (std::size_t i = 0; i < n; ++i)
+         x[i] += dt / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+      path.push_back(x);
+   }
+   return path;
+}
+
+inline double distance(const std::vector<double> &a, const double *b) {
+   double s = 0.0;
+   for (std::size_t i = 0; i < a.size(); ++i)
+      s += (a[i] - b[i]) * (a[i] - b[i]);
+   return std::sqrt(s);
+}
+
+struct DsReport {
+   double workspace = 0, reproduction = 0, final_demo_starts = 0, final_random_starts = 0,
+          lyapunov_max_rate = 0;
+   int    lyapunov_violations = 0, grid_points = 0;
+};
+
+// ds_lpv on one family: spatial reproduction error (mean over demo samples of the distance to
+// the reproduced path, / workspace), final distances after 5 x the demo duration (/ workspace),
+// and Vdot = 2 (x - x*)^T P xdot on a dense grid.
+inline DsReport measure_ds(const std::string &shape, const FamilyOptions &o, unsigned seed = 7) {
+   const auto   demos = make_family(shape, o);
+   const auto   dim = demos[0].dim;
+   DsReport     r;
+   const Fitted f = fit_skill("segue.ds_lpv", "{\"dim\": " + std::to_string(dim) + "}", demos);
+   r.workspace = workspace_size(demos);
+   const auto   attractor = f.config["model"]["attractor"].get<std::vector<double>>();
+   const auto   P = f.config["model"]["P"].get<std::vector<double>>();
+   const double T = o.duration * 1.2;
+   double       sum = 0.0;
+   std::size_t  count = 0;
+   for (const auto &d : demos) {
+      std::vector<double> x0(d.values.begin(), d.values.begin() + long(dim));
+      const auto          path = rollout(*f.skill, x0, 5.0 * T);
+      for (std::size_t i = 0; i < d.size(); ++i) {
+         double best = 1e300;
+         for (const auto &p : path)
+            best = std::min(best, distance(p, &d.values[i * dim]));
+         sum += best;
+         ++count;
+      }
+      r.final_demo_starts =
+          std::max(r.final_demo_starts, distance(path.back(), attractor.data()) / r.workspace);
+   }
+   r.reproduction = sum / double(count) / r.workspace;
+   std::mt19937                           rng(seed);
+   std::uniform_real_distribution<double> u(-0.75, 0.75);
+   for (int n = 0; n < 20; ++n) {
+      std::vector<double> x0(dim);
+      for (std::size_t k = 0; k < dim; ++k)
+         x0[k] = attractor[k] + u(rng) * r.workspace;
+      const auto path = rollout(*f.skill, x0, 5.0 * T);
+      r.final_random_starts =
+          std::max(r.final_random_starts, distance(path.back(), attractor.data()) / r.workspace);
+   }
+   const int per_axis = dim == 2 ? 101 : 31;
+   r.lyapunov_max_rate = -1e300;
+   for (int i = 0; i < per_axis * per_axis * (dim == 3 ? per_axis : 1); ++i) {
+      std::vector<double> x(dim), e(dim);
+      int                 rest = i;
+      for (std::size_t k = 0; k < dim; ++k) {
+         x[k] = attractor[k] + r.workspace * (-1.0 + 2.0 * double(rest % per_axis) / (per_axis - 1));
+         rest /= per_axis;
+         e[k] = x[k] - attractor[k];
+      }
+      double norm = 0.0;
+      for (double v : e)
+         norm += v * v;
+      if (norm < 1e-18)
+         continue;
+      const auto v = eval(*f.skill, x, 0.0);
+      double     vdot = 0.0, V = 0.0;
+      for (std::size_t a = 0; a < dim; ++a)
+         for (std::size_t b = 0; b < dim; ++b) {
+            vdot += 2.0 * e[a] * P[a * dim + b] * v[b];
+            V += e[a] * P[a * dim + b] * e[b];
+         }
+      ++r.grid_points;
+      if (!(vdot < 0.0))
+         ++r.lyapunov_violations;
+      r.lyapunov_max_rate = std::max(r.lyapunov_max_rate, vdot / V);
+   }
+   return r;
+}
+
+struct VmpReport {
+   double range = 0, reproduction = 0, reproduction_timed = 0, adaptation = 0;
+};
+
+// vmp on one family: reproduction with each demo's start and goal, mean over the demo's samples
+// of the distance to the reproduced path (spatial, / range; `reproduction_timed`: to the point at
+// the sample's normalised time, which includes the demos' time warps), and the adaptation error
+// at a new start, goal and via-point.
+inline VmpReport measure_vmp(const std::string &shape, const FamilyOptions &o) {
+   const auto demos = make_family(shape, o);
+   const auto dim = demos[0].dim;
+   VmpReport  r;
+   r.range = workspace_size(demos);
+   const Fitted f = fit_skill("segue.vmp", "{\"dim\": " + std::to_string(dim) + "}", demos);
+   double       sum = 0.0, sum_timed = 0.0;
+   std::size_t  count = 0;
+   for (const auto &d : demos) {
+      nlohmann::json c = f.config;
+      c["start"] = std::vector<double>(d.values.begin(), d.values.begin() + long(dim));
+      c["goal"] = std::vector<double>(d.values.end() - long(dim), d.values.end());
+      auto                             s = registry().create("segue.vmp", c.dump());
+      std::vector<std::vector<double>> path;
+      for (int j = 0; j <= 2000; ++j)
+         path.push_back(eval(*s, std::vector<double>(dim, 0.0), j / 2000.0));
+      for (std::size_t i = 0; i < d.size(); ++i) {
+         const double phase = (d.time[i] - d.time.front()) / (d.time.back() - d.time.front());
+         sum_timed +=
+             distance(eval(*s, std::vector<double>(dim, 0.0), phase), &d.values[i * dim]);
+         double best = 1e300;
+         for (const auto &p : path)
+            best = std::min(best, distance(p, &d.values[i * dim]));
+         sum += best;
+         ++count;
+      }
+   }
+   r.reproduction = sum / double(count) / r.range;
+   r.reproduction_timed = sum_timed / double(count) / r.range;
+   nlohmann::json      c = f.config;
+   std::vector<double> start(dim, 0.3), goal(dim, -0.2), via(dim, 0.7);
+   c["start"] = start;
+   c["goal"] = goal;
+   c["via_points"] = {{{"phase", 0.4}, {"point", via}}};
+   auto s = registry().create("segue.vmp", c.dump());
+   r.adaptation = std::max({distance(eval(*s, std::vector<double>(dim), 0.0), start.data()),
+                            distance(eval(*s, std::vector<double>(dim), 1.0), goal.data()),
+                            distance(eval(*s, std::vector<double>(dim), 0.4), via.data())});
+   return r;
+}
+
+// Median evaluate time in microseconds (after a warm-up).
+inline double median_evaluate_us(host::SkillInstance &s, const std::vector<double> &state,
+                                 int calls = 20001) {
+   std::vector<double> out(std::size_t(s.info().output_size()));
+   std::vector<double> times;
+   times.reserve(std::size_t(calls));
+   for (int i = 0; i < calls; ++i) {
+      const double phase = double(i % 1000) / 999.0;
+      const auto   t0 = std::chrono::steady_clock::now();
+      (void)s.evaluate(state.data(), int(state.size()), phase, phase, 0.01, out.data(),
+                       int(out.size()));
+      times.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+   }
+   std::nth_element(times.begin(), times.begin() + long(times.size() / 2), times.end());
+   return times[times.size() / 2];
+}
+
+} // namespace segue::skills_test

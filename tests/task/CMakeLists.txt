@@ -1,0 +1,57 @@
+# Tests of the task layer (segue::task) and of the `segue` command's task commands.
+#
+# C++ unit tests: compose(), the JSON and CSV readers, the atomic writer, the checks, the per-step
+# displacements. CLI tests: cli_test.py runs the real `segue` binary on mutated copies of the
+# pick-and-place sample, one ctest test per case. Tests labelled "bug" document a known defect and fail
+# until it is fixed; "slow" ones train the sample's full models (still run by default).
+add_executable(test_task test_main.cpp test_compose.cpp test_json_csv.cpp test_checks.cpp)
+target_link_libraries(test_task PRIVATE segue::task Catch2::Catch2)
+segue_strict_warnings(test_task)
+catch_discover_tests(test_task TEST_PREFIX "task: " TEST_SPEC "~[bug]" PROPERTIES LABELS "task")
+# The unit tests tagged [bug] document known defects and fail until they are fixed.
+add_test(NAME "task: known bugs (unit tests tagged [bug])" COMMAND test_task "[bug]")
+set_tests_properties("task: known bugs (unit tests tagged [bug])" PROPERTIES LABELS "task;bug")
+
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  message(STATUS "tests/task: no python3, the segue CLI tests are skipped")
+  return()
+endif()
+
+set(task_cli_cases
+  demo_missing_column demo_nan demo_too_few_rows demo_non_monotonic_phase
+  model_other_weight_type model_renamed_skill model_other_plugin model_not_a_model
+  unknown_plugin binding_to_undeclared_quantity channel_dimension_mismatch channel_geometry_mismatch
+  unknown_channel malformed_json unknown_manifest_key wrong_typed_field missing_required_field
+  robot_file_error q0_size relative_paths_resolve_against_manifest_folder
+  plugin_nan_at_run_time train_is_deterministic model_portable_to_student json_outputs
+  generate_reproduces_sample)
+# Known defects: each case fails until its bug is fixed (see the docstring of the case).
+set(task_cli_bug_cases
+  demo_line_numbers_after_blank_line model_other_weight_type_names_the_type plugin_throw_at_run_time)
+set(task_cli_slow_cases e2e_teacher_diagonal e2e_teacher_full e2e_generated)
+
+set(rogue_dir ${CMAKE_BINARY_DIR}/tests/conformance/rogues/lib)
+foreach(case ${task_cli_cases} ${task_cli_bug_cases} ${task_cli_slow_cases})
+  add_test(NAME "task cli: ${case}"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
+                   --segue $<TARGET_FILE:segue> --samples ${PROJECT_SOURCE_DIR}/samples/pick_and_place
+                   --rogues ${rogue_dir} --work ${CMAKE_CURRENT_BINARY_DIR}/cli_work ${case})
+  set(labels task cli)
+  if(case IN_LIST task_cli_bug_cases)
+    list(APPEND labels bug)
+  endif()
+  if(case IN_LIST task_cli_slow_cases)
+    list(APPEND labels slow)
+    set_tests_properties("task cli: ${case}" PROPERTIES TIMEOUT 300)
+  else()
+    set_tests_properties("task cli: ${case}" PROPERTIES TIMEOUT 60)
+  endif()
+  set_tests_properties("task cli: ${case}" PROPERTIES LABELS "${labels}")
+endforeach()
+# The rogue plugins come from tests/conformance; without them those cases cannot run.
+foreach(case plugin_nan_at_run_time plugin_throw_at_run_time)
+  if(NOT TARGET rogue_none OR NOT TARGET rogue_nan OR NOT TARGET rogue_throw)
+    set_tests_properties("task cli: ${case}" PROPERTIES DISABLED TRUE)
+  endif()
+endforeach()
