@@ -87,7 +87,7 @@ int cmd_fit(int argc, char **argv) {
    FitArguments args;
    for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      const auto        value = [&]() -> const char * {
+      const auto        value = [&]() -> const char        *{
          if (i + 1 >= argc)
             return nullptr;
          return argv[++i];
@@ -130,8 +130,9 @@ int cmd_fit(int argc, char **argv) {
       const auto config = config_text(args.config);
       auto       skill = registry.create(args.skill_id, config);
       if (!host::supports_fit(*skill)) {
-         fmt::print(stderr, "segue fit: error: skill '{}' cannot learn from demonstrations (no "
-                            "\"segue.fit/1\" extension)\n",
+         fmt::print(stderr,
+                    "segue fit: error: skill '{}' cannot learn from demonstrations (no "
+                    "\"segue.fit/1\" extension)\n",
                     args.skill_id);
          return 2;
       }

@@ -16,7 +16,7 @@ int cmd_report(int argc, char **argv) {
    bool                  quiet = false;
    for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
-      const auto        value = [&]() -> const char * { return i + 1 < argc ? argv[++i] : nullptr; };
+      const auto value = [&]() -> const char * { return i + 1 < argc ? argv[++i] : nullptr; };
       if (arg == "--manifest" || arg == "--model") {
          const char *v = value();
          if (!v) {
@@ -32,17 +32,20 @@ int cmd_report(int argc, char **argv) {
       } else if (dir.empty()) {
          dir = arg;
       } else {
-         fmt::print(stderr, "segue report: unexpected argument '{}'; see 'segue help report'\n", arg);
+         fmt::print(stderr, "segue report: unexpected argument '{}'; see 'segue help report'\n",
+                    arg);
          return 2;
       }
    }
    if (dir.empty()) {
-      fmt::print(stderr, "segue report: missing DIR (the output folder of 'segue run'); see 'segue help report'\n");
+      fmt::print(stderr, "segue report: missing DIR (the output folder of 'segue run'); see 'segue "
+                         "help report'\n");
       return 2;
    }
    return guarded("report", [&] {
       const std::string path = report::write_report(dir, options);
-      if (!quiet) fmt::print("wrote {}\n", path);
+      if (!quiet)
+         fmt::print("wrote {}\n", path);
       return 0;
    });
 }

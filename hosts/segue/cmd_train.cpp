@@ -7,6 +7,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
+#include <cmath>
+#include <string>
+
 #include <unistd.h>
 
 namespace segue::cli {
@@ -19,14 +23,23 @@ int cmd_train(int argc, char **argv) {
       const auto data = task::build_dataset(task);
       const bool bar = !args->quiet && !args->json && ::isatty(STDERR_FILENO);
       int        last_drawn = -1;
+      std::string stage_drawn;
+      auto        stage_start = std::chrono::steady_clock::now();
       const auto progress = [&](const char *stage, int epoch, int epochs, double loss) {
          if (!bar) return;
+         if (stage_drawn != stage) { // ETA per stage: a full model's second stage has its own pace
+            stage_drawn = stage;
+            stage_start = std::chrono::steady_clock::now();
+         }
          const int percent = epochs ? 100 * epoch / epochs : 100;
          if (percent == last_drawn && epoch != epochs) return;
          last_drawn = percent;
-         const int filled = percent * 30 / 100;
-         fmt::print(stderr, "\r{:<8} [{:<30}] {:>3}%  epoch {:>5}/{}  loss {:.6g}", stage,
-                    std::string(std::size_t(filled), '#'), percent, epoch, epochs, loss);
+         const int    filled = percent * 30 / 100;
+         const double elapsed =
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
+         const int eta = epoch > 0 ? int(std::lround(elapsed / epoch * (epochs - epoch))) : 0;
+         fmt::print(stderr, "\r{:<8} [{:<30}] {:>3}%  epoch {:>5}/{}  loss {:.6g}  ETA {}:{:02}", stage,
+                    std::string(std::size_t(filled), '#'), percent, epoch, epochs, loss, eta / 60, eta % 60);
          if (epoch == epochs) fmt::print(stderr, "\n");
       };
       const auto outcome = task::train_task(task, data, args->seed, progress);

@@ -11,6 +11,8 @@
                  "\n"                                                                              \
                  "usage: segue plugins [--json] [--path FILE_OR_DIR]...\n"                         \
                  "\n"                                                                              \
+                 "example: segue plugins --path build/plugins\n"                                \
+                 "\n"                                                                           \
                  "  --json         machine-readable output\n"                                      \
                  "  --path P       also search P (a library or a directory), before\n"             \
                  "                 SEGUE_PLUGIN_PATH, the install and the build directories\n"     \
@@ -21,6 +23,8 @@
                  "\n"                                                                              \
                  "usage: segue validate MANIFEST [--json] [--quiet] [--plugin-path P]...\n"         \
                  "\n"                                                                              \
+                 "example: segue validate samples/pick_and_place/teacher_diagonal.json\n"       \
+                 "\n"                                                                           \
                  "Loads the plugins, creates every skill with its config, composes the blend\n"     \
                  "problem and reads the demonstrations, without training. Exit 0 valid, 2 bad\n"   \
                  "input, 3 a plugin misbehaved.")                                                 \
@@ -29,6 +33,8 @@
                  "\n"                                                                              \
                  "usage: segue train MANIFEST -o MODEL [--seed N] [--json] [--quiet]\n"            \
                  "\n"                                                                              \
+                 "example: segue train samples/pick_and_place/teacher_diagonal.json -o teacher.model.json\n"\
+                 "\n"                                                                           \
                  "  -o MODEL      the model file to write (atomically)\n"                          \
                  "  --seed N      overrides /training/seed of the manifest\n"                      \
                  "  --json        one JSON object on stdout: train_seconds, epochs, final_loss\n"  \
@@ -40,6 +46,9 @@
                  "\n"                                                                              \
                  "usage: segue run MANIFEST --model MODEL -o DIR [--report] [--json] [--quiet]\n"  \
                  "\n"                                                                              \
+                 "example: segue run samples/pick_and_place/teacher_diagonal.json \\\n"         \
+                 "           --model teacher.model.json -o out/teacher --report\n"              \
+                 "\n"                                                                           \
                  "Writes DIR/trajectory.csv (one row per step: phase, joints, quantities,\n"       \
                  "skill weights) and DIR/metrics.json (every check: value, bound, pass).\n"        \
                  "--report also writes DIR/report.html (see 'segue help report').\n"              \
@@ -67,6 +76,9 @@
                  "\n"                                                                              \
                  "usage: segue generate MANIFEST --profile PROFILE.csv -o DEMO.csv\n"              \
                  "\n"                                                                              \
+                 "example: segue generate samples/pick_and_place/generated_diagonal.json \\\n"  \
+                 "           --profile samples/pick_and_place/data/demo_single.csv -o demo.csv\n"\
+                 "\n"                                                                           \
                  "PROFILE.csv has a phase column 's' and a column 'w_<skill>' per skill; the\n"     \
                  "weights are interpolated in s, W = diag(w_k I). Runs /execution from its q0 and\n" \
                  "writes step, s, q_<joint>..., the quantities under the manifest's demonstration\n" \
@@ -76,6 +88,8 @@
                  "\n"                                                                              \
                  "usage: segue bench MANIFEST --model MODEL [--steps N] [--json]\n"                \
                  "\n"                                                                              \
+                 "example: segue bench samples/pick_and_place/teacher_diagonal.json --model teacher.model.json\n"\
+                 "\n"                                                                           \
                  "Replays the task N times (default 20000 steps) and reports the median, p99\n"    \
                  "and max step time (skills through the plugin ABI, W(s), QP, integration) and\n" \
                  "the heap allocations per step. --json: step_us_median, step_us_p99,\n"          \
@@ -87,6 +101,8 @@
                  "                              [--config JSON]\n"                                \
                  "                              [--timeout S] [--budget-us US] [--seed N]\n"       \
                  "\n"                                                                              \
+                 "example: segue check-plugin build/plugins/libsegue_ds_mlp.so --only-failed\n" \
+                 "\n"                                                                           \
                  "  --json         one JSON object instead of the text report\n"                  \
                  "  --only-failed  report only FAILED, CRASHED and TIMEOUT checks\n"               \
                  "  --skill ID     run the skill checks for this skill only\n"                     \
@@ -104,6 +120,8 @@
                  "                 [--columns A,B,...] [--time-column T] [--plugin-path P]...\n"  \
                  "                 [--json]\n"                                                     \
                  "\n"                                                                              \
+                 "example: segue fit segue.ds_lpv demo0.csv demo1.csv -o skill.json\n"          \
+                 "\n"                                                                           \
                  "  --config C      creation config (hyper-parameters, dim), inline or a file\n"   \
                  "  --columns A,..  the value columns, in channel order (default: all but time)\n" \
                  "  --time-column T the time column in seconds (default t, or time)\n"            \

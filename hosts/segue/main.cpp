@@ -5,7 +5,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <string_view>
@@ -35,6 +37,8 @@ void print_usage(std::FILE *out) {
    for (const auto &c : commands)
       fmt::print(out, "  {:<14} {}\n", display_name(c.name), summary(c.help));
    fmt::print(out, "  {:<14} {}\n", "help", "Show the help of a command: segue help <command>");
+   fmt::print(out, "\nEvery command accepts --allow-unsafe-plugins: load plugins from paths other users\n"
+                   "could write (refused by default, like ssh and sudo refuse unsafe paths).\n");
    fmt::print(out, "\nExit codes: 0 success, 1 task failed, 2 bad input, 3 plugin misbehaved.\n");
 }
 
@@ -93,5 +97,16 @@ int main(int argc, char **argv) {
          fmt::print("{}\n", command->help);
          return 0;
       }
-   return command->run(argc - 1, argv + 1);
+   // --allow-unsafe-plugins works with every command: it is taken out here and passed on to the
+   // plugin loader (and to child processes) as SEGUE_ALLOW_UNSAFE_PLUGINS=1.
+   std::vector<char *> args(argv + 1, argv + argc);
+   const auto          unsafe = std::find_if(args.begin(), args.end(), [](const char *a) {
+      return std::strcmp(a, "--allow-unsafe-plugins") == 0;
+   });
+   if (unsafe != args.end()) {
+      args.erase(unsafe);
+      ::setenv("SEGUE_ALLOW_UNSAFE_PLUGINS", "1", 1);
+   }
+   args.push_back(nullptr);
+   return command->run(int(args.size()) - 1, args.data());
 }

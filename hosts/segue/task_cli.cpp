@@ -42,7 +42,8 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
       } else if (arg == "--steps" && allows("--steps")) {
          const char *v = value();
          int         steps = 0;
-         if (!v || std::from_chars(v, v + std::strlen(v), steps).ec != std::errc() || steps < 1)
+         const auto  parsed = v ? std::from_chars(v, v + std::strlen(v), steps) : std::from_chars_result{};
+         if (!v || parsed.ec != std::errc() || parsed.ptr != v + std::strlen(v) || steps < 1)
             return bad("--steps needs a positive integer");
          args.steps = steps;
       } else if (arg == "--plugin-path" && allows("--plugin-path")) {

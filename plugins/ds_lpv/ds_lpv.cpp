@@ -57,7 +57,9 @@ Quaternion multiply(const Quaternion &a, const Quaternion &b) noexcept {
            a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
            a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
 }
-Quaternion conjugate(const Quaternion &q) noexcept { return {q[0], -q[1], -q[2], -q[3]}; }
+Quaternion conjugate(const Quaternion &q) noexcept {
+   return {q[0], -q[1], -q[2], -q[3]};
+}
 
 // Rotation vector of a unit quaternion on the shortest path (|result| <= pi).
 std::array<double, 3> log_map(Quaternion q) noexcept {
@@ -116,8 +118,8 @@ struct Gmm {
 
 // Posteriors h_k(x_n) by log-sum-exp; rows = samples.
 Matrix posteriors(const Gmm &g, const Matrix &X) {
-   const std::size_t K = g.priors.size();
-   Matrix            H(X.rows(), Eigen::Index(K));
+   const std::size_t   K = g.priors.size();
+   Matrix              H(X.rows(), Eigen::Index(K));
    std::vector<Matrix> inverse(K);
    std::vector<double> log_norm(K);
    for (std::size_t k = 0; k < K; ++k) {
@@ -143,12 +145,12 @@ Matrix posteriors(const Gmm &g, const Matrix &X) {
 
 // EM on positions with a k-means++ start (seeded) and a covariance floor.
 Gmm fit_gmm(const Matrix &X, std::size_t K, unsigned seed) {
-   const Eigen::Index N = X.rows(), d = X.cols();
-   std::mt19937       rng(seed);
-   const Vector       mu = X.colwise().mean();
-   const double       scale = (X.rowwise() - mu.transpose()).squaredNorm() / double(N * d);
-   const double       floor = 1e-4 * scale + 1e-12;
-   Gmm                g;
+   const Eigen::Index  N = X.rows(), d = X.cols();
+   std::mt19937        rng(seed);
+   const Vector        mu = X.colwise().mean();
+   const double        scale = (X.rowwise() - mu.transpose()).squaredNorm() / double(N * d);
+   const double        floor = 1e-4 * scale + 1e-12;
+   Gmm                 g;
    std::vector<Vector> centres{X.row(std::uniform_int_distribution<Eigen::Index>(0, N - 1)(rng))};
    while (centres.size() < K) {
       std::vector<double> dist(N);
@@ -227,8 +229,7 @@ Matrix fit_lyapunov(const Matrix &X, const Matrix &Xdot) {
       double       J = 0.0;
       for (Eigen::Index n = 0; n < X.rows(); ++n) {
          const Vector grad = 2.0 * P * X.row(n).transpose();
-         const double c =
-             grad.dot(Xdot.row(n)) / (grad.norm() * Xdot.row(n).norm() + 1e-9);
+         const double c = grad.dot(Xdot.row(n)) / (grad.norm() * Xdot.row(n).norm() + 1e-9);
          J += c > 0.0 ? c * c : -0.01 * c * c;
       }
       return J;
@@ -294,10 +295,10 @@ Matrix fit_lyapunov(const Matrix &X, const Matrix &Xdot) {
 
 // Frobenius projection onto {A : A + A^T <= -2 eps I}: clip the symmetric part's eigenvalues.
 Matrix project_stable(const Matrix &A, double eps) {
-   const Matrix                         S = 0.5 * (A + A.transpose());
-   const Matrix                         W = 0.5 * (A - A.transpose());
+   const Matrix                          S = 0.5 * (A + A.transpose());
+   const Matrix                          W = 0.5 * (A - A.transpose());
    Eigen::SelfAdjointEigenSolver<Matrix> es(S);
-   const Vector                         lambda = es.eigenvalues().cwiseMin(-eps);
+   const Vector                          lambda = es.eigenvalues().cwiseMin(-eps);
    return es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose() + W;
 }
 
@@ -366,8 +367,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
          if (!(n > 1e-9) || !std::isfinite(n))
             return err.fail(SEGUE_ERR_INVALID_ARGUMENT,
-                            "segue.ds_lpv: the orientation state is not a quaternion (norm %g)",
-                            n);
+                            "segue.ds_lpv: the orientation state is not a quaternion (norm %g)", n);
          for (double &c : q)
             c /= n;
          world = log_map(multiply(q, target_conj_));
@@ -394,8 +394,9 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          top = std::max(top, log_gamma_[k]);
       }
       if (!std::isfinite(top))
-         return err.fail(SEGUE_ERR_NUMERICAL, "segue.ds_lpv: state too far out (%g) for the "
-                                              "mixture weights",
+         return err.fail(SEGUE_ERR_NUMERICAL,
+                         "segue.ds_lpv: state too far out (%g) for the "
+                         "mixture weights",
                          xi[0]);
       double sum = 0.0;
       for (std::size_t k = 0; k < K_; ++k)
@@ -462,10 +463,9 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                const auto   q = demo.sample(i);
                const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
                if (std::abs(n - 1.0) > 1e-3)
-                  throw segue::DemonstrationError::at(demo.index, i, "state",
-                                                      "not a unit quaternion (norm " +
-                                                          std::to_string(n) +
-                                                          ", expected 1 +- 1e-3)");
+                  throw segue::DemonstrationError::at(
+                      demo.index, i, "state",
+                      "not a unit quaternion (norm " + std::to_string(n) + ", expected 1 +- 1e-3)");
             }
             if (demo.index == demos[0].index)
                goal = {last[0], last[1], last[2], last[3]};
@@ -477,8 +477,9 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
       const std::size_t needed = 2 * components_ * (d + 1);
       if (total < needed)
          throw segue::DemonstrationError::at(
-             demos[0].index, std::to_string(total) + " samples in all demonstrations, the model "
-                                                     "needs at least " +
+             demos[0].index, std::to_string(total) +
+                                 " samples in all demonstrations, the model "
+                                 "needs at least " +
                                  std::to_string(needed) + " (2 (dim + 1) per component)");
       Matrix X(total, d), Xdot(total, d);
       double max_speed = 0.0;
@@ -515,9 +516,9 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          Xs.row(i) = X.row(i * Eigen::Index(stride));
          Xds.row(i) = Xdot.row(i * Eigen::Index(stride));
       }
-      const Gmm    gmm = fit_gmm(Xs, components_, seed_);
-      const Matrix H = posteriors(gmm, Xs);
-      const Matrix P = fit_lyapunov(Xs, Xds);
+      const Gmm                             gmm = fit_gmm(Xs, components_, seed_);
+      const Matrix                          H = posteriors(gmm, Xs);
+      const Matrix                          P = fit_lyapunov(Xs, Xds);
       Eigen::SelfAdjointEigenSolver<Matrix> es(P);
       const Matrix P_half = es.operatorSqrt(), P_half_inv = es.operatorInverseSqrt();
       const double eps = 0.5 * (rate_ > 0.0 ? rate_ : 1.0 / duration);
@@ -563,18 +564,16 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          if (g == "unit_quaternion")
             quaternion = true;
          else if (g != "euclidean")
-            throw segue::ConfigError("geometry",
-                                     "expected \"euclidean\" or \"unit_quaternion\", got \"" + g +
-                                         "\"");
+            throw segue::ConfigError(
+                "geometry", "expected \"euclidean\" or \"unit_quaternion\", got \"" + g + "\"");
       }
       std::size_t d = quaternion ? 3 : 0;
       if (config.has("dim")) {
          const long v = config.integer("dim");
          if (quaternion ? v != 4 : (v != 2 && v != 3))
-            throw segue::ConfigError("dim", quaternion ? "a unit quaternion has dim 4, got " +
-                                                             std::to_string(v)
-                                                       : "expected 2 or 3, got " +
-                                                             std::to_string(v));
+            throw segue::ConfigError(
+                "dim", quaternion ? "a unit quaternion has dim 4, got " + std::to_string(v)
+                                  : "expected 2 or 3, got " + std::to_string(v));
          if (!quaternion)
             d = std::size_t(v);
       }
@@ -756,8 +755,8 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          v /= n;
    }
 
-   static long integer_in(segue::config::Object &o, const char *key, long fallback, long lo,
-                          long hi) {
+   static long
+   integer_in(segue::config::Object &o, const char *key, long fallback, long lo, long hi) {
       if (!o.has(key)) {
          o.ignore(key);
          return fallback;

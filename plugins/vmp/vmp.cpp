@@ -65,9 +65,11 @@ Quaternion multiply(const Quaternion &a, const Quaternion &b) noexcept {
            a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
            a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
 }
-Quaternion conjugate(const Quaternion &q) noexcept { return {q[0], -q[1], -q[2], -q[3]}; }
-double     dot(const Quaternion &a, const Quaternion &b) noexcept {
-       return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+Quaternion conjugate(const Quaternion &q) noexcept {
+   return {q[0], -q[1], -q[2], -q[3]};
+}
+double dot(const Quaternion &a, const Quaternion &b) noexcept {
+   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
 }
 // Normalised; identity if (near) zero.
 Quaternion normalized(const Quaternion &q) noexcept {
@@ -123,8 +125,10 @@ class Vmp final : public segue::Skill, public segue::Fittable {
                       static_cast<uint32_t>(dim_));
    }
 
-   segue_status_t
-   evaluate(const segue::State &, double phase, std::span<double> out, segue::ErrorSink &) override {
+   segue_status_t evaluate(const segue::State &,
+                           double            phase,
+                           std::span<double> out,
+                           segue::ErrorSink &) override {
       const double x = 1.0 - phase;
       // Basis at x (K <= 200, on the stack-free preallocated buffer).
       for (std::size_t k = 0; k < kernels_; ++k) {
@@ -282,19 +286,18 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          if (g == "unit_quaternion")
             quaternion = true;
          else if (g != "euclidean")
-            throw segue::ConfigError("geometry",
-                                     "expected \"euclidean\" or \"unit_quaternion\", got \"" + g +
-                                         "\"");
+            throw segue::ConfigError(
+                "geometry", "expected \"euclidean\" or \"unit_quaternion\", got \"" + g + "\"");
       }
       std::size_t dim = quaternion ? 4 : 0;
       if (config.has("dim")) {
          const long d = config.integer("dim");
          if (d < 1 || d > 64)
-            throw segue::ConfigError("dim", "expected an integer in [1, 64], got " +
-                                                std::to_string(d));
+            throw segue::ConfigError("dim",
+                                     "expected an integer in [1, 64], got " + std::to_string(d));
          if (quaternion && d != 4)
-            throw segue::ConfigError("dim", "a unit quaternion has dim 4, got " +
-                                                std::to_string(d));
+            throw segue::ConfigError("dim",
+                                     "a unit quaternion has dim 4, got " + std::to_string(d));
          dim = std::size_t(d);
       }
       std::size_t kernels = std::size_t(integer_in(config, "kernels", 20, 2, 200));
@@ -353,8 +356,8 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          const std::size_t D = dim;
          const auto       &mj = model.at("mean");
          if (!mj.is_array() || mj.size() != D)
-            throw segue::ConfigError("model.mean", "expected " + std::to_string(D) +
-                                                       " arrays of " + std::to_string(kernels) +
+            throw segue::ConfigError("model.mean", "expected " + std::to_string(D) + " arrays of " +
+                                                       std::to_string(kernels) +
                                                        " weights (one per dimension)");
          for (std::size_t d = 0; d < D; ++d) {
             const auto row = segue::config::Object::to_vector(
@@ -423,21 +426,23 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       // the phase of another replaces it (the last one given wins).
       std::vector<std::pair<double, std::vector<double>>> all{{1.0, start}, {0.0, goal}};
       for (auto &v : vias) {
-         auto same = std::find_if(all.begin(), all.end(),
-                                  [&](const auto &p) { return std::abs(p.first - v.first) < 1e-12; });
+         auto same = std::find_if(all.begin(), all.end(), [&](const auto &p) {
+            return std::abs(p.first - v.first) < 1e-12;
+         });
          if (same != all.end())
             same->second = v.second;
          else
             all.push_back(v);
       }
-      std::sort(all.begin(), all.end(), [](const auto &l, const auto &r) { return l.first > r.first; });
+      std::sort(all.begin(), all.end(),
+                [](const auto &l, const auto &r) { return l.first > r.first; });
       virtual_.clear();
       for (const auto &[x, p] : all)
          virtual_.push_back({x, virtual_point(x, p)});
    }
 
-   static long integer_in(segue::config::Object &o, const char *key, long fallback, long lo,
-                          long hi) {
+   static long
+   integer_in(segue::config::Object &o, const char *key, long fallback, long lo, long hi) {
       if (!o.has(key)) {
          o.ignore(key);
          return fallback;
@@ -516,8 +521,8 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
          if (std::abs(n - 1.0) > 1e-3)
             throw segue::DemonstrationError::at(demo.index, i, "trajectory",
-                                                "not a unit quaternion (norm " +
-                                                    std::to_string(n) + ", expected 1 +- 1e-3)");
+                                                "not a unit quaternion (norm " + std::to_string(n) +
+                                                    ", expected 1 +- 1e-3)");
       }
    }
 
@@ -535,17 +540,17 @@ class Vmp final : public segue::Skill, public segue::Fittable {
                raw.row(i) *= -1.0;
             raw.row(i).normalize();
          }
-      Eigen::MatrixXd   out(n, D);
-      const double      t0 = demo.time.front(), T = demo.duration();
-      std::size_t       seg = 0;
+      Eigen::MatrixXd out(n, D);
+      const double    t0 = demo.time.front(), T = demo.duration();
+      std::size_t     seg = 0;
       for (std::size_t j = 0; j < n; ++j) {
          const double t = t0 + T * double(j) / double(n - 1);
          while (seg + 2 < demo.size() && demo.time[seg + 1] < t)
             ++seg;
-         const double a = std::clamp((t - demo.time[seg]) / (demo.time[seg + 1] - demo.time[seg]),
-                                     0.0, 1.0);
-         out.row(Eigen::Index(j)) = (1.0 - a) * raw.row(Eigen::Index(seg)) +
-                                    a * raw.row(Eigen::Index(seg + 1));
+         const double a =
+             std::clamp((t - demo.time[seg]) / (demo.time[seg + 1] - demo.time[seg]), 0.0, 1.0);
+         out.row(Eigen::Index(j)) =
+             (1.0 - a) * raw.row(Eigen::Index(seg)) + a * raw.row(Eigen::Index(seg + 1));
          if (quaternion_)
             out.row(Eigen::Index(j)).normalize();
       }

@@ -13,8 +13,7 @@ void evaluate_skill(benchmark::State &state, const char *id, const char *config)
    double              phase = 0.0;
    for (auto _ : state) {
       phase = phase >= 1.0 ? 0.0 : phase + 1e-3;
-      benchmark::DoNotOptimize(
-          f.skill->evaluate(x.data(), 3, phase, phase, 0.01, out.data(), 3));
+      benchmark::DoNotOptimize(f.skill->evaluate(x.data(), 3, phase, phase, 0.01, out.data(), 3));
       benchmark::ClobberMemory();
    }
 }
@@ -23,5 +22,8 @@ void evaluate_skill(benchmark::State &state, const char *id, const char *config)
 BENCHMARK_CAPTURE(evaluate_skill, ds_lpv_3d, "segue.ds_lpv", R"({"dim": 3})");
 BENCHMARK_CAPTURE(evaluate_skill, ds_lpv_3d_k10, "segue.ds_lpv", R"({"dim": 3, "components": 10})");
 BENCHMARK_CAPTURE(evaluate_skill, vmp_3d, "segue.vmp", R"({"dim": 3})");
-BENCHMARK_CAPTURE(evaluate_skill, vmp_3d_via, "segue.vmp",
-                  R"({"dim": 3, "via_points": [{"phase": 0.3, "point": [0.1, 0.2, 0.3]}, {"phase": 0.7, "point": [0.0, 0.1, 0.2]}]})");
+BENCHMARK_CAPTURE(
+    evaluate_skill,
+    vmp_3d_via,
+    "segue.vmp",
+    R"({"dim": 3, "via_points": [{"phase": 0.3, "point": [0.1, 0.2, 0.3]}, {"phase": 0.7, "point": [0.0, 0.1, 0.2]}]})");

@@ -135,15 +135,22 @@ TEST_CASE("a faulted step allocates nothing either") {
    test::PoseAttractor pick({-8.5, 8.5}, test::pi), place({-5.5, -8.5}, -test::pi / 2);
    test::JointTarget   close(test::gripper_close), open(test::gripper_open, 1e-3);
    exec::FixedWeights  weights(task.layout, {0.7, 0.3, 0.4, 0.6});
-   exec::Executor      executor(task.layout, robot::paper_teacher(), task.bindings,
-                                {&pick, &place, &close, &open}, weights);
-   executor.prepare();
-   Eigen::VectorXd q = test::teacher_q0(), qdot(10);
-   allocations = 0;
-   counting = true;
-   const exec::StepStatus s = executor.step(q, 0, 0, qdot);
-   executor.step(q, 0, 0, qdot);
-   counting = false;
-   CHECK(s.fault == exec::Fault::skill_error);
-   CHECK(allocations.load() == 0);
+   for (const bool exclude : {false, true}) {
+      exec::ExecutorOptions options;
+      options.exclude_faulty_skills = exclude; // latch, or exclude 'open' and let 'close' take over
+      exec::Executor executor(task.layout, robot::paper_teacher(), task.bindings,
+                              {&pick, &place, &close, &open}, weights, options);
+      executor.prepare();
+      Eigen::VectorXd q = test::teacher_q0(), qdot(10);
+      allocations = 0;
+      counting = true;
+      const exec::StepStatus s = executor.step(q, 0, 0, qdot);
+      executor.step(q, 0, 0, qdot);
+      counting = false;
+      if (exclude)
+         CHECK(executor.exclusions().size() == 1);
+      else
+         CHECK(s.fault == exec::Fault::skill_error);
+      CHECK(allocations.load() == 0);
+   }
 }

@@ -131,7 +131,10 @@ TEST_CASE("a NaN-producing skill yields a zero command naming the skill, and the
    test::ConstantSpeedAttractor pick({-8.5, 8.5}, 1.0), place(map.value(0), 1.0);
    test::JointTarget            close(test::gripper_close), open(test::gripper_open);
    FixedWeights                 weights(task.layout, {0.5, 0.5, 0.5, 0.5});
-   Executor executor(task.layout, teacher, task.bindings, {&pick, &place, &close, &open}, weights);
+   ExecutorOptions              strict;
+   strict.exclude_faulty_skills = false; // the first skill fault latches a zero command
+   Executor executor(task.layout, teacher, task.bindings, {&pick, &place, &close, &open}, weights,
+                     strict);
    executor.prepare();
    Eigen::VectorXd  qdot = Eigen::VectorXd::Constant(10, 42.0);
    const StepStatus s = executor.step(q0, 0.0, 0.0, qdot);
@@ -159,7 +162,10 @@ TEST_CASE("a skill error stops the run at its step with the skill's code and mes
    // The open skill refuses once the close skill has pulled the fingers far from its target.
    test::JointTarget close(test::gripper_close), open(test::gripper_open, 0.4);
    FixedWeights      weights(task.layout, {0.5, 0.5, 0.999, 0.001});
-   Executor executor(task.layout, teacher, task.bindings, {&pick, &place, &close, &open}, weights);
+   ExecutorOptions   strict;
+   strict.exclude_faulty_skills = false;
+   Executor executor(task.layout, teacher, task.bindings, {&pick, &place, &close, &open}, weights,
+                     strict);
    Eigen::VectorXd q0 = test::teacher_q0();
    for (int i = 0; i < 6; ++i)
       q0[4 + i] = test::gripper_open[std::size_t(i)];
@@ -173,6 +179,41 @@ TEST_CASE("a skill error stops the run at its step with the skill's code and mes
    CHECK_THAT(out.message, Catch::Contains("skill 'open' failed with code 7") &&
                                Catch::Contains("too far from the target"));
    CHECK(out.q.rows() == out.completed + 1);
+}
+
+TEST_CASE("a faulty skill is excluded and the rest of its group takes over") {
+   test::PaperTask       task = test::paper_task(Level::velocity, false);
+   const auto            teacher = robot::paper_teacher();
+   robot::TaskMap        map(teacher, {{"p", Geometry::euclidean, 2, task.bindings[0]}});
+   const Eigen::VectorXd q0 = test::teacher_q0();
+   map.update(q0);
+   // As above, the place skill gives 0/0 at the first step; pick alone must now drive the wrist.
+   test::ConstantSpeedAttractor pick({-8.5, 8.5}, 1.0), place(map.value(0), 1.0);
+   test::ConstantSpeedAttractor pick_alone({-8.5, 8.5}, 1.0), place_unused({0.0, 0.0}, 1.0);
+   test::JointTarget            close(test::gripper_close), open(test::gripper_open);
+   FixedWeights                 weights(task.layout, {0.5, 0.5, 0.5, 0.5});
+   FixedWeights                 pick_only(task.layout, {1.0, 0.0, 0.5, 0.5});
+   Executor executor(task.layout, teacher, task.bindings, {&pick, &place, &close, &open}, weights);
+   Executor reference(task.layout, teacher, task.bindings, {&pick_alone, &place_unused, &close, &open},
+                      pick_only);
+   executor.prepare();
+   reference.prepare();
+   Eigen::VectorXd  qdot(10), expected(10);
+   const StepStatus s = executor.step(q0, 0.0, 0.0, qdot);
+   REQUIRE(s.ok());
+   REQUIRE(executor.exclusions().size() == 1);
+   CHECK(executor.exclusions()[0].skill == 1);
+   CHECK(executor.exclusions()[0].step == 0);
+   CHECK(executor.exclusions()[0].fault == Fault::skill_non_finite);
+   CHECK(executor.record().skill_weights[0] == Approx(1.0)); // 0.5 renormalised over {pick}
+   CHECK(executor.record().skill_weights[1] == 0.0);
+   REQUIRE(reference.step(q0, 0.0, 0.0, expected).ok());
+   CHECK((qdot - expected).cwiseAbs().maxCoeff() < 1e-9); // the same command as pick alone
+   // Excluded from then on: later steps neither call it nor fault.
+   REQUIRE(executor.step(q0 + 0.01 * qdot, 0.1, 0.01, qdot).ok());
+   CHECK(executor.exclusions().size() == 1);
+   executor.reset();
+   CHECK(executor.exclusions().empty());
 }
 
 TEST_CASE("non-finite q, a joint beyond its limit and an undamped redundant QP are task faults") {

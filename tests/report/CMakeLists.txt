@@ -35,3 +35,10 @@ add_test(NAME "report: renders in headless Chromium"
           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/report_screenshot.png)
 set_tests_properties("report: renders in headless Chromium" PROPERTIES
   FIXTURES_REQUIRED segue_chromium TIMEOUT 600)
+
+# Everyday ergonomics: every command's help shows at least one example.
+add_test(NAME "report: every command's --help has an example"
+  COMMAND sh -c "commands=$($<TARGET_FILE:segue> --help | awk '/^  [a-z]/ && $1 != \"help\" {print $1}'); \
+[ -n \"$commands\" ] || { echo 'no commands listed by segue --help'; exit 1; }; status=0; \
+for c in $commands; do $<TARGET_FILE:segue> $c --help | grep -q '^example: segue' \
+|| { echo \"segue $c --help: no 'example: segue ...' line\"; status=1; }; done; exit $status")

@@ -6,7 +6,7 @@ target_link_libraries(segue_robot_test_main PUBLIC Catch2::Catch2)
 add_executable(test_urdf_chain test_urdf_chain.cpp $<TARGET_OBJECTS:segue_robot_test_main>)
 target_link_libraries(test_urdf_chain PRIVATE segue::robot nlohmann_json::nlohmann_json Catch2::Catch2)
 target_compile_definitions(test_urdf_chain PRIVATE
-  SEGUE_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/samples/robots")
+  SEGUE_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/samples/robots" SEGUE_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}")
 segue_strict_warnings(test_urdf_chain)
 catch_discover_tests(test_urdf_chain TEST_PREFIX "urdf: ")
 

@@ -312,7 +312,7 @@ TEST_CASE("URDF errors name the JSON pointer and say what to try") {
                      "/robot/velocity_limt: unknown key"));
 
    // A malformed URDF: the file pointer, the path and urdfdom's reason.
-   const auto bad = std::filesystem::temp_directory_path() / "segue_test_malformed.urdf";
+   const auto bad = std::filesystem::path(SEGUE_TEST_SCRATCH) / "malformed.urdf";
    std::ofstream(bad) << R"(<robot name="x"><link name="a"/><link name="b"/>
       <joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint></robot>)";
    const std::string malformed = parse_error(R"({"type": "urdf", "file": ")" + bad.string() +

@@ -23,8 +23,8 @@ struct Demo {
 struct FamilyOptions {
    std::size_t demos = 4;
    std::size_t samples = 200;
-   double      duration = 2.0;  // nominal seconds
-   double      noise = 0.002;   // std of position noise, relative to the shape's size
+   double      duration = 2.0;      // nominal seconds
+   double      noise = 0.002;       // std of position noise, relative to the shape's size
    double      start_jitter = 0.05; // relative start offsets
    unsigned    seed = 1;
 };
@@ -38,13 +38,15 @@ inline const std::vector<std::string> &shapes_3d() {
    return s;
 }
 
-inline double min_jerk(double a) { return a * a * a * (10.0 - 15.0 * a + 6.0 * a * a); }
+inline double min_jerk(double a) {
+   return a * a * a * (10.0 - 15.0 * a + 6.0 * a * a);
+}
 
 // The nominal path at u in [0, 1] (u = 1 at the origin), size about 1.
 inline std::array<double, 3> shape_point(const std::string &name, double u) {
    constexpr double pi = 3.14159265358979323846;
    const double     v = 1.0 - u; // 1 at the start, 0 at the end
-   if (name == "angle") // two legs with a rounded corner
+   if (name == "angle")          // two legs with a rounded corner
       return {-v, 0.6 * std::sin(pi * v) * (v < 0.5 ? 2.0 * v : 1.0) * 0.8, 0.0};
    if (name == "sshape")
       return {0.5 * std::sin(2.0 * pi * v), -v, 0.0};
@@ -80,8 +82,8 @@ inline std::vector<Demo> make_family(const std::string &name, const FamilyOption
    for (std::size_t n = 0; n < o.demos; ++n) {
       Demo d;
       d.dim = dim;
-      const double T = o.duration * (1.0 + 0.2 * uniform(rng)); // duration variation
-      const double warp = 0.25 * uniform(rng);                   // monotone: |warp| < 1/pi
+      const double          T = o.duration * (1.0 + 0.2 * uniform(rng)); // duration variation
+      const double          warp = 0.25 * uniform(rng);                  // monotone: |warp| < 1/pi
       std::array<double, 3> offset{};
       for (std::size_t k = 0; k < dim; ++k)
          offset[k] = o.start_jitter * normal(rng);
@@ -105,7 +107,7 @@ inline std::vector<Demo> make_family(const std::string &name, const FamilyOption
 // Unit quaternion q = Exp(xi) (x) q_goal along a 3-D shape scaled to at most ~1.2 rad.
 inline std::array<double, 4> quaternion_exp_times(const std::array<double, 3> &xi,
                                                   const std::array<double, 4> &g) {
-   const double a = std::sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+   const double          a = std::sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
    std::array<double, 4> e{1.0, 0.0, 0.0, 0.0};
    if (a > 1e-15) {
       const double s = std::sin(0.5 * a) / a;
@@ -117,7 +119,8 @@ inline std::array<double, 4> quaternion_exp_times(const std::array<double, 3> &x
            e[0] * g[3] + e[1] * g[2] - e[2] * g[1] + e[3] * g[0]};
 }
 
-inline std::vector<Demo> make_quaternion_family(const std::string &name, const FamilyOptions &o,
+inline std::vector<Demo> make_quaternion_family(const std::string           &name,
+                                                const FamilyOptions         &o,
                                                 const std::array<double, 4> &goal) {
    std::vector<Demo> positions = make_family(name, o);
    std::vector<Demo> out;

@@ -62,8 +62,8 @@ int main(int argc, char **argv) {
       names = {shape};
    }
    for (const auto &name : names) {
-      const auto demos = quaternion ? make_quaternion_family(name, o, {1.0, 0.0, 0.0, 0.0})
-                                    : make_family(name, o);
+      const auto demos =
+          quaternion ? make_quaternion_family(name, o, {1.0, 0.0, 0.0, 0.0}) : make_family(name, o);
       for (std::size_t k = 0; k < demos.size(); ++k) {
          const std::string path = dir + "/" + name + "_" + std::to_string(k) + ".csv";
          FILE             *f = std::fopen(path.c_str(), "w");

@@ -59,8 +59,8 @@ struct Fitted {
    nlohmann::json                       config;
 };
 
-inline Fitted fit_skill(const std::string &id, const std::string &config,
-                        const std::vector<Demo> &demos) {
+inline Fitted
+fit_skill(const std::string &id, const std::string &config, const std::vector<Demo> &demos) {
    Fitted f;
    auto   skill = registry().create(id, config);
    f.config = nlohmann::json::parse(host::fit(*skill, to_host(demos)));
@@ -68,8 +68,11 @@ inline Fitted fit_skill(const std::string &id, const std::string &config,
    return f;
 }
 
-inline std::vector<double> eval(host::SkillInstance &s, const std::vector<double> &state,
-                                double phase, double t = 0.0, double dt = 0.01) {
+inline std::vector<double> eval(host::SkillInstance       &s,
+                                const std::vector<double> &state,
+                                double                     phase,
+                                double                     t = 0.0,
+                                double                     dt = 0.01) {
    std::vector<double> out(std::size_t(s.info().output_size()));
    if (s.evaluate(state.data(), int(state.size()), phase, t, dt, out.data(), int(out.size())) !=
        SEGUE_OK)
@@ -78,8 +81,8 @@ inline std::vector<double> eval(host::SkillInstance &s, const std::vector<double
 }
 
 // Euclidean DS rollout with RK4; returns the path.
-inline std::vector<std::vector<double>> rollout(host::SkillInstance &s, std::vector<double> x,
-                                                double horizon, double dt = 0.01) {
+inline std::vector<std::vector<double>>
+rollout(host::SkillInstance &s, std::vector<double> x, double horizon, double dt = 0.01) {
    std::vector<std::vector<double>> path{x};
    const std::size_t                n = x.size();
    for (double t = 0.0; t < horizon; t += dt) {
@@ -108,7 +111,7 @@ inline double distance(const std::vector<double> &a, const double *b) {
 struct DsReport {
    double workspace = 0, reproduction = 0, final_demo_starts = 0, final_random_starts = 0,
           lyapunov_max_rate = 0;
-   int    lyapunov_violations = 0, grid_points = 0;
+   int lyapunov_violations = 0, grid_points = 0;
 };
 
 // ds_lpv on one family: spatial reproduction error (mean over demo samples of the distance to
@@ -155,7 +158,8 @@ inline DsReport measure_ds(const std::string &shape, const FamilyOptions &o, uns
       std::vector<double> x(dim), e(dim);
       int                 rest = i;
       for (std::size_t k = 0; k < dim; ++k) {
-         x[k] = attractor[k] + r.workspace * (-1.0 + 2.0 * double(rest % per_axis) / (per_axis - 1));
+         x[k] =
+             attractor[k] + r.workspace * (-1.0 + 2.0 * double(rest % per_axis) / (per_axis - 1));
          rest /= per_axis;
          e[k] = x[k] - attractor[k];
       }
@@ -205,8 +209,7 @@ inline VmpReport measure_vmp(const std::string &shape, const FamilyOptions &o) {
          path.push_back(eval(*s, std::vector<double>(dim, 0.0), j / 2000.0));
       for (std::size_t i = 0; i < d.size(); ++i) {
          const double phase = (d.time[i] - d.time.front()) / (d.time.back() - d.time.front());
-         sum_timed +=
-             distance(eval(*s, std::vector<double>(dim, 0.0), phase), &d.values[i * dim]);
+         sum_timed += distance(eval(*s, std::vector<double>(dim, 0.0), phase), &d.values[i * dim]);
          double best = 1e300;
          for (const auto &p : path)
             best = std::min(best, distance(p, &d.values[i * dim]));
@@ -229,8 +232,8 @@ inline VmpReport measure_vmp(const std::string &shape, const FamilyOptions &o) {
 }
 
 // Median evaluate time in microseconds (after a warm-up).
-inline double median_evaluate_us(host::SkillInstance &s, const std::vector<double> &state,
-                                 int calls = 20001) {
+inline double
+median_evaluate_us(host::SkillInstance &s, const std::vector<double> &state, int calls = 20001) {
    std::vector<double> out(std::size_t(s.info().output_size()));
    std::vector<double> times;
    times.reserve(std::size_t(calls));

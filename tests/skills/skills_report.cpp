@@ -18,7 +18,8 @@ int main(int argc, char **argv) {
    std::printf("seed %u, %zu demos x %zu samples, noise %.3g, nominal duration %.2f s\n\n", o.seed,
                o.demos, o.samples, o.noise, o.duration);
    std::printf("| ds_lpv shape | dim | reproduction / size | final dist. demo starts | final "
-               "dist. 20 random starts | Vdot<0 on grid | max Vdot/V [1/s] |\n|---|---|---|---|---|---|---|\n");
+               "dist. 20 random starts | Vdot<0 on grid | max Vdot/V [1/s] "
+               "|\n|---|---|---|---|---|---|---|\n");
    std::vector<std::string> all = shapes_2d();
    all.insert(all.end(), shapes_3d().begin(), shapes_3d().end());
    for (const auto &s : all) {
@@ -27,7 +28,8 @@ int main(int argc, char **argv) {
                   r.reproduction, r.final_demo_starts, r.final_random_starts,
                   r.grid_points - r.lyapunov_violations, r.grid_points, r.lyapunov_max_rate);
    }
-   std::printf("\n| vmp shape | dim | reproduction / range (spatial) | (timed) | adaptation error (start, goal, via) |\n|---|---|---|---|---|\n");
+   std::printf("\n| vmp shape | dim | reproduction / range (spatial) | (timed) | adaptation error "
+               "(start, goal, via) |\n|---|---|---|---|---|\n");
    for (const auto &s : all) {
       const auto r = measure_vmp(s, o);
       std::printf("| %s | %zu | %.4f | %.4f | %.2e |\n", s.c_str(), shape_dim(s), r.reproduction,

@@ -44,12 +44,12 @@ TEST_CASE("ds_lpv: moved and rotated attractor frame, speed saturation", "[ds_lp
 
 TEST_CASE("ds_lpv: orientation variant converges to the attractor quaternion", "[ds_lpv]") {
    const std::array<double, 4> goal{std::cos(0.3), 0.0, std::sin(0.3), 0.0};
-   const auto   demos = make_quaternion_family("arc3d", FamilyOptions{}, goal);
-   const Fitted f = fit_skill("segue.ds_lpv", R"({"geometry": "unit_quaternion"})", demos);
+   const auto                  demos = make_quaternion_family("arc3d", FamilyOptions{}, goal);
+   const Fitted        f = fit_skill("segue.ds_lpv", R"({"geometry": "unit_quaternion"})", demos);
    std::vector<double> q(demos[0].values.begin(), demos[0].values.begin() + 4);
    for (int i = 0; i < 2000; ++i) { // q <- Exp(w dt) q, 10 s
-      const auto   w = eval(*f.skill, q, 0.0);
-      const double dt = 0.005, a = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * dt;
+      const auto            w = eval(*f.skill, q, 0.0);
+      const double          dt = 0.005, a = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * dt;
       std::array<double, 4> e{1, 0, 0, 0};
       if (a > 0)
          e = {std::cos(a / 2), std::sin(a / 2) * w[0] * dt / a, std::sin(a / 2) * w[1] * dt / a,
@@ -61,8 +61,8 @@ TEST_CASE("ds_lpv: orientation variant converges to the attractor quaternion", "
            e[0] * p[3] + e[1] * p[2] - e[2] * p[1] + e[3] * p[0]};
    }
    const auto   target = f.config["model"]["attractor"].get<std::vector<double>>();
-   const double c = std::abs(q[0] * target[0] + q[1] * target[1] + q[2] * target[2] +
-                             q[3] * target[3]);
+   const double c =
+       std::abs(q[0] * target[0] + q[1] * target[1] + q[2] * target[2] + q[3] * target[3]);
    CHECK(2.0 * std::acos(std::min(1.0, c)) < 1e-3);
 }
 
@@ -77,7 +77,7 @@ TEST_CASE("vmp: reproduction <= 2 % of the range, exact adaptation", "[vmp]") {
 
 TEST_CASE("vmp: quaternion variant passes through start, goal and via-point", "[vmp]") {
    const std::array<double, 4> goal{std::cos(0.3), 0.0, std::sin(0.3), 0.0};
-   const auto   demos = make_quaternion_family("helix", FamilyOptions{}, goal);
+   const auto                  demos = make_quaternion_family("helix", FamilyOptions{}, goal);
    const Fitted f = fit_skill("segue.vmp", R"({"geometry": "unit_quaternion"})", demos);
    auto         c = f.config;
    const std::vector<double> start{0.0, 1.0, 0.0, 0.0}, end{0.5, 0.5, 0.5, 0.5},
@@ -132,8 +132,7 @@ TEST_CASE("bad demonstrations and configs give errors naming the field", "[error
       const Fitted f = fit_skill("segue.ds_lpv", R"({"dim": 2})", demos);
       auto         c = f.config;
       c["dim"] = 3;
-      CHECK_THROWS_WITH(registry().create("segue.ds_lpv", c.dump()),
-                        Catch::Contains("model.dim"));
+      CHECK_THROWS_WITH(registry().create("segue.ds_lpv", c.dump()), Catch::Contains("model.dim"));
       const Fitted v = fit_skill("segue.vmp", R"({"dim": 2})", demos);
       c = v.config;
       c["dim"] = 3;
@@ -150,7 +149,8 @@ TEST_CASE("bad demonstrations and configs give errors naming the field", "[error
 
 TEST_CASE("fit extension contract: get_model before fit, size query", "[abi]") {
    auto        s = registry().create("segue.vmp", R"({"dim": 2})");
-   const auto *ext = static_cast<const segue_fit_extension_t *>(s->extension(SEGUE_FIT_EXTENSION_ID));
+   const auto *ext =
+       static_cast<const segue_fit_extension_t *>(s->extension(SEGUE_FIT_EXTENSION_ID));
    REQUIRE(ext != nullptr);
    std::size_t   size = 0;
    segue_error_t err{};

@@ -28,7 +28,8 @@ set(task_cli_cases
   generate_reproduces_sample)
 # Known defects: each case fails until its bug is fixed (see the docstring of the case).
 set(task_cli_bug_cases
-  demo_line_numbers_after_blank_line model_other_weight_type_names_the_type plugin_throw_at_run_time)
+  demo_line_numbers_after_blank_line model_other_weight_type_names_the_type plugin_throw_at_run_time
+  bind_pointer_is_escaped)
 set(task_cli_slow_cases e2e_teacher_diagonal e2e_teacher_full e2e_generated)
 
 set(rogue_dir ${CMAKE_BINARY_DIR}/tests/conformance/rogues/lib)

@@ -335,6 +335,13 @@ def case_unknown_channel():
     expect_manifest_refused(manifest, manifest, "/skills/0/bind/positon", "did you mean 'position'")
 
 
+def case_bind_pointer_is_escaped():
+    """[bug] A bind key with a '/' is named by an RFC 6901 pointer ('/' spelled '~1'), as every other
+    pointer the reader prints is."""
+    manifest = mutated(lambda m: m["skills"][0]["bind"].update({"pos/x": "wrist.position"}))
+    expect_manifest_refused(manifest, manifest, "/skills/0/bind/pos~1x", "'pos/x'")
+
+
 def case_malformed_json():
     text = json.dumps(quick(sample("teacher_diagonal")), indent=2).splitlines()
     line = next(i for i, l in enumerate(text) if '"steps"' in l)
@@ -575,6 +582,12 @@ def case_generate_reproduces_sample():
     expect_bad_input(segue("generate", os.path.join(ARGS.samples, "generated_diagonal.json"),
                            "--profile", profile, "-o", os.path.join(out, "d.csv")),
                      profile, "w_open", out_dir=out)
+    # a profile too short to interpolate (this used to read out of bounds, or crash when empty)
+    for rows in ([], ["0.5,1,0,0,1"]):
+        short = write_demo("short.csv", ["s,w_pick,w_place,w_close,w_open", *rows])
+        expect_bad_input(segue("generate", os.path.join(ARGS.samples, "generated_diagonal.json"),
+                               "--profile", short, "-o", os.path.join(out, "d.csv")),
+                         short, "at least 2", out_dir=out)
 
 
 # ---- cases: the sample's targets, end to end (slow) ----------------------------------------------
@@ -630,6 +643,7 @@ def case_e2e_teacher_full():
                       f" path {full['path_rmse_vs_demo']:.4g} (diagonal {diagonal['path_rmse_vs_demo']:.4g})"
                       f" {'ok' if ok else 'MISSED'}")
     expect(good >= 4, "teacher_full met its targets in fewer than 4 of 5 seeds:\n" + "\n".join(report))
+    print("\n".join(report))
 
 
 def case_e2e_generated():

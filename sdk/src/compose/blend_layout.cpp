@@ -100,10 +100,14 @@ BlendLayout compose(const std::vector<QuantitySpec> &quantities, const std::vect
    std::vector<int> parent(K);
    std::iota(parent.begin(), parent.end(), 0);
    for (const auto &q : layout.quantities) {
+      int anchor = -1; // the first skill on this quantity without an explicit group
       for (int c : q.channels) {
-         const int a = layout.channels[q.channels.front()].skill, b = layout.channels[c].skill;
-         if (layout.skills[a].group >= 0 || layout.skills[b].group >= 0) continue;
-         parent[find_root(parent, a)] = find_root(parent, b);
+         const int b = layout.channels[c].skill;
+         if (layout.skills[b].group >= 0) continue;
+         if (anchor < 0)
+            anchor = b;
+         else
+            parent[find_root(parent, anchor)] = find_root(parent, b);
       }
    }
    std::map<std::pair<int, int>, int> group_of; // (explicit?, key) → group index, in first-seen order

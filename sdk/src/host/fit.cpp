@@ -8,15 +8,17 @@ namespace segue::host {
 
 namespace {
 const segue_fit_extension_t *fit_table(const SkillInstance &skill) noexcept {
-   const auto *table = static_cast<const segue_fit_extension_t *>(
-       skill.extension(SEGUE_FIT_EXTENSION_ID));
+   const auto *table =
+       static_cast<const segue_fit_extension_t *>(skill.extension(SEGUE_FIT_EXTENSION_ID));
    if (table == nullptr || table->fit == nullptr || table->get_model == nullptr)
       return nullptr;
    return table;
 }
 } // namespace
 
-bool supports_fit(const SkillInstance &skill) noexcept { return fit_table(skill) != nullptr; }
+bool supports_fit(const SkillInstance &skill) noexcept {
+   return fit_table(skill) != nullptr;
+}
 
 std::string fit(SkillInstance &skill, const std::vector<Demonstration> &demos) {
    const std::string            id = skill.info().id;
@@ -35,10 +37,9 @@ std::string fit(SkillInstance &skill, const std::vector<Demonstration> &demos) {
          throw DemonstrationError(fmt::format(
              "{}: demos[{}] has {} time stamps and {} values, expected {} values ({} per sample)",
              id, k, d.time.size(), d.values.size(), d.time.size() * width, width));
-      raw.push_back(segue_demonstration_t{sizeof(segue_demonstration_t),
-                                          static_cast<uint32_t>(d.time.size()),
-                                          static_cast<uint32_t>(width), d.time.data(),
-                                          d.values.data()});
+      raw.push_back(
+          segue_demonstration_t{sizeof(segue_demonstration_t), static_cast<uint32_t>(d.time.size()),
+                                static_cast<uint32_t>(width), d.time.data(), d.values.data()});
    }
    segue_error_t        err{};
    const segue_status_t status =

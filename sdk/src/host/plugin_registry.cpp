@@ -11,6 +11,9 @@
 #include <set>
 #include <system_error>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 namespace fs = std::filesystem;
 
 namespace segue::host {
@@ -48,6 +51,30 @@ std::vector<std::string> split_path_list(const char *text) {
       rest.remove_prefix(colon + 1);
    }
    return out;
+}
+
+// Why loading `file` could run code someone else wrote, or "" when it is safe: the file and every
+// folder above it must be owned by root or by us, and not writable by others (a world-writable
+// folder is fine with the sticky bit, as /tmp).
+std::string unsafe_reason(const fs::path &file) {
+   const uid_t me = ::geteuid();
+   fs::path    p = file;
+   for (bool is_file = true;; is_file = false) {
+      struct stat st {};
+      if (::stat(p.c_str(), &st) != 0)
+         return {};
+      const bool owner_ok = st.st_uid == 0 || st.st_uid == me;
+      const bool others_write = (st.st_mode & S_IWOTH) != 0;
+      const bool sticky = (st.st_mode & S_ISVTX) != 0;
+      if (!owner_ok)
+         return fmt::format("unsafe plugin path: {} is owned by uid {}, neither root nor you",
+                            p.string(), st.st_uid);
+      if (others_write && (is_file || !sticky))
+         return fmt::format("unsafe plugin path: {} is writable by every user", p.string());
+      if (!p.has_parent_path() || p.parent_path() == p)
+         return {};
+      p = p.parent_path();
+   }
 }
 
 struct Candidate {
@@ -124,8 +151,18 @@ PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
 
    // 2. Load and check each candidate; first library to provide an id wins.
    std::map<std::string, std::string> provider; // skill id -> library path
+   const char *allow_env = std::getenv("SEGUE_ALLOW_UNSAFE_PLUGINS");
+   const bool  allow_unsafe = options.allow_unsafe || (allow_env && std::string_view(allow_env) == "1");
    for (const auto &candidate : candidates) {
       const std::string &path = candidate.path;
+      if (!allow_unsafe) {
+         if (std::string why = unsafe_reason(path); !why.empty()) {
+            registry.rejected_.push_back(
+                {path, why + " (refused; pass --allow-unsafe-plugins or set "
+                             "SEGUE_ALLOW_UNSAFE_PLUGINS=1 to load it anyway)"});
+            continue;
+         }
+      }
       try {
          auto                   library = std::make_shared<const PluginLibrary>(path);
          const auto            &factory = library->factory();

@@ -25,7 +25,9 @@ namespace {
 
 const char *const palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-std::string color(std::size_t i) { return palette[i % std::size(palette)]; }
+std::string       color(std::size_t i) {
+         return palette[i % std::size(palette)];
+}
 
 const char *const style = R"(
 body { font: 14px/1.4 system-ui, -apple-system, "Segoe UI", "DejaVu Sans", sans-serif; color: #222;
@@ -59,7 +61,8 @@ svg.plot text.label { font-size: 10px; fill: #222; }
 std::vector<double> column(const task::CsvTable &table, const std::string &name) {
    const int           c = table.column(name);
    std::vector<double> v(std::size_t(table.rows.rows()));
-   for (long r = 0; r < table.rows.rows(); ++r) v[std::size_t(r)] = table.rows(r, c);
+   for (long r = 0; r < table.rows.rows(); ++r)
+      v[std::size_t(r)] = table.rows(r, c);
    return v;
 }
 
@@ -84,8 +87,8 @@ std::string legend(const std::vector<LegendKey> &keys) {
 
 std::string figure(const SvgPlot &plot, const std::string &caption) {
    // The figure as wide as its plot, so that a long legend wraps instead of widening the row.
-   return fmt::format("<figure style=\"width:{:.0f}px\">\n", plot.width()) + plot.render() + "<figcaption>" + caption +
-          "</figcaption>\n</figure>\n";
+   return fmt::format("<figure style=\"width:{:.0f}px\">\n", plot.width()) + plot.render() +
+          "<figcaption>" + caption + "</figcaption>\n</figure>\n";
 }
 
 struct Demonstration {
@@ -94,15 +97,15 @@ struct Demonstration {
 };
 
 struct Inputs {
-   std::string                            dir;
-   std::string                            manifest_path;
-   std::string                            model_path;
-   task::Manifest                         manifest;
-   nlohmann::json                         metrics;
-   task::CsvTable                         run;
-   std::vector<Demonstration>             demos;
-   std::shared_ptr<robot::RobotModel>     robot;
-   BlendLayout                            layout;
+   std::string                        dir;
+   std::string                        manifest_path;
+   std::string                        model_path;
+   task::Manifest                     manifest;
+   nlohmann::json                     metrics;
+   task::CsvTable                     run;
+   std::vector<Demonstration>         demos;
+   std::shared_ptr<robot::RobotModel> robot;
+   BlendLayout                        layout;
 };
 
 // Softmax groups as the weight model has them: compose() on the manifest's bindings (the channels'
@@ -114,7 +117,8 @@ BlendLayout layout_of(const task::Manifest &m) {
       for (const auto &[channel, quantity] : s.bind)
          for (const auto &q : m.quantities)
             if (q.spec.name == quantity)
-               spec.channels.push_back({channel, q.spec.geometry, q.spec.dim, Level::target, quantity});
+               spec.channels.push_back(
+                   {channel, q.spec.geometry, q.spec.dim, Level::target, quantity});
       skills.push_back(std::move(spec));
    }
    try {
@@ -132,9 +136,9 @@ Inputs read_inputs(const std::string &dir, const ReportOptions &options) {
    in.manifest_path = options.manifest;
    if (in.manifest_path.empty()) {
       if (!in.metrics.contains("manifest") || !in.metrics["manifest"].is_string())
-         throw task::InputError(fmt::format(
-             "{}: no \"manifest\" recorded (written by an older segue run?); give --manifest MANIFEST",
-             metrics_file));
+         throw task::InputError(fmt::format("{}: no \"manifest\" recorded (written by an older "
+                                            "segue run?); give --manifest MANIFEST",
+                                            metrics_file));
       in.manifest_path = in.metrics["manifest"].get<std::string>();
    }
    in.model_path = options.model;
@@ -143,7 +147,8 @@ Inputs read_inputs(const std::string &dir, const ReportOptions &options) {
    in.manifest = task::load_manifest(in.manifest_path);
    in.run = task::read_csv((fs::path(dir) / "trajectory.csv").string());
    if (in.manifest.training)
-      for (const auto &d : in.manifest.training->demonstrations) in.demos.push_back({&d, task::read_csv(d.file)});
+      for (const auto &d : in.manifest.training->demonstrations)
+         in.demos.push_back({&d, task::read_csv(d.file)});
    try {
       in.robot = robot::parse_robot(in.manifest.robot);
    } catch (const std::exception &e) {
@@ -166,12 +171,15 @@ std::string header_section(const Inputs &in) {
    const auto &status = in.metrics.value("status", nlohmann::json::object());
    const bool  ok = status.value("ok", false) && passed == bounded;
    std::string out = fmt::format("<h1>{}</h1>\n", escape_html(in.manifest.name));
-   out += fmt::format(R"(<p class="meta"><span class="badge {}">{}</span> {} of {} bounded checks pass; {} of {} steps{}</p>)"
-                      "\n",
-                      ok ? "ok" : "bad", ok ? "PASS" : "FAIL", passed, bounded, number(in.metrics.value("steps", nlohmann::json())),
-                      number(in.metrics.value("planned_steps", nlohmann::json())),
-                      status.value("ok", true) ? std::string()
-                                               : escape_html(fmt::format(" — stopped: {}", status.value("message", std::string()))));
+   out += fmt::format(
+       R"(<p class="meta"><span class="badge {}">{}</span> {} of {} bounded checks pass; {} of {} steps{}</p>)"
+       "\n",
+       ok ? "ok" : "bad", ok ? "PASS" : "FAIL", passed, bounded,
+       number(in.metrics.value("steps", nlohmann::json())),
+       number(in.metrics.value("planned_steps", nlohmann::json())),
+       status.value("ok", true)
+           ? std::string()
+           : escape_html(fmt::format(" — stopped: {}", status.value("message", std::string()))));
    out += fmt::format(R"(<p class="meta">manifest <code>{}</code></p>)"
                       "\n",
                       escape_html(fs::absolute(in.manifest_path).lexically_normal().string()));
@@ -189,9 +197,12 @@ std::string header_section(const Inputs &in) {
 
 std::string checks_section(const Inputs &in) {
    std::string out = "<h2>Task checks</h2>\n";
-   if (in.manifest.checks.empty()) return out + "<p>The manifest declares no checks.</p>\n";
-   out += "<table class=\"checks\">\n<tr><th>check</th><th>type</th><th>on</th><th>value</th><th>bound</th>"
-          "<th>result</th></tr>\n";
+   if (in.manifest.checks.empty())
+      return out + "<p>The manifest declares no checks.</p>\n";
+   out +=
+       "<table "
+       "class=\"checks\">\n<tr><th>check</th><th>type</th><th>on</th><th>value</th><th>bound</th>"
+       "<th>result</th></tr>\n";
    const auto &checks = in.metrics.value("checks", nlohmann::json::object());
    for (const auto &c : in.manifest.checks) {
       const auto  it = checks.find(c.name);
@@ -203,22 +214,26 @@ std::string checks_section(const Inputs &in) {
          result = (*it)["bound"].is_null() ? "reported" : (pass ? "pass" : "FAIL");
          css = (*it)["bound"].is_null() ? "reported" : (pass ? "pass" : "fail");
       }
-      out += fmt::format(R"(<tr><td>{}</td><td>{}</td><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="{}">{}</td></tr>)"
-                         "\n",
-                         escape_html(c.name), escape_html(c.type), escape_html(c.quantity.empty() ? "weights" : c.quantity),
-                         value, bound, css, result);
+      out += fmt::format(
+          R"(<tr><td>{}</td><td>{}</td><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="{}">{}</td></tr>)"
+          "\n",
+          escape_html(c.name), escape_html(c.type),
+          escape_html(c.quantity.empty() ? "weights" : c.quantity), value, bound, css, result);
    }
    return out + "</table>\n";
 }
 
-// The teacher's weights when a weight_rmse check names demonstration columns for every skill of the group.
+// The teacher's weights when a weight_rmse check names demonstration columns for every skill of the
+// group.
 const task::CheckEntry *teacher_weights(const Inputs &in, const std::vector<int> &group) {
    for (const auto &c : in.manifest.checks) {
-      if (c.type != "weight_rmse" || std::size_t(c.demonstration) >= in.demos.size()) continue;
+      if (c.type != "weight_rmse" || std::size_t(c.demonstration) >= in.demos.size())
+         continue;
       const bool covers = std::all_of(group.begin(), group.end(), [&](int k) {
          return c.weight_columns.count(in.layout.skills[std::size_t(k)].name) > 0;
       });
-      if (covers) return &c;
+      if (covers)
+         return &c;
    }
    return nullptr;
 }
@@ -227,9 +242,9 @@ std::string weights_section(const Inputs &in) {
    std::string out = "<h2>Learned skill weights over the phase</h2>\n<div class=\"plots\">\n";
    const auto  phase = column(in.run, "phase");
    for (std::size_t g = 0; g < in.layout.groups.size(); ++g) {
-      const auto &group = in.layout.groups[g];
-      SvgPlot     plot("weights", fmt::format("weights-{}", g), 640, 270);
-      std::string names;
+      const auto            &group = in.layout.groups[g];
+      SvgPlot                plot("weights", fmt::format("weights-{}", g), 640, 270);
+      std::string            names;
       std::vector<double>    lower(phase.size(), 0.0);
       std::vector<LegendKey> keys;
       double                 top = 1.0;
@@ -238,9 +253,11 @@ std::string weights_section(const Inputs &in) {
          names += (i ? " + " : "") + name;
          const auto          w = column(in.run, "w_" + name);
          std::vector<double> upper(lower);
-         for (std::size_t t = 0; t < upper.size(); ++t) upper[t] += w[t];
+         for (std::size_t t = 0; t < upper.size(); ++t)
+            upper[t] += w[t];
          plot.band(phase, lower, upper, color(std::size_t(group[i])));
-         for (double u : upper) top = std::max(top, u);
+         for (double u : upper)
+            top = std::max(top, u);
          keys.push_back({color(std::size_t(group[i])), name});
          lower = std::move(upper);
       }
@@ -249,11 +266,16 @@ std::string weights_section(const Inputs &in) {
          const auto          s = column(demo.table, demo.entry->phase_column);
          std::vector<double> cumulative(s.size(), 0.0);
          for (std::size_t i = 0; i + 1 < group.size(); ++i) {
-            const auto w = column(demo.table, teacher->weight_columns.at(in.layout.skills[std::size_t(group[i])].name));
-            for (std::size_t t = 0; t < s.size(); ++t) cumulative[t] += w[t];
+            const auto w =
+                column(demo.table,
+                       teacher->weight_columns.at(in.layout.skills[std::size_t(group[i])].name));
+            for (std::size_t t = 0; t < s.size(); ++t)
+               cumulative[t] += w[t];
             plot.line(s, cumulative, {"#111", 1.6, "5 3", 0.9});
          }
-         keys.push_back({"#111", fmt::format("teacher (demonstration {}, dashed)", teacher->demonstration), true});
+         keys.push_back({"#111",
+                         fmt::format("teacher (demonstration {}, dashed)", teacher->demonstration),
+                         true});
       }
       plot.set_title(fmt::format("softmax group {}: {}", g, names));
       plot.set_labels("phase s", "weight (stacked)");
@@ -266,21 +288,26 @@ std::string weights_section(const Inputs &in) {
 
 std::vector<std::string> run_columns(const BlendLayout::Quantity &q) {
    std::vector<std::string> names;
-   for (int i = 0; i < q.dim; ++i) names.push_back(fmt::format("{}[{}]", q.name, i));
+   for (int i = 0; i < q.dim; ++i)
+      names.push_back(fmt::format("{}[{}]", q.name, i));
    return names;
 }
 
 // The points the checks measure a 2-D quantity against, each labelled with the checks that use it.
-std::map<std::pair<double, double>, std::string> check_points(const task::Manifest &m, const std::string &quantity) {
+std::map<std::pair<double, double>, std::string> check_points(const task::Manifest &m,
+                                                              const std::string    &quantity) {
    std::map<std::pair<double, double>, std::string> points;
    const auto add = [&](const std::vector<double> &p, const std::string &name) {
-      if (p.size() != 2) return;
+      if (p.size() != 2)
+         return;
       auto &label = points[{p[0], p[1]}];
       label += (label.empty() ? "" : ", ") + name;
    };
    for (const auto &c : m.checks) {
-      if (c.quantity == quantity && (c.type == "min_distance" || c.type == "final_distance")) add(c.point, c.name);
-      if (c.near_quantity == quantity) add(c.near_point, c.name);
+      if (c.quantity == quantity && (c.type == "min_distance" || c.type == "final_distance"))
+         add(c.point, c.name);
+      if (c.near_quantity == quantity)
+         add(c.near_point, c.name);
    }
    return points;
 }
@@ -292,8 +319,9 @@ std::string quantities_section(const Inputs &in) {
       const int   qi = in.layout.quantity_index(entry.spec.name);
       const auto &q = in.layout.quantities[std::size_t(qi)];
       const auto  names = run_columns(q);
-      const bool  planar_position = q.geometry == Geometry::euclidean && q.dim == 2 && entry.robot.contains("position");
-      SvgPlot     plot("quantity", "quantity-" + q.name, 420, 330);
+      const bool  planar_position =
+          q.geometry == Geometry::euclidean && q.dim == 2 && entry.robot.contains("position");
+      SvgPlot                plot("quantity", "quantity-" + q.name, 420, 330);
       std::vector<LegendKey> keys;
       if (planar_position) {
          for (std::size_t d = 0; d < in.demos.size(); ++d) {
@@ -319,12 +347,15 @@ std::string quantities_section(const Inputs &in) {
             for (std::size_t d = 0; d < in.demos.size(); ++d) {
                const auto &cols = in.demos[d].entry->columns.at(q.name);
                plot.line(column(in.demos[d].table, in.demos[d].entry->phase_column),
-                         column(in.demos[d].table, cols[std::size_t(i)]), {color(std::size_t(i)), 1.4, "6 4", 0.75});
+                         column(in.demos[d].table, cols[std::size_t(i)]),
+                         {color(std::size_t(i)), 1.4, "6 4", 0.75});
             }
-            plot.line(phase, column(in.run, names[std::size_t(i)]), {color(std::size_t(i)), 2.0, "", 1.0});
+            plot.line(phase, column(in.run, names[std::size_t(i)]),
+                      {color(std::size_t(i)), 2.0, "", 1.0});
             keys.push_back({color(std::size_t(i)), fmt::format("[{}]", i)});
          }
-         if (!in.demos.empty()) keys.push_back({"#555", "demonstrated (dashed), reproduced (solid)", true});
+         if (!in.demos.empty())
+            keys.push_back({"#555", "demonstrated (dashed), reproduced (solid)", true});
          plot.set_x_range(0.0, 1.0);
          plot.set_labels("phase s", q.name);
          plot.set_title(q.name + " over the phase");
@@ -336,13 +367,16 @@ std::string quantities_section(const Inputs &in) {
 
 std::string arm_section(const Inputs &in) {
    const auto *tree = dynamic_cast<const robot::PlanarTree *>(in.robot.get());
-   if (!tree) return {};
-   const auto &joints = tree->joints();
-   const auto &names = in.robot->joint_names();
+   if (!tree)
+      return {};
+   const auto                      &joints = tree->joints();
+   const auto                      &names = in.robot->joint_names();
    std::vector<std::vector<double>> q;
-   for (const auto &name : names) q.push_back(column(in.run, "q_" + name));
+   for (const auto &name : names)
+      q.push_back(column(in.run, "q_" + name));
    const std::size_t steps = q.empty() ? 0 : q[0].size();
-   if (steps == 0) return {};
+   if (steps == 0)
+      return {};
 
    SvgPlot plot("arm", "arm", 660, 520);
    // Snapshots evenly spread over the run, light to dark; planar forward kinematics: each joint's
@@ -350,11 +384,14 @@ std::string arm_section(const Inputs &in) {
    const int                snapshots = int(std::min<std::size_t>(8, steps));
    std::vector<std::size_t> at;
    for (int k = 0; k < snapshots; ++k)
-      at.push_back(snapshots == 1 ? 0 : std::size_t(std::lround(double(k) * double(steps - 1) / (snapshots - 1))));
+      at.push_back(snapshots == 1
+                       ? 0
+                       : std::size_t(std::lround(double(k) * double(steps - 1) / (snapshots - 1))));
    for (int k = 0; k < snapshots; ++k) {
-      const double        f = snapshots == 1 ? 1.0 : double(k) / (snapshots - 1);
-      const int           shade = int(std::lround(200 - 170 * f));
-      const std::string   c = fmt::format("#{:02x}{:02x}{:02x}", shade / 2, shade / 2 + 20, std::min(255, shade + 55));
+      const double      f = snapshots == 1 ? 1.0 : double(k) / (snapshots - 1);
+      const int         shade = int(std::lround(200 - 170 * f));
+      const std::string c =
+          fmt::format("#{:02x}{:02x}{:02x}", shade / 2, shade / 2 + 20, std::min(255, shade + 55));
       std::vector<double> angle(joints.size()), end_x(joints.size()), end_y(joints.size());
       for (std::size_t j = 0; j < joints.size(); ++j) {
          const int    parent = tree->parent_index(int(j));
@@ -369,8 +406,10 @@ std::string arm_section(const Inputs &in) {
    }
    std::vector<LegendKey> keys{{"#64b4ff", "first snapshot"}, {"#0f233d", "last snapshot"}};
    for (const auto &entry : in.manifest.quantities) {
-      if (!entry.robot.contains("position") || entry.spec.dim != 2) continue;
-      const auto names2 = run_columns(in.layout.quantities[std::size_t(in.layout.quantity_index(entry.spec.name))]);
+      if (!entry.robot.contains("position") || entry.spec.dim != 2)
+         continue;
+      const auto names2 =
+          run_columns(in.layout.quantities[std::size_t(in.layout.quantity_index(entry.spec.name))]);
       plot.line(column(in.run, names2[0]), column(in.run, names2[1]), {"#ff7f0e", 1.5, "", 0.9});
       keys.push_back({"#ff7f0e", entry.spec.name + " path"});
       for (const auto &[point, label] : check_points(in.manifest, entry.spec.name))
@@ -381,7 +420,8 @@ std::string arm_section(const Inputs &in) {
    plot.set_labels("x", "y");
    plot.set_title(fmt::format("{} snapshots of the arm along the run (steps {})", snapshots,
                               fmt::format("{}", fmt::join(at, ", "))));
-   return "<h2>The arm along the run</h2>\n<div class=\"plots\">\n" + figure(plot, legend(keys)) + "</div>\n";
+   return "<h2>The arm along the run</h2>\n<div class=\"plots\">\n" + figure(plot, legend(keys)) +
+          "</div>\n";
 }
 
 std::string joints_section(const Inputs &in) {
@@ -396,12 +436,14 @@ std::string joints_section(const Inputs &in) {
       plot.horizontal(limits[j].lower, {"#d62728", 1.2, "4 3", 1.0});
       plot.horizontal(limits[j].upper, {"#d62728", 1.2, "4 3", 1.0});
       double margin = INFINITY;
-      for (double v : q) margin = std::min({margin, v - limits[j].lower, limits[j].upper - v});
+      for (double v : q)
+         margin = std::min({margin, v - limits[j].lower, limits[j].upper - v});
       plot.set_title(fmt::format("{}: margin {:.3g} rad", names[j], margin));
       plot.set_labels("time [s]", "q [rad]");
       out += figure(plot, "");
    }
-   return out + "</div>\n<p class=\"meta\">Dashed red: the joint's position limits. Margin: the smallest distance to a "
+   return out + "</div>\n<p class=\"meta\">Dashed red: the joint's position limits. Margin: the "
+                "smallest distance to a "
                 "limit over the run.</p>\n";
 }
 
@@ -418,7 +460,8 @@ std::string render_report(const std::string &dir, const ReportOptions &options) 
    html += quantities_section(in);
    html += arm_section(in);
    html += joints_section(in);
-   html += "<p class=\"meta\">Written by <code>segue report</code>. Plots: inline SVG; no scripts.</p>\n";
+   html += "<p class=\"meta\">Written by <code>segue report</code>. Plots: inline SVG; no "
+           "scripts.</p>\n";
    return html + "</body>\n</html>\n";
 }
 

@@ -13,7 +13,8 @@ constexpr double margin_left = 58, margin_right = 14, margin_top = 28, margin_bo
 // Tick positions at 1, 2 or 5 × 10^k covering [lo, hi] with about `target` ticks.
 std::vector<double> nice_ticks(double lo, double hi, int target) {
    const double span = hi - lo;
-   if (!(span > 0) || !std::isfinite(span)) return {lo};
+   if (!(span > 0) || !std::isfinite(span))
+      return {lo};
    const double raw = span / target;
    const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
    double       step = magnitude;
@@ -28,7 +29,9 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
    return ticks;
 }
 
-std::string tick_label(double v) { return fmt::format("{:.4g}", v); }
+std::string tick_label(double v) {
+   return fmt::format("{:.4g}", v);
+}
 
 } // namespace
 
@@ -37,11 +40,20 @@ std::string escape_html(const std::string &text) {
    out.reserve(text.size());
    for (char c : text) {
       switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+         out += "&amp;";
+         break;
+      case '<':
+         out += "&lt;";
+         break;
+      case '>':
+         out += "&gt;";
+         break;
+      case '"':
+         out += "&quot;";
+         break;
+      default:
+         out += c;
       }
    }
    return out;
@@ -68,7 +80,8 @@ void SvgPlot::set_y_range(double lo, double hi) {
 }
 
 void SvgPlot::extend(double x, double y) {
-   if (!std::isfinite(x) || !std::isfinite(y)) return;
+   if (!std::isfinite(x) || !std::isfinite(y))
+      return;
    if (!has_data_) {
       data_x_lo_ = data_x_hi_ = x;
       data_y_lo_ = data_y_hi_ = y;
@@ -81,9 +94,12 @@ void SvgPlot::extend(double x, double y) {
    data_y_hi_ = std::max(data_y_hi_, y);
 }
 
-void SvgPlot::line(const std::vector<double> &x, const std::vector<double> &y, const Stroke &stroke) {
+void SvgPlot::line(const std::vector<double> &x,
+                   const std::vector<double> &y,
+                   const Stroke              &stroke) {
    const std::size_t n = std::min(x.size(), y.size());
-   for (std::size_t i = 0; i < n; ++i) extend(x[i], y[i]);
+   for (std::size_t i = 0; i < n; ++i)
+      extend(x[i], y[i]);
    items_.push_back({Item::Kind::line, x, y, {}, stroke, {}, {}, 0.0});
 }
 
@@ -102,7 +118,8 @@ void SvgPlot::band(const std::vector<double> &x,
 }
 
 void SvgPlot::horizontal(double y, const Stroke &stroke) {
-   if (has_data_) extend(data_x_lo_, y);
+   if (has_data_)
+      extend(data_x_lo_, y);
    items_.push_back({Item::Kind::horizontal, {}, {}, {}, stroke, {}, {}, y});
 }
 
@@ -112,7 +129,8 @@ void SvgPlot::segment(double x0, double y0, double x1, double y1, const Stroke &
    items_.push_back({Item::Kind::segment, {x0, x1}, {y0, y1}, {}, stroke, {}, {}, 0.0});
 }
 
-void SvgPlot::marker(double x, double y, const std::string &color, const std::string &label, double radius) {
+void SvgPlot::marker(
+    double x, double y, const std::string &color, const std::string &label, double radius) {
    extend(x, y);
    items_.push_back({Item::Kind::marker, {x}, {y}, {}, {}, color, label, radius});
 }
@@ -123,7 +141,8 @@ std::string SvgPlot::render() const {
    double       x_lo = x_lo_, x_hi = x_hi_, y_lo = y_lo_, y_hi = y_hi_;
    const auto   pad = [](double &lo, double &hi) {
       double span = hi - lo;
-      if (!(span > 1e-12)) span = std::max(1.0, std::abs(lo));
+      if (!(span > 1e-12))
+         span = std::max(1.0, std::abs(lo));
       lo -= 0.04 * span;
       hi += 0.04 * span;
    };
@@ -149,9 +168,12 @@ std::string SvgPlot::render() const {
    const auto px = [&](double x) { return margin_left + (x - x_lo) / (x_hi - x_lo) * plot_w; };
    const auto py = [&](double y) { return margin_top + (y_hi - y) / (y_hi - y_lo) * plot_h; };
    const auto stroke_attributes = [](const Stroke &s) {
-      std::string a = fmt::format(R"( stroke="{}" stroke-width="{:.2f}" fill="none")", s.color, s.width);
-      if (!s.dash.empty()) a += fmt::format(R"( stroke-dasharray="{}")", s.dash);
-      if (s.opacity < 1.0) a += fmt::format(R"( stroke-opacity="{:.2f}")", s.opacity);
+      std::string a =
+          fmt::format(R"( stroke="{}" stroke-width="{:.2f}" fill="none")", s.color, s.width);
+      if (!s.dash.empty())
+         a += fmt::format(R"( stroke-dasharray="{}")", s.dash);
+      if (s.opacity < 1.0)
+         a += fmt::format(R"( stroke-opacity="{:.2f}")", s.opacity);
       return a;
    };
 
@@ -160,25 +182,29 @@ std::string SvgPlot::render() const {
        "\n",
        escape_html(kind_), width_, height_, width_, height_);
    out += fmt::format("<title>{}</title>\n", escape_html(title_));
-   out += fmt::format(R"(<clipPath id="clip-{0}"><rect x="{1:.1f}" y="{2:.1f}" width="{3:.1f}" height="{4:.1f}"/></clipPath>)"
-                      "\n",
-                      escape_html(id_), margin_left, margin_top, plot_w, plot_h);
-   out += fmt::format(R"(<rect class="frame" x="{:.1f}" y="{:.1f}" width="{:.1f}" height="{:.1f}"/>)"
-                      "\n",
-                      margin_left, margin_top, plot_w, plot_h);
+   out += fmt::format(
+       R"(<clipPath id="clip-{0}"><rect x="{1:.1f}" y="{2:.1f}" width="{3:.1f}" height="{4:.1f}"/></clipPath>)"
+       "\n",
+       escape_html(id_), margin_left, margin_top, plot_w, plot_h);
+   out +=
+       fmt::format(R"(<rect class="frame" x="{:.1f}" y="{:.1f}" width="{:.1f}" height="{:.1f}"/>)"
+                   "\n",
+                   margin_left, margin_top, plot_w, plot_h);
    for (double t : nice_ticks(x_lo, x_hi, 6)) {
       const double x = px(t);
-      out += fmt::format(R"(<line class="grid" x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}"/>)"
-                         R"(<text class="tick" x="{0:.1f}" y="{3:.1f}" text-anchor="middle">{4}</text>)"
-                         "\n",
-                         x, margin_top, margin_top + plot_h, margin_top + plot_h + 14, tick_label(t));
+      out += fmt::format(
+          R"(<line class="grid" x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}"/>)"
+          R"(<text class="tick" x="{0:.1f}" y="{3:.1f}" text-anchor="middle">{4}</text>)"
+          "\n",
+          x, margin_top, margin_top + plot_h, margin_top + plot_h + 14, tick_label(t));
    }
    for (double t : nice_ticks(y_lo, y_hi, 5)) {
       const double y = py(t);
-      out += fmt::format(R"(<line class="grid" x1="{0:.1f}" y1="{1:.1f}" x2="{2:.1f}" y2="{1:.1f}"/>)"
-                         R"(<text class="tick" x="{3:.1f}" y="{4:.1f}" text-anchor="end">{5}</text>)"
-                         "\n",
-                         margin_left, y, margin_left + plot_w, margin_left - 5, y + 4, tick_label(t));
+      out +=
+          fmt::format(R"(<line class="grid" x1="{0:.1f}" y1="{1:.1f}" x2="{2:.1f}" y2="{1:.1f}"/>)"
+                      R"(<text class="tick" x="{3:.1f}" y="{4:.1f}" text-anchor="end">{5}</text>)"
+                      "\n",
+                      margin_left, y, margin_left + plot_w, margin_left - 5, y + 4, tick_label(t));
    }
    out += fmt::format(R"~(<g clip-path="url(#clip-{})">)~"
                       "\n",
@@ -193,8 +219,8 @@ std::string SvgPlot::render() const {
                pen_down = false;
                continue;
             }
-            d += fmt::format("{}{:.1f},{:.1f}", pen_down ? " L" : (d.empty() ? "M" : " M"), px(item.x[i]),
-                             py(item.y[i]));
+            d += fmt::format("{}{:.1f},{:.1f}", pen_down ? " L" : (d.empty() ? "M" : " M"),
+                             px(item.x[i]), py(item.y[i]));
             pen_down = true;
          }
          out += fmt::format(R"(<path d="{}"{} stroke-linejoin="round"/>)"
@@ -226,11 +252,12 @@ std::string SvgPlot::render() const {
                             stroke_attributes(item.stroke));
          break;
       case Item::Kind::marker:
-         out += fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="{:.1f}" fill="{}" stroke="#222" stroke-width="0.8"/>)",
-                            px(item.x[0]), py(item.y[0]), item.value, item.fill);
+         out += fmt::format(
+             R"(<circle cx="{:.1f}" cy="{:.1f}" r="{:.1f}" fill="{}" stroke="#222" stroke-width="0.8"/>)",
+             px(item.x[0]), py(item.y[0]), item.value, item.fill);
          if (!item.label.empty())
-            out += fmt::format(R"(<text class="label" x="{:.1f}" y="{:.1f}">{}</text>)", px(item.x[0]) + 6,
-                               py(item.y[0]) - 6, escape_html(item.label));
+            out += fmt::format(R"(<text class="label" x="{:.1f}" y="{:.1f}">{}</text>)",
+                               px(item.x[0]) + 6, py(item.y[0]) - 6, escape_html(item.label));
          out += "\n";
          break;
       }
@@ -242,9 +269,10 @@ std::string SvgPlot::render() const {
    out += fmt::format(R"(<text class="axis" x="{:.1f}" y="{:.1f}" text-anchor="middle">{}</text>)"
                       "\n",
                       margin_left + plot_w / 2, height_ - 6, escape_html(x_label_));
-   out += fmt::format(R"~(<text class="axis" transform="translate(13,{:.1f}) rotate(-90)" text-anchor="middle">{}</text>)~"
-                      "\n",
-                      margin_top + plot_h / 2, escape_html(y_label_));
+   out += fmt::format(
+       R"~(<text class="axis" transform="translate(13,{:.1f}) rotate(-90)" text-anchor="middle">{}</text>)~"
+       "\n",
+       margin_top + plot_h / 2, escape_html(y_label_));
    out += "</svg>\n";
    return out;
 }

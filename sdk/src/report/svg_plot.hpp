@@ -10,14 +10,14 @@ namespace segue::report {
 struct Stroke {
    std::string color = "#1f77b4";
    double      width = 1.5;
-   std::string dash;          // SVG stroke-dasharray, empty for solid
+   std::string dash; // SVG stroke-dasharray, empty for solid
    double      opacity = 1.0;
 };
 
 class SvgPlot {
  public:
-   // `kind` tags the <svg> (data-plot attribute) so tests and readers can tell the plots apart; `id`
-   // is unique within the page (it names the clip path).
+   // `kind` tags the <svg> (data-plot attribute) so tests and readers can tell the plots apart;
+   // `id` is unique within the page (it names the clip path).
    SvgPlot(std::string kind, std::string id, double width, double height);
 
    void set_title(std::string title) { title_ = std::move(title); }
@@ -37,7 +37,11 @@ class SvgPlot {
              double                     opacity = 0.85);
    void horizontal(double y, const Stroke &stroke);
    void segment(double x0, double y0, double x1, double y1, const Stroke &stroke);
-   void marker(double x, double y, const std::string &color, const std::string &label = {}, double radius = 3.5);
+   void marker(double             x,
+               double             y,
+               const std::string &color,
+               const std::string &label = {},
+               double             radius = 3.5);
 
    std::string render() const;
    double      width() const { return width_; }

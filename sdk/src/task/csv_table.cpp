@@ -76,6 +76,7 @@ CsvTable read_csv(const std::string &path) {
                                          line_number, table.columns[i], f));
       }
       values.push_back(std::move(row));
+      table.lines.push_back(line_number);
    }
    if (table.columns.empty()) throw InputError(fmt::format("{}: the file is empty", path));
    table.rows.resize(long(values.size()), long(table.columns.size()));

@@ -25,8 +25,8 @@ void desired_displacement(const BlendLayout::Channel              &channel,
 
 namespace {
 
-// Line number in the file of data row r (the header is line 1).
-int line_of(long row) { return int(row) + 2; }
+// Line number in the file of data row r.
+int line_of(const CsvTable &table, long row) { return table.lines[std::size_t(row)]; }
 
 struct Columns {
    int                           phase;
@@ -48,10 +48,10 @@ Columns check_demonstration(const Manifest &m, const DemonstrationEntry &demo, c
       const double s = table.rows(r, c.phase);
       if (s < 0.0 || s > 1.0)
          throw InputError(fmt::format("{}: line {}: column '{}': phase {} is outside [0, 1]", table.file,
-                                      line_of(r), demo.phase_column, s));
+                                      line_of(table, r), demo.phase_column, s));
       if (r > 0 && !(s > table.rows(r - 1, c.phase)))
          throw InputError(fmt::format("{}: line {}: column '{}': the phase must increase strictly ({} after {})",
-                                      table.file, line_of(r), demo.phase_column, s,
+                                      table.file, line_of(table, r), demo.phase_column, s,
                                       table.rows(r - 1, c.phase)));
       for (std::size_t qi = 0; qi < m.quantities.size(); ++qi) {
          const auto &spec = m.quantities[qi].spec;
@@ -60,7 +60,7 @@ Columns check_demonstration(const Manifest &m, const DemonstrationEntry &demo, c
          for (int col : c.quantity[qi]) norm2 += table.rows(r, col) * table.rows(r, col);
          if (std::abs(std::sqrt(norm2) - 1.0) > 1e-6)
             throw InputError(fmt::format("{}: line {}: quantity '{}' is {} but its norm is {:.9g}", table.file,
-                                         line_of(r), spec.name, to_string(spec.geometry), std::sqrt(norm2)));
+                                         line_of(table, r), spec.name, to_string(spec.geometry), std::sqrt(norm2)));
       }
    }
    return c;
@@ -120,7 +120,7 @@ Dataset build_dataset(Task &task) {
             if (instance.evaluate(state.data(), int(state.size()), s, double(r) * dt, dt, out.data(),
                                   int(out.size())) != SEGUE_OK)
                throw PluginFailure(fmt::format("{}: line {}: skill '{}' ({}) failed: {}", table.file,
-                                               line_of(r), skill.name, m.skills[k].plugin,
+                                               line_of(table, r), skill.name, m.skills[k].plugin,
                                                instance.last_error()));
             for (int c : skill.channels) {
                const auto &ch = layout.channels[c];

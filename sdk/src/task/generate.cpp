@@ -19,6 +19,9 @@ class ProfileWeights final : public exec::WeightSource {
    ProfileWeights(const BlendLayout &layout, const CsvTable &profile) : layout_(&layout) {
       const int phase = profile.column("s");
       phase_ = profile.rows.col(phase);
+      if (phase_.size() < 2) // the interpolation below needs two rows
+         throw InputError(
+             fmt::format("{}: {} data rows, at least 2 are needed", profile.file, phase_.size()));
       for (long r = 1; r < phase_.size(); ++r)
          if (!(phase_[r] > phase_[r - 1]))
             throw InputError(fmt::format("{}: line {}: column 's': the phase must increase strictly",
@@ -82,25 +85,38 @@ std::string generate_demonstration(Task &task, const CsvTable &profile) {
       throw PluginFailure(fmt::format("{}: the generating run stopped at step {}: {}", m.file,
                                       traj.status.step, traj.message));
 
-   std::ostringstream csv;
-   csv << "step,s";
-   for (const auto &name : task.robot->joint_names()) csv << ",q_" << name;
+   // Columns: the joints, then every quantity under its demonstration column names, each name once
+   // (a joints quantity mapped to the q_<joint> columns is already there).
+   struct Column {
+      std::string name;
+      bool        joint; // from q, else from the quantity values
+      long        index;
+   };
+   std::vector<Column> columns;
+   const auto          add = [&](std::string name, bool joint, long index) {
+      for (const auto &c : columns)
+         if (c.name == name) return;
+      columns.push_back({std::move(name), joint, index});
+   };
+   for (std::size_t j = 0; j < task.robot->joint_names().size(); ++j)
+      add("q_" + task.robot->joint_names()[j], true, long(j));
    const auto &map = executor.task_map();
    for (int i = 0; i < map.size(); ++i) {
       const auto &q = m.quantities[std::size_t(i)];
-      for (int j = 0; j < q.spec.dim; ++j) {
-         if (m.training)
-            csv << ',' << m.training->demonstrations.front().columns.at(q.spec.name)[std::size_t(j)];
-         else
-            csv << ',' << q.spec.name << '[' << j << ']';
-      }
+      for (int j = 0; j < q.spec.dim; ++j)
+         add(m.training ? m.training->demonstrations.front().columns.at(q.spec.name)[std::size_t(j)]
+                        : fmt::format("{}[{}]", q.spec.name, j),
+             false, map.entry(i).value_offset + j);
    }
+   std::ostringstream csv;
+   csv << "step,s";
+   for (const auto &c : columns) csv << ',' << c.name;
    for (const auto &s : task.layout.skills) csv << ",w_" << s.name;
    csv << '\n';
    for (int t = 0; t < traj.completed; ++t) {
       csv << t << ',' << fmt::format("{:.17g}", traj.phase[t]);
-      for (long j = 0; j < traj.q.cols(); ++j) csv << ',' << fmt::format("{:.17g}", traj.q(t + 1, j));
-      for (long j = 0; j < traj.values.cols(); ++j) csv << ',' << fmt::format("{:.17g}", traj.values(t + 1, j));
+      for (const auto &c : columns)
+         csv << ',' << fmt::format("{:.17g}", c.joint ? traj.q(t + 1, c.index) : traj.values(t + 1, c.index));
       for (long k = 0; k < traj.skill_weights.cols(); ++k)
          csv << ',' << fmt::format("{:.17g}", traj.skill_weights(t, k));
       csv << '\n';

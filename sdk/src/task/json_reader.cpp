@@ -49,6 +49,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 } // namespace
 
+std::string pointer_token(std::string_view key) { return escape_pointer_token(key); }
+
 std::string closest_match(std::string_view word, const std::vector<std::string> &candidates) {
    std::string best;
    std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;

@@ -61,12 +61,15 @@ std::string first_difference(const nlohmann::json &a, const nlohmann::json &b, c
    if ((a.type() != b.type() && !both_numbers) || (!a.is_structured() && a != b))
       return fmt::format("{}: the model has {}, this task has {}", at.empty() ? "/" : at, a.dump(), b.dump());
    if (a.is_object()) {
+      // Keys both sides have first: a different weight type says more than a key it implies.
       for (auto it = a.begin(); it != a.end(); ++it) {
-         if (!b.contains(it.key()))
-            return fmt::format("{}/{}: the model has {}, this task has nothing", at, it.key(), it->dump());
+         if (!b.contains(it.key())) continue;
          auto d = first_difference(*it, b.at(it.key()), at + "/" + it.key());
          if (!d.empty()) return d;
       }
+      for (auto it = a.begin(); it != a.end(); ++it)
+         if (!b.contains(it.key()))
+            return fmt::format("{}/{}: the model has {}, this task has nothing", at, it.key(), it->dump());
       for (auto it = b.begin(); it != b.end(); ++it)
          if (!a.contains(it.key()))
             return fmt::format("{}/{}: the model has nothing, this task has {}", at, it.key(), it->dump());

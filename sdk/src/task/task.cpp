@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
 namespace segue::task {
 
 Geometry to_geometry(segue_geometry_t geometry) {
@@ -23,7 +25,9 @@ Task load_task(const std::string &manifest_path, const std::vector<std::string> 
    const Manifest &m = task.manifest;
 
    try {
-      task.robot = robot::parse_robot(m.robot, m.robot_file == m.file ? "/robot" : "");
+      // A URDF "file" inside the robot description is relative to the file that holds it.
+      task.robot = robot::parse_robot(m.robot, m.robot_file == m.file ? "/robot" : "",
+                                      std::filesystem::path(m.robot_file).parent_path().string());
    } catch (const std::exception &e) {
       throw InputError(fmt::format("{}: {}", m.robot_file, e.what()));
    }
@@ -67,7 +71,7 @@ Task load_task(const std::string &manifest_path, const std::vector<std::string> 
          if (info.channel(channel)) continue;
          const std::string hint = closest_match(channel, channel_names);
          throw InputError(fmt::format("{}: {}/bind/{}: skill '{}' has no channel '{}' (its channels: {}){}",
-                                      m.file, entry.pointer, channel, entry.plugin, channel,
+                                      m.file, entry.pointer, pointer_token(channel), entry.plugin, channel,
                                       fmt::join(channel_names, ", "),
                                       hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)));
       }
@@ -82,7 +86,7 @@ Task load_task(const std::string &manifest_path, const std::vector<std::string> 
          if (g != q.spec.geometry || c.dim != q.spec.dim)
             throw InputError(fmt::format(
                 "{}: {}/bind/{}: channel '{}' is {} of dimension {}, quantity '{}' is {} of dimension {}",
-                m.file, entry.pointer, c.name, c.name, to_string(g), c.dim, q.spec.name,
+                m.file, entry.pointer, pointer_token(c.name), c.name, to_string(g), c.dim, q.spec.name,
                 to_string(q.spec.geometry), q.spec.dim));
          spec.channels.push_back({c.name, g, c.dim,
                                   c.level == SEGUE_LEVEL_VELOCITY ? Level::velocity : Level::target,

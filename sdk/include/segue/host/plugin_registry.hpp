@@ -26,6 +26,10 @@ struct DiscoverOptions {
    bool                     use_env = true;         // SEGUE_PLUGIN_PATH (colon-separated)
    bool                     use_install_dir = true; // SEGUE_INSTALL_PLUGIN_DIR
    bool                     use_build_dir = true;   // SEGUE_BUILD_PLUGIN_DIR
+   // Libraries (or folders above them) that others could have written — world-writable without the
+   // sticky bit, or owned by a user other than root and the current one — are refused, as ssh and
+   // sudo refuse unsafe paths, unless this is true or SEGUE_ALLOW_UNSAFE_PLUGINS=1.
+   bool allow_unsafe = false;
 };
 
 class PluginRegistry {

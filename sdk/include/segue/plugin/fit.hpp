@@ -92,15 +92,14 @@ struct FitAccess {
                                 "demos[%u]: struct_size %u is too small", k, demo.struct_size);
             if (demo.values_size != width)
                return sink.fail(SEGUE_ERR_INVALID_ARGUMENT,
-                                "demos[%u]: %u values per sample, the skill's channels need %u",
-                                k, demo.values_size, width);
+                                "demos[%u]: %u values per sample, the skill's channels need %u", k,
+                                demo.values_size, width);
             if (demo.sample_count < 2)
                return sink.fail(SEGUE_ERR_INVALID_ARGUMENT,
                                 "demos[%u]: %u samples, at least 2 are needed", k,
                                 demo.sample_count);
             if (demo.time == nullptr || demo.values == nullptr)
-               return sink.fail(SEGUE_ERR_INVALID_ARGUMENT, "demos[%u]: time or values is NULL",
-                                k);
+               return sink.fail(SEGUE_ERR_INVALID_ARGUMENT, "demos[%u]: time or values is NULL", k);
             for (uint32_t i = 0; i < demo.sample_count; ++i) {
                if (!std::isfinite(demo.time[i]))
                   return sink.fail(SEGUE_ERR_INVALID_ARGUMENT,
@@ -115,10 +114,10 @@ struct FitAccess {
                      return sink.fail(SEGUE_ERR_INVALID_ARGUMENT,
                                       "demos[%u] sample %u value %u: not finite", k, i, j);
             }
-            views.push_back({k, std::span<const double>(demo.time, demo.sample_count),
-                             std::span<const double>(demo.values,
-                                                     std::size_t(demo.sample_count) * width),
-                             width});
+            views.push_back(
+                {k, std::span<const double>(demo.time, demo.sample_count),
+                 std::span<const double>(demo.values, std::size_t(demo.sample_count) * width),
+                 width});
          }
          std::string learned = fittable->fit(views);
          fittable->learned_config_ = std::move(learned);

@@ -12,7 +12,8 @@ namespace segue::task {
 struct CsvTable {
    std::string              file;
    std::vector<std::string> columns;
-   Eigen::MatrixXd          rows; // one row per data line
+   Eigen::MatrixXd          rows;  // one row per data line
+   std::vector<int>         lines; // the file's line number of each row (blank lines are skipped)
 
    // Index of a column; throws InputError naming the file and the column (with a did-you-mean).
    int column(std::string_view name) const;

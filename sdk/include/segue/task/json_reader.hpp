@@ -56,6 +56,9 @@ class JsonNode {
    std::string           pointer_;
 };
 
+// `key` as one JSON pointer token (RFC 6901: ~ → ~0, / → ~1).
+std::string pointer_token(std::string_view key);
+
 // The closest candidate by edit distance, or empty when nothing is close.
 std::string closest_match(std::string_view word, const std::vector<std::string> &candidates);
 

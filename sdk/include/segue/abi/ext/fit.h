@@ -60,11 +60,8 @@ typedef struct segue_fit_extension {
     * is returned, so a caller may ask for the size first. SEGUE_ERR_BAD_STATE before a
     * successful fit().
     * [instance-thread] */
-   segue_status_t(SEGUE_ABI *get_model)(const segue_skill_t *self,
-                                        char                *buffer,
-                                        size_t               capacity,
-                                        size_t              *size,
-                                        segue_error_t       *err);
+   segue_status_t(SEGUE_ABI *get_model)(
+       const segue_skill_t *self, char *buffer, size_t capacity, size_t *size, segue_error_t *err);
 } segue_fit_extension_t;
 
 SEGUE_EXTERN_C_END
