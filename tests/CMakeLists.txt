@@ -1,5 +1,10 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
+
+# Counting malloc/operator new for the "no allocation" tests (tests/support).
+add_library(segue_test_allocator OBJECT support/counting_allocator.cpp)
+target_include_directories(segue_test_allocator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+segue_strict_warnings(segue_test_allocator)
 foreach(area qp host conformance learn exec robot task report faults skills)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
