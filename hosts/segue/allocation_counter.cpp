@@ -16,7 +16,9 @@ void  __libc_free(void *p);
 
 namespace {
 std::atomic<std::uint64_t> allocations{0};
-void count() noexcept { allocations.fetch_add(1, std::memory_order_relaxed); }
+void                       count() noexcept {
+                         allocations.fetch_add(1, std::memory_order_relaxed);
+}
 } // namespace
 
 std::uint64_t segue::cli::allocation_count() noexcept {
@@ -36,11 +38,14 @@ void *realloc(void *p, std::size_t size) {
    count();
    return __libc_realloc(p, size);
 }
-void free(void *p) { __libc_free(p); }
-int   posix_memalign(void **out, std::size_t alignment, std::size_t size) {
+void free(void *p) {
+   __libc_free(p);
+}
+int posix_memalign(void **out, std::size_t alignment, std::size_t size) {
    count();
    void *p = __libc_memalign(alignment, size);
-   if (!p) return ENOMEM;
+   if (!p)
+      return ENOMEM;
    *out = p;
    return 0;
 }
@@ -56,10 +61,13 @@ void *memalign(std::size_t alignment, std::size_t size) {
 
 void *operator new(std::size_t size) {
    count();
-   if (void *p = __libc_malloc(size ? size : 1)) return p;
+   if (void *p = __libc_malloc(size ? size : 1))
+      return p;
    throw std::bad_alloc();
 }
-void *operator new[](std::size_t size) { return ::operator new(size); }
+void *operator new[](std::size_t size) {
+   return ::operator new(size);
+}
 void *operator new(std::size_t size, const std::nothrow_t &) noexcept {
    count();
    return __libc_malloc(size ? size : 1);
@@ -70,17 +78,34 @@ void *operator new[](std::size_t size, const std::nothrow_t &) noexcept {
 }
 void *operator new(std::size_t size, std::align_val_t alignment) {
    count();
-   if (void *p = __libc_memalign(std::size_t(alignment), size ? size : 1)) return p;
+   if (void *p = __libc_memalign(std::size_t(alignment), size ? size : 1))
+      return p;
    throw std::bad_alloc();
 }
 void *operator new[](std::size_t size, std::align_val_t alignment) {
    return ::operator new(size, alignment);
 }
-void operator delete(void *p) noexcept { __libc_free(p); }
-void operator delete[](void *p) noexcept { __libc_free(p); }
-void operator delete(void *p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void *p, std::size_t) noexcept { __libc_free(p); }
-void operator delete(void *p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void *p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete(void *p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void *p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete(void *p) noexcept {
+   __libc_free(p);
+}
+void operator delete[](void *p) noexcept {
+   __libc_free(p);
+}
+void operator delete(void *p, std::size_t) noexcept {
+   __libc_free(p);
+}
+void operator delete[](void *p, std::size_t) noexcept {
+   __libc_free(p);
+}
+void operator delete(void *p, std::align_val_t) noexcept {
+   __libc_free(p);
+}
+void operator delete[](void *p, std::align_val_t) noexcept {
+   __libc_free(p);
+}
+void operator delete(void *p, std::size_t, std::align_val_t) noexcept {
+   __libc_free(p);
+}
+void operator delete[](void *p, std::size_t, std::align_val_t) noexcept {
+   __libc_free(p);
+}

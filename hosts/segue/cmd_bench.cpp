@@ -14,18 +14,21 @@
 namespace segue::cli {
 
 int cmd_bench(int argc, char **argv) {
-   const auto args = parse_task_arguments(argc, argv, {"--model", "--steps", "--json", "--plugin-path"});
-   if (!args) return 2;
+   const auto args =
+       parse_task_arguments(argc, argv, {"--model", "--steps", "--json", "--plugin-path"});
+   if (!args)
+      return 2;
    return guarded("bench", [&] {
-      auto       task = task::load_task(args->manifest, args->plugin_paths);
-      const auto model = task::load_model_file(args->model, task);
-      auto       execution = task::make_execution(task, *model);
-      auto      &executor = *execution->executor;
+      auto        task = task::load_task(args->manifest, args->plugin_paths);
+      const auto  model = task::load_model_file(args->model, task);
+      auto        execution = task::make_execution(task, *model);
+      auto       &executor = *execution->executor;
       const auto &m = task.manifest;
-      const int  steps = args->steps > 0 ? args->steps : 20000;
-      const int  per_run = m.execution.steps;
+      const int   steps = args->steps > 0 ? args->steps : 20000;
+      const int   per_run = m.execution.steps;
 
-      Eigen::VectorXd       q = Eigen::Map<const Eigen::VectorXd>(m.execution.q0.data(), long(m.execution.q0.size()));
+      Eigen::VectorXd q =
+          Eigen::Map<const Eigen::VectorXd>(m.execution.q0.data(), long(m.execution.q0.size()));
       const Eigen::VectorXd q0 = q;
       Eigen::VectorXd       qdot(q.size());
       std::vector<double>   micros(static_cast<std::size_t>(steps));
@@ -36,7 +39,8 @@ int cmd_bench(int argc, char **argv) {
          if (t == 0) { // replay the task from the start, outside the timed region
             q = q0;
             executor.reset();
-            for (auto &instance : task.skills) instance->reset();
+            for (auto &instance : task.skills)
+               instance->reset();
          }
          const double        phase = double(t) / double(per_run - 1);
          const std::uint64_t before = allocation_count();
@@ -45,12 +49,15 @@ int cmd_bench(int argc, char **argv) {
          q += m.execution.dt * qdot; // integration is part of the control step
          const auto end = std::chrono::steady_clock::now();
          allocations += allocation_count() - before;
-         if (!status.ok()) ++faults;
+         if (!status.ok())
+            ++faults;
          micros[std::size_t(i)] = std::chrono::duration<double, std::micro>(end - start).count();
       }
       std::vector<double> sorted = micros;
       std::sort(sorted.begin(), sorted.end());
-      const auto at = [&](double f) { return sorted[std::min(sorted.size() - 1, std::size_t(f * double(sorted.size())))]; };
+      const auto at = [&](double f) {
+         return sorted[std::min(sorted.size() - 1, std::size_t(f * double(sorted.size())))];
+      };
       nlohmann::ordered_json j;
       j["steps"] = steps;
       j["step_us_median"] = at(0.5);
@@ -61,10 +68,11 @@ int cmd_bench(int argc, char **argv) {
       if (args->json) {
          fmt::print("{}\n", j.dump());
       } else {
-         fmt::print("{}: {} control steps (skills through the plugin ABI + W(s) + QP + integration)\n",
-                    m.name, steps);
-         fmt::print("  median {:.2f} us   p99 {:.2f} us   max {:.2f} us   allocations/step {:g}\n", at(0.5),
-                    at(0.99), sorted.back(), double(allocations) / double(steps));
+         fmt::print(
+             "{}: {} control steps (skills through the plugin ABI + W(s) + QP + integration)\n",
+             m.name, steps);
+         fmt::print("  median {:.2f} us   p99 {:.2f} us   max {:.2f} us   allocations/step {:g}\n",
+                    at(0.5), at(0.99), sorted.back(), double(allocations) / double(steps));
       }
       return faults ? 1 : 0;
    });

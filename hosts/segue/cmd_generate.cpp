@@ -9,13 +9,16 @@
 namespace segue::cli {
 
 int cmd_generate(int argc, char **argv) {
-   const auto args = parse_task_arguments(argc, argv, {"--profile", "-o", "--quiet", "--plugin-path"});
-   if (!args) return 2;
+   const auto args =
+       parse_task_arguments(argc, argv, {"--profile", "-o", "--quiet", "--plugin-path"});
+   if (!args)
+      return 2;
    return guarded("generate", [&] {
       auto       task = task::load_task(args->manifest, args->plugin_paths);
       const auto profile = task::read_csv(args->profile);
       task::write_file_atomically(args->output, task::generate_demonstration(task, profile));
-      if (!args->quiet) fmt::print("wrote {} ({} steps)\n", args->output, task.manifest.execution.steps);
+      if (!args->quiet)
+         fmt::print("wrote {} ({} steps)\n", args->output, task.manifest.execution.steps);
       return 0;
    });
 }

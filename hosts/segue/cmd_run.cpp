@@ -18,39 +18,47 @@ namespace segue::cli {
 int cmd_run(int argc, char **argv) {
    // --report is ours alone: take it out before the shared parser sees the arguments.
    std::vector<char *> rest(argv, argv + argc);
-   const auto          report_flag = std::find_if(rest.begin(), rest.end(),
-                                                  [](const char *a) { return std::string_view(a) == "--report"; });
-   const bool          with_report = report_flag != rest.end();
-   if (with_report) rest.erase(report_flag);
+   const auto          report_flag = std::find_if(
+                rest.begin(), rest.end(), [](const char *a) { return std::string_view(a) == "--report"; });
+   const bool with_report = report_flag != rest.end();
+   if (with_report)
+      rest.erase(report_flag);
    const auto args = parse_task_arguments(int(rest.size()), rest.data(),
                                           {"--model", "-o", "--json", "--quiet", "--plugin-path"});
-   if (!args) return 2;
+   if (!args)
+      return 2;
    return guarded("run", [&] {
       auto       task = task::load_task(args->manifest, args->plugin_paths);
       const auto model = task::load_model_file(args->model, task);
       const auto outcome = task::run_task(task, *model);
       task::write_run(args->output, task, outcome);
       const std::string report_path =
-          with_report ? report::write_report(args->output, {args->manifest, args->model}) : std::string();
+          with_report ? report::write_report(args->output, {args->manifest, args->model})
+                      : std::string();
 
       const auto &status = outcome.trajectory.status;
       bool        all_pass = true;
-      for (const auto &c : outcome.checks) all_pass = all_pass && c.pass;
+      for (const auto &c : outcome.checks)
+         all_pass = all_pass && c.pass;
       // A misbehaving plugin is exit 3 even when the others took over and the checks pass.
       const bool excluded = !outcome.trajectory.exclusions.empty();
-      const int  code = !status.ok() ? exec::exit_code(status.fault) : excluded ? 3 : (all_pass ? 0 : 1);
+      const int  code = !status.ok() ? exec::exit_code(status.fault)
+                        : excluded   ? 3
+                                     : (all_pass ? 0 : 1);
       if (args->json) {
          fmt::print("{}\n", task::metrics_json(task, outcome).dump());
       } else if (!args->quiet) {
          fmt::print("{}: {} steps", task.manifest.name, outcome.trajectory.completed);
-         if (!status.ok()) fmt::print(" (stopped: {})", outcome.trajectory.message);
+         if (!status.ok())
+            fmt::print(" (stopped: {})", outcome.trajectory.message);
          fmt::print("\n");
          for (const auto &c : outcome.checks)
             fmt::print("  {:<30} {:>12.6g}  {:<14} {}\n", c.name, c.value,
                        c.bound ? fmt::format("<= {:g}", *c.bound) : std::string("(reported)"),
                        c.bound ? (c.pass ? "pass" : "FAIL") : "");
          fmt::print("wrote {}/trajectory.csv and {}/metrics.json\n", args->output, args->output);
-         if (with_report) fmt::print("wrote {}\n", report_path);
+         if (with_report)
+            fmt::print("wrote {}\n", report_path);
       }
       for (const auto &e : outcome.trajectory.exclusions)
          fmt::print(stderr, "segue run: skill '{}' excluded at step {}: {}\n",

@@ -12,11 +12,13 @@ namespace segue::cli {
 
 int cmd_validate(int argc, char **argv) {
    const auto args = parse_task_arguments(argc, argv, {"--json", "--quiet", "--plugin-path"});
-   if (!args) return 2;
+   if (!args)
+      return 2;
    return guarded("validate", [&] {
       auto   task = task::load_task(args->manifest, args->plugin_paths);
       size_t samples = 0;
-      if (task.manifest.training) samples = task::build_dataset(task).phase.size();
+      if (task.manifest.training)
+         samples = task::build_dataset(task).phase.size();
       if (args->json) {
          nlohmann::ordered_json j;
          j["valid"] = true;
@@ -27,10 +29,11 @@ int cmd_validate(int argc, char **argv) {
          j["samples"] = samples;
          fmt::print("{}\n", j.dump());
       } else if (!args->quiet) {
-         fmt::print("{}: valid — {} skills on {} quantities (z has {} entries, {} softmax groups), {} "
-                    "training samples\n",
-                    args->manifest, task.layout.skills.size(), task.layout.quantities.size(),
-                    task.layout.n_z, task.layout.groups.size(), samples);
+         fmt::print(
+             "{}: valid — {} skills on {} quantities (z has {} entries, {} softmax groups), {} "
+             "training samples\n",
+             args->manifest, task.layout.skills.size(), task.layout.quantities.size(),
+             task.layout.n_z, task.layout.groups.size(), samples);
       }
       return 0;
    });

@@ -37,8 +37,9 @@ void print_usage(std::FILE *out) {
    for (const auto &c : commands)
       fmt::print(out, "  {:<14} {}\n", display_name(c.name), summary(c.help));
    fmt::print(out, "  {:<14} {}\n", "help", "Show the help of a command: segue help <command>");
-   fmt::print(out, "\nEvery command accepts --allow-unsafe-plugins: load plugins from paths other users\n"
-                   "could write (refused by default, like ssh and sudo refuse unsafe paths).\n");
+   fmt::print(
+       out, "\nEvery command accepts --allow-unsafe-plugins: load plugins from paths other users\n"
+            "could write (refused by default, like ssh and sudo refuse unsafe paths).\n");
    fmt::print(out, "\nExit codes: 0 success, 1 task failed, 2 bad input, 3 plugin misbehaved.\n");
 }
 

@@ -7,7 +7,6 @@
 
 #include "counting_allocator.hpp"
 
-
 using segue::test::allocations;
 using segue::test::counting;
 

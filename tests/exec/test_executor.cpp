@@ -194,8 +194,8 @@ TEST_CASE("a faulty skill is excluded and the rest of its group takes over") {
    FixedWeights                 weights(task.layout, {0.5, 0.5, 0.5, 0.5});
    FixedWeights                 pick_only(task.layout, {1.0, 0.0, 0.5, 0.5});
    Executor executor(task.layout, teacher, task.bindings, {&pick, &place, &close, &open}, weights);
-   Executor reference(task.layout, teacher, task.bindings, {&pick_alone, &place_unused, &close, &open},
-                      pick_only);
+   Executor reference(task.layout, teacher, task.bindings,
+                      {&pick_alone, &place_unused, &close, &open}, pick_only);
    executor.prepare();
    reference.prepare();
    Eigen::VectorXd  qdot(10), expected(10);

@@ -1,6 +1,7 @@
-// org.segue.test.faulty: a linear attractor on a euclidean quantity that misbehaves on purpose after a
-// number of evaluate() calls — returns an error, writes NaN, or overruns a time budget by busy-waiting.
-// Used by tests/faults to check that the executor excludes it and the rest of its group takes over.
+// org.segue.test.faulty: a linear attractor on a euclidean quantity that misbehaves on purpose
+// after a number of evaluate() calls — returns an error, writes NaN, or overruns a time budget by
+// busy-waiting. Used by tests/faults to check that the executor excludes it and the rest of its
+// group takes over.
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 
@@ -35,8 +36,8 @@ class Faulty final : public segue::Skill {
                                           "A linear attractor that fails on purpose (tests only).",
                                           schema,
                                           ""};
-   static constexpr segue_channel_t channels[] = {segue::channel(
-       "position", SEGUE_GEOMETRY_EUCLIDEAN, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET)};
+   static constexpr segue_channel_t  channels[] = {segue::channel(
+        "position", SEGUE_GEOMETRY_EUCLIDEAN, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET)};
 
    explicit Faulty(std::string_view config_json) {
       const nlohmann::json  json = segue::config::Object::parse(config_json);
@@ -54,18 +55,24 @@ class Faulty final : public segue::Skill {
 
    void reset() override { calls_ = 0; }
 
-   segue_status_t
-   evaluate(const segue::State &state, double, std::span<double> out, segue::ErrorSink &err) override {
+   segue_status_t evaluate(const segue::State &state,
+                           double,
+                           std::span<double> out,
+                           segue::ErrorSink &err) override {
       const auto x = input(state, 0);
       auto       p = output(out, 0);
-      for (std::size_t i = 0; i < x.size(); ++i) p[i] = x[i] + gain_ * (attractor_[i] - x[i]);
-      if (calls_++ < after_ || fault_ == "none") return SEGUE_OK;
-      if (fault_ == "error") return err.fail(SEGUE_ERR_INTERNAL, "injected failure");
+      for (std::size_t i = 0; i < x.size(); ++i)
+         p[i] = x[i] + gain_ * (attractor_[i] - x[i]);
+      if (calls_++ < after_ || fault_ == "none")
+         return SEGUE_OK;
+      if (fault_ == "error")
+         return err.fail(SEGUE_ERR_INTERNAL, "injected failure");
       if (fault_ == "nan") {
          p[0] = std::numeric_limits<double>::quiet_NaN();
          return SEGUE_OK;
       }
-      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double, std::micro>(busy_us_);
+      const auto until =
+          std::chrono::steady_clock::now() + std::chrono::duration<double, std::micro>(busy_us_);
       while (std::chrono::steady_clock::now() < until) {
       }
       return SEGUE_OK;

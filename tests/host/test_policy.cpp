@@ -16,10 +16,12 @@ namespace {
 
 // A fresh folder holding a copy of the bundled gripper plugin.
 fs::path folder_with_plugin(const std::string &name) {
-   const fs::path dir = fs::temp_directory_path() / ("segue_policy_" + name + "_" + std::to_string(::getpid()));
+   const fs::path dir =
+       fs::temp_directory_path() / ("segue_policy_" + name + "_" + std::to_string(::getpid()));
    fs::remove_all(dir);
    fs::create_directories(dir);
-   fs::copy_file(fs::path(SEGUE_BUILD_PLUGIN_DIR) / "libsegue_gripper.so", dir / "libsegue_gripper.so");
+   fs::copy_file(fs::path(SEGUE_BUILD_PLUGIN_DIR) / "libsegue_gripper.so",
+                 dir / "libsegue_gripper.so");
    return dir;
 }
 
@@ -49,8 +51,12 @@ TEST_CASE("a plugin in a private folder loads") {
 TEST_CASE("a world-writable folder or library is refused unless allowed") {
    ::unsetenv("SEGUE_ALLOW_UNSAFE_PLUGINS");
    const auto dir = folder_with_plugin("writable");
-   SECTION("folder") { fs::permissions(dir, fs::perms::all); } // 0777, no sticky bit
-   SECTION("library") { fs::permissions(dir / "libsegue_gripper.so", fs::perms::all); }
+   SECTION("folder") {
+      fs::permissions(dir, fs::perms::all);
+   } // 0777, no sticky bit
+   SECTION("library") {
+      fs::permissions(dir / "libsegue_gripper.so", fs::perms::all);
+   }
    const auto refused = discover_only(dir, false);
    REQUIRE(refused.rejected().size() == 1);
    CHECK(refused.rejected()[0].reason.find("writable by every user") != std::string::npos);

@@ -82,4 +82,3 @@ void operator delete(void *p, std::size_t) noexcept {
 void operator delete[](void *p, std::size_t) noexcept {
    operator delete(p);
 }
-

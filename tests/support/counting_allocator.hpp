@@ -1,4 +1,5 @@
-// Heap allocations counted while `counting` is true, on every thread (tests/support/counting_allocator.cpp).
+// Heap allocations counted while `counting` is true, on every thread
+// (tests/support/counting_allocator.cpp).
 #pragma once
 
 #include <atomic>

@@ -11,13 +11,15 @@ namespace segue {
 
 int BlendLayout::quantity_index(const std::string &name) const {
    for (std::size_t i = 0; i < quantities.size(); ++i)
-      if (quantities[i].name == name) return int(i);
+      if (quantities[i].name == name)
+         return int(i);
    return -1;
 }
 
 int BlendLayout::skill_index(const std::string &name) const {
    for (std::size_t i = 0; i < skills.size(); ++i)
-      if (skills[i].name == name) return int(i);
+      if (skills[i].name == name)
+         return int(i);
    return -1;
 }
 
@@ -28,22 +30,27 @@ int output_size(Geometry geometry, int dim, Level level) noexcept {
 namespace {
 
 int find_root(std::vector<int> &parent, int i) {
-   while (parent[i] != i) i = parent[i] = parent[parent[i]];
+   while (parent[i] != i)
+      i = parent[i] = parent[parent[i]];
    return i;
 }
 
 } // namespace
 
-BlendLayout compose(const std::vector<QuantitySpec> &quantities, const std::vector<SkillSpec> &skills) {
+BlendLayout compose(const std::vector<QuantitySpec> &quantities,
+                    const std::vector<SkillSpec>    &skills) {
    BlendLayout layout;
-   if (skills.empty()) throw CompositionError("the task has no skill");
+   if (skills.empty())
+      throw CompositionError("the task has no skill");
    for (const auto &q : quantities) {
       if (!valid_dimension(q.geometry, q.dim))
-         throw CompositionError(fmt::format("quantity '{}': dimension {} is not valid for geometry {}",
-                                            q.name, q.dim, to_string(q.geometry)));
+         throw CompositionError(
+             fmt::format("quantity '{}': dimension {} is not valid for geometry {}", q.name, q.dim,
+                         to_string(q.geometry)));
       if (layout.quantity_index(q.name) >= 0)
          throw CompositionError(fmt::format("quantity '{}' is declared twice", q.name));
-      layout.quantities.push_back({q.name, q.geometry, q.dim, tangent_dim(q.geometry, q.dim), 0, {}});
+      layout.quantities.push_back(
+          {q.name, q.geometry, q.dim, tangent_dim(q.geometry, q.dim), 0, {}});
    }
    int y = 0;
    for (auto &q : layout.quantities) {
@@ -63,22 +70,27 @@ BlendLayout compose(const std::vector<QuantitySpec> &quantities, const std::vect
       for (const auto &c : spec.channels) {
          const int qi = layout.quantity_index(c.quantity);
          if (qi < 0)
-            throw CompositionError(fmt::format(
-                "skill '{}' channel '{}' is bound to undeclared quantity '{}'", spec.name, c.name,
-                c.quantity));
+            throw CompositionError(
+                fmt::format("skill '{}' channel '{}' is bound to undeclared quantity '{}'",
+                            spec.name, c.name, c.quantity));
          auto &q = layout.quantities[qi];
          if (c.geometry != q.geometry || c.dim != q.dim)
-            throw CompositionError(fmt::format(
-                "skill '{}' channel '{}' is {} of dimension {}, but quantity '{}' is {} of dimension {}",
-                spec.name, c.name, to_string(c.geometry), c.dim, q.name, to_string(q.geometry), q.dim));
+            throw CompositionError(fmt::format("skill '{}' channel '{}' is {} of dimension {}, but "
+                                               "quantity '{}' is {} of dimension {}",
+                                               spec.name, c.name, to_string(c.geometry), c.dim,
+                                               q.name, to_string(q.geometry), q.dim));
          for (int other : skill.channels)
             if (layout.channels[other].quantity == qi)
-               throw CompositionError(fmt::format("skill '{}' binds quantity '{}' twice", spec.name,
-                                                  q.name));
-         BlendLayout::Channel ch{int(k),          qi,
-                                 c.level,         c.dim,
-                                 q.tangent_dim,   z,
-                                 skill.state_size, skill.output_size,
+               throw CompositionError(
+                   fmt::format("skill '{}' binds quantity '{}' twice", spec.name, q.name));
+         BlendLayout::Channel ch{int(k),
+                                 qi,
+                                 c.level,
+                                 c.dim,
+                                 q.tangent_dim,
+                                 z,
+                                 skill.state_size,
+                                 skill.output_size,
                                  output_size(c.geometry, c.dim, c.level)};
          z += ch.tangent_dim;
          skill.state_size += ch.dim;
@@ -103,18 +115,21 @@ BlendLayout compose(const std::vector<QuantitySpec> &quantities, const std::vect
       int anchor = -1; // the first skill on this quantity without an explicit group
       for (int c : q.channels) {
          const int b = layout.channels[c].skill;
-         if (layout.skills[b].group >= 0) continue;
+         if (layout.skills[b].group >= 0)
+            continue;
          if (anchor < 0)
             anchor = b;
          else
             parent[find_root(parent, anchor)] = find_root(parent, b);
       }
    }
-   std::map<std::pair<int, int>, int> group_of; // (explicit?, key) → group index, in first-seen order
+   std::map<std::pair<int, int>, int>
+       group_of; // (explicit?, key) → group index, in first-seen order
    for (int k = 0; k < K; ++k) {
       auto      &skill = layout.skills[k];
-      const auto key = skill.group >= 0 ? std::pair{1, skill.group} : std::pair{0, find_root(parent, k)};
-      auto       it = group_of.find(key);
+      const auto key =
+          skill.group >= 0 ? std::pair{1, skill.group} : std::pair{0, find_root(parent, k)};
+      auto it = group_of.find(key);
       if (it == group_of.end()) {
          it = group_of.emplace(key, int(layout.groups.size())).first;
          layout.groups.emplace_back();
@@ -131,8 +146,10 @@ BlendLayout compose(const std::vector<QuantitySpec> &quantities, const std::vect
       const auto &first = layout.channels[q.channels.front()];
       for (int c : q.channels) {
          const auto &ch = layout.channels[c];
-         for (int i = 0; i < q.tangent_dim; ++i) layout.E(ch.z_offset + i, q.y_offset + i) = 1.0;
-         if (c == q.channels.front()) continue;
+         for (int i = 0; i < q.tangent_dim; ++i)
+            layout.E(ch.z_offset + i, q.y_offset + i) = 1.0;
+         if (c == q.channels.front())
+            continue;
          for (int i = 0; i < q.tangent_dim; ++i, ++row) {
             layout.P(row, ch.z_offset + i) = 1.0;
             layout.P(row, first.z_offset + i) = -1.0;

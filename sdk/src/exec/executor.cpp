@@ -167,7 +167,8 @@ void Executor::renormalise_weights() noexcept {
    const auto &w = record_.skill_weights;
    group_sum_.setZero();
    for (std::size_t k = 0; k < layout_.skills.size(); ++k)
-      if (!excluded_[k]) group_sum_[layout_.skills[k].group] += w[Eigen::Index(k)];
+      if (!excluded_[k])
+         group_sum_[layout_.skills[k].group] += w[Eigen::Index(k)];
    for (std::size_t k = 0; k < layout_.skills.size(); ++k) {
       const auto  &skill = layout_.skills[k];
       const double factor = excluded_[k] ? 0.0 : 1.0 / std::max(group_sum_[skill.group], 1e-12);
@@ -332,7 +333,8 @@ StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
          const bool  left = std::any_of(channels.begin(), channels.end(), [&](int c) {
             return !excluded_[std::size_t(layout_.channels[std::size_t(c)].skill)];
          });
-         if (left) continue;
+         if (left)
+            continue;
          const Exclusion &last = exclusions_[std::size_t(exclusion_count_ - 1)];
          message("step %d: no skill left for quantity '%s' (%s)", t,
                  layout_.quantities[i].name.c_str(), last.message.data());
@@ -348,7 +350,8 @@ StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
       message("step %d: W(s = %g) has a non-finite entry", t, phase);
       return fail(Fault::non_finite_weights, -1, -1, qdot);
    }
-   if (exclusion_count_ > 0) renormalise_weights();
+   if (exclusion_count_ > 0)
+      renormalise_weights();
 
    // 5. eq. (5): Q = JᵀWJ + λI, c = −JᵀW d, bounds from the position and velocity limits.
    WJ_.noalias() = W_ * J_;

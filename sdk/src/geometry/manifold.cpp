@@ -17,15 +17,18 @@ void store(const Eigen::Quaterniond &q, Eigen::Ref<Eigen::VectorXd> out) noexcep
 
 // Rotation vector of a unit quaternion, shortest path (w ≥ 0).
 Eigen::Vector3d rotation_vector(Eigen::Quaterniond q) noexcept {
-   if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+   if (q.w() < 0.0)
+      q.coeffs() = -q.coeffs();
    const double s = q.vec().norm();
-   if (s < 1e-12) return 2.0 * q.vec(); // first-order: angle ≈ 2 s
+   if (s < 1e-12)
+      return 2.0 * q.vec(); // first-order: angle ≈ 2 s
    return (2.0 * std::atan2(s, q.w()) / s) * q.vec();
 }
 
 Eigen::Quaterniond from_rotation_vector(const Eigen::Vector3d &r) noexcept {
    const double angle = r.norm();
-   if (angle < 1e-12) return Eigen::Quaterniond(1.0, 0.5 * r.x(), 0.5 * r.y(), 0.5 * r.z()).normalized();
+   if (angle < 1e-12)
+      return Eigen::Quaterniond(1.0, 0.5 * r.x(), 0.5 * r.y(), 0.5 * r.z()).normalized();
    return Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle));
 }
 
@@ -33,44 +36,58 @@ Eigen::Quaterniond from_rotation_vector(const Eigen::Vector3d &r) noexcept {
 
 std::string_view to_string(Geometry geometry) noexcept {
    switch (geometry) {
-   case Geometry::euclidean: return "euclidean";
-   case Geometry::unit_quaternion: return "unit_quaternion";
-   case Geometry::unit_vector: return "unit_vector";
+   case Geometry::euclidean:
+      return "euclidean";
+   case Geometry::unit_quaternion:
+      return "unit_quaternion";
+   case Geometry::unit_vector:
+      return "unit_vector";
    }
    return "unknown";
 }
 
 std::optional<Geometry> geometry_from_string(std::string_view name) noexcept {
-   if (name == "euclidean") return Geometry::euclidean;
-   if (name == "unit_quaternion") return Geometry::unit_quaternion;
-   if (name == "unit_vector") return Geometry::unit_vector;
+   if (name == "euclidean")
+      return Geometry::euclidean;
+   if (name == "unit_quaternion")
+      return Geometry::unit_quaternion;
+   if (name == "unit_vector")
+      return Geometry::unit_vector;
    return std::nullopt;
 }
 
 bool valid_dimension(Geometry geometry, int dim) noexcept {
    switch (geometry) {
-   case Geometry::euclidean: return dim >= 1;
-   case Geometry::unit_quaternion: return dim == 4;
-   case Geometry::unit_vector: return dim == 2 || dim == 3;
+   case Geometry::euclidean:
+      return dim >= 1;
+   case Geometry::unit_quaternion:
+      return dim == 4;
+   case Geometry::unit_vector:
+      return dim == 2 || dim == 3;
    }
    return false;
 }
 
 int tangent_dim(Geometry geometry, int dim) noexcept {
    switch (geometry) {
-   case Geometry::euclidean: return dim;
-   case Geometry::unit_quaternion: return 3;
-   case Geometry::unit_vector: return dim == 2 ? 1 : 3;
+   case Geometry::euclidean:
+      return dim;
+   case Geometry::unit_quaternion:
+      return 3;
+   case Geometry::unit_vector:
+      return dim == 2 ? 1 : 3;
    }
    return 0;
 }
 
-void log_map(Geometry                               geometry,
+void log_map(Geometry                                 geometry,
              const Eigen::Ref<const Eigen::VectorXd> &x,
              const Eigen::Ref<const Eigen::VectorXd> &y,
              Eigen::Ref<Eigen::VectorXd>              out) noexcept {
    switch (geometry) {
-   case Geometry::euclidean: out = y - x; return;
+   case Geometry::euclidean:
+      out = y - x;
+      return;
    case Geometry::unit_quaternion:
       out = rotation_vector(as_quaternion(y) * as_quaternion(x).conjugate());
       return;
@@ -98,12 +115,14 @@ void log_map(Geometry                               geometry,
    }
 }
 
-void exp_map(Geometry                               geometry,
+void exp_map(Geometry                                 geometry,
              const Eigen::Ref<const Eigen::VectorXd> &x,
              const Eigen::Ref<const Eigen::VectorXd> &v,
              Eigen::Ref<Eigen::VectorXd>              out) noexcept {
    switch (geometry) {
-   case Geometry::euclidean: out = x + v; return;
+   case Geometry::euclidean:
+      out = x + v;
+      return;
    case Geometry::unit_quaternion:
       store((from_rotation_vector(v.head<3>()) * as_quaternion(x)).normalized(), out);
       return;
@@ -123,11 +142,12 @@ void exp_map(Geometry                               geometry,
    }
 }
 
-double distance(Geometry                               geometry,
+double distance(Geometry                                 geometry,
                 const Eigen::Ref<const Eigen::VectorXd> &x,
                 const Eigen::Ref<const Eigen::VectorXd> &y) noexcept {
    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1> t(tangent_dim(geometry, int(x.size())));
-   if (geometry == Geometry::euclidean && x.size() > 8) return (y - x).norm();
+   if (geometry == Geometry::euclidean && x.size() > 8)
+      return (y - x).norm();
    Eigen::Map<Eigen::VectorXd> view(t.data(), t.size());
    log_map(geometry, x, y, view);
    return t.norm();

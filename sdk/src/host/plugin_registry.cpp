@@ -151,8 +151,9 @@ PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
 
    // 2. Load and check each candidate; first library to provide an id wins.
    std::map<std::string, std::string> provider; // skill id -> library path
-   const char *allow_env = std::getenv("SEGUE_ALLOW_UNSAFE_PLUGINS");
-   const bool  allow_unsafe = options.allow_unsafe || (allow_env && std::string_view(allow_env) == "1");
+   const char                        *allow_env = std::getenv("SEGUE_ALLOW_UNSAFE_PLUGINS");
+   const bool                         allow_unsafe =
+       options.allow_unsafe || (allow_env && std::string_view(allow_env) == "1");
    for (const auto &candidate : candidates) {
       const std::string &path = candidate.path;
       if (!allow_unsafe) {

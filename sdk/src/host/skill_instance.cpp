@@ -51,12 +51,14 @@ segue_status_t SkillInstance::evaluate(const double *state,
    error_.message[0] = '\0';
    segue_status_t status = SEGUE_OK;
    try {
-      status = instance_->evaluate(instance_, &s, phase, out, static_cast<uint32_t>(out_size), &error_);
+      status =
+          instance_->evaluate(instance_, &s, phase, out, static_cast<uint32_t>(out_size), &error_);
    } catch (...) {
       // The ABI forbids it, but a C++ plugin that lets an exception escape must not take the host
       // down: the instance is marked failed and reports the breach.
       failed_ = true;
-      return fail(SEGUE_ERR_INTERNAL, "%s: an exception crossed the C ABI in evaluate (a plugin must catch its own)",
+      return fail(SEGUE_ERR_INTERNAL,
+                  "%s: an exception crossed the C ABI in evaluate (a plugin must catch its own)",
                   info_.id.c_str());
    }
    error_.message[sizeof error_.message - 1] = '\0';
@@ -84,7 +86,8 @@ segue_status_t SkillInstance::reset() noexcept {
       status = instance_->reset(instance_, &error_);
    } catch (...) {
       failed_ = true;
-      return fail(SEGUE_ERR_INTERNAL, "%s: an exception crossed the C ABI in reset (a plugin must catch its own)",
+      return fail(SEGUE_ERR_INTERNAL,
+                  "%s: an exception crossed the C ABI in reset (a plugin must catch its own)",
                   info_.id.c_str());
    }
    error_.message[sizeof error_.message - 1] = '\0';

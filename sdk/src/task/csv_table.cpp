@@ -23,11 +23,14 @@ std::vector<std::string_view> split(std::string_view line) {
    while (true) {
       const std::size_t comma = line.find(',', start);
       std::string_view  field = line.substr(start, comma - start);
-      while (!field.empty() && (field.front() == ' ' || field.front() == '\t')) field.remove_prefix(1);
-      while (!field.empty() && (field.back() == ' ' || field.back() == '\t' || field.back() == '\r'))
+      while (!field.empty() && (field.front() == ' ' || field.front() == '\t'))
+         field.remove_prefix(1);
+      while (!field.empty() &&
+             (field.back() == ' ' || field.back() == '\t' || field.back() == '\r'))
          field.remove_suffix(1);
       fields.push_back(field);
-      if (comma == std::string_view::npos) break;
+      if (comma == std::string_view::npos)
+         break;
       start = comma + 1;
    }
    return fields;
@@ -37,17 +40,19 @@ std::vector<std::string_view> split(std::string_view line) {
 
 int CsvTable::column(std::string_view name) const {
    for (std::size_t i = 0; i < columns.size(); ++i)
-      if (columns[i] == name) return int(i);
+      if (columns[i] == name)
+         return int(i);
    const std::string hint = closest_match(name, columns);
-   throw InputError(hint.empty()
-                        ? fmt::format("{}: column '{}': no such column", file, name)
-                        : fmt::format("{}: column '{}': no such column (did you mean '{}'?)", file,
-                                      name, hint));
+   throw InputError(
+       hint.empty()
+           ? fmt::format("{}: column '{}': no such column", file, name)
+           : fmt::format("{}: column '{}': no such column (did you mean '{}'?)", file, name, hint));
 }
 
 CsvTable read_csv(const std::string &path) {
    std::ifstream in(path);
-   if (!in) throw InputError(fmt::format("{}: cannot open the file", path));
+   if (!in)
+      throw InputError(fmt::format("{}: cannot open the file", path));
    CsvTable table;
    table.file = path;
    std::string                      line;
@@ -55,45 +60,51 @@ CsvTable read_csv(const std::string &path) {
    int                              line_number = 0;
    while (std::getline(in, line)) {
       ++line_number;
-      if (line.empty() || line == "\r") continue;
+      if (line.empty() || line == "\r")
+         continue;
       const auto fields = split(line);
       if (table.columns.empty()) {
          for (auto f : fields) {
-            if (f.empty()) throw InputError(fmt::format("{}: line {}: empty column name", path, line_number));
+            if (f.empty())
+               throw InputError(fmt::format("{}: line {}: empty column name", path, line_number));
             table.columns.emplace_back(f);
          }
          continue;
       }
       if (fields.size() != table.columns.size())
-         throw InputError(fmt::format("{}: line {}: {} fields, the header has {}", path, line_number,
-                                      fields.size(), table.columns.size()));
+         throw InputError(fmt::format("{}: line {}: {} fields, the header has {}", path,
+                                      line_number, fields.size(), table.columns.size()));
       std::vector<double> row(fields.size());
       for (std::size_t i = 0; i < fields.size(); ++i) {
          const auto f = fields[i];
          const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), row[i]);
          if (ec != std::errc() || end != f.data() + f.size() || f.empty() || !std::isfinite(row[i]))
-            throw InputError(fmt::format("{}: line {}: column '{}': '{}' is not a finite number", path,
-                                         line_number, table.columns[i], f));
+            throw InputError(fmt::format("{}: line {}: column '{}': '{}' is not a finite number",
+                                         path, line_number, table.columns[i], f));
       }
       values.push_back(std::move(row));
       table.lines.push_back(line_number);
    }
-   if (table.columns.empty()) throw InputError(fmt::format("{}: the file is empty", path));
+   if (table.columns.empty())
+      throw InputError(fmt::format("{}: the file is empty", path));
    table.rows.resize(long(values.size()), long(table.columns.size()));
    for (std::size_t r = 0; r < values.size(); ++r)
-      for (std::size_t c = 0; c < table.columns.size(); ++c) table.rows(long(r), long(c)) = values[r][c];
+      for (std::size_t c = 0; c < table.columns.size(); ++c)
+         table.rows(long(r), long(c)) = values[r][c];
    return table;
 }
 
 void write_file_atomically(const std::string &path, std::string_view contents) {
    const std::string temporary = fmt::format("{}.tmp.{}", path, ::getpid());
    const int         fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-   if (fd < 0) throw InputError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+   if (fd < 0)
+      throw InputError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
    std::size_t written = 0;
    while (written < contents.size()) {
       const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
       if (n < 0) {
-         if (errno == EINTR) continue;
+         if (errno == EINTR)
+            continue;
          const int error = errno;
          ::close(fd);
          ::unlink(temporary.c_str());

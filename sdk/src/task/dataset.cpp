@@ -26,19 +26,23 @@ void desired_displacement(const BlendLayout::Channel              &channel,
 namespace {
 
 // Line number in the file of data row r.
-int line_of(const CsvTable &table, long row) { return table.lines[std::size_t(row)]; }
+int line_of(const CsvTable &table, long row) {
+   return table.lines[std::size_t(row)];
+}
 
 struct Columns {
    int                           phase;
    std::vector<std::vector<int>> quantity; // per manifest quantity: its columns
 };
 
-Columns check_demonstration(const Manifest &m, const DemonstrationEntry &demo, const CsvTable &table) {
+Columns
+check_demonstration(const Manifest &m, const DemonstrationEntry &demo, const CsvTable &table) {
    Columns c;
    c.phase = table.column(demo.phase_column);
    for (const auto &q : m.quantities) {
       std::vector<int> cols;
-      for (const auto &name : demo.columns.at(q.spec.name)) cols.push_back(table.column(name));
+      for (const auto &name : demo.columns.at(q.spec.name))
+         cols.push_back(table.column(name));
       c.quantity.push_back(std::move(cols));
    }
    const long rows = table.rows.rows();
@@ -47,20 +51,23 @@ Columns check_demonstration(const Manifest &m, const DemonstrationEntry &demo, c
    for (long r = 0; r < rows; ++r) {
       const double s = table.rows(r, c.phase);
       if (s < 0.0 || s > 1.0)
-         throw InputError(fmt::format("{}: line {}: column '{}': phase {} is outside [0, 1]", table.file,
-                                      line_of(table, r), demo.phase_column, s));
+         throw InputError(fmt::format("{}: line {}: column '{}': phase {} is outside [0, 1]",
+                                      table.file, line_of(table, r), demo.phase_column, s));
       if (r > 0 && !(s > table.rows(r - 1, c.phase)))
-         throw InputError(fmt::format("{}: line {}: column '{}': the phase must increase strictly ({} after {})",
-                                      table.file, line_of(table, r), demo.phase_column, s,
-                                      table.rows(r - 1, c.phase)));
+         throw InputError(fmt::format(
+             "{}: line {}: column '{}': the phase must increase strictly ({} after {})", table.file,
+             line_of(table, r), demo.phase_column, s, table.rows(r - 1, c.phase)));
       for (std::size_t qi = 0; qi < m.quantities.size(); ++qi) {
          const auto &spec = m.quantities[qi].spec;
-         if (spec.geometry == Geometry::euclidean) continue;
+         if (spec.geometry == Geometry::euclidean)
+            continue;
          double norm2 = 0.0;
-         for (int col : c.quantity[qi]) norm2 += table.rows(r, col) * table.rows(r, col);
+         for (int col : c.quantity[qi])
+            norm2 += table.rows(r, col) * table.rows(r, col);
          if (std::abs(std::sqrt(norm2) - 1.0) > 1e-6)
-            throw InputError(fmt::format("{}: line {}: quantity '{}' is {} but its norm is {:.9g}", table.file,
-                                         line_of(table, r), spec.name, to_string(spec.geometry), std::sqrt(norm2)));
+            throw InputError(fmt::format("{}: line {}: quantity '{}' is {} but its norm is {:.9g}",
+                                         table.file, line_of(table, r), spec.name,
+                                         to_string(spec.geometry), std::sqrt(norm2)));
       }
    }
    return c;
@@ -71,7 +78,8 @@ Columns check_demonstration(const Manifest &m, const DemonstrationEntry &demo, c
 Dataset build_dataset(Task &task) {
    const Manifest    &m = task.manifest;
    const BlendLayout &layout = task.layout;
-   if (!m.training) throw InputError(fmt::format("{}: /training: the manifest has no training section", m.file));
+   if (!m.training)
+      throw InputError(fmt::format("{}: /training: the manifest has no training section", m.file));
    const TrainingEntry &training = *m.training;
    Dataset              data;
    std::vector<Columns> columns;
@@ -86,13 +94,15 @@ Dataset build_dataset(Task &task) {
    data.phase.reserve(std::size_t(total));
 
    const double                 dt = m.execution.dt;
-   std::vector<Eigen::VectorXd> previous(layout.quantities.size()), current(layout.quantities.size());
-   Eigen::VectorXd              step_tangent;
-   long                         sample = 0;
+   std::vector<Eigen::VectorXd> previous(layout.quantities.size()),
+       current(layout.quantities.size());
+   Eigen::VectorXd step_tangent;
+   long            sample = 0;
    for (std::size_t d = 0; d < data.tables.size(); ++d) {
       const auto &table = data.tables[d];
       const auto &cols = columns[d];
-      for (auto &instance : task.skills) instance->reset(); // every demonstration starts afresh
+      for (auto &instance : task.skills)
+         instance->reset(); // every demonstration starts afresh
       for (long r = 1; r < table.rows.rows(); ++r, ++sample) {
          const double s = table.rows(r, cols.phase);
          data.phase.push_back(s);
@@ -107,7 +117,8 @@ Dataset build_dataset(Task &task) {
             step_tangent.resize(q.tangent_dim);
             log_map(q.geometry, previous[qi], current[qi], step_tangent);
             for (int c : q.channels)
-               data.z_tilde.col(sample).segment(layout.channels[c].z_offset, q.tangent_dim) = step_tangent;
+               data.z_tilde.col(sample).segment(layout.channels[c].z_offset, q.tangent_dim) =
+                   step_tangent;
          }
          for (std::size_t k = 0; k < layout.skills.size(); ++k) {
             const auto     &skill = layout.skills[k];
@@ -117,16 +128,17 @@ Dataset build_dataset(Task &task) {
                state.segment(ch.state_offset, ch.dim) = previous[std::size_t(ch.quantity)];
             }
             auto &instance = *task.skills[k];
-            if (instance.evaluate(state.data(), int(state.size()), s, double(r) * dt, dt, out.data(),
-                                  int(out.size())) != SEGUE_OK)
-               throw PluginFailure(fmt::format("{}: line {}: skill '{}' ({}) failed: {}", table.file,
-                                               line_of(table, r), skill.name, m.skills[k].plugin,
-                                               instance.last_error()));
+            if (instance.evaluate(state.data(), int(state.size()), s, double(r) * dt, dt,
+                                  out.data(), int(out.size())) != SEGUE_OK)
+               throw PluginFailure(fmt::format("{}: line {}: skill '{}' ({}) failed: {}",
+                                               table.file, line_of(table, r), skill.name,
+                                               m.skills[k].plugin, instance.last_error()));
             for (int c : skill.channels) {
                const auto &ch = layout.channels[c];
                desired_displacement(ch, layout.quantities[std::size_t(ch.quantity)].geometry,
                                     previous[std::size_t(ch.quantity)],
-                                    out.segment(ch.output_offset, ch.output_size), training.gain, dt,
+                                    out.segment(ch.output_offset, ch.output_size), training.gain,
+                                    dt,
                                     data.z_hat.col(sample).segment(ch.z_offset, ch.tangent_dim));
             }
          }

@@ -24,15 +24,15 @@ class ProfileWeights final : public exec::WeightSource {
              fmt::format("{}: {} data rows, at least 2 are needed", profile.file, phase_.size()));
       for (long r = 1; r < phase_.size(); ++r)
          if (!(phase_[r] > phase_[r - 1]))
-            throw InputError(fmt::format("{}: line {}: column 's': the phase must increase strictly",
-                                         profile.file, r + 2));
+            throw InputError(fmt::format(
+                "{}: line {}: column 's': the phase must increase strictly", profile.file, r + 2));
       weights_.resize(profile.rows.rows(), long(layout.skills.size()));
       for (std::size_t k = 0; k < layout.skills.size(); ++k) {
          const auto c = profile.column("w_" + layout.skills[k].name);
          weights_.col(long(k)) = profile.rows.col(c);
          if ((weights_.col(long(k)).array() < 0.0).any())
-            throw InputError(fmt::format("{}: column 'w_{}': weights must be non-negative", profile.file,
-                                         layout.skills[k].name));
+            throw InputError(fmt::format("{}: column 'w_{}': weights must be non-negative",
+                                         profile.file, layout.skills[k].name));
       }
       current_.resize(long(layout.skills.size()));
    }
@@ -64,8 +64,8 @@ class ProfileWeights final : public exec::WeightSource {
 } // namespace
 
 std::string generate_demonstration(Task &task, const CsvTable &profile) {
-   const Manifest &m = task.manifest;
-   ProfileWeights  weights(task.layout, profile);
+   const Manifest                &m = task.manifest;
+   ProfileWeights                 weights(task.layout, profile);
    std::vector<InstanceEvaluator> evaluators;
    evaluators.reserve(task.skills.size());
    std::vector<exec::SkillEvaluator *> skills;
@@ -80,7 +80,7 @@ std::string generate_demonstration(Task &task, const CsvTable &profile) {
    options.damping = m.execution.damping;
    exec::Executor executor(task.layout, task.robot, task.bindings, skills, weights, options);
    const Eigen::Map<const Eigen::VectorXd> q0(m.execution.q0.data(), long(m.execution.q0.size()));
-   const auto traj = exec::run(executor, q0, {m.execution.steps, 0});
+   const auto                              traj = exec::run(executor, q0, {m.execution.steps, 0});
    if (!traj.status.ok())
       throw PluginFailure(fmt::format("{}: the generating run stopped at step {}: {}", m.file,
                                       traj.status.step, traj.message));
@@ -95,7 +95,8 @@ std::string generate_demonstration(Task &task, const CsvTable &profile) {
    std::vector<Column> columns;
    const auto          add = [&](std::string name, bool joint, long index) {
       for (const auto &c : columns)
-         if (c.name == name) return;
+         if (c.name == name)
+            return;
       columns.push_back({std::move(name), joint, index});
    };
    for (std::size_t j = 0; j < task.robot->joint_names().size(); ++j)
@@ -110,13 +111,17 @@ std::string generate_demonstration(Task &task, const CsvTable &profile) {
    }
    std::ostringstream csv;
    csv << "step,s";
-   for (const auto &c : columns) csv << ',' << c.name;
-   for (const auto &s : task.layout.skills) csv << ",w_" << s.name;
+   for (const auto &c : columns)
+      csv << ',' << c.name;
+   for (const auto &s : task.layout.skills)
+      csv << ",w_" << s.name;
    csv << '\n';
    for (int t = 0; t < traj.completed; ++t) {
       csv << t << ',' << fmt::format("{:.17g}", traj.phase[t]);
       for (const auto &c : columns)
-         csv << ',' << fmt::format("{:.17g}", c.joint ? traj.q(t + 1, c.index) : traj.values(t + 1, c.index));
+         csv << ','
+             << fmt::format("{:.17g}",
+                            c.joint ? traj.q(t + 1, c.index) : traj.values(t + 1, c.index));
       for (long k = 0; k < traj.skill_weights.cols(); ++k)
          csv << ',' << fmt::format("{:.17g}", traj.skill_weights(t, k));
       csv << '\n';

@@ -24,17 +24,23 @@ std::string escape_pointer_token(std::string_view key) {
 }
 
 std::string_view type_name(const nlohmann::json &v) {
-   if (v.is_null()) return "null";
-   if (v.is_boolean()) return "a boolean";
-   if (v.is_number()) return "a number";
-   if (v.is_string()) return "a string";
-   if (v.is_array()) return "an array";
+   if (v.is_null())
+      return "null";
+   if (v.is_boolean())
+      return "a boolean";
+   if (v.is_number())
+      return "a number";
+   if (v.is_string())
+      return "a string";
+   if (v.is_array())
+      return "an array";
    return "an object";
 }
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
    std::vector<std::size_t> row(b.size() + 1);
-   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+   for (std::size_t j = 0; j <= b.size(); ++j)
+      row[j] = j;
    for (std::size_t i = 1; i <= a.size(); ++i) {
       std::size_t diagonal = row[0];
       row[0] = i;
@@ -49,7 +55,9 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 } // namespace
 
-std::string pointer_token(std::string_view key) { return escape_pointer_token(key); }
+std::string pointer_token(std::string_view key) {
+   return escape_pointer_token(key);
+}
 
 std::string closest_match(std::string_view word, const std::vector<std::string> &candidates) {
    std::string best;
@@ -77,14 +85,17 @@ bool JsonNode::has(std::string_view key) const {
 
 JsonNode JsonNode::at(std::string_view key) const {
    auto node = find(key);
-   if (!node) fail(fmt::format("missing required key '{}'", key));
+   if (!node)
+      fail(fmt::format("missing required key '{}'", key));
    return *node;
 }
 
 std::optional<JsonNode> JsonNode::find(std::string_view key) const {
-   if (!value_->is_object()) fail(fmt::format("expected an object, found {}", type_name(*value_)));
+   if (!value_->is_object())
+      fail(fmt::format("expected an object, found {}", type_name(*value_)));
    auto it = value_->find(key);
-   if (it == value_->end()) return std::nullopt;
+   if (it == value_->end())
+      return std::nullopt;
    return JsonNode(*it, file_, pointer_ + "/" + escape_pointer_token(key));
 }
 
@@ -92,39 +103,49 @@ JsonNode JsonNode::operator[](std::size_t index) const {
    return JsonNode((*value_)[index], file_, fmt::format("{}/{}", pointer_, index));
 }
 
-std::size_t JsonNode::size() const { return value_->size(); }
+std::size_t JsonNode::size() const {
+   return value_->size();
+}
 
 void JsonNode::allow_only(std::initializer_list<std::string_view> allowed) const {
-   if (!value_->is_object()) fail(fmt::format("expected an object, found {}", type_name(*value_)));
+   if (!value_->is_object())
+      fail(fmt::format("expected an object, found {}", type_name(*value_)));
    for (auto it = value_->begin(); it != value_->end(); ++it) {
-      if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
+      if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end())
+         continue;
       std::vector<std::string> names(allowed.begin(), allowed.end());
       const std::string        hint = closest_match(it.key(), names);
       JsonNode(*it, file_, pointer_ + "/" + escape_pointer_token(it.key()))
-          .fail(hint.empty() ? fmt::format("unknown key '{}'", it.key())
-                             : fmt::format("unknown key '{}' (did you mean '{}'?)", it.key(), hint));
+          .fail(hint.empty()
+                    ? fmt::format("unknown key '{}'", it.key())
+                    : fmt::format("unknown key '{}' (did you mean '{}'?)", it.key(), hint));
    }
 }
 
 const JsonNode &JsonNode::expect_object() const {
-   if (!value_->is_object()) fail(fmt::format("expected an object, found {}", type_name(*value_)));
+   if (!value_->is_object())
+      fail(fmt::format("expected an object, found {}", type_name(*value_)));
    return *this;
 }
 
 const JsonNode &JsonNode::expect_array() const {
-   if (!value_->is_array()) fail(fmt::format("expected an array, found {}", type_name(*value_)));
+   if (!value_->is_array())
+      fail(fmt::format("expected an array, found {}", type_name(*value_)));
    return *this;
 }
 
 std::string JsonNode::as_string() const {
-   if (!value_->is_string()) fail(fmt::format("expected a string, found {}", type_name(*value_)));
+   if (!value_->is_string())
+      fail(fmt::format("expected a string, found {}", type_name(*value_)));
    return value_->get<std::string>();
 }
 
 double JsonNode::as_number() const {
-   if (!value_->is_number()) fail(fmt::format("expected a number, found {}", type_name(*value_)));
+   if (!value_->is_number())
+      fail(fmt::format("expected a number, found {}", type_name(*value_)));
    const double v = value_->get<double>();
-   if (!std::isfinite(v)) fail("expected a finite number");
+   if (!std::isfinite(v))
+      fail("expected a finite number");
    return v;
 }
 
@@ -135,7 +156,8 @@ int JsonNode::as_int() const {
 }
 
 bool JsonNode::as_bool() const {
-   if (!value_->is_boolean()) fail(fmt::format("expected a boolean, found {}", type_name(*value_)));
+   if (!value_->is_boolean())
+      fail(fmt::format("expected a boolean, found {}", type_name(*value_)));
    return value_->get<bool>();
 }
 
@@ -143,7 +165,8 @@ std::vector<double> JsonNode::as_numbers() const {
    if (!value_->is_array())
       fail(fmt::format("expected an array of numbers, found {}", type_name(*value_)));
    std::vector<double> out;
-   for (std::size_t i = 0; i < size(); ++i) out.push_back((*this)[i].as_number());
+   for (std::size_t i = 0; i < size(); ++i)
+      out.push_back((*this)[i].as_number());
    return out;
 }
 
@@ -151,37 +174,43 @@ std::vector<std::string> JsonNode::as_strings() const {
    if (!value_->is_array())
       fail(fmt::format("expected an array of strings, found {}", type_name(*value_)));
    std::vector<std::string> out;
-   for (std::size_t i = 0; i < size(); ++i) out.push_back((*this)[i].as_string());
+   for (std::size_t i = 0; i < size(); ++i)
+      out.push_back((*this)[i].as_string());
    return out;
 }
 
 std::string JsonNode::get_string(std::string_view key, std::optional<std::string> fallback) const {
    auto node = find(key);
-   if (!node && fallback) return *fallback;
+   if (!node && fallback)
+      return *fallback;
    return node ? node->as_string() : at(key).as_string();
 }
 
 double JsonNode::get_number(std::string_view key, std::optional<double> fallback) const {
    auto node = find(key);
-   if (!node && fallback) return *fallback;
+   if (!node && fallback)
+      return *fallback;
    return node ? node->as_number() : at(key).as_number();
 }
 
 int JsonNode::get_int(std::string_view key, std::optional<int> fallback) const {
    auto node = find(key);
-   if (!node && fallback) return *fallback;
+   if (!node && fallback)
+      return *fallback;
    return node ? node->as_int() : at(key).as_int();
 }
 
 bool JsonNode::get_bool(std::string_view key, std::optional<bool> fallback) const {
    auto node = find(key);
-   if (!node && fallback) return *fallback;
+   if (!node && fallback)
+      return *fallback;
    return node ? node->as_bool() : at(key).as_bool();
 }
 
 nlohmann::json read_json_file(const std::string &path) {
    std::ifstream in(path, std::ios::binary);
-   if (!in) throw InputError(fmt::format("{}: cannot open the file", path));
+   if (!in)
+      throw InputError(fmt::format("{}: cannot open the file", path));
    std::stringstream buffer;
    buffer << in.rdbuf();
    try {

@@ -13,12 +13,14 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string resolve(const std::string &folder, const std::string &path) {
-   if (path.empty() || fs::path(path).is_absolute()) return path;
+   if (path.empty() || fs::path(path).is_absolute())
+      return path;
    return (fs::path(folder) / path).lexically_normal().string();
 }
 
-// Plugin configs are opaque to the host, with one convention: string values of keys ending in "_file"
-// are paths relative to the manifest, resolved here so plugins only ever see absolute paths.
+// Plugin configs are opaque to the host, with one convention: string values of keys ending in
+// "_file" are paths relative to the manifest, resolved here so plugins only ever see absolute
+// paths.
 void resolve_file_keys(nlohmann::json &config, const std::string &folder) {
    if (config.is_object()) {
       for (auto it = config.begin(); it != config.end(); ++it) {
@@ -29,29 +31,35 @@ void resolve_file_keys(nlohmann::json &config, const std::string &folder) {
             resolve_file_keys(*it, folder);
       }
    } else if (config.is_array()) {
-      for (auto &v : config) resolve_file_keys(v, folder);
+      for (auto &v : config)
+         resolve_file_keys(v, folder);
    }
 }
 
-const QuantityEntry *find_quantity(const std::vector<QuantityEntry> &quantities, const std::string &name) {
+const QuantityEntry *find_quantity(const std::vector<QuantityEntry> &quantities,
+                                   const std::string                &name) {
    for (const auto &q : quantities)
-      if (q.spec.name == name) return &q;
+      if (q.spec.name == name)
+         return &q;
    return nullptr;
 }
 
 std::vector<std::string> quantity_names(const std::vector<QuantityEntry> &quantities) {
    std::vector<std::string> names;
-   for (const auto &q : quantities) names.push_back(q.spec.name);
+   for (const auto &q : quantities)
+      names.push_back(q.spec.name);
    return names;
 }
 
 void expect_quantity(const JsonNode &node, const std::vector<QuantityEntry> &quantities) {
    const std::string name = node.as_string();
-   if (find_quantity(quantities, name)) return;
+   if (find_quantity(quantities, name))
+      return;
    const std::string hint = closest_match(name, quantity_names(quantities));
-   node.fail(hint.empty() ? fmt::format("quantity '{}' is not declared in /quantities", name)
-                          : fmt::format("quantity '{}' is not declared in /quantities (did you mean '{}'?)",
-                                        name, hint));
+   node.fail(hint.empty()
+                 ? fmt::format("quantity '{}' is not declared in /quantities", name)
+                 : fmt::format("quantity '{}' is not declared in /quantities (did you mean '{}'?)",
+                               name, hint));
 }
 
 QuantityEntry parse_quantity(const JsonNode &node, const std::string &name) {
@@ -61,16 +69,19 @@ QuantityEntry parse_quantity(const JsonNode &node, const std::string &name) {
    q.pointer = node.pointer();
    const auto geometry_node = node.at("geometry");
    const auto geometry = geometry_from_string(geometry_node.as_string());
-   if (!geometry) geometry_node.fail("expected one of euclidean, unit_quaternion, unit_vector");
+   if (!geometry)
+      geometry_node.fail("expected one of euclidean, unit_quaternion, unit_vector");
    q.spec.geometry = *geometry;
    const auto dim = node.at("dim");
    q.spec.dim = dim.as_int();
    if (!valid_dimension(q.spec.geometry, q.spec.dim))
-      dim.fail(fmt::format("dimension {} is not valid for {}", q.spec.dim, to_string(q.spec.geometry)));
+      dim.fail(
+          fmt::format("dimension {} is not valid for {}", q.spec.dim, to_string(q.spec.geometry)));
    auto robot = node.at("robot");
    robot.expect_object();
    robot.allow_only({"position", "orientation", "joints"});
-   if (robot.size() != 1) robot.fail("expected exactly one of position, orientation, joints");
+   if (robot.size() != 1)
+      robot.fail("expected exactly one of position, orientation, joints");
    if (robot.has("joints")) {
       const auto joints = robot.at("joints").as_strings();
       if (int(joints.size()) != q.spec.dim || q.spec.geometry != Geometry::euclidean)
@@ -89,7 +100,8 @@ SkillEntry parse_skill(const JsonNode &node, const Manifest &m) {
    SkillEntry s;
    s.pointer = node.pointer();
    s.name = node.get_string("name");
-   if (s.name.empty()) node.at("name").fail("a skill name must not be empty");
+   if (s.name.empty())
+      node.at("name").fail("a skill name must not be empty");
    s.plugin = node.get_string("plugin");
    if (auto config = node.find("config")) {
       config->expect_object();
@@ -100,7 +112,8 @@ SkillEntry parse_skill(const JsonNode &node, const Manifest &m) {
    resolve_file_keys(s.config, m.folder);
    auto bind = node.at("bind");
    bind.expect_object();
-   if (bind.size() == 0) bind.fail("a skill binds at least one channel to a quantity");
+   if (bind.size() == 0)
+      bind.fail("a skill binds at least one channel to a quantity");
    for (auto it = bind.value().begin(); it != bind.value().end(); ++it) {
       const auto channel = *bind.find(it.key());
       expect_quantity(channel, m.quantities);
@@ -110,9 +123,8 @@ SkillEntry parse_skill(const JsonNode &node, const Manifest &m) {
    return s;
 }
 
-DemonstrationEntry parse_demonstration(const JsonNode &node,
-                                       const Manifest &m,
-                                       const JsonNode *shared_columns) {
+DemonstrationEntry
+parse_demonstration(const JsonNode &node, const Manifest &m, const JsonNode *shared_columns) {
    DemonstrationEntry d;
    d.pointer = node.pointer();
    std::optional<JsonNode> columns;
@@ -124,12 +136,15 @@ DemonstrationEntry parse_demonstration(const JsonNode &node,
       columns = node.find("columns");
       d.phase_column = node.get_string("phase_column", std::string("s"));
    }
-   if (!columns && shared_columns) columns = *shared_columns;
-   if (!columns) node.fail("no column mapping: give /training/columns or a per-demonstration 'columns'");
+   if (!columns && shared_columns)
+      columns = *shared_columns;
+   if (!columns)
+      node.fail("no column mapping: give /training/columns or a per-demonstration 'columns'");
    columns->expect_object();
    for (const auto &q : m.quantities) {
       auto entry = columns->find(q.spec.name);
-      if (!entry) columns->fail(fmt::format("no columns for quantity '{}'", q.spec.name));
+      if (!entry)
+         columns->fail(fmt::format("no columns for quantity '{}'", q.spec.name));
       auto names = entry->as_strings();
       if (int(names.size()) != q.spec.dim)
          entry->fail(fmt::format("quantity '{}' has dimension {}, {} columns given", q.spec.name,
@@ -140,7 +155,8 @@ DemonstrationEntry parse_demonstration(const JsonNode &node,
       if (it.key() != "phase" && !find_quantity(m.quantities, it.key()))
          columns->find(it.key())->fail(
              fmt::format("'{}' is not a declared quantity (nor 'phase')", it.key()));
-   if (columns->has("phase")) d.phase_column = columns->get_string("phase");
+   if (columns->has("phase"))
+      d.phase_column = columns->get_string("phase");
    return d;
 }
 
@@ -148,29 +164,37 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
    node.allow_only({"demonstrations", "columns", "gain", "loss", "epochs", "full_epochs", "batch",
                     "learning_rate", "schedule", "seed", "solver"});
    TrainingEntry t;
-   const auto shared = node.find("columns");
-   auto       demos = node.at("demonstrations");
+   const auto    shared = node.find("columns");
+   auto          demos = node.at("demonstrations");
    demos.expect_array();
-   if (demos.size() == 0) demos.fail("at least one demonstration is needed");
+   if (demos.size() == 0)
+      demos.fail("at least one demonstration is needed");
    for (std::size_t i = 0; i < demos.size(); ++i)
       t.demonstrations.push_back(parse_demonstration(demos[i], m, shared ? &*shared : nullptr));
    t.gain = node.get_number("gain", t.gain);
-   if (t.gain <= 0.0) node.at("gain").fail("the gain must be positive");
+   if (t.gain <= 0.0)
+      node.at("gain").fail("the gain must be positive");
    t.loss = node.get_string("loss", t.loss);
-   if (t.loss != "paper" && t.loss != "reference") node.at("loss").fail("expected 'paper' or 'reference'");
+   if (t.loss != "paper" && t.loss != "reference")
+      node.at("loss").fail("expected 'paper' or 'reference'");
    t.epochs = node.get_int("epochs", t.epochs);
-   if (t.epochs < 0) node.at("epochs").fail("expected a non-negative integer");
+   if (t.epochs < 0)
+      node.at("epochs").fail("expected a non-negative integer");
    t.full_epochs = node.get_int("full_epochs", t.full_epochs);
-   if (t.full_epochs < 0) node.at("full_epochs").fail("expected a non-negative integer");
+   if (t.full_epochs < 0)
+      node.at("full_epochs").fail("expected a non-negative integer");
    t.batch = node.get_int("batch", t.batch);
-   if (t.batch < 1) node.at("batch").fail("expected a positive integer");
+   if (t.batch < 1)
+      node.at("batch").fail("expected a positive integer");
    t.learning_rate = node.get_number("learning_rate", t.learning_rate);
-   if (t.learning_rate <= 0.0) node.at("learning_rate").fail("expected a positive number");
+   if (t.learning_rate <= 0.0)
+      node.at("learning_rate").fail("expected a positive number");
    t.schedule = node.get_string("schedule", t.schedule);
    if (t.schedule != "constant" && t.schedule != "cosine" && t.schedule != "step")
       node.at("schedule").fail("expected 'constant', 'cosine' or 'step'");
    if (auto seed = node.find("seed")) {
-      if (!seed->value().is_number_unsigned()) seed->fail("expected a non-negative integer");
+      if (!seed->value().is_number_unsigned())
+         seed->fail("expected a non-negative integer");
       t.seed = seed->value().get<std::uint64_t>();
    }
    t.solver = node.get_string("solver", t.solver);
@@ -184,17 +208,23 @@ ExecutionEntry parse_execution(const JsonNode &node) {
                     "exclude_faulty_skills"});
    ExecutionEntry e;
    e.steps = node.get_int("steps", e.steps);
-   if (e.steps < 2) node.at("steps").fail("expected at least 2 steps");
+   if (e.steps < 2)
+      node.at("steps").fail("expected at least 2 steps");
    e.extra_steps = node.get_int("extra_steps", e.extra_steps);
-   if (e.extra_steps < 0) node.at("extra_steps").fail("expected a non-negative integer");
+   if (e.extra_steps < 0)
+      node.at("extra_steps").fail("expected a non-negative integer");
    e.dt = node.get_number("dt", e.dt);
-   if (e.dt <= 0.0) node.at("dt").fail("expected a positive number");
+   if (e.dt <= 0.0)
+      node.at("dt").fail("expected a positive number");
    e.gain = node.get_number("gain", e.gain);
-   if (e.gain <= 0.0 || e.gain > 1.0) node.at("gain").fail("expected a number in (0, 1]");
+   if (e.gain <= 0.0 || e.gain > 1.0)
+      node.at("gain").fail("expected a number in (0, 1]");
    e.damping = node.get_number("damping", e.damping);
-   if (e.damping < 0.0) node.at("damping").fail("expected a non-negative number");
+   if (e.damping < 0.0)
+      node.at("damping").fail("expected a non-negative number");
    e.skill_time_budget_us = node.get_number("skill_time_budget_us", e.skill_time_budget_us);
-   if (e.skill_time_budget_us < 0.0) node.at("skill_time_budget_us").fail("expected a non-negative number (0: no budget)");
+   if (e.skill_time_budget_us < 0.0)
+      node.at("skill_time_budget_us").fail("expected a non-negative number (0: no budget)");
    e.exclude_faulty_skills = node.get_bool("exclude_faulty_skills", e.exclude_faulty_skills);
    e.q0 = node.at("q0").as_numbers();
    return e;
@@ -205,7 +235,8 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
    c.pointer = node.pointer();
    c.name = node.get_string("name");
    c.type = node.get_string("type");
-   if (auto max = node.find("max")) c.max = max->as_number();
+   if (auto max = node.find("max"))
+      c.max = max->as_number();
    const auto quantity = [&](const char *key) {
       const auto q = node.at(key);
       expect_quantity(q, m.quantities);
@@ -222,10 +253,12 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
    if (c.type == "min_distance" || c.type == "final_distance") {
       node.allow_only({"name", "type", "max", "quantity", "point", "unit", "step"});
       c.quantity = quantity("quantity");
-      if (c.type == "final_distance") c.at_step = node.get_int("step", -1);
+      if (c.type == "final_distance")
+         c.at_step = node.get_int("step", -1);
       c.point = sized("point", c.quantity);
       const auto unit = node.get_string("unit", std::string("native"));
-      if (unit != "native" && unit != "deg") node.at("unit").fail("expected 'native' or 'deg'");
+      if (unit != "native" && unit != "deg")
+         node.at("unit").fail("expected 'native' or 'deg'");
       c.degrees = unit == "deg";
    } else if (c.type == "final_within") {
       node.allow_only({"name", "type", "max", "quantity", "target", "tolerance", "step"});
@@ -255,7 +288,8 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
       for (auto it = columns.value().begin(); it != columns.value().end(); ++it) {
          const bool known = std::any_of(m.skills.begin(), m.skills.end(),
                                         [&](const SkillEntry &s) { return s.name == it.key(); });
-         if (!known) columns.find(it.key())->fail(fmt::format("no skill named '{}'", it.key()));
+         if (!known)
+            columns.find(it.key())->fail(fmt::format("no skill named '{}'", it.key()));
          c.weight_columns[it.key()] = columns.find(it.key())->as_string();
       }
    } else if (c.type == "path_rmse") {
@@ -263,12 +297,13 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
       c.quantity = quantity("quantity");
       c.demonstration = node.get_int("demonstration", 0);
    } else {
-      node.at("type").fail(fmt::format(
-          "unknown check type '{}' (expected min_distance, final_distance, final_within, grasp_window, "
-          "weight_rmse or path_rmse)",
-          c.type));
+      node.at("type").fail(fmt::format("unknown check type '{}' (expected min_distance, "
+                                       "final_distance, final_within, grasp_window, "
+                                       "weight_rmse or path_rmse)",
+                                       c.type));
    }
-   if (c.at_step < -1) node.at("step").fail("expected a step index >= 0");
+   if (c.at_step < -1)
+      node.at("step").fail("expected a step index >= 0");
    if (c.type == "weight_rmse" || c.type == "path_rmse") {
       const int n = m.training ? int(m.training->demonstrations.size()) : 0;
       if (c.demonstration < 0 || c.demonstration >= n)
@@ -282,7 +317,8 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
 
 std::vector<QuantitySpec> Manifest::quantity_specs() const {
    std::vector<QuantitySpec> specs;
-   for (const auto &q : quantities) specs.push_back(q.spec);
+   for (const auto &q : quantities)
+      specs.push_back(q.spec);
    return specs;
 }
 
@@ -312,25 +348,29 @@ Manifest load_manifest(const std::string &path) {
 
    auto quantities = root.at("quantities");
    quantities.expect_object();
-   if (quantities.size() == 0) quantities.fail("at least one quantity is needed");
+   if (quantities.size() == 0)
+      quantities.fail("at least one quantity is needed");
    for (auto it = quantities.value().begin(); it != quantities.value().end(); ++it)
       m.quantities.push_back(parse_quantity(*quantities.find(it.key()), it.key()));
 
    auto skills = root.at("skills");
    skills.expect_array();
-   if (skills.size() == 0) skills.fail("at least one skill is needed");
+   if (skills.size() == 0)
+      skills.fail("at least one skill is needed");
    std::set<std::string> names;
    for (std::size_t i = 0; i < skills.size(); ++i) {
       m.skills.push_back(parse_skill(skills[i], m));
       if (!names.insert(m.skills.back().name).second)
-         skills[i].at("name").fail(fmt::format("skill name '{}' is used twice", m.skills.back().name));
+         skills[i].at("name").fail(
+             fmt::format("skill name '{}' is used twice", m.skills.back().name));
    }
    for (const auto &q : m.quantities) {
       const bool driven = std::any_of(m.skills.begin(), m.skills.end(), [&](const SkillEntry &s) {
          return std::any_of(s.bind.begin(), s.bind.end(),
                             [&](const auto &b) { return b.second == q.spec.name; });
       });
-      if (!driven) quantities.find(q.spec.name)->fail("no skill is bound to this quantity");
+      if (!driven)
+         quantities.find(q.spec.name)->fail("no skill is bound to this quantity");
    }
 
    if (auto weights = root.find("weights")) {
@@ -341,7 +381,8 @@ Manifest load_manifest(const std::string &path) {
       if (auto hidden = weights->find("hidden")) {
          m.weights.hidden.clear();
          for (double h : hidden->as_numbers()) {
-            if (h < 1 || h != double(int(h))) hidden->fail("expected positive integer layer widths");
+            if (h < 1 || h != double(int(h)))
+               hidden->fail("expected positive integer layer widths");
             m.weights.hidden.push_back(int(h));
          }
       }
@@ -352,7 +393,8 @@ Manifest load_manifest(const std::string &path) {
       if (m.weights.max_correlation <= 0.0 || m.weights.max_correlation >= 1.0)
          weights->at("max_correlation").fail("expected a number in (0, 1)");
    }
-   if (auto training = root.find("training")) m.training = parse_training(*training, m);
+   if (auto training = root.find("training"))
+      m.training = parse_training(*training, m);
    m.execution = parse_execution(root.at("execution"));
    if (auto checks = root.find("checks")) {
       checks->expect_array();

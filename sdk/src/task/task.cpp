@@ -13,9 +13,12 @@ namespace segue::task {
 
 Geometry to_geometry(segue_geometry_t geometry) {
    switch (geometry) {
-   case SEGUE_GEOMETRY_UNIT_QUATERNION: return Geometry::unit_quaternion;
-   case SEGUE_GEOMETRY_UNIT_VECTOR: return Geometry::unit_vector;
-   default: return Geometry::euclidean;
+   case SEGUE_GEOMETRY_UNIT_QUATERNION:
+      return Geometry::unit_quaternion;
+   case SEGUE_GEOMETRY_UNIT_VECTOR:
+      return Geometry::unit_vector;
+   default:
+      return Geometry::euclidean;
    }
 }
 
@@ -34,15 +37,17 @@ Task load_task(const std::string &manifest_path, const std::vector<std::string> 
    std::vector<robot::TaskQuantity> task_quantities;
    for (const auto &q : m.quantities) {
       try {
-         task_quantities.push_back(
-             {q.spec.name, q.spec.geometry, q.spec.dim, robot::parse_binding(q.robot, q.pointer + "/robot")});
+         task_quantities.push_back({q.spec.name, q.spec.geometry, q.spec.dim,
+                                    robot::parse_binding(q.robot, q.pointer + "/robot")});
       } catch (const std::exception &e) {
          throw InputError(fmt::format("{}: {}", m.file, e.what()));
       }
    }
-   for (const auto &q : task_quantities) task.bindings.push_back(q.binding);
+   for (const auto &q : task_quantities)
+      task.bindings.push_back(q.binding);
    try {
-      const robot::TaskMap check(task.robot, std::move(task_quantities)); // frames, joints, geometries
+      const robot::TaskMap check(task.robot,
+                                 std::move(task_quantities)); // frames, joints, geometries
    } catch (const std::exception &e) {
       throw InputError(fmt::format("{}: /quantities: {}", m.file, e.what()));
    }
@@ -50,7 +55,8 @@ Task load_task(const std::string &manifest_path, const std::vector<std::string> 
       throw InputError(fmt::format("{}: /execution/q0: {} values, the robot has {} joints", m.file,
                                    m.execution.q0.size(), task.robot->dof()));
 
-   task.registry = std::make_unique<host::PluginRegistry>(host::PluginRegistry::discover(plugin_paths));
+   task.registry =
+       std::make_unique<host::PluginRegistry>(host::PluginRegistry::discover(plugin_paths));
    std::vector<SkillSpec> specs;
    for (const auto &entry : m.skills) {
       try {
@@ -60,34 +66,40 @@ Task load_task(const std::string &manifest_path, const std::vector<std::string> 
       } catch (const host::ConfigError &e) {
          throw InputError(fmt::format("{}: {}/config: {}", m.file, entry.pointer, e.what()));
       } catch (const host::Error &e) {
-         throw PluginFailure(fmt::format("{}: {}: plugin '{}': {}", m.file, entry.pointer, entry.plugin,
-                                         e.what()));
+         throw PluginFailure(
+             fmt::format("{}: {}: plugin '{}': {}", m.file, entry.pointer, entry.plugin, e.what()));
       }
-      const auto &info = task.skills.back()->info();
-      SkillSpec   spec{entry.name, {}, entry.group};
+      const auto              &info = task.skills.back()->info();
+      SkillSpec                spec{entry.name, {}, entry.group};
       std::vector<std::string> channel_names;
-      for (const auto &c : info.channels) channel_names.push_back(c.name);
+      for (const auto &c : info.channels)
+         channel_names.push_back(c.name);
       for (const auto &[channel, quantity] : entry.bind) {
-         if (info.channel(channel)) continue;
+         if (info.channel(channel))
+            continue;
          const std::string hint = closest_match(channel, channel_names);
-         throw InputError(fmt::format("{}: {}/bind/{}: skill '{}' has no channel '{}' (its channels: {}){}",
-                                      m.file, entry.pointer, pointer_token(channel), entry.plugin, channel,
-                                      fmt::join(channel_names, ", "),
-                                      hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)));
+         throw InputError(
+             fmt::format("{}: {}/bind/{}: skill '{}' has no channel '{}' (its channels: {}){}",
+                         m.file, entry.pointer, pointer_token(channel), entry.plugin, channel,
+                         fmt::join(channel_names, ", "),
+                         hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)));
       }
       for (const auto &c : info.channels) {
          auto bound = entry.bind.find(c.name);
          if (bound == entry.bind.end())
-            throw InputError(fmt::format("{}: {}/bind: channel '{}' of skill '{}' is not bound to a quantity",
-                                         m.file, entry.pointer, c.name, entry.plugin));
-         const auto &q = *std::find_if(m.quantities.begin(), m.quantities.end(),
-                                       [&](const QuantityEntry &e) { return e.spec.name == bound->second; });
+            throw InputError(
+                fmt::format("{}: {}/bind: channel '{}' of skill '{}' is not bound to a quantity",
+                            m.file, entry.pointer, c.name, entry.plugin));
+         const auto &q =
+             *std::find_if(m.quantities.begin(), m.quantities.end(),
+                           [&](const QuantityEntry &e) { return e.spec.name == bound->second; });
          const Geometry g = to_geometry(c.geometry);
          if (g != q.spec.geometry || c.dim != q.spec.dim)
-            throw InputError(fmt::format(
-                "{}: {}/bind/{}: channel '{}' is {} of dimension {}, quantity '{}' is {} of dimension {}",
-                m.file, entry.pointer, pointer_token(c.name), c.name, to_string(g), c.dim, q.spec.name,
-                to_string(q.spec.geometry), q.spec.dim));
+            throw InputError(fmt::format("{}: {}/bind/{}: channel '{}' is {} of dimension {}, "
+                                         "quantity '{}' is {} of dimension {}",
+                                         m.file, entry.pointer, pointer_token(c.name), c.name,
+                                         to_string(g), c.dim, q.spec.name,
+                                         to_string(q.spec.geometry), q.spec.dim));
          spec.channels.push_back({c.name, g, c.dim,
                                   c.level == SEGUE_LEVEL_VELOCITY ? Level::velocity : Level::target,
                                   bound->second});

@@ -12,10 +12,13 @@
 
 namespace segue::weights {
 
-PhaseTableWeights::PhaseTableWeights(SkillBlocks blocks, Eigen::VectorXd phases, Eigen::MatrixXd weights)
+PhaseTableWeights::PhaseTableWeights(SkillBlocks     blocks,
+                                     Eigen::VectorXd phases,
+                                     Eigen::MatrixXd weights)
     : WeightModel(std::move(blocks)), phases_(std::move(phases)), weights_(std::move(weights)) {
    if (phases_.size() < 1 || weights_.cols() != phases_.size() || weights_.rows() != n_skills())
-      throw std::invalid_argument("phase table: need n_skills × phases weights and at least one phase");
+      throw std::invalid_argument(
+          "phase table: need n_skills × phases weights and at least one phase");
    for (long i = 1; i < phases_.size(); ++i)
       if (!(phases_[i] > phases_[i - 1]))
          throw std::invalid_argument(fmt::format("/phases/{}: phases must increase strictly", i));
@@ -36,7 +39,8 @@ PhaseTableWeights PhaseTableWeights::fit(const BlendLayout                      
    problem.resize({K, G, 0, true});
    problem.A.setZero();
    for (int g = 0; g < G; ++g)
-      for (int k : layout.groups[std::size_t(g)]) problem.A(g, k) = 1.0;
+      for (int k : layout.groups[std::size_t(g)])
+         problem.A(g, k) = 1.0;
    problem.b.setOnes();
    problem.lb.setZero();
    problem.ub.setConstant(std::numeric_limits<double>::infinity());
@@ -45,7 +49,9 @@ PhaseTableWeights PhaseTableWeights::fit(const BlendLayout                      
    // Samples in phase order; equal phases (several demonstrations) are averaged.
    std::vector<long> order(phases.size());
    std::iota(order.begin(), order.end(), 0L);
-   std::stable_sort(order.begin(), order.end(), [&](long a, long b) { return phases[std::size_t(a)] < phases[std::size_t(b)]; });
+   std::stable_sort(order.begin(), order.end(), [&](long a, long b) {
+      return phases[std::size_t(a)] < phases[std::size_t(b)];
+   });
    std::vector<double>          table_phases;
    std::vector<Eigen::VectorXd> table_weights;
    std::vector<int>             counts;
@@ -72,7 +78,8 @@ PhaseTableWeights PhaseTableWeights::fit(const BlendLayout                      
       problem.Q.diagonal().array() += 1e-9 * std::max(1e-12, problem.Q.trace() / K);
       if (solver.solve(problem) != qp::Status::optimal)
          throw std::runtime_error(fmt::format("phase-table fit: the QP at phase {} failed: {}",
-                                              phases[std::size_t(i)], qp::to_string(solver.result().status)));
+                                              phases[std::size_t(i)],
+                                              qp::to_string(solver.result().status)));
       const Eigen::VectorXd w = solver.result().z.cwiseMax(0.0);
       if (!table_phases.empty() && phases[std::size_t(i)] == table_phases.back()) {
          table_weights.back() += w;
@@ -104,7 +111,8 @@ std::unique_ptr<WeightModel::Workspace> PhaseTableWeights::make_workspace(int ca
    return ws;
 }
 
-void PhaseTableWeights::forward_batch(std::span<const double> phases, Workspace &ws) const noexcept {
+void PhaseTableWeights::forward_batch(std::span<const double> phases,
+                                      Workspace              &ws) const noexcept {
    ws.batch = int(phases.size());
    const long n = phases_.size();
    for (std::size_t b = 0; b < phases.size(); ++b) {
@@ -112,10 +120,13 @@ void PhaseTableWeights::forward_batch(std::span<const double> phases, Workspace 
       const auto  *it = std::upper_bound(phases_.data(), phases_.data() + n, s);
       const long   hi = std::clamp<long>(it - phases_.data(), 0, n - 1);
       const long   lo = std::max<long>(hi - 1, 0);
-      const double a = hi == lo ? 0.0 : std::clamp((s - phases_[lo]) / (phases_[hi] - phases_[lo]), 0.0, 1.0);
+      const double a =
+          hi == lo ? 0.0 : std::clamp((s - phases_[lo]) / (phases_[hi] - phases_[lo]), 0.0, 1.0);
       for (int k = 0; k < n_skills(); ++k) {
          const double w = (1.0 - a) * weights_(k, lo) + a * weights_(k, hi);
-         ws.w_diag.col(long(b)).segment(blocks_.z_offset[std::size_t(k)], blocks_.z_dim[std::size_t(k)]).setConstant(w);
+         ws.w_diag.col(long(b))
+             .segment(blocks_.z_offset[std::size_t(k)], blocks_.z_dim[std::size_t(k)])
+             .setConstant(w);
       }
    }
 }
@@ -123,7 +134,8 @@ void PhaseTableWeights::forward_batch(std::span<const double> phases, Workspace 
 void PhaseTableWeights::batch_skill_weights(const Workspace            &ws,
                                             int                         b,
                                             Eigen::Ref<Eigen::VectorXd> w) const noexcept {
-   for (int k = 0; k < n_skills(); ++k) w[k] = ws.w_diag(blocks_.z_offset[std::size_t(k)], b);
+   for (int k = 0; k < n_skills(); ++k)
+      w[k] = ws.w_diag(blocks_.z_offset[std::size_t(k)], b);
 }
 
 nlohmann::json PhaseTableWeights::to_json() const {
@@ -138,10 +150,12 @@ nlohmann::json PhaseTableWeights::to_json() const {
    return j;
 }
 
-PhaseTableWeights PhaseTableWeights::from_json(const nlohmann::json &json, const SkillBlocks &blocks) {
+PhaseTableWeights PhaseTableWeights::from_json(const nlohmann::json &json,
+                                               const SkillBlocks    &blocks) {
    if (!json.contains("phases") || !json["phases"].is_array())
       throw std::invalid_argument("/phases: missing; expected the demonstrated phases");
-   if (!json.contains("weights") || !json["weights"].is_array() || int(json["weights"].size()) != blocks.n_skills())
+   if (!json.contains("weights") || !json["weights"].is_array() ||
+       int(json["weights"].size()) != blocks.n_skills())
       throw std::invalid_argument("/weights: expected one row of weights per skill");
    const auto      phases = json["phases"].get<std::vector<double>>();
    Eigen::VectorXd p = Eigen::Map<const Eigen::VectorXd>(phases.data(), long(phases.size()));
@@ -149,7 +163,8 @@ PhaseTableWeights PhaseTableWeights::from_json(const nlohmann::json &json, const
    for (int k = 0; k < blocks.n_skills(); ++k) {
       const auto row = json["weights"][std::size_t(k)].get<std::vector<double>>();
       if (long(row.size()) != p.size())
-         throw std::invalid_argument(fmt::format("/weights/{}: {} values for {} phases", k, row.size(), p.size()));
+         throw std::invalid_argument(
+             fmt::format("/weights/{}: {} values for {} phases", k, row.size(), p.size()));
       W.row(k) = Eigen::Map<const Eigen::RowVectorXd>(row.data(), long(row.size()));
    }
    return PhaseTableWeights(blocks, std::move(p), std::move(W));

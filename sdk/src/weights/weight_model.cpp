@@ -136,7 +136,8 @@ std::unique_ptr<WeightModel> weight_model_from_json(const nlohmann::json &json,
    if (type == "phase_table")
       return std::make_unique<PhaseTableWeights>(PhaseTableWeights::from_json(json, blocks));
    throw std::invalid_argument(fmt::format(
-       "/type: unknown weight model '{}'; expected \"diagonal\", \"full\" or \"phase_table\"", type));
+       "/type: unknown weight model '{}'; expected \"diagonal\", \"full\" or \"phase_table\"",
+       type));
 }
 
 } // namespace segue::weights

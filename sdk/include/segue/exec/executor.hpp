@@ -51,7 +51,7 @@ enum class Fault : int {
    non_finite_weights, // W(s) has a non-finite entry
    qp_failed,          // the QP was not solved to optimality (qp_status) or gave a non-finite step
    skill_overrun,      // a skill's evaluate took longer than ExecutorOptions::skill_time_budget
-   no_skill_left,      // every skill driving a quantity has been excluded (constraint = the quantity)
+   no_skill_left, // every skill driving a quantity has been excluded (constraint = the quantity)
 };
 const char *to_string(Fault fault) noexcept;
 // The CLI's exit code for a fault: 0 none, 3 a skill's fault (or no skill left), 1 anything else.
@@ -78,11 +78,11 @@ struct ExecutorOptions {
    bool   velocity_limits = true;
    // A measured q may overshoot a position limit by this much (sensor noise); the step is then
    // bounded to move back toward the range. Beyond it the step faults with joint_limit.
-   double      limit_tolerance = 1e-3;
+   double limit_tolerance = 1e-3;
    // A skill that fails, returns a non-finite value or overruns its budget is excluded from then on
-   // and the other skills of its softmax group take over (their weights renormalised); when no skill
-   // is left for a quantity the executor latches a zero command (no_skill_left). false: the first
-   // skill fault latches a zero command.
+   // and the other skills of its softmax group take over (their weights renormalised); when no
+   // skill is left for a quantity the executor latches a zero command (no_skill_left). false: the
+   // first skill fault latches a zero command.
    bool exclude_faulty_skills = true;
    // [s] longest evaluate() accepted, measured when the call returns; 0: no budget.
    double      skill_time_budget = 0.0;
@@ -161,7 +161,8 @@ class Executor {
    fail(Fault fault, int skill, int constraint, Eigen::Ref<Eigen::VectorXd> qdot) noexcept;
    // Excludes skill k (see ExecutorOptions::exclude_faulty_skills); message_ holds the reason.
    void exclude(int k, Fault fault, int code, int step) noexcept;
-   // W ← D W D, D scaling each remaining skill by 1/Σ(remaining weights of its group), 0 if excluded.
+   // W ← D W D, D scaling each remaining skill by 1/Σ(remaining weights of its group), 0 if
+   // excluded.
    void renormalise_weights() noexcept;
 
    BlendLayout                   layout_;

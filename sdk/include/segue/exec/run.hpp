@@ -29,7 +29,8 @@ struct Trajectory {
    int             completed = 0; // steps that ran without a fault
    StepStatus      status;        // ok, or the fault that stopped the run (its step = completed)
    std::string     message;       // copy of status.message
-   std::vector<Exclusion> exclusions; // skills excluded during the run (the run went on without them)
+   std::vector<Exclusion>
+       exclusions; // skills excluded during the run (the run went on without them)
 };
 
 // Resets the executor (prepare() if needed), then steps from q0 until N + extra steps or a fault.

@@ -14,10 +14,10 @@ namespace segue::task {
 
 // What a run produced, one row per executed step (after the step's motion).
 struct RunRecord {
-   Eigen::VectorXd              phase;          // steps
-   Eigen::MatrixXd              q;              // steps × dof
-   std::vector<Eigen::MatrixXd> quantities;     // per manifest quantity: steps × dim
-   Eigen::MatrixXd              skill_weights;  // steps × skills (diagonal weight of each skill)
+   Eigen::VectorXd              phase;         // steps
+   Eigen::MatrixXd              q;             // steps × dof
+   std::vector<Eigen::MatrixXd> quantities;    // per manifest quantity: steps × dim
+   Eigen::MatrixXd              skill_weights; // steps × skills (diagonal weight of each skill)
    int                          steps() const { return int(phase.size()); }
 };
 
@@ -28,13 +28,14 @@ struct CheckOutcome {
    bool                  pass = true;
 };
 
-// Evaluates every check of the manifest. `demonstrations` are the training demonstrations' tables in
-// manifest order (needed by weight_rmse and path_rmse; may be empty when no check needs them).
-// `learned_weights(phase)` gives the model's per-skill weights (weight_rmse evaluates the model at the
-// demonstration's phases).
-std::vector<CheckOutcome> evaluate_checks(const Manifest                &manifest,
-                                          const RunRecord               &run,
-                                          const std::vector<CsvTable>   &demonstrations,
-                                          const std::vector<Eigen::MatrixXd> &learned_weights_at_demo);
+// Evaluates every check of the manifest. `demonstrations` are the training demonstrations' tables
+// in manifest order (needed by weight_rmse and path_rmse; may be empty when no check needs them).
+// `learned_weights(phase)` gives the model's per-skill weights (weight_rmse evaluates the model at
+// the demonstration's phases).
+std::vector<CheckOutcome>
+evaluate_checks(const Manifest                     &manifest,
+                const RunRecord                    &run,
+                const std::vector<CsvTable>        &demonstrations,
+                const std::vector<Eigen::MatrixXd> &learned_weights_at_demo);
 
 } // namespace segue::task

@@ -19,8 +19,8 @@ struct CsvTable {
    int column(std::string_view name) const;
 };
 
-// Reads a numeric CSV file. Throws InputError ("<file>: line N: ...") on a missing file, an empty file,
-// a row with the wrong number of fields, or a field that is not a finite number.
+// Reads a numeric CSV file. Throws InputError ("<file>: line N: ...") on a missing file, an empty
+// file, a row with the wrong number of fields, or a field that is not a finite number.
 CsvTable read_csv(const std::string &path);
 
 // Writes atomically: a temporary file next to `path`, flushed and fsync'ed, then renamed over it.

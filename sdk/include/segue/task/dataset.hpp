@@ -1,6 +1,6 @@
-// Training samples from demonstrations (METHOD.md §4): at every demonstrated step t ≥ 1 the skills are
-// evaluated at the state of step t − 1, and the demonstrated displacement ξ_t ⊖ ξ_{t−1} of every
-// quantity is the control value z̃ the blend should have produced at phase s_t.
+// Training samples from demonstrations (METHOD.md §4): at every demonstrated step t ≥ 1 the skills
+// are evaluated at the state of step t − 1, and the demonstrated displacement ξ_t ⊖ ξ_{t−1} of
+// every quantity is the control value z̃ the blend should have produced at phase s_t.
 #pragma once
 
 #include "segue/task/csv_table.hpp"
@@ -13,25 +13,26 @@
 namespace segue::task {
 
 struct Dataset {
-   std::vector<double>   phase;   // N samples
-   Eigen::MatrixXd       z_hat;   // n_z × N: every skill's desired displacement per step (tangent)
-   Eigen::MatrixXd       z_tilde; // n_z × N: the demonstrated displacement of each block's quantity
-   std::vector<CsvTable> tables;  // the demonstrations as read, manifest order
+   std::vector<double> phase;    // N samples
+   Eigen::MatrixXd     z_hat;    // n_z × N: every skill's desired displacement per step (tangent)
+   Eigen::MatrixXd     z_tilde;  // n_z × N: the demonstrated displacement of each block's quantity
+   std::vector<CsvTable> tables; // the demonstrations as read, manifest order
 };
 
-// Reads every demonstration of the manifest's training section and evaluates the task's skills on it.
-// Throws InputError (missing column, non-finite value, fewer than 3 rows, phase not strictly
-// increasing or outside [0, 1], a unit quantity that is not unit) or PluginFailure (a skill failed).
+// Reads every demonstration of the manifest's training section and evaluates the task's skills on
+// it. Throws InputError (missing column, non-finite value, fewer than 3 rows, phase not strictly
+// increasing or outside [0, 1], a unit quantity that is not unit) or PluginFailure (a skill
+// failed).
 Dataset build_dataset(Task &task);
 
 // The per-step displacement a skill output asks for, in tangent coordinates (the blend's unit):
 // target level K·Log_ξ(ξ̂), velocity level dt·v.
-void desired_displacement(const BlendLayout::Channel &channel,
-                          Geometry                    geometry,
+void desired_displacement(const BlendLayout::Channel              &channel,
+                          Geometry                                 geometry,
                           const Eigen::Ref<const Eigen::VectorXd> &current,
                           const Eigen::Ref<const Eigen::VectorXd> &output,
-                          double                      gain,
-                          double                      dt,
-                          Eigen::Ref<Eigen::VectorXd> out) noexcept;
+                          double                                   gain,
+                          double                                   dt,
+                          Eigen::Ref<Eigen::VectorXd>              out) noexcept;
 
 } // namespace segue::task

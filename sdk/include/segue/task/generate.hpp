@@ -12,8 +12,8 @@ namespace segue::task {
 
 // `profile` has a phase column `s` and one column `w_<skill name>` per skill; weights are
 // interpolated linearly in s and W = diag(w_k I). Runs the manifest's execution from its q0 and
-// returns the demonstration as CSV text: step, s, q_<joint>..., every quantity under the column names
-// of the manifest's first demonstration (or <quantity>[i] without a training section), then
+// returns the demonstration as CSV text: step, s, q_<joint>..., every quantity under the column
+// names of the manifest's first demonstration (or <quantity>[i] without a training section), then
 // w_<skill>... . Throws InputError on a bad profile, PluginFailure / TaskFailure-like runtime_error
 // when the run stops.
 std::string generate_demonstration(Task &task, const CsvTable &profile);

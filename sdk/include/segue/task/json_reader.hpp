@@ -27,7 +27,7 @@ class JsonNode {
 
    bool has(std::string_view key) const;
    // The member `key` of this object; throws InputError when missing.
-   JsonNode at(std::string_view key) const;
+   JsonNode                at(std::string_view key) const;
    std::optional<JsonNode> find(std::string_view key) const;
    JsonNode                operator[](std::size_t index) const;
    std::size_t             size() const;

@@ -16,17 +16,17 @@
 namespace segue::task {
 
 struct Task {
-   Manifest                                         manifest;
-   std::unique_ptr<host::PluginRegistry>            registry;
+   Manifest                                          manifest;
+   std::unique_ptr<host::PluginRegistry>             registry;
    std::vector<std::unique_ptr<host::SkillInstance>> skills; // manifest order
-   BlendLayout                                      layout;
-   std::shared_ptr<const robot::RobotModel>         robot;
-   std::vector<robot::QuantityBinding>              bindings; // per quantity, manifest order
+   BlendLayout                                       layout;
+   std::shared_ptr<const robot::RobotModel>          robot;
+   std::vector<robot::QuantityBinding>               bindings; // per quantity, manifest order
 };
 
 // Throws InputError (bad manifest, unknown plugin id, rejected config, binding mismatch: exit 2) or
-// PluginFailure (a plugin misbehaved while being created: exit 3). `plugin_paths` are searched before
-// SEGUE_PLUGIN_PATH.
+// PluginFailure (a plugin misbehaved while being created: exit 3). `plugin_paths` are searched
+// before SEGUE_PLUGIN_PATH.
 Task load_task(const std::string &manifest_path, const std::vector<std::string> &plugin_paths = {});
 
 // Geometry of an ABI channel as the SDK's enum.
