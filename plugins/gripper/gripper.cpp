@@ -1,9 +1,12 @@
 // segue.gripper: drives N joints (typically fingers) toward one named joint-position target
-// ("open", "close", or any name the config defines), optionally rate-limited.
+// ("open", "close", or any name the config defines), optionally rate-limited, and reports its
+// progress (running / converged / grasped / failed) through the "segue.status/1" extension.
+#include <segue/abi/ext/status.h>
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,9 +27,24 @@ constexpr const char *gripper_schema = R"json({
     "target": {"type": "string",
                "description": "the target this instance drives; optional if only one is defined"},
     "max_velocity": {"type": "number", "exclusiveMinimum": 0,
-                     "description": "rad/s; desired = q + clamp(target - q, +-max_velocity*dt)"}
+                     "description": "rad/s; desired = q + clamp(target - q, +-max_velocity*dt)"},
+    "grasp": {"type": "object",
+              "properties": {
+                "joint": {"type": "integer", "minimum": 0,
+                          "description": "the width joint; success is then one [lo, hi]"},
+                "success": {"type": "array",
+                            "description": "[lo, hi] for the width joint, or one [lo, hi] per joint"},
+                "tolerance": {"type": "number", "exclusiveMinimum": 0, "default": 0.001,
+                              "description": "converged when |target - q| <= tolerance (rad)"},
+                "stall_velocity": {"type": "number", "exclusiveMinimum": 0, "default": 0.01,
+                                   "description": "stopped when every |dq/dt| <= this (rad/s)"}},
+              "additionalProperties": false,
+              "description": "segue.status/1: grasped = stopped inside success, failed = stopped outside"}
   },
-  "examples": [{"targets": {"open": [0.0, 0.0], "close": [1.0, -1.0]}, "target": "close", "max_velocity": 2.0}],
+  "examples": [{"targets": {"open": [0.0, 0.0], "close": [1.0, -1.0]}, "target": "close", "max_velocity": 2.0},
+               {"targets": {"open": [0.0, 0.0, 0.0, 0.0, 0.0], "close": [1.4, 1.6, 1.6, 1.6, 1.6]},
+                "target": "close", "max_velocity": 1.5,
+                "grasp": {"success": [[0.3, 1.2], [0.4, 1.4], [0.4, 1.4], [0.4, 1.4], [0.4, 1.4]]}}],
   "required": ["targets"],
   "additionalProperties": false
 })json";
@@ -98,7 +116,10 @@ class Gripper final : public segue::Skill {
          if (!(max_velocity_ > 0.0))
             throw segue::ConfigError("max_velocity", "expected a number > 0 (rad/s)");
       }
+      if (config.has("grasp"))
+         read_grasp(config.object("grasp"));
       config.finish();
+      previous_.assign(target_.size(), 0.0);
       resolve_channel(0, SEGUE_GEOMETRY_EUCLIDEAN, static_cast<uint32_t>(target_.size()));
    }
 
@@ -113,12 +134,105 @@ class Gripper final : public segue::Skill {
       } else {
          std::copy(target_.begin(), target_.end(), desired.begin());
       }
+      update_progress(q, state.dt);
       return SEGUE_OK;
    }
 
+   void reset() override {
+      progress_ = SEGUE_PROGRESS_RUNNING;
+      has_previous_ = false;
+   }
+
+   const void *extension(std::string_view id) const noexcept override {
+      static constexpr segue_status_extension_t table = {&Gripper::get_progress};
+      return id == SEGUE_STATUS_EXTENSION_ID ? &table : nullptr;
+   }
+
  private:
-   std::vector<double> target_;
-   double              max_velocity_ = 0.0; // 0: no limit
+   void read_grasp(segue::config::Object grasp) {
+      const std::size_t n = target_.size();
+      tolerance_ = grasp.number("tolerance", 1e-3);
+      if (!(tolerance_ > 0.0))
+         throw segue::ConfigError(grasp.key("tolerance"), "expected a number > 0 (rad)");
+      stall_velocity_ = grasp.number("stall_velocity", 0.01);
+      if (!(stall_velocity_ > 0.0))
+         throw segue::ConfigError(grasp.key("stall_velocity"), "expected a number > 0 (rad/s)");
+      const auto &success = grasp.at("success");
+      const auto  pair = [&](const nlohmann::json &j, const std::string &key) {
+         const auto v = segue::config::Object::to_vector(j, key, 2);
+         if (!(v[0] <= v[1]))
+            throw segue::ConfigError(key, "expected [lo, hi] with lo <= hi");
+         return std::pair<double, double>{v[0], v[1]};
+      };
+      if (grasp.has("joint")) {
+         const long j = grasp.integer("joint");
+         if (j < 0 || std::size_t(j) >= n)
+            throw segue::ConfigError(grasp.key("joint"), "expected a joint index in [0, " +
+                                                             std::to_string(n - 1) + "]");
+         window_joints_ = {std::size_t(j)};
+         window_ = {pair(success, grasp.key("success"))};
+      } else {
+         if (!success.is_array() || success.size() != n)
+            throw segue::ConfigError(grasp.key("success"),
+                                     "expected " + std::to_string(n) +
+                                         " [lo, hi] pairs (one per joint), or give 'joint' and "
+                                         "one [lo, hi]");
+         for (std::size_t i = 0; i < n; ++i) {
+            window_joints_.push_back(i);
+            window_.push_back(
+                pair(success[i], grasp.key("success") + "[" + std::to_string(i) + "]"));
+         }
+      }
+      grasp.finish();
+   }
+
+   // converged: at the target; otherwise, once every joint has stopped, grasped if the window
+   // joints are inside their success window, failed if not (no window: still running).
+   void update_progress(std::span<const double> q, double dt) noexcept {
+      double error = 0.0, speed = 0.0;
+      for (std::size_t i = 0; i < q.size(); ++i) {
+         error = std::max(error, std::abs(target_[i] - q[i]));
+         if (has_previous_ && dt > 0.0)
+            speed = std::max(speed, std::abs(q[i] - previous_[i]) / dt);
+         previous_[i] = q[i];
+      }
+      const bool stopped = has_previous_ && dt > 0.0 && speed <= stall_velocity_;
+      has_previous_ = true;
+      if (error <= tolerance_) {
+         progress_ = SEGUE_PROGRESS_CONVERGED;
+      } else if (stopped && !window_.empty()) {
+         bool inside = true;
+         for (std::size_t k = 0; k < window_.size(); ++k) {
+            const double v = q[window_joints_[k]];
+            inside = inside && v >= window_[k].first && v <= window_[k].second;
+         }
+         progress_ = inside ? SEGUE_PROGRESS_GRASPED : SEGUE_PROGRESS_FAILED;
+      } else {
+         progress_ = SEGUE_PROGRESS_RUNNING;
+      }
+   }
+
+   static segue_status_t SEGUE_ABI get_progress(const segue_skill_t *self,
+                                                segue_progress_t    *progress,
+                                                segue_error_t       *err) noexcept {
+      segue::ErrorSink sink(err);
+      if (self == nullptr || self->plugin_data == nullptr || progress == nullptr)
+         return sink.fail(SEGUE_ERR_INVALID_ARGUMENT, "get_progress: self or progress is NULL");
+      const auto *gripper = dynamic_cast<const Gripper *>(&segue::plugin_detail::skill_of(self));
+      if (gripper == nullptr)
+         return sink.fail(SEGUE_ERR_INVALID_ARGUMENT, "get_progress: not a segue.gripper");
+      *progress = gripper->progress_;
+      return SEGUE_OK;
+   }
+
+   std::vector<double>                    target_;
+   double                                 max_velocity_ = 0.0; // 0: no limit
+   double                                 tolerance_ = 1e-3, stall_velocity_ = 0.01;
+   std::vector<std::size_t>               window_joints_;
+   std::vector<std::pair<double, double>> window_;   // per window joint; empty: no grasp window
+   std::vector<double>                    previous_; // q of the last evaluate
+   bool                                   has_previous_ = false;
+   segue_progress_t                       progress_ = SEGUE_PROGRESS_RUNNING;
 };
 
 } // namespace

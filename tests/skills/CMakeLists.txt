@@ -34,3 +34,15 @@ target_link_libraries(skills_report PRIVATE segue::host nlohmann_json::nlohmann_
 target_compile_definitions(skills_report PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
 segue_strict_warnings(skills_report)
 add_dependencies(skills_report ${skill_plugins})
+
+# segue.dmp and segue.gripper (grasp window, segue.status/1).
+if(TARGET segue_dmp)
+  add_executable(test_skill_primitives test_main.cpp test_dmp.cpp test_gripper.cpp)
+  target_link_libraries(test_skill_primitives PRIVATE segue::host Catch2::Catch2
+                                                      nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_skill_primitives
+                             PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
+  segue_strict_warnings(test_skill_primitives)
+  add_dependencies(test_skill_primitives segue_dmp segue_gripper)
+  catch_discover_tests(test_skill_primitives TEST_PREFIX "skills.")
+endif()

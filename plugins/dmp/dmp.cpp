@@ -1,0 +1,648 @@
+// segue.dmp: discrete dynamic movement primitive (Ijspeert et al., Neural Computation 2013) on R^n.
+//   tau z' = alpha_z (beta_z (g - y) - z) + f(x),   tau y' = z,   tau x' = -alpha_x x,  x(0) = 1
+//   f(x) = (sum_i psi_i w_i / sum_i psi_i) x (g - y0),  psi_i = exp(-h_i (x - c_i)^2)
+// Target level: the output is y(t) at t = phase * horizon * tau. The skill integrates the DMP
+// itself (RK4 on a fixed grid of sub-steps h, x(t) analytic) from the last grid point reached, so
+// increasing phases cost only the new sub-steps; the output at a phase depends on that phase only
+// (the last partial step is never committed). A phase before the last grid point re-integrates
+// from t = 0. Learning: locally weighted regression per basis and dimension (ridge-regularised),
+// pooled over all demonstrations, each with its own tau, y0 and g.
+// Orientation (Ude et al., ICRA 2014), "geometry": "unit_quaternion":
+//   tau eta' = alpha_z (beta_z 2 log(g (x) q^-1) - eta) + f(x),  q <- Exp(eta dt / tau) (x) q
+// with the same closed-form canonical phase x(t) (so a position and an orientation DMP evaluated
+// at the same host phase share x exactly), integrated by symplectic Euler on the same grid.
+#include <segue/plugin.hpp>
+#include <segue/plugin/config.hpp>
+#include <segue/plugin/fit.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr const char *dmp_schema = R"json({
+  "$schema": "https://json-schema.org/draft/2020-12/schema",
+  "title": "segue.dmp config",
+  "type": "object",
+  "properties": {
+    "geometry": {"enum": ["euclidean", "unit_quaternion"], "default": "euclidean"},
+    "dim": {"type": "integer", "minimum": 1, "maximum": 64,
+            "description": "dimension; optional when a model is given"},
+    "duration": {"type": "number", "exclusiveMinimum": 0,
+                 "description": "tau [s]; default the model's (mean demo duration) or 1"},
+    "horizon": {"type": "number", "minimum": 1, "maximum": 10, "default": 1,
+                "description": "phase 0..1 covers t in [0, horizon * tau] (e.g. 3 to settle)"},
+    "substep": {"type": "number", "minimum": 1e-4, "maximum": 0.05, "default": 0.002,
+                "description": "integration sub-step h as a fraction of tau"},
+    "kernels": {"type": "integer", "minimum": 2, "maximum": 200, "default": 30},
+    "alpha_z": {"type": "number", "exclusiveMinimum": 0, "default": 25},
+    "beta_z": {"type": "number", "exclusiveMinimum": 0, "description": "default alpha_z / 4"},
+    "alpha_x": {"type": "number", "exclusiveMinimum": 0, "description": "default alpha_z / 3"},
+    "ridge": {"type": "number", "minimum": 0, "default": 1e-6},
+    "samples": {"type": "integer", "minimum": 10, "maximum": 100000, "default": 200,
+                "description": "resampled points per demonstration when fitting"},
+    "smoothing": {"type": "integer", "minimum": 0, "maximum": 50, "default": 3,
+                  "description": "moving-average half-width (samples) before differentiating"},
+    "scaling": {"enum": ["goal_offset", "none"], "default": "goal_offset",
+                "description": "forcing amplitude: x (g - y0) (Ijspeert 2013) or x (no scaling)"},
+    "start": {"type": "array", "items": {"type": "number"},
+              "description": "y0 (default: the model's mean start, or zeros)"},
+    "goal": {"type": "array", "items": {"type": "number"},
+             "description": "g (default: the model's mean goal, or zeros)"},
+    "model": {"type": "object", "description": "learned model (from segue fit)"}
+  },
+  "examples": [
+    {"dim": 2, "duration": 1.5, "horizon": 3, "start": [0.0, 0.0], "goal": [0.4, -0.2]},
+    {"geometry": "unit_quaternion", "horizon": 3, "start": [1.0, 0.0, 0.0, 0.0],
+     "goal": [0.0, 0.0, 0.0, 1.0]}
+  ],
+  "additionalProperties": false
+})json";
+
+using Quaternion = std::array<double, 4>; // w, x, y, z
+
+Quaternion multiply(const Quaternion &a, const Quaternion &b) noexcept {
+   return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+           a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+           a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+           a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+Quaternion conjugate(const Quaternion &q) noexcept {
+   return {q[0], -q[1], -q[2], -q[3]};
+}
+Quaternion normalized(const Quaternion &q) noexcept {
+   const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+   if (!(n > 1e-12))
+      return {1.0, 0.0, 0.0, 0.0};
+   return {q[0] / n, q[1] / n, q[2] / n, q[3] / n};
+}
+// Rotation vector of q (= 2 log q), shortest path.
+std::array<double, 3> rotation_log(Quaternion q) noexcept {
+   if (q[0] < 0.0)
+      for (double &v : q)
+         v = -v;
+   const double n = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+   if (n < 1e-15)
+      return {0.0, 0.0, 0.0};
+   const double k = 2.0 * std::atan2(n, q[0]) / n;
+   return {k * q[1], k * q[2], k * q[3]};
+}
+// Exp of a rotation vector r.
+Quaternion rotation_exp(const std::array<double, 3> &r) noexcept {
+   const double a = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+   if (a < 1e-15)
+      return {1.0, 0.5 * r[0], 0.5 * r[1], 0.5 * r[2]}; // first order, normalised by the caller
+   const double k = std::sin(0.5 * a) / a;
+   return {std::cos(0.5 * a), k * r[0], k * r[1], k * r[2]};
+}
+
+class Dmp final : public segue::Skill, public segue::Fittable {
+ public:
+   static constexpr segue::SkillMeta meta{
+       "segue.dmp",
+       "Dynamic movement primitive",
+       "1.0.0",
+       "Segue",
+       "Discrete DMP (Ijspeert 2013): desired point y(t) at t = phase * horizon * tau, integrated "
+       "internally; learned LWR forcing term, goal and duration adaptation.",
+       dmp_schema,
+       ""};
+   static constexpr segue_channel_t channels[] = {segue::channel(
+       "trajectory", SEGUE_GEOMETRY_CONFIGURED, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET)};
+
+   explicit Dmp(std::string_view config_json) : config_text_(config_json) {
+      configure(config_json);
+      resolve_channel(0, quaternion_ ? SEGUE_GEOMETRY_UNIT_QUATERNION : SEGUE_GEOMETRY_EUCLIDEAN,
+                      static_cast<uint32_t>(dim_));
+   }
+
+   segue_status_t evaluate(const segue::State &,
+                           double            phase,
+                           std::span<double> out,
+                           segue::ErrorSink &) override {
+      const double t = phase * horizon_ * tau_;
+      if (t < double(step_) * h_) // backwards past the grid: re-integrate from t = 0
+         reset();
+      while (double(step_ + 1) * h_ <= t) {
+         advance(double(step_) * h_, h_, y_, z_, y_, z_);
+         ++step_;
+      }
+      const double rest = t - double(step_) * h_;
+      if (rest > 0.0) {
+         advance(double(step_) * h_, rest, y_, z_, y_out_, z_out_);
+         std::copy(y_out_.begin(), y_out_.end(), out.begin());
+      } else {
+         std::copy(y_.begin(), y_.end(), out.begin());
+      }
+      return SEGUE_OK;
+   }
+
+   void reset() override {
+      std::copy(y0_.begin(), y0_.end(), y_.begin());
+      std::fill(z_.begin(), z_.end(), 0.0);
+      step_ = 0;
+   }
+
+   const void *extension(std::string_view id) const noexcept override {
+      return id == SEGUE_FIT_EXTENSION_ID ? segue::fit_extension() : nullptr;
+   }
+
+   std::string fit(std::span<const segue::Demonstration> demos) override {
+      const std::size_t   n = samples_, K = kernels_, D = dim_, F = dof_;
+      std::vector<double> num(F * K, 0.0), den(F * K, 0.0), psi_sum(K, 0.0);
+      std::vector<double> start_sum(D, 0.0), goal_sum(D, 0.0);
+      double              tau_sum = 0.0;
+      std::vector<double> Y(n * D), V(n * F), A(n * F), psi(K);
+      Quaternion          reference{1.0, 0.0, 0.0, 0.0};
+      for (const auto &demo : demos) {
+         if (demo.size() < 2 * K)
+            throw segue::DemonstrationError::at(
+                demo.index, std::to_string(demo.size()) + " samples, the DMP needs at least " +
+                                std::to_string(2 * K) + " (two per kernel; lower 'kernels')");
+         const double tau = demo.duration();
+         if (!(tau > 0.0))
+            throw segue::DemonstrationError::at(demo.index, "zero duration");
+         check_quaternions(demo);
+         resample(demo, Y);
+         const double dt = tau / double(n - 1);
+         if (quaternion_)
+            angular_velocity(Y, dt, V);
+         else
+            derivative(Y, dt, V, D);
+         derivative(V, dt, A, F);
+         // Per dof: the error to the goal at j (g - y, or 2 log(g (x) q_j^-1)).
+         const auto error = [&](std::size_t j, std::size_t d) {
+            if (!quaternion_)
+               return Y[(n - 1) * D + d] - Y[j * D + d];
+            return rotation_log(multiply(row(Y, n - 1), conjugate(row(Y, j))))[d];
+         };
+         for (std::size_t j = 0; j < n; ++j) {
+            const double x = std::exp(-alpha_x_ * double(j) / double(n - 1));
+            basis(x, psi);
+            for (std::size_t d = 0; d < F; ++d) {
+               const double f = tau * tau * A[j * F + d] -
+                                alpha_z_ * (beta_z_ * error(j, d) - tau * V[j * F + d]);
+               const double s = x * (scale_by_offset_ ? error(0, d) : 1.0);
+               for (std::size_t k = 0; k < K; ++k) {
+                  num[d * K + k] += psi[k] * s * f;
+                  den[d * K + k] += psi[k] * s * s;
+               }
+            }
+            for (std::size_t k = 0; k < K; ++k)
+               psi_sum[k] += psi[k];
+         }
+         if (quaternion_ && demo.index == demos[0].index)
+            reference = row(Y, 0);
+         for (std::size_t d = 0; d < D; ++d) { // quaternions: signs aligned with demos[0]
+            const double s0 = quaternion_ && dot(row(Y, 0), reference) < 0.0 ? -1.0 : 1.0;
+            const double s1 = quaternion_ && dot(row(Y, n - 1), reference) < 0.0 ? -1.0 : 1.0;
+            start_sum[d] += s0 * Y[d];
+            goal_sum[d] += s1 * Y[(n - 1) * D + d];
+         }
+         tau_sum += tau;
+      }
+      const double   count = double(demos.size());
+      nlohmann::json weights = nlohmann::json::array();
+      for (std::size_t d = 0; d < F; ++d) {
+         std::vector<double> w(K);
+         for (std::size_t k = 0; k < K; ++k) // eq. LWR: w = s^T Psi f / (s^T Psi s + lambda)
+            w[k] = num[d * K + k] / (den[d * K + k] + ridge_ * psi_sum[k]);
+         weights.push_back(w);
+      }
+      std::vector<double> start(D), goal(D);
+      for (std::size_t d = 0; d < D; ++d) {
+         start[d] = start_sum[d] / count;
+         goal[d] = goal_sum[d] / count;
+      }
+      if (quaternion_) {
+         const Quaternion q0 = normalized({start[0], start[1], start[2], start[3]}),
+                          q1 = normalized({goal[0], goal[1], goal[2], goal[3]});
+         start.assign(q0.begin(), q0.end());
+         goal.assign(q1.begin(), q1.end());
+      }
+      nlohmann::json model;
+      model["format"] = "segue.dmp/1";
+      model["geometry"] = quaternion_ ? "unit_quaternion" : "euclidean";
+      model["dim"] = D;
+      model["kernels"] = K;
+      model["alpha_z"] = alpha_z_;
+      model["beta_z"] = beta_z_;
+      model["alpha_x"] = alpha_x_;
+      model["centers"] = centers_;
+      model["widths"] = widths_;
+      model["weights"] = weights;
+      model["start"] = start;
+      model["goal"] = goal;
+      model["duration"] = tau_sum / count;
+
+      nlohmann::json config = nlohmann::json::parse(config_text_);
+      config["model"] = model;
+      // Hyper-parameters now live in the model; explicit start/goal/duration stay (adaptation).
+      for (const char *key : {"kernels", "alpha_z", "beta_z", "alpha_x"})
+         config.erase(key);
+      const std::string text = config.dump();
+      configure(text); // throws ConfigError (non-finite weights...): the old model stays
+      config_text_ = text;
+      return text;
+   }
+
+ private:
+   void configure(std::string_view text) {
+      const nlohmann::json  json = segue::config::Object::parse(text);
+      segue::config::Object config(json, "");
+
+      bool quaternion = false;
+      if (config.has("geometry")) {
+         const std::string g = config.string("geometry");
+         if (g == "unit_quaternion")
+            quaternion = true;
+         else if (g != "euclidean")
+            throw segue::ConfigError(
+                "geometry", "expected \"euclidean\" or \"unit_quaternion\", got \"" + g + "\"");
+      }
+      std::size_t dim = quaternion ? 4 : 0;
+      if (config.has("dim")) {
+         dim = std::size_t(integer_in(config, "dim", 1, 1, 64));
+         if (quaternion && dim != 4)
+            throw segue::ConfigError("dim",
+                                     "a unit quaternion has dim 4, got " + std::to_string(dim));
+      }
+      const double      horizon = number_in(config, "horizon", 1.0, 1.0, 10.0);
+      const double      substep = number_in(config, "substep", 0.002, 1e-4, 0.05);
+      const double      ridge = number_in(config, "ridge", 1e-6, 0.0, 1e300);
+      const std::size_t samples = std::size_t(integer_in(config, "samples", 200, 10, 100000));
+      const std::size_t smoothing = std::size_t(integer_in(config, "smoothing", 3, 0, 50));
+      bool              scale_by_offset = true;
+      if (config.has("scaling")) {
+         const std::string m = config.string("scaling");
+         if (m == "none")
+            scale_by_offset = false;
+         else if (m != "goal_offset")
+            throw segue::ConfigError("scaling",
+                                     "expected \"goal_offset\" or \"none\", got \"" + m + "\"");
+      }
+
+      std::size_t         kernels = 0;
+      double              alpha_z = 25.0, beta_z = 0.0, alpha_x = 0.0, tau = 1.0;
+      std::vector<double> centers, widths, weights, start, goal;
+      if (config.has("model")) {
+         for (const char *key : {"kernels", "alpha_z", "beta_z", "alpha_x"})
+            if (config.has(key))
+               throw segue::ConfigError(key, "fixed by the learned model; remove it (or edit "
+                                             "model." +
+                                                 std::string(key) + ")");
+         segue::config::Object model = config.object("model");
+         const std::string     format = model.string("format");
+         if (format != "segue.dmp/1")
+            throw segue::ConfigError("model.format", "expected \"segue.dmp/1\", got \"" + format +
+                                                         "\" (a model of another skill?)");
+         const std::string mg = model.has("geometry") ? model.string("geometry") : "euclidean";
+         if ((mg == "unit_quaternion") != quaternion)
+            throw segue::ConfigError("model.geometry",
+                                     "the model was learned for " + mg + ", but geometry is " +
+                                         (quaternion ? "unit_quaternion" : "euclidean"));
+         const long md = integer_in(model, "dim", 1, 1, 64);
+         if (dim != 0 && std::size_t(md) != dim)
+            throw segue::ConfigError("model.dim", "the model was learned for dim " +
+                                                      std::to_string(md) + ", but dim is " +
+                                                      std::to_string(dim));
+         dim = std::size_t(md);
+         kernels = std::size_t(integer_in(model, "kernels", 30, 2, 200));
+         alpha_z = positive(model, "alpha_z");
+         beta_z = positive(model, "beta_z");
+         alpha_x = positive(model, "alpha_x");
+         tau = positive(model, "duration");
+         centers = model.vector("centers", kernels);
+         widths = model.vector("widths", kernels);
+         for (std::size_t k = 0; k < kernels; ++k)
+            if (!std::isfinite(centers[k]) || !(widths[k] > 0.0) || !std::isfinite(widths[k]))
+               throw segue::ConfigError("model.widths[" + std::to_string(k) + "]",
+                                        "expected a finite width > 0 and a finite centre");
+         const std::size_t dof = quaternion ? 3 : dim;
+         const auto       &wj = model.at("weights");
+         if (!wj.is_array() || wj.size() != dof)
+            throw segue::ConfigError("model.weights", "expected " + std::to_string(dof) +
+                                                          " arrays of " + std::to_string(kernels) +
+                                                          " weights (one per dimension)");
+         for (std::size_t d = 0; d < dof; ++d) {
+            const std::string key = "model.weights[" + std::to_string(d) + "]";
+            const auto        row = segue::config::Object::to_vector(wj[d], key, kernels);
+            for (double w : row)
+               if (!std::isfinite(w))
+                  throw segue::ConfigError(key, "not finite (the fit diverged; raise 'ridge')");
+            weights.insert(weights.end(), row.begin(), row.end());
+         }
+         start = point(model, "start", dim, quaternion);
+         goal = point(model, "goal", dim, quaternion);
+         model.finish();
+      } else {
+         if (dim == 0)
+            throw segue::ConfigError("dim", "missing: give dim (or a learned model)");
+         kernels = std::size_t(integer_in(config, "kernels", 30, 2, 200));
+         alpha_z = config.has("alpha_z") ? positive(config, "alpha_z") : 25.0;
+         beta_z = config.has("beta_z") ? positive(config, "beta_z") : alpha_z / 4.0;
+         alpha_x = config.has("alpha_x") ? positive(config, "alpha_x") : alpha_z / 3.0;
+         // c_i = exp(-alpha_x (i - 1) / (N - 1)), h_i = 1 / (c_{i+1} - c_i)^2.
+         for (std::size_t k = 0; k < kernels; ++k)
+            centers.push_back(std::exp(-alpha_x * double(k) / double(kernels - 1)));
+         for (std::size_t k = 0; k + 1 < kernels; ++k)
+            widths.push_back(1.0 / ((centers[k + 1] - centers[k]) * (centers[k + 1] - centers[k])));
+         widths.push_back(widths.back());
+         weights.assign((quaternion ? 3 : dim) * kernels, 0.0);
+         start.assign(dim, 0.0);
+         goal.assign(dim, 0.0);
+         if (quaternion)
+            start[0] = goal[0] = 1.0;
+      }
+      if (config.has("duration"))
+         tau = positive(config, "duration");
+      if (config.has("start"))
+         start = point(config, "start", dim, quaternion);
+      if (config.has("goal"))
+         goal = point(config, "goal", dim, quaternion);
+      config.ignore("model");
+      config.finish();
+
+      // Commit.
+      quaternion_ = quaternion;
+      dim_ = dim;
+      dof_ = quaternion ? 3 : dim;
+      kernels_ = kernels;
+      alpha_z_ = alpha_z;
+      beta_z_ = beta_z;
+      alpha_x_ = alpha_x;
+      tau_ = tau;
+      horizon_ = horizon;
+      h_ = substep * tau;
+      ridge_ = ridge;
+      samples_ = samples;
+      smoothing_ = smoothing;
+      scale_by_offset_ = scale_by_offset;
+      centers_ = centers;
+      widths_ = widths;
+      weights_ = weights;
+      y0_ = start;
+      g_ = goal;
+      // Forcing amplitude per dof: g - y0 (quaternion: 2 log(g (x) q0^-1)), or 1.
+      scale_.assign(dof_, 1.0);
+      const std::array<double, 3> offset =
+          quaternion_ ? rotation_log(multiply(as_quaternion(goal), conjugate(as_quaternion(start))))
+                      : std::array<double, 3>{};
+      if (scale_by_offset_)
+         for (std::size_t i = 0; i < dof_; ++i)
+            scale_[i] = quaternion_ ? offset[i] : goal[i] - start[i];
+      y_.assign(dim, 0.0);
+      z_.assign(dof_, 0.0);
+      y_out_.assign(dim, 0.0);
+      z_out_.assign(dof_, 0.0);
+      k_y_.assign(4 * dim, 0.0);
+      k_z_.assign(4 * dim, 0.0);
+      y_mid_.assign(dim, 0.0);
+      z_mid_.assign(dim, 0.0);
+      forcing_.assign(dof_, 0.0);
+      reset();
+   }
+
+   // psi_i(x) into `psi`.
+   void basis(double x, std::vector<double> &psi) const noexcept {
+      for (std::size_t k = 0; k < kernels_; ++k) {
+         const double d = x - centers_[k];
+         psi[k] = std::exp(-widths_[k] * d * d);
+      }
+   }
+
+   // f(x) per dimension into forcing_.
+   void forcing(double x) noexcept {
+      double sum = 0.0;
+      std::fill(forcing_.begin(), forcing_.end(), 0.0);
+      for (std::size_t k = 0; k < kernels_; ++k) {
+         const double d = x - centers_[k];
+         const double p = std::exp(-widths_[k] * d * d);
+         sum += p;
+         for (std::size_t i = 0; i < dof_; ++i)
+            forcing_[i] += p * weights_[i * kernels_ + k];
+      }
+      const double scale = sum > 1e-200 ? x / sum : 0.0;
+      for (std::size_t i = 0; i < dof_; ++i)
+         forcing_[i] *= scale * scale_[i];
+   }
+
+   // Derivatives of (y, z) at time t into slot `s` of k_y_, k_z_.
+   void derivatives(double                     t,
+                    const std::vector<double> &y,
+                    const std::vector<double> &z,
+                    std::size_t                s) noexcept {
+      forcing(std::exp(-alpha_x_ * t / tau_));
+      for (std::size_t i = 0; i < dim_; ++i) {
+         k_y_[s * dim_ + i] = z[i] / tau_;
+         k_z_[s * dim_ + i] = (alpha_z_ * (beta_z_ * (g_[i] - y[i]) - z[i]) + forcing_[i]) / tau_;
+      }
+   }
+
+   // One step of length dt from (y, z) at t into (y_next, z_next); may alias.
+   void advance(double                     t,
+                double                     dt,
+                const std::vector<double> &y,
+                const std::vector<double> &z,
+                std::vector<double>       &y_next,
+                std::vector<double>       &z_next) noexcept {
+      if (!quaternion_) {
+         rk4(t, dt, y, z, y_next, z_next);
+         return;
+      }
+      // Symplectic Euler: eta first, then q <- Exp(eta dt / tau) (x) q.
+      forcing(std::exp(-alpha_x_ * t / tau_));
+      const Quaternion            q = as_quaternion(y);
+      const std::array<double, 3> e = rotation_log(multiply(as_quaternion(g_), conjugate(q)));
+      std::array<double, 3>       r{};
+      for (std::size_t i = 0; i < 3; ++i) {
+         z_next[i] = z[i] + dt * (alpha_z_ * (beta_z_ * e[i] - z[i]) + forcing_[i]) / tau_;
+         r[i] = z_next[i] * dt / tau_;
+      }
+      const Quaternion next = normalized(multiply(rotation_exp(r), q));
+      for (std::size_t i = 0; i < 4; ++i)
+         y_next[i] = next[i];
+   }
+
+   // One RK4 step of length dt from (y, z) at t into (y_next, z_next); may alias.
+   void rk4(double                     t,
+            double                     dt,
+            const std::vector<double> &y,
+            const std::vector<double> &z,
+            std::vector<double>       &y_next,
+            std::vector<double>       &z_next) noexcept {
+      derivatives(t, y, z, 0);
+      const double c[3] = {0.5 * dt, 0.5 * dt, dt};
+      for (std::size_t s = 1; s < 4; ++s) {
+         for (std::size_t i = 0; i < dim_; ++i) {
+            y_mid_[i] = y[i] + c[s - 1] * k_y_[(s - 1) * dim_ + i];
+            z_mid_[i] = z[i] + c[s - 1] * k_z_[(s - 1) * dim_ + i];
+         }
+         derivatives(t + c[s - 1], y_mid_, z_mid_, s);
+      }
+      for (std::size_t i = 0; i < dim_; ++i) {
+         const auto sum = [&](const std::vector<double> &k) {
+            return k[i] + 2.0 * k[dim_ + i] + 2.0 * k[2 * dim_ + i] + k[3 * dim_ + i];
+         };
+         const double dy = dt / 6.0 * sum(k_y_), dz = dt / 6.0 * sum(k_z_);
+         y_next[i] = y[i] + dy;
+         z_next[i] = z[i] + dz;
+      }
+   }
+
+   // The demonstration on samples_ points uniform in time, smoothed (endpoints kept: the
+   // demonstration must start and end at rest). Row-major into Y.
+   void resample(const segue::Demonstration &demo, std::vector<double> &Y) const {
+      const std::size_t   n = samples_, D = dim_;
+      std::vector<double> raw(n * D);
+      const double        t0 = demo.time.front(), T = demo.duration();
+      std::size_t         seg = 0;
+      for (std::size_t j = 0; j < n; ++j) {
+         const double t = t0 + T * double(j) / double(n - 1);
+         while (seg + 2 < demo.size() && demo.time[seg + 1] < t)
+            ++seg;
+         const double a =
+             std::clamp((t - demo.time[seg]) / (demo.time[seg + 1] - demo.time[seg]), 0.0, 1.0);
+         // Quaternions: the second sample's sign made continuous with the first.
+         const double sign = quaternion_ && dot(as_quaternion(demo.sample(seg)),
+                                                as_quaternion(demo.sample(seg + 1))) < 0.0
+                                 ? -1.0
+                                 : 1.0;
+         for (std::size_t d = 0; d < D; ++d)
+            raw[j * D + d] = (1.0 - a) * demo.sample(seg)[d] + a * sign * demo.sample(seg + 1)[d];
+         if (quaternion_) {
+            if (j > 0 && dot(row(raw, j), row(raw, j - 1)) < 0.0)
+               for (std::size_t d = 0; d < 4; ++d)
+                  raw[j * 4 + d] = -raw[j * 4 + d];
+            const Quaternion q = normalized(row(raw, j));
+            std::copy(q.begin(), q.end(), raw.begin() + long(4 * j));
+         }
+      }
+      for (std::size_t j = 0; j < n; ++j) {
+         const std::size_t w = std::min({smoothing_, j, n - 1 - j}); // symmetric, shrinks at ends
+         for (std::size_t d = 0; d < D; ++d) {
+            double s = 0.0;
+            for (std::size_t i = j - w; i <= j + w; ++i)
+               s += raw[i * D + d];
+            Y[j * D + d] = s / double(2 * w + 1);
+         }
+         if (quaternion_) {
+            const Quaternion q = normalized(row(Y, j));
+            std::copy(q.begin(), q.end(), Y.begin() + long(4 * j));
+         }
+      }
+   }
+
+   // Central differences (one-sided at the ends), row-major, `w` columns.
+   static void
+   derivative(const std::vector<double> &Y, double dt, std::vector<double> &out, std::size_t w) {
+      const std::size_t n = Y.size() / w;
+      for (std::size_t j = 0; j < n; ++j) {
+         const std::size_t a = j == 0 ? 0 : j - 1, b = j + 1 == n ? j : j + 1;
+         for (std::size_t d = 0; d < w; ++d)
+            out[j * w + d] = (Y[b * w + d] - Y[a * w + d]) / (double(b - a) * dt);
+      }
+   }
+   // World-frame angular velocity of the quaternion rows: 2 log(q_b (x) q_a^-1) / (t_b - t_a).
+   static void angular_velocity(const std::vector<double> &Y, double dt, std::vector<double> &out) {
+      const std::size_t n = Y.size() / 4;
+      for (std::size_t j = 0; j < n; ++j) {
+         const std::size_t a = j == 0 ? 0 : j - 1, b = j + 1 == n ? j : j + 1;
+         const auto        r = rotation_log(multiply(row(Y, b), conjugate(row(Y, a))));
+         for (std::size_t d = 0; d < 3; ++d)
+            out[j * 3 + d] = r[d] / (double(b - a) * dt);
+      }
+   }
+   static Quaternion row(const std::vector<double> &Y, std::size_t j) noexcept {
+      return {Y[4 * j], Y[4 * j + 1], Y[4 * j + 2], Y[4 * j + 3]};
+   }
+   static Quaternion as_quaternion(const std::vector<double> &v) noexcept {
+      return {v[0], v[1], v[2], v[3]};
+   }
+   static Quaternion as_quaternion(std::span<const double> v) noexcept {
+      return {v[0], v[1], v[2], v[3]};
+   }
+   static double dot(const Quaternion &a, const Quaternion &b) noexcept {
+      return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+   }
+
+   void check_quaternions(const segue::Demonstration &demo) const {
+      if (!quaternion_)
+         return;
+      for (std::size_t i = 0; i < demo.size(); ++i) {
+         const auto   q = demo.sample(i);
+         const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+         if (std::abs(n - 1.0) > 1e-3)
+            throw segue::DemonstrationError::at(demo.index, i, "trajectory",
+                                                "not a unit quaternion (norm " + std::to_string(n) +
+                                                    ", expected 1 +- 1e-3)");
+      }
+   }
+
+   static std::vector<double>
+   point(segue::config::Object &o, const char *key, std::size_t dim, bool quaternion) {
+      std::vector<double> p = o.vector(key, dim);
+      if (quaternion) {
+         const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
+         if (std::abs(n - 1.0) > 1e-6)
+            throw segue::ConfigError(o.key(key), "expected a unit quaternion (w, x, y, z), norm " +
+                                                     std::to_string(n));
+         for (double &v : p)
+            v /= n;
+      }
+      return p;
+   }
+
+   static long
+   integer_in(segue::config::Object &o, const char *key, long fallback, long lo, long hi) {
+      if (!o.has(key)) {
+         o.ignore(key);
+         return fallback;
+      }
+      const long v = o.integer(key);
+      if (v < lo || v > hi)
+         throw segue::ConfigError(o.key(key), "expected an integer in [" + std::to_string(lo) +
+                                                  ", " + std::to_string(hi) + "], got " +
+                                                  std::to_string(v));
+      return v;
+   }
+   static double
+   number_in(segue::config::Object &o, const char *key, double fallback, double lo, double hi) {
+      if (!o.has(key)) {
+         o.ignore(key);
+         return fallback;
+      }
+      const double v = o.number(key);
+      if (!(v >= lo && v <= hi))
+         throw segue::ConfigError(o.key(key), "expected a number in [" + std::to_string(lo) + ", " +
+                                                  std::to_string(hi) + "]");
+      return v;
+   }
+   static double positive(segue::config::Object &o, const char *key) {
+      const double v = o.number(key);
+      if (!(v > 0.0) || !std::isfinite(v))
+         throw segue::ConfigError(o.key(key), "expected a finite number > 0");
+      return v;
+   }
+
+   std::string         config_text_;
+   std::size_t         dim_ = 0, kernels_ = 0, samples_ = 200, smoothing_ = 3;
+   double              alpha_z_ = 25.0, beta_z_ = 6.25, alpha_x_ = 25.0 / 3.0, tau_ = 1.0;
+   bool                quaternion_ = false;
+   bool                scale_by_offset_ = true; // f ~ x (g - y0); else f ~ x
+   std::size_t         dof_ = 0;                // forcing dimensions: dim, or 3 (quaternion)
+   std::vector<double> scale_;                  // forcing amplitude per dof
+   double              horizon_ = 1.0, h_ = 0.002, ridge_ = 1e-6;
+   std::vector<double> centers_, widths_, weights_; // weights_: dimension-major, K per dimension
+   std::vector<double> y0_, g_;
+   // Integration state on the grid t = step_ * h_, and preallocated scratch for evaluate.
+   std::size_t         step_ = 0;
+   std::vector<double> y_, z_, y_out_, z_out_, k_y_, k_z_, y_mid_, z_mid_, forcing_;
+};
+
+} // namespace
+
+SEGUE_EXPORT_SKILLS(Dmp);
