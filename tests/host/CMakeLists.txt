@@ -6,12 +6,15 @@ set(test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
 set(rogue_dir ${CMAKE_CURRENT_BINARY_DIR}/rogue)
 
 # ---- The ABI headers compile, each on its own, as C11 and as C++20, warning-free ----
-file(GLOB abi_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sdk/include/segue/abi/*.h)
+file(GLOB abi_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sdk/include/segue/abi/*.h
+     ${PROJECT_SOURCE_DIR}/sdk/include/segue/abi/ext/*.h)
 set(abi_c_sources)
 set(abi_cxx_sources)
 foreach(header ${abi_headers})
-  get_filename_component(name ${header} NAME_WE)
-  set(content "#include <segue/abi/${name}.h>\ntypedef int segue_header_check_${name};\n")
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/sdk/include/segue/abi ${header}) # e.g. ext/fit.h
+  string(REGEX REPLACE "\\.h$" "" name ${rel})
+  string(REPLACE "/" "_" name ${name})
+  set(content "#include <segue/abi/${rel}>\ntypedef int segue_header_check_${name};\n")
   file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/abi_headers/${name}.c CONTENT "${content}")
   file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/abi_headers/${name}.cpp CONTENT "${content}")
   list(APPEND abi_c_sources ${CMAKE_CURRENT_BINARY_DIR}/abi_headers/${name}.c)
@@ -28,7 +31,9 @@ foreach(t test_abi_headers_c11 test_abi_headers_cxx20)
 endforeach()
 # Also as tests of their own, so the check shows in ctest (syntax only, a few ms each).
 foreach(header ${abi_headers})
-  get_filename_component(name ${header} NAME_WE)
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/sdk/include/segue/abi ${header})
+  string(REGEX REPLACE "\\.h$" "" name ${rel})
+  string(REPLACE "/" "_" name ${name})
   add_test(NAME abi.${name}_h_compiles_as_c11
            COMMAND ${CMAKE_C_COMPILER} -std=c11 -Wall -Wextra -pedantic -Werror -fsyntax-only
                    -I${PROJECT_SOURCE_DIR}/sdk/include ${CMAKE_CURRENT_BINARY_DIR}/abi_headers/${name}.c)
