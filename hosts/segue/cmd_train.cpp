@@ -1,4 +1,6 @@
-// `segue train MANIFEST -o MODEL [--seed N] [--json] [--quiet]`
+// `segue train MANIFEST -o MODEL [--seed N] [--checkpoint CKPT [--checkpoint-every N]] [--resume
+// CKPT]
+//  [--json] [--quiet]`
 #include "commands.hpp"
 #include "task_cli.hpp"
 
@@ -7,8 +9,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include <unistd.h>
@@ -16,33 +21,67 @@
 namespace segue::cli {
 
 int cmd_train(int argc, char **argv) {
-   const auto args = parse_task_arguments(argc, argv, {"-o", "--seed", "--json", "--quiet", "--plugin-path"});
-   if (!args) return 2;
+   const auto args = parse_task_arguments(argc, argv,
+                                          {"-o", "--seed", "--json", "--quiet", "--plugin-path",
+                                           "--checkpoint", "--checkpoint-every", "--resume"});
+   if (!args)
+      return 2;
+   task::TrainCheckpoints checkpoints;
+   checkpoints.path = args->checkpoint;
+   checkpoints.every = args->checkpoint_every;
+   checkpoints.resume = args->resume;
+   // For tests of --resume: stop, as if interrupted, once a checkpoint at or after epoch N is
+   // written.
+   if (const char *stop = std::getenv("SEGUE_TRAIN_STOP_AFTER_EPOCHS");
+       stop != nullptr && *stop != '\0') {
+      const auto parsed = std::from_chars(stop, stop + std::strlen(stop), checkpoints.stop_after);
+      if (parsed.ec != std::errc() || parsed.ptr != stop + std::strlen(stop) ||
+          checkpoints.stop_after < 1) {
+         fmt::print(stderr,
+                    "segue train: SEGUE_TRAIN_STOP_AFTER_EPOCHS='{}' is not a positive integer\n",
+                    stop);
+         return 2;
+      }
+   }
    return guarded("train", [&] {
-      auto       task = task::load_task(args->manifest, args->plugin_paths);
-      const auto data = task::build_dataset(task);
-      const bool bar = !args->quiet && !args->json && ::isatty(STDERR_FILENO);
-      int        last_drawn = -1;
+      auto        task = task::load_task(args->manifest, args->plugin_paths);
+      const auto  data = task::build_dataset(task);
+      const bool  bar = !args->quiet && !args->json && ::isatty(STDERR_FILENO);
+      int         last_drawn = -1;
       std::string stage_drawn;
       auto        stage_start = std::chrono::steady_clock::now();
-      const auto progress = [&](const char *stage, int epoch, int epochs, double loss) {
-         if (!bar) return;
+      const auto  progress = [&](const char *stage, int epoch, int epochs, double loss) {
+         if (!bar)
+            return;
          if (stage_drawn != stage) { // ETA per stage: a full model's second stage has its own pace
             stage_drawn = stage;
             stage_start = std::chrono::steady_clock::now();
          }
          const int percent = epochs ? 100 * epoch / epochs : 100;
-         if (percent == last_drawn && epoch != epochs) return;
+         if (percent == last_drawn && epoch != epochs)
+            return;
          last_drawn = percent;
          const int    filled = percent * 30 / 100;
          const double elapsed =
              std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
          const int eta = epoch > 0 ? int(std::lround(elapsed / epoch * (epochs - epoch))) : 0;
-         fmt::print(stderr, "\r{:<8} [{:<30}] {:>3}%  epoch {:>5}/{}  loss {:.6g}  ETA {}:{:02}", stage,
-                    std::string(std::size_t(filled), '#'), percent, epoch, epochs, loss, eta / 60, eta % 60);
-         if (epoch == epochs) fmt::print(stderr, "\n");
+         fmt::print(stderr, "\r{:<8} [{:<30}] {:>3}%  epoch {:>5}/{}  loss {:.6g}  ETA {}:{:02}",
+                     stage, std::string(std::size_t(filled), '#'), percent, epoch, epochs, loss,
+                     eta / 60, eta % 60);
+         if (epoch == epochs)
+            fmt::print(stderr, "\n");
       };
-      const auto outcome = task::train_task(task, data, args->seed, progress);
+      task::TrainOutcome outcome;
+      try {
+         outcome = task::train_task(task, data, args->seed, progress, checkpoints);
+      } catch (const task::TrainingStopped &e) {
+         if (bar)
+            fmt::print(stderr, "\n");
+         fmt::print(stderr,
+                    "segue train: {} (SEGUE_TRAIN_STOP_AFTER_EPOCHS); continue with --resume\n",
+                    e.what());
+         return 1;
+      }
       task::write_model_file(args->output, outcome.model_file);
       if (args->json) {
          nlohmann::ordered_json j;

@@ -31,12 +31,20 @@
    SEGUE_COMMAND(train,                                                                            \
                  "Learn the skill weights W(s) of a task from its demonstrations.\n"               \
                  "\n"                                                                              \
-                 "usage: segue train MANIFEST -o MODEL [--seed N] [--json] [--quiet]\n"            \
+                 "usage: segue train MANIFEST -o MODEL [--seed N] [--checkpoint CKPT\n"           \
+                 "         [--checkpoint-every N]] [--resume CKPT] [--json] [--quiet]\n"          \
                  "\n"                                                                              \
                  "example: segue train samples/pick_and_place/teacher_diagonal.json -o teacher.model.json\n"\
                  "\n"                                                                           \
                  "  -o MODEL      the model file to write (atomically)\n"                          \
                  "  --seed N      overrides /training/seed of the manifest\n"                      \
+                 "  --checkpoint CKPT   write a checkpoint (atomically) every N epochs and at\n"  \
+                 "                the end of each stage\n"                                         \
+                 "  --checkpoint-every N  epochs between checkpoints (default 100)\n"            \
+                 "  --resume CKPT continue from a checkpoint (and keep checkpointing to it unless\n"\
+                 "                --checkpoint says otherwise); gives the same model file, byte\n" \
+                 "                for byte, as an uninterrupted run. A checkpoint of another\n"    \
+                 "                task or training setting is refused (exit 2)\n"                 \
                  "  --json        one JSON object on stdout: train_seconds, epochs, final_loss\n"  \
                  "  --quiet       no progress bar, no summary\n"                                   \
                  "\n"                                                                              \

@@ -23,14 +23,16 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
    };
    for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
-      const auto        value = [&]() -> const char * { return i + 1 < argc ? argv[++i] : nullptr; };
+      const auto value = [&]() -> const char * { return i + 1 < argc ? argv[++i] : nullptr; };
       if ((arg == "-o" || arg == "--output") && allows("-o")) {
          const char *v = value();
-         if (!v) return bad("-o needs a path");
+         if (!v)
+            return bad("-o needs a path");
          args.output = v;
       } else if (arg == "--model" && allows("--model")) {
          const char *v = value();
-         if (!v) return bad("--model needs a model file");
+         if (!v)
+            return bad("--model needs a model file");
          args.model = v;
       } else if (arg == "--seed" && allows("--seed")) {
          const char   *v = value();
@@ -42,18 +44,39 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
       } else if (arg == "--steps" && allows("--steps")) {
          const char *v = value();
          int         steps = 0;
-         const auto  parsed = v ? std::from_chars(v, v + std::strlen(v), steps) : std::from_chars_result{};
+         const auto  parsed =
+             v ? std::from_chars(v, v + std::strlen(v), steps) : std::from_chars_result{};
          if (!v || parsed.ec != std::errc() || parsed.ptr != v + std::strlen(v) || steps < 1)
             return bad("--steps needs a positive integer");
          args.steps = steps;
       } else if (arg == "--plugin-path" && allows("--plugin-path")) {
          const char *v = value();
-         if (!v) return bad("--plugin-path needs a file or folder");
+         if (!v)
+            return bad("--plugin-path needs a file or folder");
          args.plugin_paths.emplace_back(v);
       } else if (arg == "--profile" && allows("--profile")) {
          const char *v = value();
-         if (!v) return bad("--profile needs a CSV file");
+         if (!v)
+            return bad("--profile needs a CSV file");
          args.profile = v;
+      } else if (arg == "--checkpoint" && allows("--checkpoint")) {
+         const char *v = value();
+         if (!v)
+            return bad("--checkpoint needs a path");
+         args.checkpoint = v;
+      } else if (arg == "--checkpoint-every" && allows("--checkpoint-every")) {
+         const char *v = value();
+         int         every = 0;
+         const auto  parsed =
+             v ? std::from_chars(v, v + std::strlen(v), every) : std::from_chars_result{};
+         if (!v || parsed.ec != std::errc() || parsed.ptr != v + std::strlen(v) || every < 1)
+            return bad("--checkpoint-every needs a positive integer (epochs)");
+         args.checkpoint_every = every;
+      } else if (arg == "--resume" && allows("--resume")) {
+         const char *v = value();
+         if (!v)
+            return bad("--resume needs a checkpoint file");
+         args.resume = v;
       } else if (arg == "--json" && allows("--json")) {
          args.json = true;
       } else if (arg == "--quiet" && allows("--quiet")) {
@@ -66,10 +89,14 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
          return bad(fmt::format("unexpected argument '{}'", arg));
       }
    }
-   if (args.manifest.empty()) return bad("missing MANIFEST");
-   if (allows("--model") && args.model.empty()) return bad("missing --model MODEL");
-   if (allows("-o") && args.output.empty()) return bad("missing -o OUTPUT");
-   if (allows("--profile") && args.profile.empty()) return bad("missing --profile PROFILE.csv");
+   if (args.manifest.empty())
+      return bad("missing MANIFEST");
+   if (allows("--model") && args.model.empty())
+      return bad("missing --model MODEL");
+   if (allows("-o") && args.output.empty())
+      return bad("missing -o OUTPUT");
+   if (allows("--profile") && args.profile.empty())
+      return bad("missing --profile PROFILE.csv");
    return args;
 }
 

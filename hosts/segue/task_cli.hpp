@@ -11,19 +11,24 @@ namespace segue::cli {
 
 struct TaskArguments {
    std::string                  manifest;
-   std::string                  model;  // --model
-   std::string                  output; // -o / --output
+   std::string                  model;   // --model
+   std::string                  output;  // -o / --output
    std::string                  profile; // generate: --profile
-   std::optional<std::uint64_t> seed;   // --seed
+   std::optional<std::uint64_t> seed;    // --seed
    bool                         json = false;
    bool                         quiet = false;
-   int                          steps = 0; // bench: --steps
-   std::vector<std::string>     plugin_paths; // --plugin-path
+   int                          steps = 0;            // bench: --steps
+   std::vector<std::string>     plugin_paths;         // --plugin-path
+   std::string                  checkpoint;           // train: --checkpoint
+   int                          checkpoint_every = 0; // train: --checkpoint-every (0: not given)
+   std::string                  resume;               // train: --resume
 };
 
 // Parses `argv[1..]` for the options listed in `allowed` ("--model", "-o", "--seed", "--json",
-// "--quiet", "--steps", "--plugin-path", "--profile"); prints an error and returns nullopt on a bad command line.
-std::optional<TaskArguments> parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allowed);
+// "--quiet", "--steps", "--plugin-path", "--profile", "--checkpoint", "--checkpoint-every",
+// "--resume"); prints an error and returns nullopt on a bad command line.
+std::optional<TaskArguments>
+parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allowed);
 
 // Runs `body`, turning the task layer's exceptions into one-line errors on stderr and exit codes.
 int guarded(const char *command, const std::function<int()> &body);

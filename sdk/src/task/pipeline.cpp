@@ -1,5 +1,6 @@
 #include "segue/task/pipeline.hpp"
 
+#include "segue/task/csv_table.hpp"
 #include "segue/task/errors.hpp"
 #include "segue/task/json_reader.hpp"
 #include "segue/train/trainer.hpp"
@@ -9,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <sstream>
@@ -56,61 +58,255 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 }
 
 // First difference between two JSON values, as "pointer: what" (empty when equal).
-std::string first_difference(const nlohmann::json &a, const nlohmann::json &b, const std::string &at) {
+std::string first_difference(const nlohmann::json &a,
+                             const nlohmann::json &b,
+                             const std::string    &at,
+                             const char           *holder = "the model") {
    const bool both_numbers = a.is_number() && b.is_number(); // 6 and 6u are the same dimension
    if ((a.type() != b.type() && !both_numbers) || (!a.is_structured() && a != b))
-      return fmt::format("{}: the model has {}, this task has {}", at.empty() ? "/" : at, a.dump(), b.dump());
+      return fmt::format("{}: {} has {}, this task has {}", at.empty() ? "/" : at, holder, a.dump(),
+                         b.dump());
    if (a.is_object()) {
       // Keys both sides have first: a different weight type says more than a key it implies.
       for (auto it = a.begin(); it != a.end(); ++it) {
-         if (!b.contains(it.key())) continue;
-         auto d = first_difference(*it, b.at(it.key()), at + "/" + it.key());
-         if (!d.empty()) return d;
+         if (!b.contains(it.key()))
+            continue;
+         auto d = first_difference(*it, b.at(it.key()), at + "/" + it.key(), holder);
+         if (!d.empty())
+            return d;
       }
       for (auto it = a.begin(); it != a.end(); ++it)
          if (!b.contains(it.key()))
-            return fmt::format("{}/{}: the model has {}, this task has nothing", at, it.key(), it->dump());
+            return fmt::format("{}/{}: {} has {}, this task has nothing", at, it.key(), holder,
+                               it->dump());
       for (auto it = b.begin(); it != b.end(); ++it)
          if (!a.contains(it.key()))
-            return fmt::format("{}/{}: the model has nothing, this task has {}", at, it.key(), it->dump());
+            return fmt::format("{}/{}: {} has nothing, this task has {}", at, it.key(), holder,
+                               it->dump());
    } else if (a.is_array()) {
       if (a.size() != b.size())
-         return fmt::format("{}: the model has {} entries, this task has {}", at.empty() ? "/" : at,
-                            a.size(), b.size());
+         return fmt::format("{}: {} has {} entries, this task has {}", at.empty() ? "/" : at,
+                            holder, a.size(), b.size());
       for (std::size_t i = 0; i < a.size(); ++i) {
-         auto d = first_difference(a[i], b[i], fmt::format("{}/{}", at, i));
-         if (!d.empty()) return d;
+         auto d = first_difference(a[i], b[i], fmt::format("{}/{}", at, i), holder);
+         if (!d.empty())
+            return d;
       }
    }
    return {};
 }
 
-std::string csv_number(double v) { return fmt::format("{:.17g}", v); }
+std::string csv_number(double v) {
+   return fmt::format("{:.17g}", v);
+}
 
 } // namespace
 
 // ---- training ---------------------------------------------------------------------------------
 
+namespace {
+
+// The settings a checkpoint must share with the run resuming it: any of them changes the result.
+nlohmann::json training_settings(const Manifest &m, std::uint64_t seed, std::size_t samples) {
+   const TrainingEntry &t = *m.training;
+   return {{"loss", t.loss},
+           {"epochs", t.epochs},
+           {"full_epochs", m.weights.type == "full" ? t.full_epochs : 0},
+           {"batch", t.batch},
+           {"learning_rate", t.learning_rate},
+           {"schedule", t.schedule},
+           {"solver", t.solver},
+           {"seed", seed},
+           {"samples", samples}};
+}
+
+Eigen::VectorXd to_vector(const std::vector<double> &v) {
+   return Eigen::Map<const Eigen::VectorXd>(v.data(), long(v.size()));
+}
+
+nlohmann::json to_json_array(const Eigen::VectorXd &v) {
+   // nlohmann writes the shortest decimal that reads back as the same double: exact round trip.
+   return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size()));
+}
+
+struct Checkpoint {
+   std::string         stage;        // "diagonal" or "full"
+   train::TrainState   state;        // of that stage; loss_history: that stage's only
+   std::vector<double> loss_history; // all stages so far
+   std::unique_ptr<weights::DiagonalWeights> diagonal;    // the trained diagonal model (full stage)
+   int                                       every = 100; // the period it was written with
+};
+
+Checkpoint read_checkpoint(const std::string    &path,
+                           const Task           &task,
+                           const nlohmann::json &settings,
+                           int                   batches) {
+   const Manifest      &m = task.manifest;
+   const nlohmann::json file = read_json_file(path);
+   const JsonNode       root(file, path);
+   if (!file.is_object() || root.get_string("format", std::string()) != "segue.checkpoint")
+      root.fail("not a Segue checkpoint (expected \"format\": \"segue.checkpoint\")");
+   root.allow_only({"format", "version", "task", "fingerprint", "training", "stage", "epochs_done",
+                    "parameters", "adam", "shuffle", "loss_history", "diagonal",
+                    "checkpoint_every"});
+   if (root.get_int("version", 0) != 1)
+      root.at("version").fail("this segue reads checkpoints of version 1");
+   const auto difference = first_difference(root.at("fingerprint").value(), fingerprint(task),
+                                            "/fingerprint", "the checkpoint");
+   if (!difference.empty())
+      throw InputError(fmt::format("{}: made for another task: {}", path, difference));
+   const auto training = root.at("training");
+   training.expect_object();
+   for (auto it = settings.begin(); it != settings.end(); ++it) {
+      const auto value = training.at(it.key());
+      if (value.value() != *it)
+         value.fail(fmt::format(
+             "the checkpoint has {}, this run has {} (resume with the same manifest and --seed)",
+             value.value().dump(), it->dump()));
+   }
+
+   Checkpoint c;
+   c.every = root.get_int("checkpoint_every", 100);
+   if (c.every < 1)
+      root.at("checkpoint_every")
+          .fail(fmt::format("expected a positive integer, found {}", c.every));
+   const auto stage = root.at("stage");
+   c.stage = stage.as_string();
+   if (c.stage != "diagonal" && !(c.stage == "full" && m.weights.type == "full"))
+      stage.fail(fmt::format("expected {}, found \"{}\"",
+                             m.weights.type == "full" ? "\"diagonal\" or \"full\"" : "\"diagonal\"",
+                             c.stage));
+   const bool full = c.stage == "full";
+   const int  stage_epochs = full ? m.training->full_epochs : m.training->epochs;
+   const auto epochs_done = root.at("epochs_done");
+   c.state.epoch = epochs_done.as_int();
+   if (c.state.epoch < 0 || c.state.epoch > stage_epochs)
+      epochs_done.fail(fmt::format("expected 0 to {} (the {} stage's epochs), found {}",
+                                   stage_epochs, c.stage, c.state.epoch));
+   c.state.theta = to_vector(root.at("parameters").as_numbers());
+   const auto adam = root.at("adam");
+   adam.expect_object();
+   adam.allow_only({"m", "v", "steps"});
+   c.state.adam.m = to_vector(adam.at("m").as_numbers());
+   c.state.adam.v = to_vector(adam.at("v").as_numbers());
+   c.state.adam.steps = adam.get_int("steps");
+   if (c.state.adam.steps != c.state.epoch * batches)
+      adam.at("steps").fail(fmt::format("expected {} ({} epochs of {} batches), found {}",
+                                        c.state.epoch * batches, c.state.epoch, batches,
+                                        c.state.adam.steps));
+   const auto history = root.at("loss_history");
+   c.loss_history = history.as_numbers();
+   const std::size_t before = full ? std::size_t(m.training->epochs) : 0;
+   if (c.loss_history.size() != before + std::size_t(c.state.epoch))
+      history.fail(fmt::format("expected {} entries (one per epoch done), found {}",
+                               before + std::size_t(c.state.epoch), c.loss_history.size()));
+   c.state.loss_history.assign(c.loss_history.begin() + long(before), c.loss_history.end());
+   if (full) {
+      const auto diagonal = root.at("diagonal");
+      try {
+         auto model = weights::weight_model_from_json(diagonal.value(), task.layout);
+         if (auto *d = dynamic_cast<weights::DiagonalWeights *>(model.get())) {
+            model.release();
+            c.diagonal.reset(d);
+         }
+      } catch (const std::exception &e) {
+         diagonal.fail(e.what());
+      }
+      if (!c.diagonal)
+         diagonal.fail("expected a diagonal weight model");
+   } else if (root.has("diagonal")) {
+      root.at("diagonal").fail("only a checkpoint of the full stage holds the diagonal model");
+   }
+   return c;
+}
+
+} // namespace
+
 TrainOutcome train_task(Task                        &task,
                         const Dataset               &data,
                         std::optional<std::uint64_t> seed_override,
-                        const TrainProgress         &progress) {
+                        const TrainProgress         &progress,
+                        const TrainCheckpoints      &checkpoints) {
    const Manifest      &m = task.manifest;
    const TrainingEntry &t = *m.training;
    const std::uint64_t  seed = seed_override.value_or(t.seed);
    const auto           samples = to_samples(data);
    const auto           start = std::chrono::steady_clock::now();
+   const auto           settings = training_settings(m, seed, samples.size());
+   const int            n_samples = int(samples.size());
+   const int            batch = std::max(1, std::min(t.batch, n_samples));
+   const int            batches = n_samples > 0 ? (n_samples + batch - 1) / batch : 0;
 
-   TrainOutcome            outcome;
+   std::optional<Checkpoint> resume;
+   if (!checkpoints.resume.empty()) {
+      if (m.weights.type == "baseline")
+         throw InputError(
+             fmt::format("{}: a baseline model is fitted, not trained: nothing to resume", m.file));
+      resume = read_checkpoint(checkpoints.resume, task, settings, batches);
+   }
+   const std::string checkpoint_path =
+       !checkpoints.path.empty() ? checkpoints.path : checkpoints.resume;
+   const int every = checkpoints.every > 0 ? checkpoints.every : resume ? resume->every : 100;
+
+   TrainOutcome             outcome;
    weights::DiagonalOptions diagonal_options;
    diagonal_options.hidden = m.weights.hidden;
    diagonal_options.activation = activation(m.weights.activation);
-   auto diagonal = std::make_unique<weights::DiagonalWeights>(task.layout, diagonal_options, derive_seed(seed, 0));
+   auto diagonal = std::make_unique<weights::DiagonalWeights>(task.layout, diagonal_options,
+                                                              derive_seed(seed, 0));
+   nlohmann::json diagonal_json; // the trained diagonal model, for the full stage's checkpoints
 
-   const auto stage = [&](weights::WeightModel &model, const char *name, int epochs, std::uint64_t stream) {
+   const auto stage = [&](weights::WeightModel &model, const char *name, int epochs,
+                          std::uint64_t stream) {
       auto options = train_options(t, derive_seed(seed, stream), epochs);
       if (progress)
-         options.progress = [&, name, epochs](int epoch, double loss) { progress(name, epoch, epochs, loss); };
+         options.progress = [&, name, epochs](int epoch, double loss) {
+            progress(name, epoch, epochs, loss);
+         };
+      if (resume && resume->stage == name) {
+         if (resume->state.theta.size() != model.n_parameters())
+            throw InputError(fmt::format(
+                "{}: /parameters: expected {} numbers (the {} model's), found {}",
+                checkpoints.resume, model.n_parameters(), name, resume->state.theta.size()));
+         for (const auto &[field, v] :
+              {std::pair{"m", &resume->state.adam.m}, std::pair{"v", &resume->state.adam.v}})
+            if (v->size() != model.n_parameters())
+               throw InputError(
+                   fmt::format("{}: /adam/{}: expected {} numbers (one per parameter), found {}",
+                               checkpoints.resume, field, model.n_parameters(), v->size()));
+         options.resume = resume->state;
+      }
+      const int epochs_before = outcome.epochs; // of the earlier stage
+      if (!checkpoint_path.empty()) {
+         options.checkpoint_every = every;
+         options.checkpoint = [&, name, epochs_before](int epoch, const train::TrainState &state) {
+            nlohmann::json c;
+            c["format"] = "segue.checkpoint";
+            c["version"] = 1;
+            c["task"] = m.name;
+            c["fingerprint"] = fingerprint(task);
+            c["training"] = settings;
+            c["stage"] = name;
+            c["epochs_done"] = epoch;
+            c["checkpoint_every"] = every;
+            c["parameters"] = to_json_array(state.theta);
+            c["adam"] = {{"m", to_json_array(state.adam.m)},
+                         {"v", to_json_array(state.adam.v)},
+                         {"steps", state.adam.steps}};
+            // Not stored: the shuffling generator, recreated by replaying the seeded shuffles.
+            c["shuffle"] = {{"seed", options.seed}, {"replayed_epochs", epoch}};
+            std::vector<double> history = outcome.loss_history;
+            history.insert(history.end(), state.loss_history.begin(), state.loss_history.end());
+            c["loss_history"] = history;
+            if (std::string(name) == "full")
+               c["diagonal"] = diagonal_json;
+            write_file_atomically(checkpoint_path, c.dump(1) + "\n");
+            if (checkpoints.stop_after > 0 && epochs_before + epoch >= checkpoints.stop_after)
+               throw TrainingStopped(
+                   fmt::format("stopped after epoch {} of the {} stage, checkpoint {}", epoch, name,
+                               checkpoint_path));
+         };
+      }
       train::TrainReport report;
       try {
          report = train::train(model, task.layout, samples, options);
@@ -130,22 +326,32 @@ TrainOutcome train_task(Task                        &task,
       } catch (const std::invalid_argument &e) {
          throw InputError(fmt::format("{}: /training: {}", m.file, e.what()));
       }
-      outcome.final_loss = train::mean_loss(*outcome.model, task.layout, samples, train::Loss::paper);
+      outcome.final_loss =
+          train::mean_loss(*outcome.model, task.layout, samples, train::Loss::paper);
+   } else if (resume && resume->stage == "full") {
+      // The diagonal stage is done: its model and losses come from the checkpoint.
+      outcome.epochs = t.epochs;
+      outcome.loss_history.assign(resume->loss_history.begin(),
+                                  resume->loss_history.begin() + t.epochs);
+      outcome.model = std::move(resume->diagonal);
    } else {
       stage(*diagonal, "diagonal", t.epochs, 1);
       outcome.model = std::move(diagonal);
    }
    if (m.weights.type == "full") {
       const auto &trained = static_cast<const weights::DiagonalWeights &>(*outcome.model);
+      diagonal_json = trained.to_json();
       weights::FullOptions full_options;
       full_options.hidden = m.weights.hidden;
       full_options.activation = activation(m.weights.activation);
       full_options.v_max = m.weights.max_correlation;
-      auto full = std::make_unique<weights::FullWeights>(trained, full_options, derive_seed(seed, 2));
+      auto full =
+          std::make_unique<weights::FullWeights>(trained, full_options, derive_seed(seed, 2));
       stage(*full, "full", t.full_epochs, 3);
       outcome.model = std::move(full);
    }
-   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+   outcome.seconds =
+       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
    // No timings in the file: the same seed gives a byte-identical model.
    nlohmann::json file;
@@ -174,7 +380,8 @@ nlohmann::json fingerprint(const Task &task) {
    nlohmann::json  f;
    f["quantities"] = nlohmann::json::array();
    for (const auto &q : task.layout.quantities)
-      f["quantities"].push_back({{"name", q.name}, {"geometry", to_string(q.geometry)}, {"dim", q.dim}});
+      f["quantities"].push_back(
+          {{"name", q.name}, {"geometry", to_string(q.geometry)}, {"dim", q.dim}});
    f["skills"] = nlohmann::json::array();
    for (std::size_t k = 0; k < task.layout.skills.size(); ++k) {
       const auto    &skill = task.layout.skills[k];
@@ -195,7 +402,8 @@ nlohmann::json fingerprint(const Task &task) {
    f["weights"] = {{"type", m.weights.type},
                    {"hidden", m.weights.hidden},
                    {"activation", m.weights.activation}};
-   if (m.weights.type == "full") f["weights"]["max_correlation"] = m.weights.max_correlation;
+   if (m.weights.type == "full")
+      f["weights"]["max_correlation"] = m.weights.max_correlation;
    return f;
 }
 
@@ -208,11 +416,13 @@ std::unique_ptr<weights::WeightModel> load_model_file(const std::string &path, c
    const JsonNode       root(file, path);
    if (root.get_string("format", std::string()) != "segue.model")
       root.fail("not a Segue model file (expected \"format\": \"segue.model\")");
-   if (root.get_int("version", 0) != 1) root.at("version").fail("this segue reads model files of version 1");
-   const auto difference = first_difference(root.at("fingerprint").value(), fingerprint(task), "/fingerprint");
+   if (root.get_int("version", 0) != 1)
+      root.at("version").fail("this segue reads model files of version 1");
+   const auto difference =
+       first_difference(root.at("fingerprint").value(), fingerprint(task), "/fingerprint");
    if (!difference.empty())
-      throw InputError(fmt::format("{}: made for another task: {} (retrain with `segue train {}`)", path,
-                                   difference, task.manifest.file));
+      throw InputError(fmt::format("{}: made for another task: {} (retrain with `segue train {}`)",
+                                   path, difference, task.manifest.file));
    try {
       return weights::weight_model_from_json(root.at("weights").value(), task.layout);
    } catch (const std::exception &e) {
@@ -232,7 +442,9 @@ int InstanceEvaluator::evaluate(const double *state,
    return instance_->evaluate(state, state_size, phase, time, dt, out, out_size);
 }
 
-const char *InstanceEvaluator::last_error() const noexcept { return instance_->last_error(); }
+const char *InstanceEvaluator::last_error() const noexcept {
+   return instance_->last_error();
+}
 
 ModelWeights::ModelWeights(const weights::WeightModel &model)
     : model_(&model), workspace_(model.make_workspace(1)) {}
@@ -269,10 +481,12 @@ std::unique_ptr<Execution> make_execution(Task &task, const weights::WeightModel
 RunOutcome run_task(Task &task, const weights::WeightModel &model) {
    const Manifest &m = task.manifest;
    auto            execution = make_execution(task, model);
-   for (auto &instance : task.skills) instance->reset();
+   for (auto &instance : task.skills)
+      instance->reset();
    const Eigen::Map<const Eigen::VectorXd> q0(m.execution.q0.data(), long(m.execution.q0.size()));
    RunOutcome                              outcome;
-   outcome.trajectory = exec::run(*execution->executor, q0, {m.execution.steps, m.execution.extra_steps});
+   outcome.trajectory =
+       exec::run(*execution->executor, q0, {m.execution.steps, m.execution.extra_steps});
    const auto &traj = outcome.trajectory;
 
    // One record row per completed step: the state after it (trajectory row t + 1).
@@ -283,7 +497,8 @@ RunOutcome run_task(Task &task, const weights::WeightModel &model) {
    record.skill_weights = traj.skill_weights.topRows(steps);
    const auto &map = execution->executor->task_map();
    for (int i = 0; i < map.size(); ++i)
-      record.quantities.push_back(traj.values.block(1, map.entry(i).value_offset, steps, map.entry(i).dim));
+      record.quantities.push_back(
+          traj.values.block(1, map.entry(i).value_offset, steps, map.entry(i).dim));
 
    std::vector<CsvTable>        demos;
    std::vector<Eigen::MatrixXd> learned;
@@ -310,15 +525,18 @@ nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome)
    nlohmann::ordered_json j;
    const auto            &status = outcome.trajectory.status;
    j["task"] = task.manifest.name;
-   j["manifest"] = fs::absolute(task.manifest.file).lexically_normal().string(); // for `segue report DIR`
+   j["manifest"] =
+       fs::absolute(task.manifest.file).lexically_normal().string(); // for `segue report DIR`
    j["steps"] = outcome.trajectory.completed;
    j["planned_steps"] = task.manifest.execution.steps + task.manifest.execution.extra_steps;
-   j["status"] = {{"ok", status.ok()},
-                  {"fault", exec::to_string(status.fault)},
-                  {"step", status.step},
-                  {"skill", status.skill >= 0 ? nlohmann::ordered_json(task.layout.skills[std::size_t(status.skill)].name)
-                                               : nlohmann::ordered_json()},
-                  {"message", outcome.trajectory.message}};
+   j["status"] = {
+       {"ok", status.ok()},
+       {"fault", exec::to_string(status.fault)},
+       {"step", status.step},
+       {"skill", status.skill >= 0
+                     ? nlohmann::ordered_json(task.layout.skills[std::size_t(status.skill)].name)
+                     : nlohmann::ordered_json()},
+       {"message", outcome.trajectory.message}};
    nlohmann::ordered_json excluded = nlohmann::ordered_json::array();
    for (const auto &e : outcome.trajectory.exclusions)
       excluded.push_back({{"skill", task.layout.skills[std::size_t(e.skill)].name},
@@ -328,9 +546,11 @@ nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome)
    j["excluded"] = excluded;
    nlohmann::ordered_json checks = nlohmann::ordered_json::object();
    for (const auto &c : outcome.checks)
-      checks[c.name] = {{"value", std::isfinite(c.value) ? nlohmann::ordered_json(c.value) : nlohmann::ordered_json()},
-                        {"bound", c.bound ? nlohmann::ordered_json(*c.bound) : nlohmann::ordered_json()},
-                        {"pass", c.pass}};
+      checks[c.name] = {
+          {"value",
+           std::isfinite(c.value) ? nlohmann::ordered_json(c.value) : nlohmann::ordered_json()},
+          {"bound", c.bound ? nlohmann::ordered_json(*c.bound) : nlohmann::ordered_json()},
+          {"pass", c.pass}};
    j["checks"] = checks;
    return j;
 }
@@ -338,24 +558,31 @@ nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome)
 void write_run(const std::string &dir, const Task &task, const RunOutcome &outcome) {
    std::error_code ec;
    fs::create_directories(dir, ec);
-   if (ec) throw InputError(fmt::format("{}: cannot create the output folder: {}", dir, ec.message()));
+   if (ec)
+      throw InputError(fmt::format("{}: cannot create the output folder: {}", dir, ec.message()));
 
    const auto        &layout = task.layout;
    const auto        &traj = outcome.trajectory;
    const auto        &record = outcome.record;
    std::ostringstream csv;
    csv << "step,phase,time";
-   for (const auto &name : task.robot->joint_names()) csv << ",q_" << name;
+   for (const auto &name : task.robot->joint_names())
+      csv << ",q_" << name;
    for (std::size_t qi = 0; qi < layout.quantities.size(); ++qi)
-      for (int i = 0; i < layout.quantities[qi].dim; ++i) csv << ',' << layout.quantities[qi].name << '[' << i << ']';
-   for (const auto &s : layout.skills) csv << ",w_" << s.name;
+      for (int i = 0; i < layout.quantities[qi].dim; ++i)
+         csv << ',' << layout.quantities[qi].name << '[' << i << ']';
+   for (const auto &s : layout.skills)
+      csv << ",w_" << s.name;
    csv << '\n';
    for (int t = 0; t < record.steps(); ++t) {
       csv << t << ',' << csv_number(record.phase[t]) << ',' << csv_number(traj.time[t]);
-      for (long j = 0; j < record.q.cols(); ++j) csv << ',' << csv_number(record.q(t, j));
+      for (long j = 0; j < record.q.cols(); ++j)
+         csv << ',' << csv_number(record.q(t, j));
       for (const auto &values : record.quantities)
-         for (long i = 0; i < values.cols(); ++i) csv << ',' << csv_number(values(t, i));
-      for (long k = 0; k < record.skill_weights.cols(); ++k) csv << ',' << csv_number(record.skill_weights(t, k));
+         for (long i = 0; i < values.cols(); ++i)
+            csv << ',' << csv_number(values(t, i));
+      for (long k = 0; k < record.skill_weights.cols(); ++k)
+         csv << ',' << csv_number(record.skill_weights(t, k));
       csv << '\n';
    }
    const auto metrics = metrics_json(task, outcome);

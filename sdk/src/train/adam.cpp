@@ -3,12 +3,26 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace segue::train {
 
 Adam::Adam(int n, const AdamOptions &options, int total_steps)
     : options_(options), total_steps_(std::max(total_steps, 1)), m_(Eigen::VectorXd::Zero(n)),
       v_(Eigen::VectorXd::Zero(n)), g_(Eigen::VectorXd::Zero(n)) {}
+
+void Adam::restore(const AdamState &state) {
+   if (state.m.size() != m_.size() || state.v.size() != v_.size() || state.steps < 0)
+      throw std::invalid_argument(
+          fmt::format("Adam state with |m| = {}, |v| = {}, steps = {}: expected {} parameters and "
+                      "steps ≥ 0",
+                      state.m.size(), state.v.size(), state.steps, m_.size()));
+   m_ = state.m;
+   v_ = state.v;
+   t_ = state.steps;
+}
 
 double Adam::learning_rate(int step) const noexcept {
    const auto  &s = options_.schedule;

@@ -133,7 +133,35 @@ TrainReport train(weights::WeightModel   &model,
    std::iota(order.begin(), order.end(), 0);
    report.loss_history.reserve(options.epochs);
 
-   for (int epoch = 0; epoch < options.epochs; ++epoch) {
+   int first_epoch = 0;
+   if (options.resume) {
+      const TrainState &r = *options.resume;
+      if (r.epoch < 0 || r.epoch > options.epochs || int(r.loss_history.size()) != r.epoch ||
+          r.theta.size() != n_theta)
+         throw std::invalid_argument(fmt::format(
+             "cannot resume from epoch {} with {} losses and {} parameters: expected an epoch in "
+             "[0, {}], one loss per epoch and {} parameters",
+             r.epoch, r.loss_history.size(), r.theta.size(), options.epochs, n_theta));
+      adam.restore(r.adam);
+      theta = r.theta;
+      model.set_parameters(theta);
+      report.loss_history = r.loss_history;
+      first_epoch = r.epoch;
+      // The shuffles are cumulative (each permutes the last order): replay them, cheap next to an
+      // epoch.
+      for (int epoch = 0; epoch < first_epoch; ++epoch)
+         shuffle_random.shuffle(order);
+   }
+   const auto save = [&](int epochs_done) {
+      TrainState state;
+      state.epoch = epochs_done;
+      state.theta = theta;
+      state.adam = adam.state();
+      state.loss_history = report.loss_history;
+      options.checkpoint(epochs_done, state);
+   };
+
+   for (int epoch = first_epoch; epoch < options.epochs; ++epoch) {
       shuffle_random.shuffle(order);
       double epoch_sum = 0.0;
       for (int batch = 0; batch < batches; ++batch) {
@@ -148,6 +176,10 @@ TrainReport train(weights::WeightModel   &model,
       report.loss_history.push_back(epoch_sum / N);
       if (options.progress)
          options.progress(epoch + 1, report.loss_history.back());
+      if (options.checkpoint &&
+          ((options.checkpoint_every > 0 && (epoch + 1) % options.checkpoint_every == 0) ||
+           epoch + 1 == options.epochs))
+         save(epoch + 1);
    }
    report.steps = adam.steps_taken();
    report.final_loss = mean_loss(model, layout, samples, options.loss, report.solver);

@@ -15,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 namespace segue::task {
@@ -23,9 +24,9 @@ namespace segue::task {
 
 struct TrainOutcome {
    std::unique_ptr<weights::WeightModel> model;
-   nlohmann::json                        model_file;   // what write_model_file() writes
+   nlohmann::json                        model_file; // what write_model_file() writes
    double                                seconds = 0.0;
-   int                                   epochs = 0;   // all stages
+   int                                   epochs = 0; // all stages
    double                                final_loss = 0.0;
    std::vector<double>                   loss_history; // all stages, one entry per epoch
 };
@@ -33,12 +34,34 @@ struct TrainOutcome {
 // stage: "diagonal" or "full"; epoch counts from 1 within the stage.
 using TrainProgress = std::function<void(const char *stage, int epoch, int epochs, double loss)>;
 
+// Checkpoints of a training (docs/manifest.md, Outputs): a "segue.checkpoint" JSON file holding the
+// fingerprint, the training settings, the stage and its epochs done, the parameters, Adam's state,
+// the loss history and, in the full stage, the trained diagonal model.
+struct TrainCheckpoints {
+   std::string path;           // write checkpoints here, atomically (empty: none)
+   int         every = 0;      // every this many epochs of a stage, and at the end of each stage;
+                               // 0: the resumed checkpoint's, else 100
+   std::string resume;         // continue from this checkpoint (empty: from the start)
+   int         stop_after = 0; // > 0: throw TrainingStopped once a checkpoint at or after this
+                               // epoch (counted over both stages) is written; for tests
+};
+
+// Training stopped on purpose (TrainCheckpoints::stop_after) after writing a checkpoint.
+class TrainingStopped : public std::runtime_error {
+ public:
+   using std::runtime_error::runtime_error;
+};
+
 // Trains the manifest's weight model (a full model trains its diagonal part first, then the full
-// model initialised from it). `seed` overrides the manifest's.
+// model initialised from it). `seed` overrides the manifest's. A resumed training gives the same
+// model file, byte for byte, as the uninterrupted one; a checkpoint from another task or with other
+// training settings, or one that is truncated or garbled, is an InputError naming the file and
+// field.
 TrainOutcome train_task(Task                        &task,
                         const Dataset               &data,
                         std::optional<std::uint64_t> seed = {},
-                        const TrainProgress         &progress = {});
+                        const TrainProgress         &progress = {},
+                        const TrainCheckpoints      &checkpoints = {});
 
 // ---- model files ------------------------------------------------------------------------------
 
@@ -59,13 +82,13 @@ std::unique_ptr<weights::WeightModel> load_model_file(const std::string &path, c
 class InstanceEvaluator final : public exec::SkillEvaluator {
  public:
    explicit InstanceEvaluator(host::SkillInstance &instance) : instance_(&instance) {}
-   int evaluate(const double *state,
-                int           state_size,
-                double        phase,
-                double        time,
-                double        dt,
-                double       *out,
-                int           out_size) noexcept override;
+   int         evaluate(const double *state,
+                        int           state_size,
+                        double        phase,
+                        double        time,
+                        double        dt,
+                        double       *out,
+                        int           out_size) noexcept override;
    const char *last_error() const noexcept override;
 
  private:
@@ -80,15 +103,15 @@ class ModelWeights final : public exec::WeightSource {
    void skill_weights(double s, Eigen::Ref<Eigen::VectorXd> w) noexcept override;
 
  private:
-   const weights::WeightModel                     *model_;
+   const weights::WeightModel                      *model_;
    std::unique_ptr<weights::WeightModel::Workspace> workspace_;
 };
 
 // Everything a run needs, wired together; prepare()d.
 struct Execution {
-   std::vector<InstanceEvaluator>   evaluators;
-   std::unique_ptr<ModelWeights>    weights;
-   std::unique_ptr<exec::Executor>  executor;
+   std::vector<InstanceEvaluator>  evaluators;
+   std::unique_ptr<ModelWeights>   weights;
+   std::unique_ptr<exec::Executor> executor;
 };
 std::unique_ptr<Execution> make_execution(Task &task, const weights::WeightModel &model);
 

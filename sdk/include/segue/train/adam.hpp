@@ -29,6 +29,14 @@ struct AdamOptions {
    Schedule schedule;
 };
 
+// Everything an Adam instance carries from one step to the next: restoring it continues the same
+// sequence of updates bit for bit (checkpoints).
+struct AdamState {
+   Eigen::VectorXd m;         // first-moment estimate, n
+   Eigen::VectorXd v;         // second-moment estimate, n
+   int             steps = 0; // steps taken (the schedule's position)
+};
+
 class Adam {
  public:
    // n parameters; total_steps is the schedule's horizon (cosine decay reaches its end there).
@@ -37,9 +45,12 @@ class Adam {
    // The learning rate used by the step with 0-based index `step`.
    double learning_rate(int step) const noexcept;
    // θ ← θ − lr · m̂ / (√v̂ + ε). [realtime]: no allocation.
-   void step(Eigen::Ref<Eigen::VectorXd>              theta,
-             const Eigen::Ref<const Eigen::VectorXd> &grad) noexcept;
-   int  steps_taken() const noexcept { return t_; }
+   void      step(Eigen::Ref<Eigen::VectorXd>              theta,
+                  const Eigen::Ref<const Eigen::VectorXd> &grad) noexcept;
+   int       steps_taken() const noexcept { return t_; }
+   AdamState state() const { return {m_, v_, t_}; }
+   // Continues from `state`; throws std::invalid_argument when its sizes are not n or steps < 0.
+   void restore(const AdamState &state);
    // The gradient norm before clipping at the last step.
    double last_gradient_norm() const noexcept { return last_norm_; }
 

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -41,6 +42,20 @@ const char *to_string(SolverPath path) noexcept;
 // Called after every epoch (1-based) with that epoch's mean loss; runs on the training thread.
 using ProgressCallback = std::function<void(int epoch, double loss)>;
 
+// Where a training stands after some epochs: with the same samples and options, train() resumed
+// from it continues exactly as the uninterrupted run would (the shuffling stream is recreated by
+// replaying the seeded shuffles of the epochs done).
+struct TrainState {
+   int                 epoch = 0;    // epochs done, in [0, TrainOptions::epochs]
+   Eigen::VectorXd     theta;        // the model's parameters after them
+   AdamState           adam;         // the optimiser's moments and step count after them
+   std::vector<double> loss_history; // one entry per epoch done
+};
+
+// Called with the state after epoch `epoch` (1-based) every checkpoint_every epochs and after the
+// last one; runs on the training thread. An exception thrown here ends train() and propagates.
+using CheckpointCallback = std::function<void(int epoch, const TrainState &state)>;
+
 struct TrainOptions {
    Loss             loss = Loss::paper;
    int              epochs = 2000;
@@ -49,6 +64,10 @@ struct TrainOptions {
    AdamOptions      adam;     // default lr 0.01, cosine decay to 5 %: stable for both losses
    SolverPath       solver = SolverPath::automatic;
    ProgressCallback progress;
+   // Continue from this state instead of the model's current parameters (resumed checkpoints).
+   std::optional<TrainState> resume;
+   int                       checkpoint_every = 0; // > 0: call `checkpoint` every this many epochs
+   CheckpointCallback        checkpoint;           // also called after the last epoch when set
 };
 
 struct TrainReport {
@@ -64,8 +83,9 @@ struct TrainReport {
 // loss, full W).
 SolverPath resolve_solver(SolverPath requested, Loss loss, const weights::WeightModel &model);
 
-// Trains `model` in place. Throws std::invalid_argument on inconsistent sizes (naming the sample)
-// and std::runtime_error if the QP path meets a QP it cannot solve.
+// Trains `model` in place. Throws std::invalid_argument on inconsistent sizes (naming the sample),
+// or a `resume` state that does not fit the model and options, and std::runtime_error if the QP
+// path meets a QP it cannot solve.
 TrainReport train(weights::WeightModel   &model,
                   const BlendLayout      &layout,
                   std::span<const Sample> samples,
