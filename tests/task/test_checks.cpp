@@ -1,5 +1,6 @@
 // Task checks on a hand-made run whose answers are known by construction, and the per-step
 // displacement a skill output asks for on each geometry and level.
+#include <segue/geometry/manifold.hpp>
 #include <segue/task/checks.hpp>
 #include <segue/task/dataset.hpp>
 
@@ -291,4 +292,17 @@ TEST_CASE("desired_displacement: velocity level is dt · v, whatever the state, 
    CHECK(displacement(Geometry::unit_quaternion, Level::velocity, vec({0, 1, 0, 0}),
                       vec({0.5, 0, -1}), 3)
              .isApprox(dt * vec({0.5, 0, -1})));
+}
+
+TEST_CASE("geodesic distance of long euclidean vectors (e.g. 16 joints) and of unit geometries") {
+   Eigen::VectorXd a = Eigen::VectorXd::Zero(16), b = Eigen::VectorXd::Constant(16, 0.5);
+   CHECK(segue::distance(segue::Geometry::euclidean, a, b) == Approx(2.0));
+   Eigen::VectorXd u(2), v(2);
+   u << 1.0, 0.0;
+   v << 0.0, -1.0;
+   CHECK(segue::distance(segue::Geometry::unit_vector, u, v) == Approx(std::acos(-1.0) / 2));
+   Eigen::VectorXd p(4), q(4);
+   p << 1.0, 0.0, 0.0, 0.0;
+   q << std::cos(0.3), std::sin(0.3), 0.0, 0.0; // a rotation of 0.6 rad about x
+   CHECK(segue::distance(segue::Geometry::unit_quaternion, p, q) == Approx(0.6));
 }

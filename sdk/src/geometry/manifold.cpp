@@ -145,12 +145,12 @@ void exp_map(Geometry                                 geometry,
 double distance(Geometry                                 geometry,
                 const Eigen::Ref<const Eigen::VectorXd> &x,
                 const Eigen::Ref<const Eigen::VectorXd> &y) noexcept {
-   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1> t(tangent_dim(geometry, int(x.size())));
-   if (geometry == Geometry::euclidean && x.size() > 8)
+   if (geometry == Geometry::euclidean)
       return (y - x).norm();
-   Eigen::Map<Eigen::VectorXd> view(t.data(), t.size());
+   Eigen::Vector3d             t; // the unit geometries' tangents have at most 3 coordinates
+   Eigen::Map<Eigen::VectorXd> view(t.data(), tangent_dim(geometry, int(x.size())));
    log_map(geometry, x, y, view);
-   return t.norm();
+   return view.norm();
 }
 
 } // namespace segue
