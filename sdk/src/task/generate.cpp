@@ -64,23 +64,18 @@ class ProfileWeights final : public exec::WeightSource {
 } // namespace
 
 std::string generate_demonstration(Task &task, const CsvTable &profile) {
-   const Manifest                &m = task.manifest;
-   ProfileWeights                 weights(task.layout, profile);
-   std::vector<InstanceEvaluator> evaluators;
-   evaluators.reserve(task.skills.size());
-   std::vector<exec::SkillEvaluator *> skills;
-   for (auto &instance : task.skills) {
+   const Manifest &m = task.manifest;
+   auto execution = make_execution(task, std::make_unique<ProfileWeights>(task.layout, profile));
+   for (auto &instance : task.skills)
       instance->reset();
-      evaluators.emplace_back(*instance);
-      skills.push_back(&evaluators.back());
-   }
-   exec::ExecutorOptions options;
-   options.dt = m.execution.dt;
-   options.gain = m.execution.gain;
-   options.damping = m.execution.damping;
-   exec::Executor executor(task.layout, task.robot, task.bindings, skills, weights, options);
    const Eigen::Map<const Eigen::VectorXd> q0(m.execution.q0.data(), long(m.execution.q0.size()));
-   const auto                              traj = exec::run(executor, q0, {m.execution.steps, 0});
+   const auto traj = exec::run(*execution->executor, q0, {m.execution.steps, 0});
+   // A demonstration is only worth its name if every skill took part to the end.
+   if (!traj.exclusions.empty())
+      throw PluginFailure(
+          fmt::format("{}: the generating run lost skill '{}' at step {}: {}", m.file,
+                      task.layout.skills[std::size_t(traj.exclusions[0].skill)].name,
+                      traj.exclusions[0].step, traj.exclusions[0].message.data()));
    if (!traj.status.ok())
       throw PluginFailure(fmt::format("{}: the generating run stopped at step {}: {}", m.file,
                                       traj.status.step, traj.message));
@@ -101,7 +96,7 @@ std::string generate_demonstration(Task &task, const CsvTable &profile) {
    };
    for (std::size_t j = 0; j < task.robot->joint_names().size(); ++j)
       add("q_" + task.robot->joint_names()[j], true, long(j));
-   const auto &map = executor.task_map();
+   const auto &map = execution->executor->task_map();
    for (int i = 0; i < map.size(); ++i) {
       const auto &q = m.quantities[std::size_t(i)];
       for (int j = 0; j < q.spec.dim; ++j)

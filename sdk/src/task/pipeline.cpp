@@ -458,6 +458,10 @@ void ModelWeights::skill_weights(double s, Eigen::Ref<Eigen::VectorXd> w) noexce
 }
 
 std::unique_ptr<Execution> make_execution(Task &task, const weights::WeightModel &model) {
+   return make_execution(task, std::make_unique<ModelWeights>(model));
+}
+
+std::unique_ptr<Execution> make_execution(Task &task, std::unique_ptr<exec::WeightSource> weights) {
    auto run = std::make_unique<Execution>();
    run->evaluators.reserve(task.skills.size());
    std::vector<exec::SkillEvaluator *> skills;
@@ -465,7 +469,7 @@ std::unique_ptr<Execution> make_execution(Task &task, const weights::WeightModel
       run->evaluators.emplace_back(*instance);
       skills.push_back(&run->evaluators.back());
    }
-   run->weights = std::make_unique<ModelWeights>(model);
+   run->weights = std::move(weights);
    exec::ExecutorOptions options;
    options.dt = task.manifest.execution.dt;
    options.gain = task.manifest.execution.gain;

@@ -109,10 +109,13 @@ class ModelWeights final : public exec::WeightSource {
 
 // Everything a run needs, wired together; prepare()d.
 struct Execution {
-   std::vector<InstanceEvaluator>  evaluators;
-   std::unique_ptr<ModelWeights>   weights;
-   std::unique_ptr<exec::Executor> executor;
+   std::vector<InstanceEvaluator>      evaluators;
+   std::unique_ptr<exec::WeightSource> weights;
+   std::unique_ptr<exec::Executor>     executor;
 };
+// The task's skills, robot and /execution options with the given weights.
+std::unique_ptr<Execution> make_execution(Task &task, std::unique_ptr<exec::WeightSource> weights);
+// The same with a learned model's W(s).
 std::unique_ptr<Execution> make_execution(Task &task, const weights::WeightModel &model);
 
 struct RunOutcome {
