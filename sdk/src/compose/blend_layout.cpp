@@ -27,6 +27,21 @@ int output_size(Geometry geometry, int dim, Level level) noexcept {
    return level == Level::target ? dim : tangent_dim(geometry, dim);
 }
 
+void desired_displacement(const BlendLayout::Channel              &channel,
+                          Geometry                                 geometry,
+                          const Eigen::Ref<const Eigen::VectorXd> &current,
+                          const Eigen::Ref<const Eigen::VectorXd> &output,
+                          double                                   gain,
+                          double                                   dt,
+                          Eigen::Ref<Eigen::VectorXd>              out) noexcept {
+   if (channel.level == Level::velocity) {
+      out = dt * output;
+   } else {
+      log_map(geometry, current, output, out);
+      out *= gain;
+   }
+}
+
 namespace {
 
 int find_root(std::vector<int> &parent, int i) {

@@ -316,12 +316,8 @@ StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
          const auto                       &quantity = layout_.quantities[std::size_t(ch.quantity)];
          Eigen::Map<const Eigen::VectorXd> output(out + ch.output_offset, ch.output_size);
          auto                              d = record_.d.segment(ch.z_offset, ch.tangent_dim);
-         if (ch.level == Level::target) {
-            log_map(quantity.geometry, task_.value(ch.quantity), output, d);
-            d *= options_.gain;
-         } else {
-            d = options_.dt * output;
-         }
+         desired_displacement(ch, quantity.geometry, task_.value(ch.quantity), output,
+                              options_.gain, options_.dt, d);
          J_.middleRows(ch.z_offset, ch.tangent_dim) = task_.jacobian(ch.quantity);
       }
    }

@@ -97,13 +97,16 @@ evaluate_checks(const Manifest                     &manifest,
          const auto &columns =
              manifest.training->demonstrations[std::size_t(check.demonstration)].columns.at(
                  check.quantity);
-         const long      rows = std::min<long>(demo.rows.rows(), steps);
-         const auto     &spec = manifest.quantities[std::size_t(qi)].spec;
-         double          sum = 0.0;
-         Eigen::VectorXd demo_value(spec.dim);
+         const long       rows = std::min<long>(demo.rows.rows(), steps);
+         const auto      &spec = manifest.quantities[std::size_t(qi)].spec;
+         double           sum = 0.0;
+         Eigen::VectorXd  demo_value(spec.dim);
+         std::vector<int> column_index;
+         for (const auto &name : columns)
+            column_index.push_back(demo.column(name));
          for (long r = 0; r < rows; ++r) {
             for (int i = 0; i < spec.dim; ++i)
-               demo_value[i] = demo.rows(r, demo.column(columns[std::size_t(i)]));
+               demo_value[i] = demo.rows(r, column_index[std::size_t(i)]);
             sum += std::pow(distance_at(manifest, run, qi, int(r), demo_value), 2);
          }
          out.value = rows ? std::sqrt(sum / double(rows)) : 0.0;

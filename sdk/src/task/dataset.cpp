@@ -8,21 +8,6 @@
 
 namespace segue::task {
 
-void desired_displacement(const BlendLayout::Channel              &channel,
-                          Geometry                                 geometry,
-                          const Eigen::Ref<const Eigen::VectorXd> &current,
-                          const Eigen::Ref<const Eigen::VectorXd> &output,
-                          double                                   gain,
-                          double                                   dt,
-                          Eigen::Ref<Eigen::VectorXd>              out) noexcept {
-   if (channel.level == Level::velocity) {
-      out = dt * output;
-   } else {
-      log_map(geometry, current, output, out);
-      out *= gain;
-   }
-}
-
 namespace {
 
 // Line number in the file of data row r.

@@ -1,5 +1,7 @@
 #include "segue/task/json_reader.hpp"
 
+#include "segue/host/skill_info.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -37,22 +39,6 @@ std::string_view type_name(const nlohmann::json &v) {
    return "an object";
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-   std::vector<std::size_t> row(b.size() + 1);
-   for (std::size_t j = 0; j <= b.size(); ++j)
-      row[j] = j;
-   for (std::size_t i = 1; i <= a.size(); ++i) {
-      std::size_t diagonal = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-         const std::size_t above = row[j];
-         row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-         diagonal = above;
-      }
-   }
-   return row[b.size()];
-}
-
 } // namespace
 
 std::string pointer_token(std::string_view key) {
@@ -60,16 +46,7 @@ std::string pointer_token(std::string_view key) {
 }
 
 std::string closest_match(std::string_view word, const std::vector<std::string> &candidates) {
-   std::string best;
-   std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
-   for (const auto &c : candidates) {
-      const std::size_t d = edit_distance(word, c);
-      if (d < best_distance) {
-         best_distance = d;
-         best = c;
-      }
-   }
-   return best;
+   return host::did_you_mean(word, candidates); // one suggestion rule for the whole host
 }
 
 JsonNode::JsonNode(const nlohmann::json &value, std::string file, std::string pointer)

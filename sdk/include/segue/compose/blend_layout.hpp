@@ -100,4 +100,15 @@ int output_size(Geometry geometry, int dim, Level level) noexcept;
 BlendLayout compose(const std::vector<QuantitySpec> &quantities,
                     const std::vector<SkillSpec>    &skills);
 
+// The per-step displacement a skill output asks for, in tangent coordinates (the blend's unit, used
+// alike by the trainer's samples and the executor's step):
+// target level K·Log_ξ(ξ̂), velocity level dt·v.
+void desired_displacement(const BlendLayout::Channel              &channel,
+                          Geometry                                 geometry,
+                          const Eigen::Ref<const Eigen::VectorXd> &current,
+                          const Eigen::Ref<const Eigen::VectorXd> &output,
+                          double                                   gain,
+                          double                                   dt,
+                          Eigen::Ref<Eigen::VectorXd>              out) noexcept; // [realtime]
+
 } // namespace segue

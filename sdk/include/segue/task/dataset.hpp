@@ -25,14 +25,7 @@ struct Dataset {
 // failed).
 Dataset build_dataset(Task &task);
 
-// The per-step displacement a skill output asks for, in tangent coordinates (the blend's unit):
-// target level K·Log_ξ(ξ̂), velocity level dt·v.
-void desired_displacement(const BlendLayout::Channel              &channel,
-                          Geometry                                 geometry,
-                          const Eigen::Ref<const Eigen::VectorXd> &current,
-                          const Eigen::Ref<const Eigen::VectorXd> &output,
-                          double                                   gain,
-                          double                                   dt,
-                          Eigen::Ref<Eigen::VectorXd>              out) noexcept;
+// The blend's unit, shared with the executor (segue/compose/blend_layout.hpp).
+using segue::desired_displacement;
 
 } // namespace segue::task
