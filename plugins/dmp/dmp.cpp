@@ -14,6 +14,7 @@
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 #include <segue/plugin/fit.hpp>
+#include <segue/plugin/quaternion.hpp>
 
 #include <algorithm>
 #include <array>
@@ -62,42 +63,7 @@ constexpr const char *dmp_schema = R"json({
   "additionalProperties": false
 })json";
 
-using Quaternion = std::array<double, 4>; // w, x, y, z
-
-Quaternion multiply(const Quaternion &a, const Quaternion &b) noexcept {
-   return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-           a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-           a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-           a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
-}
-Quaternion conjugate(const Quaternion &q) noexcept {
-   return {q[0], -q[1], -q[2], -q[3]};
-}
-Quaternion normalized(const Quaternion &q) noexcept {
-   const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-   if (!(n > 1e-12))
-      return {1.0, 0.0, 0.0, 0.0};
-   return {q[0] / n, q[1] / n, q[2] / n, q[3] / n};
-}
-// Rotation vector of q (= 2 log q), shortest path.
-std::array<double, 3> rotation_log(Quaternion q) noexcept {
-   if (q[0] < 0.0)
-      for (double &v : q)
-         v = -v;
-   const double n = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-   if (n < 1e-15)
-      return {0.0, 0.0, 0.0};
-   const double k = 2.0 * std::atan2(n, q[0]) / n;
-   return {k * q[1], k * q[2], k * q[3]};
-}
-// Exp of a rotation vector r.
-Quaternion rotation_exp(const std::array<double, 3> &r) noexcept {
-   const double a = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-   if (a < 1e-15)
-      return {1.0, 0.5 * r[0], 0.5 * r[1], 0.5 * r[2]}; // first order, normalised by the caller
-   const double k = std::sin(0.5 * a) / a;
-   return {std::cos(0.5 * a), k * r[0], k * r[1], k * r[2]};
-}
+using namespace segue::quaternion;
 
 class Dmp final : public segue::Skill, public segue::Fittable {
  public:

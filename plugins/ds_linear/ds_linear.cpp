@@ -6,6 +6,7 @@
 // gains in [0, 1]: 0 holds the current value, 1 returns the attractor itself.
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
+#include <segue/plugin/quaternion.hpp>
 
 #include <array>
 #include <cmath>
@@ -41,13 +42,7 @@ double gain_in_unit_interval(segue::config::Object &config, const char *key) {
    return g;
 }
 
-// Hamilton product, scalar-first.
-std::array<double, 4> multiply(const std::array<double, 4> &a, const std::array<double, 4> &b) {
-   return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-           a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-           a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-           a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
-}
+using segue::quaternion::multiply;
 
 class DsLinear final : public segue::Skill {
  public:

@@ -9,6 +9,7 @@
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 #include <segue/plugin/fit.hpp>
+#include <segue/plugin/quaternion.hpp>
 
 #include <Eigen/Dense>
 
@@ -49,29 +50,7 @@ constexpr const char *ds_lpv_schema = R"json({
   "additionalProperties": false
 })json";
 
-using Quaternion = std::array<double, 4>;
-
-Quaternion multiply(const Quaternion &a, const Quaternion &b) noexcept {
-   return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-           a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-           a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-           a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
-}
-Quaternion conjugate(const Quaternion &q) noexcept {
-   return {q[0], -q[1], -q[2], -q[3]};
-}
-
-// Rotation vector of a unit quaternion on the shortest path (|result| <= pi).
-std::array<double, 3> log_map(Quaternion q) noexcept {
-   if (q[0] < 0.0)
-      for (double &v : q)
-         v = -v;
-   const double vn = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-   if (vn < 1e-15)
-      return {2.0 * q[1], 2.0 * q[2], 2.0 * q[3]};
-   const double s = 2.0 * std::atan2(vn, q[0]) / vn;
-   return {q[1] * s, q[2] * s, q[3] * s};
-}
+using namespace segue::quaternion;
 
 std::array<double, 9> rotation_matrix(const Quaternion &q) noexcept {
    const double w = q[0], x = q[1], y = q[2], z = q[3];
@@ -370,7 +349,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                             "segue.ds_lpv: the orientation state is not a quaternion (norm %g)", n);
          for (double &c : q)
             c /= n;
-         world = log_map(multiply(q, target_conj_));
+         world = rotation_log(multiply(q, target_conj_));
       } else {
          for (std::size_t i = 0; i < d_; ++i)
             world[i] = in[i] - attractor_[i];
@@ -490,7 +469,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
             for (std::size_t i = 0; i < demo.size(); ++i) {
                const auto s = demo.sample(i);
                if (quaternion_)
-                  xs[i] = log_map(multiply({s[0], s[1], s[2], s[3]}, conjugate(goal)));
+                  xs[i] = rotation_log(multiply({s[0], s[1], s[2], s[3]}, conjugate(goal)));
                else
                   for (std::size_t c = 0; c < d; ++c)
                      xs[i][c] = s[c] - end[c];

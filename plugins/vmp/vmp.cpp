@@ -10,6 +10,7 @@
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 #include <segue/plugin/fit.hpp>
+#include <segue/plugin/quaternion.hpp>
 
 #include <Eigen/Dense>
 
@@ -57,47 +58,7 @@ constexpr const char *vmp_schema = R"json({
   "additionalProperties": false
 })json";
 
-using Quaternion = std::array<double, 4>; // w, x, y, z
-
-Quaternion multiply(const Quaternion &a, const Quaternion &b) noexcept {
-   return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-           a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-           a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-           a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
-}
-Quaternion conjugate(const Quaternion &q) noexcept {
-   return {q[0], -q[1], -q[2], -q[3]};
-}
-double dot(const Quaternion &a, const Quaternion &b) noexcept {
-   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-}
-// Normalised; identity if (near) zero.
-Quaternion normalized(const Quaternion &q) noexcept {
-   const double n = std::sqrt(dot(q, q));
-   if (!(n > 1e-12))
-      return {1.0, 0.0, 0.0, 0.0};
-   return {q[0] / n, q[1] / n, q[2] / n, q[3] / n};
-}
-// Shortest-path SLERP from a to b.
-Quaternion slerp(const Quaternion &a, Quaternion b, double t) noexcept {
-   double c = dot(a, b);
-   if (c < 0.0) {
-      c = -c;
-      for (double &v : b)
-         v = -v;
-   }
-   if (c > 1.0 - 1e-12) {
-      Quaternion q;
-      for (int i = 0; i < 4; ++i)
-         q[i] = a[i] + t * (b[i] - a[i]);
-      return normalized(q);
-   }
-   const double theta = std::acos(std::min(1.0, c));
-   const double s = std::sin(theta);
-   const double wa = std::sin((1.0 - t) * theta) / s, wb = std::sin(t * theta) / s;
-   return {wa * a[0] + wb * b[0], wa * a[1] + wb * b[1], wa * a[2] + wb * b[2],
-           wa * a[3] + wb * b[3]};
-}
+using namespace segue::quaternion;
 
 // A virtual via-point of the elementary trajectory at canonical phase x.
 struct ViaPoint {
