@@ -274,11 +274,14 @@ StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
          const BlendLayout::Channel &ch = layout_.channels[std::size_t(c)];
          Eigen::Map<Eigen::VectorXd>(state + ch.state_offset, ch.dim) = task_.value(ch.quantity);
       }
-      const auto start = std::chrono::steady_clock::now();
-      const int  code = skills_[k]->evaluate(state, skill.state_size, phase, time, options_.dt, out,
-                                             skill.output_size);
+      const bool timed = options_.skill_time_budget > 0.0; // no clock reads without a budget
+      const auto start =
+          timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+      const int code = skills_[k]->evaluate(state, skill.state_size, phase, time, options_.dt, out,
+                                            skill.output_size);
       const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
+                : 0.0;
       Fault fault = Fault::none;
       int   output_index = -1;
       if (code != 0) {
@@ -295,8 +298,7 @@ StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
             }
          }
       }
-      if (fault == Fault::none && options_.skill_time_budget > 0.0 &&
-          seconds > options_.skill_time_budget) {
+      if (fault == Fault::none && timed && seconds > options_.skill_time_budget) {
          message("step %d: skill '%s' took %.1f us, over its budget of %.1f us", t,
                  skill.name.c_str(), seconds * 1e6, options_.skill_time_budget * 1e6);
          fault = Fault::skill_overrun;
