@@ -14,12 +14,12 @@
 namespace segue::cli {
 
 int cmd_bench(int argc, char **argv) {
-   const auto args =
-       parse_task_arguments(argc, argv, {"--model", "--steps", "--json", "--plugin-path"});
+   const auto args = parse_task_arguments(
+       argc, argv, {"--model", "--steps", "--json", "--plugin-path", "--variables"});
    if (!args)
       return 2;
    return guarded("bench", [&] {
-      auto        task = task::load_task(args->manifest, args->plugin_paths);
+      auto        task = load_task(*args);
       const auto  model = task::load_model_file(args->model, task);
       auto        execution = task::make_execution(task, *model);
       auto       &executor = *execution->executor;

@@ -9,12 +9,12 @@
 namespace segue::cli {
 
 int cmd_generate(int argc, char **argv) {
-   const auto args =
-       parse_task_arguments(argc, argv, {"--profile", "-o", "--quiet", "--plugin-path"});
+   const auto args = parse_task_arguments(
+       argc, argv, {"--profile", "-o", "--quiet", "--plugin-path", "--variables"});
    if (!args)
       return 2;
    return guarded("generate", [&] {
-      auto       task = task::load_task(args->manifest, args->plugin_paths);
+      auto       task = load_task(*args);
       const auto profile = task::read_csv(args->profile);
       task::write_file_atomically(args->output, task::generate_demonstration(task, profile));
       if (!args->quiet)

@@ -1,4 +1,5 @@
-// `segue run MANIFEST --model MODEL -o DIR [--report] [--json] [--quiet]`
+// `segue run MANIFEST (--model MODEL | --manual) -o DIR [--variables FILE] [--report] [--json]
+// [--quiet]`
 #include "commands.hpp"
 #include "task_cli.hpp"
 
@@ -14,23 +15,41 @@
 #include <vector>
 
 namespace segue::cli {
+namespace {
+
+std::string bounds_text(const task::CheckOutcome &c) {
+   if (c.bound && c.min_bound)
+      return fmt::format("in [{:g}, {:g}]", *c.min_bound, *c.bound);
+   if (c.min_bound)
+      return fmt::format(">= {:g}", *c.min_bound);
+   return c.bound ? fmt::format("<= {:g}", *c.bound) : std::string("(reported)");
+}
+
+} // namespace
 
 int cmd_run(int argc, char **argv) {
-   // --report is ours alone: take it out before the shared parser sees the arguments.
+   // --report and --manual are ours alone: take them out before the shared parser sees them.
    std::vector<char *> rest(argv, argv + argc);
-   const auto          report_flag = std::find_if(
-                rest.begin(), rest.end(), [](const char *a) { return std::string_view(a) == "--report"; });
-   const bool with_report = report_flag != rest.end();
-   if (with_report)
-      rest.erase(report_flag);
-   const auto args = parse_task_arguments(int(rest.size()), rest.data(),
-                                          {"--model", "-o", "--json", "--quiet", "--plugin-path"});
+   const auto          take = [&](std::string_view flag) {
+      const auto it = std::find_if(rest.begin(), rest.end(),
+                                            [&](const char *a) { return std::string_view(a) == flag; });
+      if (it == rest.end())
+         return false;
+      rest.erase(it);
+      return true;
+   };
+   const bool               with_report = take("--report");
+   const bool               manual = take("--manual");
+   std::vector<std::string> allowed{"-o", "--json", "--quiet", "--plugin-path", "--variables"};
+   if (!manual)
+      allowed.emplace_back("--model");
+   const auto args = parse_task_arguments(int(rest.size()), rest.data(), allowed);
    if (!args)
       return 2;
    return guarded("run", [&] {
-      auto       task = task::load_task(args->manifest, args->plugin_paths);
-      const auto model = task::load_model_file(args->model, task);
-      const auto outcome = task::run_task(task, *model);
+      auto       task = load_task(*args);
+      const auto outcome = manual ? task::run_task_manual(task)
+                                  : task::run_task(task, *task::load_model_file(args->model, task));
       task::write_run(args->output, task, outcome);
       const std::string report_path =
           with_report ? report::write_report(args->output, {args->manifest, args->model})
@@ -53,9 +72,8 @@ int cmd_run(int argc, char **argv) {
             fmt::print(" (stopped: {})", outcome.trajectory.message);
          fmt::print("\n");
          for (const auto &c : outcome.checks)
-            fmt::print("  {:<30} {:>12.6g}  {:<14} {}\n", c.name, c.value,
-                       c.bound ? fmt::format("<= {:g}", *c.bound) : std::string("(reported)"),
-                       c.bound ? (c.pass ? "pass" : "FAIL") : "");
+            fmt::print("  {:<30} {:>12.6g}  {:<14} {}\n", c.name, c.value, bounds_text(c),
+                       c.bound || c.min_bound ? (c.pass ? "pass" : "FAIL") : "");
          fmt::print("wrote {}/trajectory.csv and {}/metrics.json\n", args->output, args->output);
          if (with_report)
             fmt::print("wrote {}\n", report_path);

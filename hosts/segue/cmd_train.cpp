@@ -21,9 +21,10 @@
 namespace segue::cli {
 
 int cmd_train(int argc, char **argv) {
-   const auto args = parse_task_arguments(argc, argv,
-                                          {"-o", "--seed", "--json", "--quiet", "--plugin-path",
-                                           "--checkpoint", "--checkpoint-every", "--resume"});
+   const auto args =
+       parse_task_arguments(argc, argv,
+                            {"-o", "--seed", "--json", "--quiet", "--plugin-path", "--checkpoint",
+                             "--checkpoint-every", "--resume", "--variables"});
    if (!args)
       return 2;
    task::TrainCheckpoints checkpoints;
@@ -44,7 +45,7 @@ int cmd_train(int argc, char **argv) {
       }
    }
    return guarded("train", [&] {
-      auto        task = task::load_task(args->manifest, args->plugin_paths);
+      auto        task = load_task(*args);
       const auto  data = task::build_dataset(task);
       const bool  bar = !args->quiet && !args->json && ::isatty(STDERR_FILENO);
       int         last_drawn = -1;

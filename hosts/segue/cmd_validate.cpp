@@ -11,11 +11,12 @@
 namespace segue::cli {
 
 int cmd_validate(int argc, char **argv) {
-   const auto args = parse_task_arguments(argc, argv, {"--json", "--quiet", "--plugin-path"});
+   const auto args =
+       parse_task_arguments(argc, argv, {"--json", "--quiet", "--plugin-path", "--variables"});
    if (!args)
       return 2;
    return guarded("validate", [&] {
-      auto   task = task::load_task(args->manifest, args->plugin_paths);
+      auto   task = load_task(*args);
       size_t samples = 0;
       if (task.manifest.training)
          samples = task::build_dataset(task).phase.size();

@@ -77,6 +77,11 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
          if (!v)
             return bad("--resume needs a checkpoint file");
          args.resume = v;
+      } else if (arg == "--variables" && allows("--variables")) {
+         const char *v = value();
+         if (!v)
+            return bad("--variables needs a JSON file (an object: variable name -> value)");
+         args.variables = v;
       } else if (arg == "--json" && allows("--json")) {
          args.json = true;
       } else if (arg == "--quiet" && allows("--quiet")) {
@@ -98,6 +103,12 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
    if (allows("--profile") && args.profile.empty())
       return bad("missing --profile PROFILE.csv");
    return args;
+}
+
+task::Task load_task(const TaskArguments &args) {
+   return task::load_task(args.manifest, args.plugin_paths,
+                          args.variables.empty() ? task::Variables{}
+                                                 : task::read_variables_file(args.variables));
 }
 
 int guarded(const char *command, const std::function<int()> &body) {

@@ -2,6 +2,8 @@
 // errors to exit codes (0 success, 1 task failed, 2 bad input, 3 plugin misbehaved).
 #pragma once
 
+#include <segue/task/task.hpp>
+
 #include <functional>
 #include <optional>
 #include <string>
@@ -22,13 +24,17 @@ struct TaskArguments {
    std::string                  checkpoint;           // train: --checkpoint
    int                          checkpoint_every = 0; // train: --checkpoint-every (0: not given)
    std::string                  resume;               // train: --resume
+   std::string                  variables; // --variables FILE: values of the manifest's /variables
 };
 
 // Parses `argv[1..]` for the options listed in `allowed` ("--model", "-o", "--seed", "--json",
 // "--quiet", "--steps", "--plugin-path", "--profile", "--checkpoint", "--checkpoint-every",
-// "--resume"); prints an error and returns nullopt on a bad command line.
+// "--resume", "--variables"); prints an error and returns nullopt on a bad command line.
 std::optional<TaskArguments>
 parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allowed);
+
+// The task of the command line: its manifest, --plugin-path and --variables.
+task::Task load_task(const TaskArguments &args);
 
 // Runs `body`, turning the task layer's exceptions into one-line errors on stderr and exit codes.
 int guarded(const char *command, const std::function<int()> &body);

@@ -149,6 +149,7 @@ void Executor::reset() noexcept {
    record_.step = -1;
    std::fill(excluded_.begin(), excluded_.end(), 0);
    exclusion_count_ = 0;
+   weights_->reset();
 }
 
 void Executor::exclude(int k, Fault fault, int code, int step) noexcept {
@@ -383,6 +384,7 @@ StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
    qdot = result.z / options_.dt;
    record_.qdot = qdot;
    status_.message = "";
+   weights_->observe(record_);
    return status_;
 }
 

@@ -144,13 +144,19 @@ Inputs read_inputs(const std::string &dir, const ReportOptions &options) {
    in.model_path = options.model;
    if (in.model_path.empty() && in.metrics.contains("model") && in.metrics["model"].is_string())
       in.model_path = in.metrics["model"].get<std::string>();
-   in.manifest = task::load_manifest(in.manifest_path);
+   task::Variables variables; // the set-up the run was made in
+   if (in.metrics.contains("variables") && in.metrics["variables"].is_object())
+      for (auto it = in.metrics["variables"].begin(); it != in.metrics["variables"].end(); ++it)
+         variables[it.key()] = *it;
+   in.manifest = task::load_manifest(in.manifest_path, variables);
    in.run = task::read_csv((fs::path(dir) / "trajectory.csv").string());
    if (in.manifest.training)
       for (const auto &d : in.manifest.training->demonstrations)
          in.demos.push_back({&d, task::read_csv(d.file)});
    try {
-      in.robot = robot::parse_robot(in.manifest.robot);
+      in.robot = robot::parse_robot(in.manifest.robot,
+                                    in.manifest.robot_file == in.manifest.file ? "/robot" : "",
+                                    fs::path(in.manifest.robot_file).parent_path().string());
    } catch (const std::exception &e) {
       throw task::InputError(fmt::format("{}: {}", in.manifest.robot_file, e.what()));
    }
@@ -164,7 +170,7 @@ std::string header_section(const Inputs &in) {
    const auto &checks = in.metrics.value("checks", nlohmann::json::object());
    int         bounded = 0, passed = 0;
    for (auto it = checks.begin(); it != checks.end(); ++it)
-      if (!(*it)["bound"].is_null()) {
+      if (!(*it)["bound"].is_null() || !it->value("min", nlohmann::json()).is_null()) {
          ++bounded;
          passed += (*it)["pass"].get<bool>() ? 1 : 0;
       }
@@ -190,7 +196,9 @@ std::string header_section(const Inputs &in) {
    out += fmt::format(R"(<p class="meta">run <code>{}</code> · weights {} · robot {}</p>)"
                       "\n",
                       escape_html(fs::absolute(in.dir).lexically_normal().string()),
-                      escape_html(in.manifest.weights.type),
+                      escape_html(in.metrics.value("mode", std::string()) == "manual"
+                                      ? std::string("manual sequence (no blending)")
+                                      : in.manifest.weights.type),
                       escape_html(in.manifest.robot.value("name", in.manifest.robot_file)));
    return out;
 }
@@ -209,10 +217,16 @@ std::string checks_section(const Inputs &in) {
       std::string value = "—", bound = "—", result = "missing", css = "fail";
       if (it != checks.end()) {
          value = number((*it)["value"]);
-         bound = (*it)["bound"].is_null() ? "(reported)" : "≤ " + number((*it)["bound"]);
+         const auto &max = (*it)["bound"];
+         const auto  min = it->value("min", nlohmann::json());
+         const bool  reported = max.is_null() && min.is_null();
+         bound = reported        ? "(reported)"
+                 : min.is_null() ? "≤ " + number(max)
+                 : max.is_null() ? "≥ " + number(min)
+                                 : "[" + number(min) + ", " + number(max) + "]";
          const bool pass = (*it)["pass"].get<bool>();
-         result = (*it)["bound"].is_null() ? "reported" : (pass ? "pass" : "FAIL");
-         css = (*it)["bound"].is_null() ? "reported" : (pass ? "pass" : "fail");
+         result = reported ? "reported" : (pass ? "pass" : "FAIL");
+         css = reported ? "reported" : (pass ? "pass" : "fail");
       }
       out += fmt::format(
           R"(<tr><td>{}</td><td>{}</td><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="{}">{}</td></tr>)"

@@ -209,7 +209,8 @@ struct Parser {
 std::shared_ptr<RobotModel>
 parse_urdf(const json &j, const std::string &pointer, const std::filesystem::path &base_folder) {
    expect_object(j, pointer,
-                 {"name", "type", "file", "base", "tip", "chains", "frames", "velocity_limit"});
+                 {"name", "type", "file", "base", "tip", "chains", "frames", "velocity_limit",
+                  "extra_joints"});
    if (j.contains("name"))
       string(j["name"], child(pointer, "name"));
    if (!j.contains("file"))
@@ -271,6 +272,26 @@ parse_urdf(const json &j, const std::string &pointer, const std::filesystem::pat
          const std::string at = child(frames_pointer, item.key());
          options.frames.push_back({item.key(), string(item.value(), at)});
          where["frames/" + item.key()] = at;
+      }
+   }
+   if (j.contains("extra_joints")) {
+      const json       &list = j["extra_joints"];
+      const std::string list_pointer = child(pointer, "extra_joints");
+      if (!list.is_array())
+         fail(list_pointer, "expected an array of {\"name\", \"limits\", \"velocity_limit\"?}");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+         const std::string at = child(list_pointer, i);
+         expect_object(list[i], at, {"name", "limits", "velocity_limit"});
+         if (!list[i].contains("name") || !list[i].contains("limits"))
+            fail(at, "an extra joint needs a \"name\" and \"limits\": [lower, upper]");
+         const auto [lower, upper] = limits(list[i]["limits"], child(at, "limits"));
+         const double velocity =
+             list[i].contains("velocity_limit")
+                 ? positive(list[i]["velocity_limit"], child(at, "velocity_limit"))
+                 : options.default_velocity;
+         options.extra_joints.push_back(
+             {string(list[i]["name"], child(at, "name")), {lower, upper, velocity}});
+         where[fmt::format("extra_joints/{}", i)] = child(at, "name");
       }
    }
    try {

@@ -262,6 +262,16 @@ UrdfChain::UrdfChain(const std::string &urdf, const UrdfOptions &options, std::s
       kdl->chains.push_back(std::move(chain));
       chains_.push_back(std::move(q_index));
    }
+   for (std::size_t e = 0; e < options.extra_joints.size(); ++e) {
+      const ExtraJoint &extra = options.extra_joints[e];
+      const std::string field = fmt::format("extra_joints/{}", e);
+      if (extra.name.empty() ||
+          std::find(joint_names_.begin(), joint_names_.end(), extra.name) != joint_names_.end())
+         throw UrdfError(field,
+                         fmt::format("'{}' is empty or already a joint of the chains", extra.name));
+      joint_names_.push_back(extra.name);
+      limits_.push_back(extra.limits);
+   }
    for (const Frame &f : frames_)
       frame_names_.push_back(f.link);
    for (const LinkAlias &alias : options.frames) {

@@ -5,12 +5,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <filesystem>
 #include <fstream>
 #include <unistd.h>
 
@@ -36,6 +38,14 @@ std::vector<std::string_view> split(std::string_view line) {
    return fields;
 }
 
+// A field as quoted in an error: at most 40 characters, so that a 100 MB field stays one short
+// line.
+std::string shown(std::string_view field) {
+   return field.size() <= 40
+              ? std::string(field)
+              : fmt::format("{}... ({} characters)", field.substr(0, 40), field.size());
+}
+
 } // namespace
 
 int CsvTable::column(std::string_view name) const {
@@ -50,6 +60,9 @@ int CsvTable::column(std::string_view name) const {
 }
 
 CsvTable read_csv(const std::string &path) {
+   std::error_code directory_error;
+   if (std::filesystem::is_directory(path, directory_error))
+      throw InputError(fmt::format("{}: is a directory, expected a CSV file", path));
    std::ifstream in(path);
    if (!in)
       throw InputError(fmt::format("{}: cannot open the file", path));
@@ -60,6 +73,8 @@ CsvTable read_csv(const std::string &path) {
    int                              line_number = 0;
    while (std::getline(in, line)) {
       ++line_number;
+      if (line_number == 1 && line.starts_with("\xEF\xBB\xBF"))
+         line = line.substr(3); // a UTF-8 byte order mark, as spreadsheet programs write it
       if (line.empty() || line == "\r")
          continue;
       const auto fields = split(line);
@@ -67,6 +82,9 @@ CsvTable read_csv(const std::string &path) {
          for (auto f : fields) {
             if (f.empty())
                throw InputError(fmt::format("{}: line {}: empty column name", path, line_number));
+            if (std::find(table.columns.begin(), table.columns.end(), f) != table.columns.end())
+               throw InputError(fmt::format("{}: line {}: column '{}' appears twice", path,
+                                            line_number, shown(f)));
             table.columns.emplace_back(f);
          }
          continue;
@@ -80,7 +98,7 @@ CsvTable read_csv(const std::string &path) {
          const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), row[i]);
          if (ec != std::errc() || end != f.data() + f.size() || f.empty() || !std::isfinite(row[i]))
             throw InputError(fmt::format("{}: line {}: column '{}': '{}' is not a finite number",
-                                         path, line_number, table.columns[i], f));
+                                         path, line_number, shown(table.columns[i]), shown(f)));
       }
       values.push_back(std::move(row));
       table.lines.push_back(line_number);

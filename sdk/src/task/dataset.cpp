@@ -58,6 +58,28 @@ check_demonstration(const Manifest &m, const DemonstrationEntry &demo, const Csv
    return c;
 }
 
+// The skills created in a demonstration's own set-up (its variables), or none when it has none.
+std::vector<std::unique_ptr<host::SkillInstance>> skills_of_setup(Task                     &task,
+                                                                  const DemonstrationEntry &demo) {
+   std::vector<std::unique_ptr<host::SkillInstance>> skills;
+   if (demo.variables.empty())
+      return skills;
+   const Manifest &m = task.manifest;
+   Variables       values = m.variables;
+   for (const auto &[name, value] : demo.variables)
+      values[name] = value;
+   const Manifest setup = load_manifest(m.file, values);
+   for (std::size_t k = 0; k < setup.skills.size(); ++k) {
+      skills.push_back(create_skill(*task.registry, setup, setup.skills[k]));
+      const auto &theirs = skills.back()->info(), &ours = task.skills[k]->info();
+      if (theirs.state_size() != ours.state_size() || theirs.output_size() != ours.output_size())
+         throw InputError(fmt::format("{}: {}/variables: skill '{}' has other channel sizes in "
+                                      "this set-up than in the task's",
+                                      m.file, demo.pointer, setup.skills[k].name));
+   }
+   return skills;
+}
+
 } // namespace
 
 Dataset build_dataset(Task &task) {
@@ -84,9 +106,13 @@ Dataset build_dataset(Task &task) {
    Eigen::VectorXd step_tangent;
    long            sample = 0;
    for (std::size_t d = 0; d < data.tables.size(); ++d) {
-      const auto &table = data.tables[d];
-      const auto &cols = columns[d];
-      for (auto &instance : task.skills)
+      const auto                        &table = data.tables[d];
+      const auto                        &cols = columns[d];
+      const auto                         own = skills_of_setup(task, training.demonstrations[d]);
+      std::vector<host::SkillInstance *> skills;
+      for (std::size_t k = 0; k < task.skills.size(); ++k)
+         skills.push_back(own.empty() ? task.skills[k].get() : own[k].get());
+      for (auto *instance : skills)
          instance->reset(); // every demonstration starts afresh
       for (long r = 1; r < table.rows.rows(); ++r, ++sample) {
          const double s = table.rows(r, cols.phase);
@@ -112,7 +138,7 @@ Dataset build_dataset(Task &task) {
                const auto &ch = layout.channels[c];
                state.segment(ch.state_offset, ch.dim) = previous[std::size_t(ch.quantity)];
             }
-            auto &instance = *task.skills[k];
+            auto &instance = *skills[k];
             if (instance.evaluate(state.data(), int(state.size()), s, double(r) * dt, dt,
                                   out.data(), int(out.size())) != SEGUE_OK)
                throw PluginFailure(fmt::format("{}: line {}: skill '{}' ({}) failed: {}",

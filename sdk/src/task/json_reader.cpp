@@ -5,8 +5,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace segue::task {
@@ -129,6 +133,13 @@ double JsonNode::as_number() const {
 int JsonNode::as_int() const {
    if (!value_->is_number_integer())
       fail(fmt::format("expected an integer, found {}", type_name(*value_)));
+   // get<int>() would wrap 4294967296 to 0: out-of-range integers are an error, not a surprise.
+   const bool fits =
+       value_->is_number_unsigned()
+           ? value_->get<std::uint64_t>() <= std::uint64_t(INT_MAX)
+           : value_->get<std::int64_t>() >= INT_MIN && value_->get<std::int64_t>() <= INT_MAX;
+   if (!fits)
+      fail(fmt::format("{} is out of range for an integer (at most {})", value_->dump(), INT_MAX));
    return value_->get<int>();
 }
 
@@ -185,19 +196,63 @@ bool JsonNode::get_bool(std::string_view key, std::optional<bool> fallback) cons
 }
 
 nlohmann::json read_json_file(const std::string &path) {
+   std::error_code directory_error;
+   if (std::filesystem::is_directory(path, directory_error))
+      throw InputError(fmt::format("{}: is a directory, expected a JSON file", path));
    std::ifstream in(path, std::ios::binary);
    if (!in)
       throw InputError(fmt::format("{}: cannot open the file", path));
    std::stringstream buffer;
    buffer << in.rdbuf();
+   const std::string text = buffer.str();
+   // nlohmann keeps the last of two equal keys; a manifest saying "steps" twice is ambiguous, so
+   // duplicates are refused, naming the JSON pointer of the second one.
+   struct Container {
+      bool                  array = false;
+      std::size_t           index = 0; // array: the element being read
+      std::string           key;       // object: the member being read
+      std::set<std::string> keys;
+   };
+   std::vector<Container> open;
+   const auto             element_done = [&] {
+      if (!open.empty() && open.back().array)
+         ++open.back().index;
+   };
+   const nlohmann::json::parser_callback_t unique_keys = [&](int,
+                                                             nlohmann::json::parse_event_t event,
+                                                             nlohmann::json               &parsed) {
+      using Event = nlohmann::json::parse_event_t;
+      if (event == Event::object_start || event == Event::array_start) {
+         open.push_back({event == Event::array_start, 0, {}, {}});
+      } else if (event == Event::object_end || event == Event::array_end) {
+         open.pop_back();
+         element_done();
+      } else if (event == Event::value) {
+         element_done();
+      } else if (event == Event::key) {
+         Container &object = open.back();
+         object.key = parsed.get<std::string>();
+         if (!object.keys.insert(object.key).second) {
+            std::string pointer;
+            for (const auto &c : open)
+               pointer +=
+                   c.array ? fmt::format("/{}", c.index) : fmt::format("/{}", pointer_token(c.key));
+            throw InputError(fmt::format("{}: {}: duplicate key '{}' (each key may appear once)",
+                                         path, pointer, object.key));
+         }
+      }
+      return true;
+   };
    try {
-      return nlohmann::json::parse(buffer.str());
+      return nlohmann::json::parse(text, unique_keys);
    } catch (const nlohmann::json::parse_error &e) {
       // e.byte is the offset of the error; turn it into a line number.
-      const std::string text = buffer.str();
       const std::size_t end = std::min<std::size_t>(e.byte, text.size());
       const auto        line = 1 + std::count(text.begin(), text.begin() + long(end), '\n');
       throw InputError(fmt::format("{}: line {}: invalid JSON ({})", path, line, e.what()));
+   } catch (const nlohmann::json::exception &e) {
+      // out_of_range.406: a number such as 1e400 that no double can hold.
+      throw InputError(fmt::format("{}: invalid JSON ({})", path, e.what()));
    }
 }
 

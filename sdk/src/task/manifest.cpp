@@ -2,6 +2,7 @@
 
 #include "segue/task/json_reader.hpp"
 
+#include <Eigen/Core>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -34,6 +35,82 @@ void resolve_file_keys(nlohmann::json &config, const std::string &folder) {
       for (auto &v : config)
          resolve_file_keys(v, folder);
    }
+}
+
+std::vector<std::string> names_of(const Variables &variables) {
+   std::vector<std::string> names;
+   for (const auto &[name, value] : variables)
+      names.push_back(name);
+   return names;
+}
+
+// The name part of "$name"; "$$..." is the literal string "$...", not a variable.
+bool is_reference(const nlohmann::json &value) {
+   if (!value.is_string())
+      return false;
+   const auto &text = value.get_ref<const std::string &>();
+   return text.size() > 1 && text[0] == '$' && text[1] != '$';
+}
+
+// Replaces every "$name" string below `value` by the variable's value, and "$$x" by "$x". The
+// variables' own definitions (/variables, /training/demonstrations/N/variables) are left alone.
+void substitute(nlohmann::json    &value,
+                const Variables   &variables,
+                const std::string &file,
+                const std::string &pointer) {
+   if (is_reference(value)) {
+      const std::string name = value.get<std::string>().substr(1);
+      const auto        found = variables.find(name);
+      if (found == variables.end()) {
+         const std::string hint = closest_match(name, names_of(variables));
+         JsonNode(value, file, pointer)
+             .fail(
+                 variables.empty()
+                     ? fmt::format("'${}' names a variable, but the manifest declares no "
+                                   "/variables",
+                                   name)
+                     : fmt::format("unknown variable '{}' (declared in /variables: {}){}", name,
+                                   fmt::join(names_of(variables), ", "),
+                                   hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)));
+      }
+      value = found->second;
+   } else if (value.is_string()) {
+      const auto &text = value.get_ref<const std::string &>();
+      if (text.starts_with("$$"))
+         value = text.substr(1);
+   } else if (value.is_object()) {
+      for (auto it = value.begin(); it != value.end(); ++it) {
+         const std::string child = pointer + "/" + pointer_token(it.key());
+         const bool        definition =
+             child == "/variables" ||
+             (it.key() == "variables" && pointer.starts_with("/training/demonstrations/"));
+         if (!definition)
+            substitute(*it, variables, file, child);
+      }
+   } else if (value.is_array()) {
+      for (std::size_t i = 0; i < value.size(); ++i)
+         substitute(value[i], variables, file, pointer + "/" + std::to_string(i));
+   }
+}
+
+// Values for declared variables: every name must be one of `declared`.
+Variables checked_overrides(const JsonNode &node, const Variables &declared) {
+   node.expect_object();
+   Variables values;
+   for (auto it = node.value().begin(); it != node.value().end(); ++it) {
+      if (!declared.contains(it.key())) {
+         const std::string hint = closest_match(it.key(), names_of(declared));
+         node.find(it.key())->fail(
+             declared.empty()
+                 ? fmt::format("'{}' is not a variable: the manifest declares no /variables",
+                               it.key())
+                 : fmt::format("'{}' is not declared in /variables ({}){}", it.key(),
+                               fmt::join(names_of(declared), ", "),
+                               hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)));
+      }
+      values[it.key()] = it.value();
+   }
+   return values;
 }
 
 const QuantityEntry *find_quantity(const std::vector<QuantityEntry> &quantities,
@@ -131,10 +208,19 @@ parse_demonstration(const JsonNode &node, const Manifest &m, const JsonNode *sha
    if (node.value().is_string()) {
       d.file = resolve(m.folder, node.as_string());
    } else {
-      node.allow_only({"file", "phase_column", "columns"});
+      node.allow_only({"file", "phase_column", "columns", "variables"});
       d.file = resolve(m.folder, node.get_string("file"));
       columns = node.find("columns");
       d.phase_column = node.get_string("phase_column", std::string("s"));
+      if (auto variables = node.find("variables")) {
+         if (variables->value().is_string()) { // a variables file, like segue run --variables
+            const std::string    path = resolve(m.folder, variables->as_string());
+            const nlohmann::json document = read_json_file(path);
+            d.variables = checked_overrides(JsonNode(document, path), m.variables);
+         } else {
+            d.variables = checked_overrides(*variables, m.variables);
+         }
+      }
    }
    if (!columns && shared_columns)
       columns = *shared_columns;
@@ -203,9 +289,9 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
    return t;
 }
 
-ExecutionEntry parse_execution(const JsonNode &node) {
+ExecutionEntry parse_execution(const JsonNode &node, const Manifest &m) {
    node.allow_only({"steps", "extra_steps", "dt", "gain", "damping", "q0", "skill_time_budget_us",
-                    "exclude_faulty_skills"});
+                    "exclude_faulty_skills", "manual"});
    ExecutionEntry e;
    e.steps = node.get_int("steps", e.steps);
    if (e.steps < 2)
@@ -227,7 +313,43 @@ ExecutionEntry parse_execution(const JsonNode &node) {
       node.at("skill_time_budget_us").fail("expected a non-negative number (0: no budget)");
    e.exclude_faulty_skills = node.get_bool("exclude_faulty_skills", e.exclude_faulty_skills);
    e.q0 = node.at("q0").as_numbers();
+   if (auto manual = node.find("manual")) {
+      manual->allow_only({"order", "speed_fraction", "min_steps"});
+      if (auto order = manual->find("order")) {
+         e.manual_order = order->as_strings();
+         if (e.manual_order.empty())
+            order->fail("expected at least one skill name");
+         std::vector<std::string> names;
+         for (const auto &s : m.skills)
+            names.push_back(s.name);
+         for (std::size_t i = 0; i < e.manual_order.size(); ++i)
+            if (std::find(names.begin(), names.end(), e.manual_order[i]) == names.end()) {
+               const std::string hint = closest_match(e.manual_order[i], names);
+               (*order)[i].fail(
+                   fmt::format("no skill named '{}'{}", e.manual_order[i],
+                               hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
+            }
+      }
+      e.manual_speed_fraction = manual->get_number("speed_fraction", e.manual_speed_fraction);
+      if (!(e.manual_speed_fraction > 0.0 && e.manual_speed_fraction < 1.0))
+         manual->at("speed_fraction").fail("expected a fraction of the peak speed in (0, 1)");
+      e.manual_min_steps = manual->get_int("min_steps", e.manual_min_steps);
+      if (e.manual_min_steps < 1)
+         manual->at("min_steps").fail("expected a positive number of steps");
+   }
    return e;
+}
+
+// At least two names of the manifest's skills.
+std::vector<std::string> skill_names(const JsonNode &node, const Manifest &m) {
+   auto names = node.as_strings();
+   if (names.size() < 2)
+      node.fail("expected at least 2 skill names");
+   for (std::size_t i = 0; i < names.size(); ++i)
+      if (std::none_of(m.skills.begin(), m.skills.end(),
+                       [&](const SkillEntry &s) { return s.name == names[i]; }))
+         node[i].fail(fmt::format("no skill named '{}'", names[i]));
+   return names;
 }
 
 CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
@@ -237,6 +359,8 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
    c.type = node.get_string("type");
    if (auto max = node.find("max"))
       c.max = max->as_number();
+   if (auto min = node.find("min"))
+      c.min = min->as_number();
    const auto quantity = [&](const char *key) {
       const auto q = node.at(key);
       expect_quantity(q, m.quantities);
@@ -267,13 +391,27 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
       c.point = sized("target", c.quantity);
       c.tolerance = node.get_number("tolerance", c.tolerance);
    } else if (c.type == "grasp_window") {
-      node.allow_only({"name", "type", "quantity", "target", "tolerance", "near", "window"});
+      node.allow_only(
+          {"name", "type", "quantity", "target", "tolerance", "near", "window", "side"});
       c.quantity = quantity("quantity");
       c.point = sized("target", c.quantity);
       c.tolerance = node.get_number("tolerance", c.tolerance);
       c.window = node.get_int("window", c.window);
+      if (c.window < 0)
+         node.at("window").fail("expected a non-negative number of steps");
+      c.side = node.get_string("side", c.side);
+      if (c.side != "around" && c.side != "before" && c.side != "after" && c.side != "within")
+         node.at("side").fail("expected 'around', 'before', 'after' or 'within'");
       const auto near = node.at("near");
-      near.allow_only({"quantity", "point"});
+      near.allow_only({"quantity", "point", "radius", "when"});
+      c.near_radius = near.get_number("radius", 0.0);
+      c.near_when = near.get_string("when", c.near_radius > 0.0 ? "first" : "closest");
+      if (c.near_radius < 0.0)
+         near.at("radius").fail("expected a non-negative distance");
+      if (c.near_when != "closest" && c.near_when != "first" && c.near_when != "last")
+         near.at("when").fail("expected 'closest', 'first' or 'last'");
+      if ((c.near_when != "closest" || c.side == "within") && !(c.near_radius > 0.0))
+         near.fail("'first', 'last' and side 'within' need a \"radius\" > 0");
       const auto nq = near.at("quantity");
       expect_quantity(nq, m.quantities);
       c.near_quantity = nq.as_string();
@@ -296,12 +434,51 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
       node.allow_only({"name", "type", "max", "quantity", "demonstration"});
       c.quantity = quantity("quantity");
       c.demonstration = node.get_int("demonstration", 0);
+   } else if (c.type == "tilt_duration") {
+      node.allow_only({"name", "type", "max", "min", "quantity", "axis", "reference", "threshold"});
+      c.quantity = quantity("quantity");
+      if (find_quantity(m.quantities, c.quantity)->spec.geometry != Geometry::unit_quaternion)
+         node.at("quantity").fail("tilt_duration needs a unit_quaternion quantity");
+      const auto direction = [&](const char *key) {
+         auto v = node.find(key) ? node.at(key).as_numbers() : std::vector<double>{0.0, 0.0, 1.0};
+         if (v.size() != 3 || Eigen::Vector3d(v.data()).norm() < 1e-9)
+            node.at(key).fail("expected a non-zero 3-D direction");
+         return v;
+      };
+      c.axis = direction("axis");
+      c.reference = direction("reference");
+      c.threshold = node.get_number("threshold");
+      if (c.threshold <= 0.0 || c.threshold >= 180.0)
+         node.at("threshold").fail("expected an angle in (0, 180) degrees");
+   } else if (c.type == "mean_squared_jerk" || c.type == "velocity_dips") {
+      node.allow_only({"name", "type", "max", "min", "quantity", "fraction", "skills"});
+      c.quantity = quantity("quantity");
+      if (find_quantity(m.quantities, c.quantity)->spec.geometry != Geometry::euclidean)
+         node.at("quantity").fail(fmt::format("{} needs a euclidean quantity", c.type));
+      if (c.type == "velocity_dips") {
+         if (node.has("skills"))
+            c.skills = skill_names(node.at("skills"), m);
+         c.threshold = node.get_number("fraction", 0.05);
+         if (c.threshold <= 0.0 || c.threshold >= 1.0)
+            node.at("fraction").fail("expected a fraction of the peak speed in (0, 1)");
+      } else if (node.has("fraction")) {
+         node.at("fraction").fail("only velocity_dips has a 'fraction'");
+      }
+   } else if (c.type == "transitions") {
+      node.allow_only({"name", "type", "max", "min", "skills", "expected"});
+      c.skills = skill_names(node.at("skills"), m);
+      c.expected = node.at("expected").as_numbers();
+      if (c.expected.size() + 1 != c.skills.size())
+         node.at("expected")
+             .fail(fmt::format("expected {} phases (one per hand-over)", c.skills.size() - 1));
    } else {
       node.at("type").fail(fmt::format("unknown check type '{}' (expected min_distance, "
                                        "final_distance, final_within, grasp_window, "
-                                       "weight_rmse or path_rmse)",
+                                       "weight_rmse, path_rmse, tilt_duration, "
+                                       "mean_squared_jerk, velocity_dips or transitions)",
                                        c.type));
    }
+
    if (c.at_step < -1)
       node.at("step").fail("expected a step index >= 0");
    if (c.type == "weight_rmse" || c.type == "path_rmse") {
@@ -322,14 +499,45 @@ std::vector<QuantitySpec> Manifest::quantity_specs() const {
    return specs;
 }
 
-Manifest load_manifest(const std::string &path) {
+Variables read_variables_file(const std::string &path) {
    const nlohmann::json document = read_json_file(path);
-   Manifest             m;
+   const JsonNode       root(document, path);
+   root.expect_object();
+   Variables variables;
+   for (auto it = document.begin(); it != document.end(); ++it)
+      variables[it.key()] = it.value();
+   return variables;
+}
+
+Manifest load_manifest(const std::string &path, const Variables &overrides) {
+   nlohmann::json document = read_json_file(path);
+   Manifest       m;
    m.file = path;
    m.folder = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
+   if (document.is_object() && document.contains("variables")) {
+      const JsonNode declared(document["variables"], path, "/variables");
+      declared.expect_object();
+      for (auto it = document["variables"].begin(); it != document["variables"].end(); ++it) {
+         if (it.key().empty() || is_reference(nlohmann::json(it.key())) ||
+             it.key().find_first_of(" $/") != std::string::npos)
+            declared.find(it.key())->fail(
+                "a variable name is not empty and has no ' ', '$' or '/'");
+         m.variables[it.key()] = it.value();
+      }
+   }
+   for (const auto &[name, value] : overrides) {
+      if (!m.variables.contains(name)) {
+         const std::string hint = closest_match(name, names_of(m.variables));
+         throw InputError(
+             fmt::format("{}: /variables: no variable '{}' to set{}", path, name,
+                         hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
+      }
+      m.variables[name] = value;
+   }
+   substitute(document, m.variables, path, "");
    const JsonNode root(document, path);
-   root.allow_only({"format", "version", "name", "description", "robot", "quantities", "skills",
-                    "weights", "training", "execution", "checks"});
+   root.allow_only({"format", "version", "name", "description", "variables", "robot", "quantities",
+                    "skills", "weights", "training", "execution", "checks"});
    if (root.get_string("format", std::string("segue.task")) != "segue.task")
       root.at("format").fail("expected \"segue.task\"");
    if (root.get_int("version", 1) != 1)
@@ -395,7 +603,7 @@ Manifest load_manifest(const std::string &path) {
    }
    if (auto training = root.find("training"))
       m.training = parse_training(*training, m);
-   m.execution = parse_execution(root.at("execution"));
+   m.execution = parse_execution(root.at("execution"), m);
    if (auto checks = root.find("checks")) {
       checks->expect_array();
       std::set<std::string> check_names;

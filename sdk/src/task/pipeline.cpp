@@ -482,24 +482,26 @@ std::unique_ptr<Execution> make_execution(Task &task, std::unique_ptr<exec::Weig
    return run;
 }
 
-RunOutcome run_task(Task &task, const weights::WeightModel &model) {
+namespace {
+
+RunOutcome run_with(Task &task, Execution &execution, const weights::WeightModel *model) {
    const Manifest &m = task.manifest;
-   auto            execution = make_execution(task, model);
    for (auto &instance : task.skills)
       instance->reset();
    const Eigen::Map<const Eigen::VectorXd> q0(m.execution.q0.data(), long(m.execution.q0.size()));
    RunOutcome                              outcome;
    outcome.trajectory =
-       exec::run(*execution->executor, q0, {m.execution.steps, m.execution.extra_steps});
+       exec::run(*execution.executor, q0, {m.execution.steps, m.execution.extra_steps});
    const auto &traj = outcome.trajectory;
 
    // One record row per completed step: the state after it (trajectory row t + 1).
    const int steps = traj.completed;
    auto     &record = outcome.record;
+   record.dt = m.execution.dt;
    record.phase = traj.phase.head(steps);
    record.q = traj.q.middleRows(1, steps);
    record.skill_weights = traj.skill_weights.topRows(steps);
-   const auto &map = execution->executor->task_map();
+   const auto &map = execution.executor->task_map();
    for (int i = 0; i < map.size(); ++i)
       record.quantities.push_back(
           traj.values.block(1, map.entry(i).value_offset, steps, map.entry(i).dim));
@@ -507,15 +509,19 @@ RunOutcome run_task(Task &task, const weights::WeightModel &model) {
    std::vector<CsvTable>        demos;
    std::vector<Eigen::MatrixXd> learned;
    if (m.training) {
-      auto workspace = model.make_workspace(1);
-      for (const auto &d : m.training->demonstrations) {
+      for (const auto &d : m.training->demonstrations)
          demos.push_back(read_csv(d.file));
-         const auto     &table = demos.back();
+   }
+   if (m.training && model) {
+      auto workspace = model->make_workspace(1);
+      for (std::size_t i = 0; i < demos.size(); ++i) {
+         const auto     &d = m.training->demonstrations[i];
+         const auto     &table = demos[i];
          const int       phase_column = table.column(d.phase_column);
-         Eigen::MatrixXd w(table.rows.rows(), model.n_skills());
-         Eigen::VectorXd row(model.n_skills());
+         Eigen::MatrixXd w(table.rows.rows(), model->n_skills());
+         Eigen::VectorXd row(model->n_skills());
          for (long r = 0; r < table.rows.rows(); ++r) {
-            model.skill_weights(table.rows(r, phase_column), row, *workspace);
+            model->skill_weights(table.rows(r, phase_column), row, *workspace);
             w.row(r) = row.transpose();
          }
          learned.push_back(std::move(w));
@@ -525,12 +531,42 @@ RunOutcome run_task(Task &task, const weights::WeightModel &model) {
    return outcome;
 }
 
+} // namespace
+
+RunOutcome run_task(Task &task, const weights::WeightModel &model) {
+   const auto execution = make_execution(task, model);
+   return run_with(task, *execution, &model);
+}
+
+RunOutcome run_task_manual(Task &task) {
+   const Manifest  &m = task.manifest;
+   std::vector<int> order;
+   for (const auto &name : m.execution.manual_order)
+      for (std::size_t k = 0; k < m.skills.size(); ++k)
+         if (m.skills[k].name == name)
+            order.push_back(int(k));
+   if (order.empty()) // default: the skills in manifest order
+      for (std::size_t k = 0; k < m.skills.size(); ++k)
+         order.push_back(int(k));
+   const auto execution =
+       make_execution(task, std::make_unique<exec::SequentialWeights>(
+                                task.layout, order, m.execution.manual_speed_fraction,
+                                m.execution.manual_min_steps));
+   auto outcome = run_with(task, *execution, nullptr);
+   outcome.mode = "manual";
+   return outcome;
+}
+
 nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome) {
    nlohmann::ordered_json j;
    const auto            &status = outcome.trajectory.status;
    j["task"] = task.manifest.name;
    j["manifest"] =
        fs::absolute(task.manifest.file).lexically_normal().string(); // for `segue report DIR`
+   if (!task.manifest.variables.empty())
+      for (const auto &[name, value] : task.manifest.variables)
+         j["variables"][name] = nlohmann::ordered_json::parse(value.dump());
+   j["mode"] = outcome.mode;
    j["steps"] = outcome.trajectory.completed;
    j["planned_steps"] = task.manifest.execution.steps + task.manifest.execution.extra_steps;
    j["status"] = {
@@ -554,6 +590,7 @@ nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome)
           {"value",
            std::isfinite(c.value) ? nlohmann::ordered_json(c.value) : nlohmann::ordered_json()},
           {"bound", c.bound ? nlohmann::ordered_json(*c.bound) : nlohmann::ordered_json()},
+          {"min", c.min_bound ? nlohmann::ordered_json(*c.min_bound) : nlohmann::ordered_json()},
           {"pass", c.pass}};
    j["checks"] = checks;
    return j;

@@ -22,9 +22,25 @@ Geometry to_geometry(segue_geometry_t geometry) {
    }
 }
 
-Task load_task(const std::string &manifest_path, const std::vector<std::string> &plugin_paths) {
+std::unique_ptr<host::SkillInstance>
+create_skill(host::PluginRegistry &registry, const Manifest &m, const SkillEntry &entry) {
+   try {
+      return registry.create(entry.plugin, entry.config.dump());
+   } catch (const host::SkillNotFoundError &e) {
+      throw InputError(fmt::format("{}: {}/plugin: {}", m.file, entry.pointer, e.what()));
+   } catch (const host::ConfigError &e) {
+      throw InputError(fmt::format("{}: {}/config: {}", m.file, entry.pointer, e.what()));
+   } catch (const host::Error &e) {
+      throw PluginFailure(
+          fmt::format("{}: {}: plugin '{}': {}", m.file, entry.pointer, entry.plugin, e.what()));
+   }
+}
+
+Task load_task(const std::string              &manifest_path,
+               const std::vector<std::string> &plugin_paths,
+               const Variables                &variables) {
    Task task;
-   task.manifest = load_manifest(manifest_path);
+   task.manifest = load_manifest(manifest_path, variables);
    const Manifest &m = task.manifest;
 
    try {
@@ -59,16 +75,7 @@ Task load_task(const std::string &manifest_path, const std::vector<std::string> 
        std::make_unique<host::PluginRegistry>(host::PluginRegistry::discover(plugin_paths));
    std::vector<SkillSpec> specs;
    for (const auto &entry : m.skills) {
-      try {
-         task.skills.push_back(task.registry->create(entry.plugin, entry.config.dump()));
-      } catch (const host::SkillNotFoundError &e) {
-         throw InputError(fmt::format("{}: {}/plugin: {}", m.file, entry.pointer, e.what()));
-      } catch (const host::ConfigError &e) {
-         throw InputError(fmt::format("{}: {}/config: {}", m.file, entry.pointer, e.what()));
-      } catch (const host::Error &e) {
-         throw PluginFailure(
-             fmt::format("{}: {}: plugin '{}': {}", m.file, entry.pointer, entry.plugin, e.what()));
-      }
+      task.skills.push_back(create_skill(*task.registry, m, entry));
       const auto              &info = task.skills.back()->info();
       SkillSpec                spec{entry.name, {}, entry.group};
       std::vector<std::string> channel_names;

@@ -11,8 +11,16 @@
 
 namespace segue::exec {
 
+struct StepRecord;
+
 struct WeightSource {
    virtual ~WeightSource() = default;
+
+   // Called by Executor::reset(): a source with state (SequentialWeights) starts over. [realtime]
+   virtual void reset() noexcept {}
+   // Called after every successful step with what it did (a state-driven source decides its next
+   // weights from it). [realtime]
+   virtual void observe(const StepRecord & /*record*/) noexcept {}
 
    // W (n_z × n_z, preallocated by the caller, overwritten) = W(s), symmetric positive
    // semi-definite, rows and columns in z order (BlendLayout::Channel::z_offset). [realtime]
@@ -34,6 +42,40 @@ class FixedWeights final : public WeightSource {
  private:
    Eigen::VectorXd w_;        // per skill
    Eigen::VectorXd diagonal_; // per z entry
+};
+
+// The manually sequenced baseline without blending (the paper's pouring baseline): the skills of
+// `order` run one at a time at full weight, each until its speed — the norm of its desired
+// displacement per step — falls below `speed_fraction` of the peak it reached, then the next. A
+// skill of another softmax group keeps the weight it was given last (a closed hand stays
+// closed); a group none of whose skills has run yet has weight 0 (its quantities hold still).
+class SequentialWeights final : public WeightSource {
+ public:
+   // `order`: skill indices in layout order (a skill may appear more than once). Throws
+   // std::invalid_argument on an empty order, an index out of range, a fraction outside (0, 1) or
+   // min_steps < 1.
+   SequentialWeights(const BlendLayout &layout,
+                     std::vector<int>   order,
+                     double             speed_fraction = 0.01,
+                     int                min_steps = 5);
+
+   void reset() noexcept override;
+   void observe(const StepRecord &record) noexcept override;
+   void weights(double s, Eigen::Ref<Eigen::MatrixXd> W) noexcept override;
+   void skill_weights(double s, Eigen::Ref<Eigen::VectorXd> w) noexcept override;
+
+   // Index into `order` of the running skill.
+   int stage() const noexcept { return stage_; }
+
+ private:
+   const BlendLayout *layout_;
+   std::vector<int>   order_;
+   std::vector<int>   group_of_; // per skill
+   double             fraction_;
+   int                min_steps_;
+   int                stage_ = 0, steps_in_stage_ = 0;
+   double             peak_ = 0.0;
+   Eigen::VectorXd    w_; // per skill
 };
 
 } // namespace segue::exec

@@ -35,12 +35,20 @@ struct LinkAlias {
    std::string link;
 };
 
+// An actuated joint outside the URDF's chains (e.g. the finger of a hand the URDF does not model):
+// it comes after the chains' joints in q and moves no frame.
+struct ExtraJoint {
+   std::string name;
+   JointLimits limits;
+};
+
 struct UrdfOptions {
    // The link every chain starts from; positions and orientations are in its frame.
    std::string base;
    // The last link of each chain; each must be a descendant of `base`. At least one.
    std::vector<std::string> tips;
    std::vector<LinkAlias>   frames;
+   std::vector<ExtraJoint>  extra_joints;
    // [rad/s or m/s] for a joint whose URDF gives no positive velocity limit (a continuous joint
    // without <limit>, or velocity="0").
    double default_velocity = 1.0;

@@ -18,13 +18,15 @@ struct RunRecord {
    Eigen::MatrixXd              q;             // steps × dof
    std::vector<Eigen::MatrixXd> quantities;    // per manifest quantity: steps × dim
    Eigen::MatrixXd              skill_weights; // steps × skills (diagonal weight of each skill)
+   double                       dt = 0.01;     // control period [s]
    int                          steps() const { return int(phase.size()); }
 };
 
 struct CheckOutcome {
    std::string           name;
    double                value = 0.0;
-   std::optional<double> bound; // value ≤ bound passes; none: reported only
+   std::optional<double> bound;     // value ≤ bound passes; none: reported only
+   std::optional<double> min_bound; // value >= min_bound passes; none: no lower bound
    bool                  pass = true;
 };
 

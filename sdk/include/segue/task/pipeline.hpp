@@ -119,6 +119,7 @@ std::unique_ptr<Execution> make_execution(Task &task, std::unique_ptr<exec::Weig
 std::unique_ptr<Execution> make_execution(Task &task, const weights::WeightModel &model);
 
 struct RunOutcome {
+   std::string               mode = "blended"; // or "manual" (run_task_manual)
    exec::Trajectory          trajectory;
    RunRecord                 record;
    std::vector<CheckOutcome> checks;
@@ -126,6 +127,9 @@ struct RunOutcome {
 
 // Runs the manifest's execution (steps + extra_steps from q0) and evaluates its checks.
 RunOutcome run_task(Task &task, const weights::WeightModel &model);
+// The same as the manually sequenced baseline without blending (/execution/manual,
+// exec::SequentialWeights); weight_rmse checks have no value (no model).
+RunOutcome run_task_manual(Task &task);
 
 // trajectory.csv and metrics.json into `dir` (created if needed), each written atomically.
 void write_run(const std::string &dir, const Task &task, const RunOutcome &outcome);

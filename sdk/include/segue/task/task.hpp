@@ -26,8 +26,14 @@ struct Task {
 
 // Throws InputError (bad manifest, unknown plugin id, rejected config, binding mismatch: exit 2) or
 // PluginFailure (a plugin misbehaved while being created: exit 3). `plugin_paths` are searched
-// before SEGUE_PLUGIN_PATH.
-Task load_task(const std::string &manifest_path, const std::vector<std::string> &plugin_paths = {});
+// before SEGUE_PLUGIN_PATH; `variables` set the manifest's /variables (load_manifest).
+Task load_task(const std::string              &manifest_path,
+               const std::vector<std::string> &plugin_paths = {},
+               const Variables                &variables = {});
+
+// One skill of the manifest created with its config; errors as load_task's.
+std::unique_ptr<host::SkillInstance>
+create_skill(host::PluginRegistry &registry, const Manifest &m, const SkillEntry &entry);
 
 // Geometry of an ABI channel as the SDK's enum.
 Geometry to_geometry(segue_geometry_t geometry);
