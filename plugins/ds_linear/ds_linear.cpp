@@ -3,11 +3,14 @@
 // linear DS ahead of the current state:
 //   position:    desired = x + gain * (attractor - x)
 //   orientation: desired = Exp_q(orientation_gain * Log_q(q*)) (geodesic; slerp(q, q*, gain))
-// gains in [0, 1]: 0 holds the current value, 1 returns the attractor itself.
+// gains in [0, 1]: 0 holds the current value, 1 returns the attractor itself. Optional speed
+// saturation: max_step caps |desired - x|, max_angle the angle from the current orientation, so
+// that far from the attractor the DS moves at a bounded speed and near it converges linearly.
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 #include <segue/plugin/quaternion.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -27,6 +30,10 @@ constexpr const char *ds_linear_schema = R"json({
     "orientation": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 4,
                     "description": "orientation attractor: unit vector (2 or 3) or unit quaternion (w, x, y, z)"},
     "orientation_gain": {"type": "number", "minimum": 0, "maximum": 1, "default": 1},
+    "max_step": {"type": "number", "minimum": 0, "default": 0,
+                 "description": "speed saturation: the desired position is at most this far from x (0: no limit)"},
+    "max_angle": {"type": "number", "minimum": 0, "default": 0,
+                  "description": "speed saturation: the desired orientation is at most this angle [rad] from the current one (0: no limit)"},
     "geometry": {"enum": ["unit_quaternion", "unit_vector"],
                  "description": "orientation geometry; default from the length of orientation (4: unit_quaternion)"}
   },
@@ -70,6 +77,12 @@ class DsLinear final : public segue::Skill {
          throw segue::ConfigError("attractor", "expected 1 or more numbers");
       gain_ = gain_in_unit_interval(config, "gain");
       orientation_gain_ = gain_in_unit_interval(config, "orientation_gain");
+      max_step_ = config.number("max_step", 0.0);
+      if (!(max_step_ >= 0.0) || !std::isfinite(max_step_))
+         throw segue::ConfigError("max_step", "expected a number >= 0 (0: no limit)");
+      max_angle_ = config.number("max_angle", 0.0);
+      if (!(max_angle_ >= 0.0) || !std::isfinite(max_angle_))
+         throw segue::ConfigError("max_angle", "expected an angle >= 0 [rad] (0: no limit)");
 
       const std::vector<double> o = config.vector("orientation");
       if (config.has("geometry")) {
@@ -113,8 +126,13 @@ class DsLinear final : public segue::Skill {
                            segue::ErrorSink &err) override {
       const auto x = input(state, 0);
       auto       p = output(out, 0);
+      double     step2 = 0.0;
       for (std::size_t i = 0; i < x.size(); ++i)
-         p[i] = x[i] + gain_ * (attractor_[i] - x[i]);
+         step2 += (attractor_[i] - x[i]) * (attractor_[i] - x[i]);
+      const double step = gain_ * std::sqrt(step2);
+      const double scale = max_step_ > 0.0 && step > max_step_ ? gain_ * max_step_ / step : gain_;
+      for (std::size_t i = 0; i < x.size(); ++i)
+         p[i] = x[i] + scale * (attractor_[i] - x[i]);
 
       const auto            in = input(state, 1);
       std::array<double, 4> q{};
@@ -138,6 +156,12 @@ class DsLinear final : public segue::Skill {
    }
 
  private:
+   // The angle to turn toward the attractor this evaluation, for an error of `angle` >= 0.
+   double turn(double angle) const noexcept {
+      const double a = orientation_gain_ * angle;
+      return max_angle_ > 0.0 ? std::min(a, max_angle_) : a;
+   }
+
    // World-frame error r = q* q^-1 on the shortest path, then desired = exp(k log r) q.
    void step_quaternion(const std::array<double, 4> &q, std::span<double> o) const noexcept {
       std::array<double, 4> t = target_;
@@ -149,7 +173,7 @@ class DsLinear final : public segue::Skill {
       const double                angle = 2.0 * std::atan2(vn, r[0]); // in [0, pi]
       std::array<double, 4>       step{1.0, 0.0, 0.0, 0.0};
       if (vn > 0.0) {
-         const double half = 0.5 * orientation_gain_ * angle;
+         const double half = 0.5 * turn(angle);
          const double s = std::sin(half) / vn;
          step = {std::cos(half), r[1] * s, r[2] * s, r[3] * s};
       }
@@ -162,7 +186,7 @@ class DsLinear final : public segue::Skill {
    void step_circle(const std::array<double, 4> &v, std::span<double> o) const noexcept {
       const double angle =
           std::atan2(v[0] * target_[1] - v[1] * target_[0], v[0] * target_[0] + v[1] * target_[1]);
-      const double a = orientation_gain_ * angle;
+      const double a = std::copysign(turn(std::abs(angle)), angle);
       o[0] = std::cos(a) * v[0] - std::sin(a) * v[1];
       o[1] = std::sin(a) * v[0] + std::cos(a) * v[1];
    }
@@ -194,7 +218,7 @@ class DsLinear final : public segue::Skill {
       }
       for (double &a : axis)
          a /= s;
-      const double a = orientation_gain_ * angle;
+      const double a = turn(angle);
       const double ca = std::cos(a), sa = std::sin(a);
       // axis is perpendicular to v, so Rodrigues reduces to v cos a + (axis x v) sin a.
       const std::array<double, 3> kxv = {axis[1] * v[2] - axis[2] * v[1],
@@ -205,7 +229,7 @@ class DsLinear final : public segue::Skill {
    }
 
    std::vector<double>   attractor_;
-   double                gain_ = 1.0, orientation_gain_ = 1.0;
+   double                gain_ = 1.0, orientation_gain_ = 1.0, max_step_ = 0.0, max_angle_ = 0.0;
    segue_geometry_t      geometry_ = SEGUE_GEOMETRY_UNIT_QUATERNION;
    std::size_t           dim_ = 4;
    std::array<double, 4> target_{};

@@ -24,6 +24,9 @@ GLASS = (0.60, 0.35)  # nominal glass place
 GRASP_Z = 0.55        # height of the tool frame when it holds the bottle
 POUR_OFFSET = (0.0, -0.12, 0.17)  # tool frame relative to the glass while pouring
 SKILLS = ["approach", "pour", "place", "retreat", "open", "close"]
+REST = (0.316299127883, 0.139998536928, 0.729939375107)  # the tool at q0 (the retreat attractor)
+SPEED = 0.35          # [m/s] the arm skills' speed limit: max_step 0.07 at gain K = 0.05, dt 0.01
+TILT, TURN = 1.66, 1.0  # the pour tilt [rad] and the skills' turn rate limit [rad/s]
 
 
 def variables(bottle, glass, steps, demonstration):
@@ -45,16 +48,21 @@ def ramp(t, start, width):
     return 0.5 - 0.5 * math.cos(math.pi * (t - start) / width)
 
 
-def timeline(rng):
-    """The teacher's hand-over times [s], each stretched by a person-like factor."""
+def timeline(rng, setup):
+    """The teacher's hand-over times [s]: like a person, it closes the hand as it arrives at the
+    bottle and opens it as the bottle is back, so the times follow the distances the arm travels
+    (at the skills' 0.35 m/s) and each is stretched by a person-like factor."""
     f = [rng.uniform(0.85, 1.15) for _ in range(6)]
-    close = 1.05 * f[0]                 # the hand starts closing while the arm still approaches
-    pour = 1.35 * f[1]                  # approach -> pour (blend of 0.4 s)
-    place = pour + 3.2 * f[2]           # pour (move + hold the tilt) -> place
-    release = place + 1.5 * f[3]        # the hand opens as the bottle arrives
-    retreat = release + 0.2 * f[4]      # place -> retreat
-    end = retreat + 2.4 * f[5]
-    return {"close": close, "pour": pour, "place": place, "release": release,
+    grasp, pour = setup["grasp_position"], setup["pour_position"]
+    reach = math.dist(REST, grasp) / SPEED + 0.3   # rest -> bottle, with the final slow-down
+    carry = max(math.dist(grasp, pour) / SPEED, TILT / TURN) + 0.3
+    close = (reach - 0.25) * f[0]       # the hand starts closing just before the arm arrives
+    pour_t = close + 0.3 * f[1]         # approach -> pour (blend of 0.4 s) while the hand closes
+    place = pour_t + carry + 1.0 * f[2]  # move and tilt, hold the tilt, then place
+    release = place + (carry - 0.25) * f[3]  # the hand opens as the bottle arrives
+    retreat = release + 0.45 * f[4]     # place -> retreat once the hand is open
+    end = retreat + (reach + 0.5) * f[5]
+    return {"close": close, "pour": pour_t, "place": place, "release": release,
             "retreat": retreat, "end": end}
 
 
@@ -98,23 +106,27 @@ def main():
     rng = random.Random(args.seed)
     os.makedirs(os.path.join(args.out, "setups"), exist_ok=True)
     os.makedirs(os.path.join(args.out, "profiles"), exist_ok=True)
-    nominal_steps = int(round(timeline(random.Random(0)) ["end"] / DT)) + 1
     for k in range(7):
         bottle, glass = place_pair(rng)
-        steps, rows = profile(timeline(rng))
-        write_json(os.path.join(args.out, "setups", f"demo_{k}.json"),
-                   variables(bottle, glass, steps, k))
+        setup = variables(bottle, glass, 0, k)
+        steps, rows = profile(timeline(rng, setup))
+        setup["steps"] = steps
+        write_json(os.path.join(args.out, "setups", f"demo_{k}.json"), setup)
         with open(os.path.join(args.out, "profiles", f"demo_{k}.csv"), "w") as f:
             f.write("s," + ",".join("w_" + s for s in SKILLS) + "\n")
             for r in rows:
                 f.write(",".join(f"{v:.6f}" for v in r) + "\n")
+    # The runs of set-ups no demonstration used last as long as the teacher would take there.
+    nominal = lambda setup: int(round(timeline(random.Random(0), setup)["end"] / DT)) + 1
     # Set-ups no demonstration used: the nominal places swapped, and 5 inside the ranges.
-    write_json(os.path.join(args.out, "setups", "swapped.json"),
-               variables(GLASS, BOTTLE, nominal_steps, 0))
+    setup = variables(GLASS, BOTTLE, 0, 0)
+    setup["steps"] = nominal(setup)
+    write_json(os.path.join(args.out, "setups", "swapped.json"), setup)
     for k in range(5):
         bottle, glass = place_pair(rng)
-        write_json(os.path.join(args.out, "setups", f"new_{k}.json"),
-                   variables(bottle, glass, nominal_steps, 0))
+        setup = variables(bottle, glass, 0, 0)
+        setup["steps"] = nominal(setup)
+        write_json(os.path.join(args.out, "setups", f"new_{k}.json"), setup)
 
 
 if __name__ == "__main__":

@@ -58,7 +58,7 @@ for mode in ("diagonal", "full", "baseline", "manual"):
         ms = [metrics(mode, s) for s in group]
         cells = [f"{sum(m[c]['pass'] for m in ms)}/{len(ms)}" for c in checks]
         ok = sum(all(m[c]["pass"] for c in checks) for m in ms)
-        mean = lambda c: sum((m[c]["value"] or float("nan")) for m in ms) / len(ms)
+        mean = lambda c: sum((m[c]["value"] if m[c]["value"] is not None else float("nan")) for m in ms) / len(ms)
         print(f"{mode:<9} {name:<10} " + " ".join(f"{c:>13}" for c in cells) +
               f" {ok:>2}/{len(ms):<2} {mean('path_rmse_vs_demo'):>9.4f} {mean('mean_squared_jerk'):>9.1f}"
               f" {mean('velocity_dips'):>5.1f}")

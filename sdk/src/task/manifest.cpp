@@ -248,7 +248,7 @@ parse_demonstration(const JsonNode &node, const Manifest &m, const JsonNode *sha
 
 TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
    node.allow_only({"demonstrations", "columns", "gain", "loss", "epochs", "full_epochs", "batch",
-                    "learning_rate", "schedule", "seed", "solver"});
+                    "learning_rate", "schedule", "seed", "solver", "restarts", "restart_epochs"});
    TrainingEntry t;
    const auto    shared = node.find("columns");
    auto          demos = node.at("demonstrations");
@@ -283,6 +283,12 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
          seed->fail("expected a non-negative integer");
       t.seed = seed->value().get<std::uint64_t>();
    }
+   t.restarts = node.get_int("restarts", t.restarts);
+   if (t.restarts < 1)
+      node.at("restarts").fail("expected a positive number of initialisations");
+   t.restart_epochs = node.get_int("restart_epochs", std::max(1, t.epochs / 10));
+   if (t.restart_epochs < 1)
+      node.at("restart_epochs").fail("expected a positive number of epochs");
    t.solver = node.get_string("solver", t.solver);
    if (t.solver != "auto" && t.solver != "closed_form" && t.solver != "qp")
       node.at("solver").fail("expected 'auto', 'closed_form' or 'qp'");
@@ -589,7 +595,7 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
       if (auto hidden = weights->find("hidden")) {
          m.weights.hidden.clear();
          for (double h : hidden->as_numbers()) {
-            if (h < 1 || h != double(int(h)))
+            if (h < 1 || h > 1e9 || h != double(int(h))) // int(h) of 1e300 is undefined
                hidden->fail("expected positive integer layer widths");
             m.weights.hidden.push_back(int(h));
          }

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 namespace segue::task {
@@ -109,15 +110,18 @@ namespace {
 // The settings a checkpoint must share with the run resuming it: any of them changes the result.
 nlohmann::json training_settings(const Manifest &m, std::uint64_t seed, std::size_t samples) {
    const TrainingEntry &t = *m.training;
-   return {{"loss", t.loss},
-           {"epochs", t.epochs},
-           {"full_epochs", m.weights.type == "full" ? t.full_epochs : 0},
-           {"batch", t.batch},
-           {"learning_rate", t.learning_rate},
-           {"schedule", t.schedule},
-           {"solver", t.solver},
-           {"seed", seed},
-           {"samples", samples}};
+   nlohmann::json       settings = {{"loss", t.loss},
+                                    {"epochs", t.epochs},
+                                    {"full_epochs", m.weights.type == "full" ? t.full_epochs : 0},
+                                    {"batch", t.batch},
+                                    {"learning_rate", t.learning_rate},
+                                    {"schedule", t.schedule},
+                                    {"solver", t.solver},
+                                    {"seed", seed},
+                                    {"samples", samples}};
+   if (t.restarts > 1) // only then: the files of a single initialisation stay as they were
+      settings["restarts"] = {{"count", t.restarts}, {"epochs", t.restart_epochs}};
+   return settings;
 }
 
 Eigen::VectorXd to_vector(const std::vector<double> &v) {
@@ -335,6 +339,28 @@ TrainOutcome train_task(Task                        &task,
                                   resume->loss_history.begin() + t.epochs);
       outcome.model = std::move(resume->diagonal);
    } else {
+      if (t.restarts > 1 && !resume) {
+         // Softmax weights can saturate early on a skill and stay there (the gradient vanishes):
+         // try several initialisations for a few epochs and train the one that got furthest.
+         double        best = std::numeric_limits<double>::infinity();
+         std::uint64_t best_seed = derive_seed(seed, 0);
+         for (int r = 0; r < t.restarts; ++r) {
+            const std::uint64_t      init = r == 0 ? best_seed : derive_seed(seed, 100 + r);
+            weights::DiagonalWeights probe(task.layout, diagonal_options, init);
+            train::TrainReport       report;
+            try {
+               report =
+                   train::train(probe, task.layout, samples,
+                                train_options(t, derive_seed(seed, 200 + r), t.restart_epochs));
+            } catch (const std::invalid_argument &e) {
+               throw InputError(fmt::format("{}: /training: {}", m.file, e.what()));
+            }
+            if (report.final_loss < best)
+               best = report.final_loss, best_seed = init;
+         }
+         diagonal =
+             std::make_unique<weights::DiagonalWeights>(task.layout, diagonal_options, best_seed);
+      }
       stage(*diagonal, "diagonal", t.epochs, 1);
       outcome.model = std::move(diagonal);
    }
@@ -368,6 +394,8 @@ TrainOutcome train_task(Task                        &task,
                        {"seed", seed},
                        {"samples", samples.size()},
                        {"final_loss", outcome.final_loss}};
+   if (settings.contains("restarts"))
+      file["training"]["restarts"] = settings["restarts"];
    file["weights"] = outcome.model->to_json();
    outcome.model_file = std::move(file);
    return outcome;

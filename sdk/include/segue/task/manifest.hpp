@@ -60,6 +60,8 @@ struct TrainingEntry {
    std::string   schedule = "cosine";
    std::uint64_t seed = 0;
    std::string   solver = "auto"; // auto | closed_form | qp
+   int restarts = 1;       // initialisations of the diagonal model tried; the best one is trained
+   int restart_epochs = 0; // epochs each is tried for (0: a tenth of epochs, at least 1)
 };
 
 struct ExecutionEntry {
