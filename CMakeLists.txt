@@ -5,6 +5,8 @@ project(segue VERSION 0.1.0 DESCRIPTION "Sequence and blend robot skills via dif
 option(SEGUE_BUILD_TESTS "Build the test suite" ON)
 option(SEGUE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SEGUE_NATIVE "Compile with -march=native (benchmarks only; off by default, see docs/architecture.md)" OFF)
+option(SEGUE_SANITIZE "Tests built with ASan+UBSan (.ci/sanitize): tests that interpose malloc are skipped" OFF)
+option(SEGUE_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang; .ci/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,4 +40,8 @@ if(SEGUE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# Samples that build a tool or register tests (samples/sweeping: the demonstration generator;
+# samples/pouring: the tests of its generator and of its targets).
+add_subdirectory(samples/sweeping)
+add_subdirectory(samples/pouring)
 include(SegueInstall)

@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""The sweeping sample's table and targets, from the outputs of run.sh.
+
+Usage: check_targets.py OUT table | reproduction | transitions
+  table         print one row per manifest (path RMSE per subject-2 demonstration, transitions,
+                training and control-step time)
+  reproduction  exit 1 unless, for each arm, full W's path RMSE is at most half the diagonal
+                model's on every subject-2 demonstration (the paper's claim, issue 8)
+  transitions   exit 1 unless, for each arm, full W's weight crossings are within 0.02 of subject
+                2's transitions (the `transitions` check of the manifests)
+
+Two transition measures: "w-cross", the manifests' `transitions` check (the first phase at which
+skill k+1's weight reaches skill k's, max over the three hand-overs of |that - subject 2's|); and
+"speed-min", the phase of the reproduced hand's slowest point within +-0.08 of each of subject 2's
+transitions (the demonstrated segments end at rest), max |that - subject 2's|.
+"""
+import csv
+import json
+import math
+import pathlib
+import sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+ARMS = ("left", "right")
+WEIGHTS = ("diagonal", "full", "baseline")
+
+
+def metrics(out, name):
+    return json.loads((out / name / "metrics.json").read_text())["checks"]
+
+
+def speed_minima(out, name, expected):
+    rows = list(csv.DictReader(open(out / name / "trajectory.csv")))
+    s = [float(r["phase"]) for r in rows]
+    p = [[float(r[f"hand.position[{i}]"]) for i in range(3)] for r in rows]
+    speed = [math.dist(p[t], p[t - 1]) for t in range(1, len(p))]
+    found = []
+    for b in expected:
+        window = [t for t in range(len(speed)) if abs(s[t + 1] - b) <= 0.08]
+        found.append(s[min(window, key=lambda t: speed[t]) + 1])
+    return found, max(abs(f - b) for f, b in zip(found, expected))
+
+
+def expected_transitions(arm):
+    return json.loads((HERE / "data" / "transitions.json").read_text())["subject2"][arm]["mean"]
+
+
+def value(checks, name):
+    v = checks.get(name, {}).get("value")
+    return float("nan") if v is None else v
+
+
+def table(out):
+    print(f"{'manifest':<16} {'path RMSE [cm] demo 1/2/3':>26} {'ori [deg]':>9} "
+          f"{'w-cross':>8} {'speed-min':>9} {'train_s':>8} {'step_us':>8}")
+    for arm in ARMS:
+        expected = expected_transitions(arm)
+        for w in WEIGHTS:
+            name = f"{arm}_{w}"
+            c = metrics(out, name)
+            rmse = " / ".join(f"{100 * value(c, f'path_rmse_demo{d}'):.2f}" for d in (1, 2, 3))
+            ori = sum(value(c, f"orientation_rmse_demo{d}") for d in (1, 2, 3)) / 3 * 180 / math.pi
+            _, motion = speed_minima(out, name, expected)
+            train = json.loads((out / f"{name}.train.json").read_text())["train_seconds"]
+            bench = json.loads((out / f"{name}.bench.json").read_text())["step_us_median"]
+            print(f"{name:<16} {rmse:>26} {ori:>9.2f} {value(c, 'transitions'):>8.3f} "
+                  f"{motion:>9.3f} {train:>8.2f} {bench:>8.1f}")
+        print(f"{'':<16} subject 2's transitions (mean of 3 demos): "
+              + ", ".join(f"{b:.3f}" for b in expected))
+    print("w-cross: first crossing of consecutive skills' weights; speed-min: the reproduced hand's "
+          "slowest point near each transition; both max |phase - subject 2's|.")
+
+
+def reproduction(out):
+    ok = True
+    for arm in ARMS:
+        d, f = metrics(out, f"{arm}_diagonal"), metrics(out, f"{arm}_full")
+        for k in (1, 2, 3):
+            ratio = value(d, f"path_rmse_demo{k}") / value(f, f"path_rmse_demo{k}")
+            good = ratio >= 2.0
+            ok &= good
+            print(f"{arm} arm, subject-2 demo {k}: diagonal / full path RMSE = {ratio:.2f} "
+                  f"({'ok' if good else 'FAILS the target >= 2'})")
+    return ok
+
+
+def transitions(out):
+    ok = True
+    for arm in ARMS:
+        v = value(metrics(out, f"{arm}_full"), "transitions")
+        good = v <= 0.02
+        ok &= good
+        print(f"{arm} arm, full W: weight crossings within {v:.3f} of subject 2's transitions "
+              f"({'ok' if good else 'FAILS the target <= 0.02'})")
+    return ok
+
+
+def main():
+    if len(sys.argv) != 3 or sys.argv[2] not in ("table", "reproduction", "transitions"):
+        print(__doc__, file=sys.stderr)
+        return 2
+    out = pathlib.Path(sys.argv[1])
+    mode = sys.argv[2]
+    if mode == "table":
+        table(out)
+        return 0
+    return 0 if (reproduction(out) if mode == "reproduction" else transitions(out)) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

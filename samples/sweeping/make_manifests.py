@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""Writes the sweeping sample's manifests (<arm>_<weights>.json) from the fitted skills.
+
+A manifest's skill config must be inline JSON (segue.vmp has no *_file key), so each manifest
+embeds the learned config of skills/<arm>_<skill>[_orientation].json (what `segue fit` wrote),
+minus the weight covariance, which the plugin does not use at run time. The expected transition
+phases of the `transitions` checks are subject 2's (data/transitions.json, the mean of its three
+demonstrations). Usage: make_manifests.py [--check] — with --check, fail if a committed manifest
+differs from what this script would write (run.sh calls it after refitting the skills).
+"""
+import json
+import pathlib
+import sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+SKILLS = {"left": ["approach", "hold", "place", "retreat"],
+          "right": ["approach", "sweep", "place", "retreat"]}
+# The training schedule of every model (docs/results.md reports its time).
+TRAINING = {"gain": 1.0, "loss": "paper", "epochs": 1000, "full_epochs": 300, "batch": 100,
+            "learning_rate": 0.03, "schedule": "cosine", "seed": 0}
+
+
+def learned(arm, skill, suffix):
+    config = json.loads((HERE / "skills" / f"{arm}_{skill}{suffix}.json").read_text())
+    config["model"].pop("covariance", None)
+    return config
+
+
+def manifest(arm, weights):
+    names = SKILLS[arm]
+    transitions = json.loads((HERE / "data" / "transitions.json").read_text())
+    expected = transitions["subject2"][arm]["mean"]
+    q0_row = (HERE / "data" / f"subject2_{arm}_1.csv").read_text().splitlines()[:2]
+    header, first = q0_row[0].split(","), [float(v) for v in q0_row[1].split(",")]
+    q0 = [first[i] for i, c in enumerate(header) if c.startswith("q_")]
+    skills = []
+    for name in names:  # position skills, then orientation skills: two softmax groups
+        skills.append({"name": name, "plugin": "segue.vmp", "config": learned(arm, name, ""),
+                       "bind": {"trajectory": "hand.position"}})
+    for name in names:
+        skills.append({"name": f"{name}_orientation", "plugin": "segue.vmp",
+                       "config": learned(arm, name, "_orientation"),
+                       "bind": {"trajectory": "hand.orientation"}})
+    checks = []
+    for d in range(3):
+        checks.append({"name": f"path_rmse_demo{d + 1}", "type": "path_rmse",
+                       "quantity": "hand.position", "demonstration": d})
+    for d in range(3):
+        checks.append({"name": f"orientation_rmse_demo{d + 1}", "type": "path_rmse",
+                       "quantity": "hand.orientation", "demonstration": d})
+    checks.append({"name": "transitions", "type": "transitions", "skills": names,
+                   "expected": expected, "max": 0.02})
+    checks.append({"name": "transitions_orientation", "type": "transitions",
+                   "skills": [f"{n}_orientation" for n in names], "expected": expected})
+    return {
+        "format": "segue.task",
+        "version": 1,
+        "name": f"bimanual sweeping, {arm} arm, {weights} W",
+        "description": "Atlas v3 " + arm + " arm; 4 VMP skills on the hand position and 4 on its "
+                       "orientation, fitted on subject 1 (skills/); sequencing learned from subject "
+                       "2's 3 demonstrations (data/). Written by make_manifests.py.",
+        "robot": f"robots/atlas_{arm}.json",
+        "quantities": {
+            "hand.position": {"geometry": "euclidean", "dim": 3, "robot": {"position": "hand"}},
+            "hand.orientation": {"geometry": "unit_quaternion", "dim": 4,
+                                 "robot": {"orientation": "hand"}}},
+        "skills": skills,
+        "weights": {"type": weights, "hidden": [20, 20], "activation": "silu"},
+        "training": dict({"demonstrations": [f"data/subject2_{arm}_{i}.csv" for i in (1, 2, 3)],
+                          "columns": {"phase": "s", "hand.position": ["x", "y", "z"],
+                                      "hand.orientation": ["qw", "qx", "qy", "qz"]}},
+                         **TRAINING),
+        "execution": {"steps": 400, "dt": 0.01, "gain": TRAINING["gain"], "damping": 1e-6,
+                      "q0": q0},
+        "checks": checks,
+    }
+
+
+def main():
+    check = "--check" in sys.argv[1:]
+    stale = []
+    for arm in SKILLS:
+        for weights in ("diagonal", "full", "baseline"):
+            path = HERE / f"{arm}_{weights}.json"
+            text = json.dumps(manifest(arm, weights), indent=2) + "\n"
+            if check:
+                if not path.exists() or path.read_text() != text:
+                    stale.append(path.name)
+            else:
+                path.write_text(text)
+    if stale:
+        print("make_manifests.py: out of date with skills/ and data/: " + ", ".join(stale) +
+              " (run samples/sweeping/make_manifests.py)", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
