@@ -18,27 +18,35 @@
                 "                 SEGUE_PLUGIN_PATH, the install and the build directories\n"      \
                 "\n"                                                                               \
                 "Exits 0 even when some libraries are rejected; each rejection gives its reason.") \
-   SEGUE_COMMAND(validate,                                                                         \
-                 "Check a task manifest: schema, plugins, bindings, demonstration files.\n"        \
-                 "\n"                                                                              \
-                 "usage: segue validate MANIFEST [--json] [--quiet] [--plugin-path P]...\n"        \
-                 "\n"                                                                              \
-                 "example: segue validate samples/pick_and_place/teacher_diagonal.json\n"          \
-                 "\n"                                                                              \
-                 "Loads the plugins, creates every skill with its config, composes the blend\n"    \
-                 "problem and reads the demonstrations, without training. Exit 0 valid, 2 bad\n"   \
-                 "input, 3 a plugin misbehaved.")                                                  \
+   SEGUE_COMMAND(                                                                                  \
+       validate,                                                                                   \
+       "Check a task manifest: schema, plugins, bindings, demonstration files.\n"                  \
+       "\n"                                                                                        \
+       "usage: segue validate MANIFEST [--variables FILE] [--json] [--quiet]\n"                    \
+       "                      [--plugin-path P]...\n"                                              \
+       "\n"                                                                                        \
+       "example: segue validate samples/pick_and_place/teacher_diagonal.json\n"                    \
+       "\n"                                                                                        \
+       "  --variables FILE  values of the manifest's /variables (a JSON object name ->\n"          \
+       "                value); an undeclared name is an error (exit 2)\n"                         \
+       "\n"                                                                                        \
+       "Loads the plugins, creates every skill with its config, composes the blend\n"              \
+       "problem and reads the demonstrations, without training. Exit 0 valid, 2 bad\n"             \
+       "input, 3 a plugin misbehaved.")                                                            \
    SEGUE_COMMAND(                                                                                  \
        train,                                                                                      \
        "Learn the skill weights W(s) of a task from its demonstrations.\n"                         \
        "\n"                                                                                        \
        "usage: segue train MANIFEST -o MODEL [--seed N] [--checkpoint CKPT\n"                      \
-       "         [--checkpoint-every N]] [--resume CKPT] [--json] [--quiet]\n"                     \
+       "         [--checkpoint-every N]] [--resume CKPT] [--variables FILE]\n"                     \
+       "         [--json] [--quiet]\n"                                                             \
        "\n"                                                                                        \
        "example: segue train samples/pick_and_place/teacher_diagonal.json -o teacher.model.json\n" \
        "\n"                                                                                        \
        "  -o MODEL      the model file to write (atomically)\n"                                    \
        "  --seed N      overrides /training/seed of the manifest\n"                                \
+       "  --variables FILE  values of the manifest's /variables (a JSON object name ->\n"          \
+       "                value); an undeclared name is an error (exit 2)\n"                         \
        "  --checkpoint CKPT   write a checkpoint (atomically) every N epochs and at\n"             \
        "                the end of each stage\n"                                                   \
        "  --checkpoint-every N  epochs between checkpoints (default 100)\n"                        \
@@ -50,19 +58,29 @@
        "  --quiet       no progress bar, no summary\n"                                             \
        "\n"                                                                                        \
        "A full-W manifest trains the diagonal model first, then the full model.")                  \
-   SEGUE_COMMAND(run,                                                                              \
-                 "Execute a task with a trained model and evaluate its checks.\n"                  \
-                 "\n"                                                                              \
-                 "usage: segue run MANIFEST --model MODEL -o DIR [--report] [--json] [--quiet]\n"  \
-                 "\n"                                                                              \
-                 "example: segue run samples/pick_and_place/teacher_diagonal.json \\\n"            \
-                 "           --model teacher.model.json -o out/teacher --report\n"                 \
-                 "\n"                                                                              \
-                 "Writes DIR/trajectory.csv (one row per step: phase, joints, quantities,\n"       \
-                 "skill weights) and DIR/metrics.json (every check: value, bound, pass).\n"        \
-                 "--report also writes DIR/report.html (see 'segue help report').\n"               \
-                 "--json prints metrics.json's content on stdout. Exit 0 all checks pass,\n"       \
-                 "1 a check failed or the run stopped safely, 2 bad input, 3 a skill failed.")     \
+   SEGUE_COMMAND(                                                                                  \
+       run, "Execute a task with a trained model (or --manual) and evaluate its checks.\n"         \
+            "\n"                                                                                   \
+            "usage: segue run MANIFEST (--model MODEL | --manual) -o DIR\n"                        \
+            "                 [--variables FILE] [--report] [--json] [--quiet]\n"                  \
+            "\n"                                                                                   \
+            "example: segue run samples/pick_and_place/teacher_diagonal.json \\\n"                 \
+            "           --model teacher.model.json -o out/teacher --report\n"                      \
+            "example: segue run samples/pouring/pouring_full.json --manual \\\n"                   \
+            "           --variables samples/pouring/setups/new_0.json -o out/manual\n"             \
+            "\n"                                                                                   \
+            "  --model MODEL  the trained weights W(s) (segue train)\n"                            \
+            "  --manual       no model: the manually sequenced baseline without blending\n"        \
+            "                 (/execution/manual: each skill alone at full weight until\n"         \
+            "                 it slows to speed_fraction of its peak, then the next)\n"            \
+            "  --variables FILE  values of the manifest's /variables (a JSON object name ->\n"     \
+            "                value); an undeclared name is an error (exit 2)\n"                    \
+            "\n"                                                                                   \
+            "Writes DIR/trajectory.csv (one row per step: phase, joints, quantities,\n"            \
+            "skill weights) and DIR/metrics.json (every check: value, bound, pass).\n"             \
+            "--report also writes DIR/report.html (see 'segue help report').\n"                    \
+            "--json prints metrics.json's content on stdout. Exit 0 all checks pass,\n"            \
+            "1 a check failed or the run stopped safely, 2 bad input, 3 a skill failed.")          \
    SEGUE_COMMAND(                                                                                  \
        report,                                                                                     \
        "Write DIR/report.html: the plots of a run, one self-contained HTML file.\n"                \
@@ -86,6 +104,7 @@
        "Make a demonstration with a known answer: the task's skills run with given weights.\n"     \
        "\n"                                                                                        \
        "usage: segue generate MANIFEST --profile PROFILE.csv -o DEMO.csv\n"                        \
+       "         [--variables FILE]\n"                                                             \
        "\n"                                                                                        \
        "example: segue generate samples/pick_and_place/generated_diagonal.json \\\n"               \
        "           --profile samples/pick_and_place/data/demo_single.csv -o demo.csv\n"            \
@@ -93,11 +112,13 @@
        "PROFILE.csv has a phase column 's' and a column 'w_<skill>' per skill; the\n"              \
        "weights are interpolated in s, W = diag(w_k I). Runs /execution from its q0 and\n"         \
        "writes step, s, q_<joint>..., the quantities under the manifest's demonstration\n"         \
-       "column names, and w_<skill>... (the ground truth for weight_rmse checks).")                \
+       "column names, and w_<skill>... (the ground truth for weight_rmse checks).\n"               \
+       "--variables FILE sets the manifest's /variables (the set-up to record in).")               \
    SEGUE_COMMAND(bench,                                                                            \
                  "Time the control step of a task and count its heap allocations.\n"               \
                  "\n"                                                                              \
-                 "usage: segue bench MANIFEST --model MODEL [--steps N] [--json]\n"                \
+                 "usage: segue bench MANIFEST --model MODEL [--steps N] [--variables FILE]\n"      \
+                 "                   [--json]\n"                                                   \
                  "\n"                                                                              \
                  "example: segue bench samples/pick_and_place/teacher_diagonal.json --model "      \
                  "teacher.model.json\n"                                                            \
@@ -105,7 +126,8 @@
                  "Replays the task N times (default 20000 steps) and reports the median, p99\n"    \
                  "and max step time (skills through the plugin ABI, W(s), QP, integration) and\n"  \
                  "the heap allocations per step. --json: step_us_median, step_us_p99,\n"           \
-                 "step_us_max, allocations_per_step.")                                             \
+                 "step_us_max, allocations_per_step. --variables FILE sets the manifest's\n"       \
+                 "/variables.")                                                                    \
    SEGUE_COMMAND(check_plugin,                                                                     \
                  "Run the conformance suite on a plugin library (docs/conformance.md).\n"          \
                  "\n"                                                                              \

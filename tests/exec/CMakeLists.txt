@@ -8,7 +8,8 @@ target_link_libraries(test_robot PRIVATE segue::robot nlohmann_json::nlohmann_js
 segue_strict_warnings(test_robot)
 catch_discover_tests(test_robot TEST_PREFIX "robot: ")
 
-add_executable(test_executor test_executor.cpp $<TARGET_OBJECTS:segue_exec_test_main>)
+add_executable(test_executor test_executor.cpp test_sequential_weights.cpp
+                             $<TARGET_OBJECTS:segue_exec_test_main>)
 target_link_libraries(test_executor PRIVATE segue::exec Catch2::Catch2)
 segue_strict_warnings(test_executor)
 catch_discover_tests(test_executor TEST_PREFIX "exec: ")

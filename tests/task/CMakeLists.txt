@@ -4,8 +4,11 @@
 # displacements. CLI tests: cli_test.py runs the real `segue` binary on mutated copies of the
 # pick-and-place sample, one ctest test per case. Tests labelled "bug" document a known defect and fail
 # until it is fixed; "slow" ones train the sample's full models (still run by default).
-add_executable(test_task test_main.cpp test_compose.cpp test_json_csv.cpp test_checks.cpp)
+add_executable(test_task test_main.cpp test_compose.cpp test_json_csv.cpp test_checks.cpp
+                         test_checks_motion.cpp test_variables.cpp)
 target_link_libraries(test_task PRIVATE segue::task Catch2::Catch2)
+# test_variables.cpp creates bundled skills (segue.gripper) from the build tree's plugin folder.
+add_dependencies(test_task segue_gripper)
 segue_strict_warnings(test_task)
 catch_discover_tests(test_task TEST_PREFIX "task: " TEST_SPEC "~[bug]" PROPERTIES LABELS "task")
 # The unit tests tagged [bug] document known defects and fail until they are fixed.

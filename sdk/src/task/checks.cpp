@@ -173,6 +173,7 @@ double transition_error(const Manifest &m, const RunRecord &run, const CheckEntr
       if (t == run.steps())
          return std::numeric_limits<double>::quiet_NaN();
       worst = std::max(worst, std::abs(run.phase[t] - check.expected[i]));
+      ++t; // the next hand-over comes after this one
    }
    return worst;
 }

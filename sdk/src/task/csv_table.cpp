@@ -38,12 +38,19 @@ std::vector<std::string_view> split(std::string_view line) {
    return fields;
 }
 
-// A field as quoted in an error: at most 40 characters, so that a 100 MB field stays one short
-// line.
+// A field as quoted in an error: control bytes (a UTF-16 file's NULs) as \xNN, and at most 40
+// characters, so that a 100 MB field stays one short line.
 std::string shown(std::string_view field) {
-   return field.size() <= 40
-              ? std::string(field)
-              : fmt::format("{}... ({} characters)", field.substr(0, 40), field.size());
+   std::string out;
+   for (const char c : field.substr(0, 40)) {
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+         out += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
+      else
+         out += c;
+   }
+   if (field.size() > 40)
+      out += fmt::format("... ({} characters)", field.size());
+   return out;
 }
 
 } // namespace

@@ -467,8 +467,10 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
          c.threshold = node.get_number("fraction", 0.05);
          if (c.threshold <= 0.0 || c.threshold >= 1.0)
             node.at("fraction").fail("expected a fraction of the peak speed in (0, 1)");
-      } else if (node.has("fraction")) {
-         node.at("fraction").fail("only velocity_dips has a 'fraction'");
+      } else {
+         for (const char *key : {"fraction", "skills"})
+            if (node.has(key))
+               node.at(key).fail(fmt::format("only velocity_dips has '{}'", key));
       }
    } else if (c.type == "transitions") {
       node.allow_only({"name", "type", "max", "min", "skills", "expected"});
