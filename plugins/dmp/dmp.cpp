@@ -1,16 +1,20 @@
 // segue.dmp: discrete dynamic movement primitive (Ijspeert et al., Neural Computation 2013) on R^n.
 //   tau z' = alpha_z (beta_z (g - y) - z) + f(x),   tau y' = z,   tau x' = -alpha_x x,  x(0) = 1
-//   f(x) = (sum_i psi_i w_i / sum_i psi_i) x (g - y0),  psi_i = exp(-h_i (x - c_i)^2)
-// Target level: the output is y(t) at t = phase * horizon * tau. The skill integrates the DMP
-// itself (RK4 on a fixed grid of sub-steps h, x(t) analytic) from the last grid point reached, so
-// increasing phases cost only the new sub-steps; the output at a phase depends on that phase only
-// (the last partial step is never committed). A phase before the last grid point re-integrates
-// from t = 0. Learning: locally weighted regression per basis and dimension (ridge-regularised),
-// pooled over all demonstrations, each with its own tau, y0 and g.
+//   f(x) = (sum_i psi_i w_i / sum_i psi_i) x a,  psi_i = exp(-h_i (x - c_i)^2)
+// with the amplitude a = g - y0 ("goal_offset"), 1 ("none"), or 1 plus the moving-target term
+// -alpha_z beta_z (g - y0) x of Hoffmann et al. 2009 ("hoffmann").
+// Target level: the output is y(t) at t = phase * horizon * tau. The DMP is a fixed ODE once the
+// config (start, goal, duration) is known, so create() integrates it once in normalised time
+// u = t / tau (RK4 on the sub-step grid, x(u) analytic) into a rollout table (y, dy/du, d2y/du2 at
+// up to 2049 grid points); evaluate() is a quintic Hermite interpolation in that table: O(dim),
+// allocation-free, independent of the order of the phases (a backward jump costs the same).
+// Learning: locally weighted regression per basis and dimension (ridge-regularised), pooled over
+// all demonstrations, each with its own tau, y0 and g.
 // Orientation (Ude et al., ICRA 2014), "geometry": "unit_quaternion":
 //   tau eta' = alpha_z (beta_z 2 log(g (x) q^-1) - eta) + f(x),  q <- Exp(eta dt / tau) (x) q
-// with the same closed-form canonical phase x(t) (so a position and an orientation DMP evaluated
-// at the same host phase share x exactly), integrated by symplectic Euler on the same grid.
+// with the same closed-form canonical phase x(u) (so a position and an orientation DMP evaluated
+// at the same host phase share x exactly), integrated by symplectic Euler on the same grid; the
+// table holds q, eta and eta', interpolated as q = Exp(r(u)) (x) q_i with r quintic Hermite.
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 #include <segue/plugin/fit.hpp>
@@ -47,8 +51,8 @@ constexpr const char *dmp_schema = R"json({
                 "description": "resampled points per demonstration when fitting"},
     "smoothing": {"type": "integer", "minimum": 0, "maximum": 50, "default": 3,
                   "description": "moving-average half-width (samples) before differentiating"},
-    "scaling": {"enum": ["goal_offset", "none"], "default": "goal_offset",
-                "description": "forcing amplitude: x (g - y0) (Ijspeert 2013) or x (no scaling)"},
+    "scaling": {"enum": ["hoffmann", "goal_offset", "none"], "default": "hoffmann",
+                "description": "forcing amplitude: x (g - y0) (Ijspeert 2013), x (no scaling), or x with the moving target -alpha_z beta_z (g - y0) x (Hoffmann 2009)"},
     "start": {"type": "array", "items": {"type": "number"},
               "description": "y0 (default: the model's mean start, or zeros)"},
     "goal": {"type": "array", "items": {"type": "number"},
@@ -89,28 +93,36 @@ class Dmp final : public segue::Skill, public segue::Fittable {
                            double            phase,
                            std::span<double> out,
                            segue::ErrorSink &) override {
-      const double t = phase * horizon_ * tau_;
-      if (t < double(step_) * h_) // backwards past the grid: re-integrate from t = 0
-         reset();
-      while (double(step_ + 1) * h_ <= t) {
-         advance(double(step_) * h_, h_, y_, z_, y_, z_);
-         ++step_;
+      // Row i of the table is u = i * du_; the quintic Hermite basis on s in [0, 1].
+      const double u = std::clamp(phase, 0.0, 1.0) * horizon_;
+      const double cell = u / du_;
+      std::size_t  i = std::min(std::size_t(cell), rows_ - 2);
+      const double s = std::clamp(cell - double(i), 0.0, 1.0);
+      const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
+      const double h0 = 1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5,
+                   h1 = s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5,
+                   h2 = 0.5 * (s2 - 3.0 * s3 + 3.0 * s4 - s5),
+                   h3 = 10.0 * s3 - 15.0 * s4 + 6.0 * s5, h4 = -4.0 * s3 + 7.0 * s4 - 3.0 * s5,
+                   h5 = 0.5 * (s3 - 2.0 * s4 + s5);
+      const double      c1 = h1 * du_, c2 = h2 * du_ * du_, c4 = h4 * du_, c5 = h5 * du_ * du_;
+      const std::size_t F = dof_, W = row_width_;
+      const double     *a = &table_[i * W], *b = &table_[(i + 1) * W];
+      if (!quaternion_) { // row: y (F), dy/du (F), d2y/du2 (F)
+         for (std::size_t k = 0; k < F; ++k)
+            out[k] = h0 * a[k] + c1 * a[F + k] + c2 * a[2 * F + k] + h3 * b[k] + c4 * b[F + k] +
+                     c5 * b[2 * F + k];
+         return SEGUE_OK;
       }
-      const double rest = t - double(step_) * h_;
-      if (rest > 0.0) {
-         advance(double(step_) * h_, rest, y_, z_, y_out_, z_out_);
-         std::copy(y_out_.begin(), y_out_.end(), out.begin());
-      } else {
-         std::copy(y_.begin(), y_.end(), out.begin());
-      }
+      // Row: q (4), eta (3), deta/du (3), r = 2 log(q_{i+1} (x) q_i^-1) (3).
+      std::array<double, 3> r{};
+      for (std::size_t k = 0; k < 3; ++k)
+         r[k] = c1 * a[4 + k] + c2 * a[7 + k] + h3 * a[10 + k] + c4 * b[4 + k] + c5 * b[7 + k];
+      const Quaternion q = normalized(multiply(rotation_exp(r), {a[0], a[1], a[2], a[3]}));
+      std::copy(q.begin(), q.end(), out.begin());
       return SEGUE_OK;
    }
 
-   void reset() override {
-      std::copy(y0_.begin(), y0_.end(), y_.begin());
-      std::fill(z_.begin(), z_.end(), 0.0);
-      step_ = 0;
-   }
+   void reset() override {} // stateless: the output is a function of the phase
 
    const void *extension(std::string_view id) const noexcept override {
       return id == SEGUE_FIT_EXTENSION_ID ? segue::fit_extension() : nullptr;
@@ -149,9 +161,12 @@ class Dmp final : public segue::Skill, public segue::Fittable {
             const double x = std::exp(-alpha_x_ * double(j) / double(n - 1));
             basis(x, psi);
             for (std::size_t d = 0; d < F; ++d) {
+               // Hoffmann: the moving-target term is part of the system, not of f.
+               const double drift =
+                   scaling_ == Scaling::hoffmann ? alpha_z_ * beta_z_ * error(0, d) * x : 0.0;
                const double f = tau * tau * A[j * F + d] -
-                                alpha_z_ * (beta_z_ * error(j, d) - tau * V[j * F + d]);
-               const double s = x * (scale_by_offset_ ? error(0, d) : 1.0);
+                                alpha_z_ * (beta_z_ * error(j, d) - tau * V[j * F + d]) + drift;
+               const double s = x * (scaling_ == Scaling::goal_offset ? error(0, d) : 1.0);
                for (std::size_t k = 0; k < K; ++k) {
                   num[d * K + k] += psi[k] * s * f;
                   den[d * K + k] += psi[k] * s * s;
@@ -241,14 +256,19 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       const double      ridge = number_in(config, "ridge", 1e-6, 0.0, 1e300);
       const std::size_t samples = std::size_t(integer_in(config, "samples", 200, 10, 100000));
       const std::size_t smoothing = std::size_t(integer_in(config, "smoothing", 3, 0, 50));
-      bool              scale_by_offset = true;
+      // Default hoffmann: g - y0 scaling is ill-posed where a dimension's g - y0 is near zero
+      // (docs/skills.md, "scaling").
+      Scaling scaling = Scaling::hoffmann;
       if (config.has("scaling")) {
          const std::string m = config.string("scaling");
          if (m == "none")
-            scale_by_offset = false;
-         else if (m != "goal_offset")
-            throw segue::ConfigError("scaling",
-                                     "expected \"goal_offset\" or \"none\", got \"" + m + "\"");
+            scaling = Scaling::none;
+         else if (m == "goal_offset")
+            scaling = Scaling::goal_offset;
+         else if (m != "hoffmann")
+            throw segue::ConfigError("scaling", "expected \"goal_offset\", \"none\" or "
+                                                "\"hoffmann\", got \"" +
+                                                    m + "\"");
       }
 
       std::size_t         kernels = 0;
@@ -342,11 +362,11 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       alpha_x_ = alpha_x;
       tau_ = tau;
       horizon_ = horizon;
-      h_ = substep * tau;
+      h_ = substep;
       ridge_ = ridge;
       samples_ = samples;
       smoothing_ = smoothing;
-      scale_by_offset_ = scale_by_offset;
+      scaling_ = scaling;
       centers_ = centers;
       widths_ = widths;
       weights_ = weights;
@@ -357,19 +377,73 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       const std::array<double, 3> offset =
           quaternion_ ? rotation_log(multiply(as_quaternion(goal), conjugate(as_quaternion(start))))
                       : std::array<double, 3>{};
-      if (scale_by_offset_)
-         for (std::size_t i = 0; i < dof_; ++i)
-            scale_[i] = quaternion_ ? offset[i] : goal[i] - start[i];
+      drift_.assign(dof_, 0.0);
+      for (std::size_t i = 0; i < dof_; ++i) {
+         const double a = quaternion_ ? offset[i] : goal[i] - start[i];
+         if (scaling_ == Scaling::goal_offset)
+            scale_[i] = a;
+         else if (scaling_ == Scaling::hoffmann)
+            drift_[i] = alpha_z_ * beta_z_ * a;
+      }
       y_.assign(dim, 0.0);
       z_.assign(dof_, 0.0);
-      y_out_.assign(dim, 0.0);
-      z_out_.assign(dof_, 0.0);
-      k_y_.assign(4 * dim, 0.0);
-      k_z_.assign(4 * dim, 0.0);
+      k_y_.assign(4 * dof_, 0.0);
+      k_z_.assign(4 * dof_, 0.0);
       y_mid_.assign(dim, 0.0);
-      z_mid_.assign(dim, 0.0);
+      z_mid_.assign(dof_, 0.0);
       forcing_.assign(dof_, 0.0);
-      reset();
+      build_table();
+   }
+
+   // Integrates the DMP over u in [0, horizon] on the sub-step grid and keeps every stride-th
+   // point (at most 2049 rows) with its first and second derivatives in u.
+   void build_table() {
+      // cells x stride sub-steps of h <= substep; rows_ = cells + 1 <= 2049.
+      const std::size_t wanted =
+          std::max<std::size_t>(1, std::size_t(std::ceil(horizon_ / h_ - 1e-9)));
+      const std::size_t stride = (wanted + 2047) / 2048;
+      const std::size_t cells = (wanted + stride - 1) / stride, steps = cells * stride;
+      const double      h = horizon_ / double(steps);
+      rows_ = cells + 1;
+      row_width_ = quaternion_ ? 13 : 3 * dof_;
+      table_.assign(rows_ * row_width_, 0.0);
+      std::copy(y0_.begin(), y0_.end(), y_.begin());
+      std::fill(z_.begin(), z_.end(), 0.0);
+      std::size_t row = 0;
+      const auto  store = [&](double u) {
+         double *r = &table_[row * row_width_];
+         derivatives(u, y_, z_, 0); // k_y_ = dy/du (quaternion: eta), k_z_ = dz/du
+         if (!quaternion_) {
+            for (std::size_t k = 0; k < dof_; ++k) {
+               r[k] = y_[k];
+               r[dof_ + k] = z_[k];
+               r[2 * dof_ + k] = k_z_[k];
+            }
+         } else {
+            for (std::size_t k = 0; k < 4; ++k)
+               r[k] = y_[k];
+            for (std::size_t k = 0; k < 3; ++k) {
+               r[4 + k] = z_[k];
+               r[7 + k] = k_z_[k];
+            }
+            if (row > 0) { // r of the previous row: the rotation from it to this one
+               double          *p = &table_[(row - 1) * row_width_];
+               const Quaternion a{p[0], p[1], p[2], p[3]}, b{r[0], r[1], r[2], r[3]};
+               const Quaternion ab = multiply(b, conjugate(a));
+               const auto       rv = rotation_log(ab);
+               for (std::size_t k = 0; k < 3; ++k)
+                  p[10 + k] = rv[k];
+            }
+         }
+         ++row;
+      };
+      store(0.0);
+      du_ = h * double(stride);
+      for (std::size_t n = 0; n < steps; ++n) {
+         advance(double(n) * h, h, y_, z_, y_, z_);
+         if ((n + 1) % stride == 0)
+            store(double(n + 1) * h);
+      }
    }
 
    // psi_i(x) into `psi`.
@@ -380,7 +454,7 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       }
    }
 
-   // f(x) per dimension into forcing_.
+   // f(x) per dimension into forcing_ (including Hoffmann's moving-target term).
    void forcing(double x) noexcept {
       double sum = 0.0;
       std::fill(forcing_.begin(), forcing_.end(), 0.0);
@@ -393,69 +467,77 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       }
       const double scale = sum > 1e-200 ? x / sum : 0.0;
       for (std::size_t i = 0; i < dof_; ++i)
-         forcing_[i] *= scale * scale_[i];
+         forcing_[i] = forcing_[i] * scale * scale_[i] - drift_[i] * x;
    }
 
-   // Derivatives of (y, z) at time t into slot `s` of k_y_, k_z_.
-   void derivatives(double                     t,
+   // The error to the goal per dof: g - y, or 2 log(g (x) q^-1).
+   std::array<double, 3> goal_error(const std::vector<double> &y) const noexcept {
+      if (quaternion_)
+         return rotation_log(multiply(as_quaternion(g_), conjugate(as_quaternion(y))));
+      return {};
+   }
+
+   // Derivatives in u = t / tau of (y, z) into slot `s` of k_y_, k_z_ (quaternion: k_y_ = eta).
+   void derivatives(double                     u,
                     const std::vector<double> &y,
                     const std::vector<double> &z,
                     std::size_t                s) noexcept {
-      forcing(std::exp(-alpha_x_ * t / tau_));
-      for (std::size_t i = 0; i < dim_; ++i) {
-         k_y_[s * dim_ + i] = z[i] / tau_;
-         k_z_[s * dim_ + i] = (alpha_z_ * (beta_z_ * (g_[i] - y[i]) - z[i]) + forcing_[i]) / tau_;
+      forcing(std::exp(-alpha_x_ * u));
+      const std::array<double, 3> e = goal_error(y);
+      for (std::size_t i = 0; i < dof_; ++i) {
+         const double err = quaternion_ ? e[i] : g_[i] - y[i];
+         k_y_[s * dof_ + i] = z[i];
+         k_z_[s * dof_ + i] = alpha_z_ * (beta_z_ * err - z[i]) + forcing_[i];
       }
    }
 
-   // One step of length dt from (y, z) at t into (y_next, z_next); may alias.
-   void advance(double                     t,
-                double                     dt,
+   // One step of length du from (y, z) at u into (y_next, z_next); may alias.
+   void advance(double                     u,
+                double                     du,
                 const std::vector<double> &y,
                 const std::vector<double> &z,
                 std::vector<double>       &y_next,
                 std::vector<double>       &z_next) noexcept {
       if (!quaternion_) {
-         rk4(t, dt, y, z, y_next, z_next);
+         rk4(u, du, y, z, y_next, z_next);
          return;
       }
-      // Symplectic Euler: eta first, then q <- Exp(eta dt / tau) (x) q.
-      forcing(std::exp(-alpha_x_ * t / tau_));
-      const Quaternion            q = as_quaternion(y);
-      const std::array<double, 3> e = rotation_log(multiply(as_quaternion(g_), conjugate(q)));
-      std::array<double, 3>       r{};
+      // Symplectic Euler: eta first, then q <- Exp(eta du) (x) q.
+      derivatives(u, y, z, 0);
+      const Quaternion      q = as_quaternion(y);
+      std::array<double, 3> r{};
       for (std::size_t i = 0; i < 3; ++i) {
-         z_next[i] = z[i] + dt * (alpha_z_ * (beta_z_ * e[i] - z[i]) + forcing_[i]) / tau_;
-         r[i] = z_next[i] * dt / tau_;
+         z_next[i] = z[i] + du * k_z_[i];
+         r[i] = z_next[i] * du;
       }
       const Quaternion next = normalized(multiply(rotation_exp(r), q));
       for (std::size_t i = 0; i < 4; ++i)
          y_next[i] = next[i];
    }
 
-   // One RK4 step of length dt from (y, z) at t into (y_next, z_next); may alias.
-   void rk4(double                     t,
-            double                     dt,
+   // One RK4 step of length du from (y, z) at u into (y_next, z_next); may alias.
+   void rk4(double                     u,
+            double                     du,
             const std::vector<double> &y,
             const std::vector<double> &z,
             std::vector<double>       &y_next,
             std::vector<double>       &z_next) noexcept {
-      derivatives(t, y, z, 0);
-      const double c[3] = {0.5 * dt, 0.5 * dt, dt};
+      const std::size_t n = dof_;
+      derivatives(u, y, z, 0);
+      const double c[3] = {0.5 * du, 0.5 * du, du};
       for (std::size_t s = 1; s < 4; ++s) {
-         for (std::size_t i = 0; i < dim_; ++i) {
-            y_mid_[i] = y[i] + c[s - 1] * k_y_[(s - 1) * dim_ + i];
-            z_mid_[i] = z[i] + c[s - 1] * k_z_[(s - 1) * dim_ + i];
+         for (std::size_t i = 0; i < n; ++i) {
+            y_mid_[i] = y[i] + c[s - 1] * k_y_[(s - 1) * n + i];
+            z_mid_[i] = z[i] + c[s - 1] * k_z_[(s - 1) * n + i];
          }
-         derivatives(t + c[s - 1], y_mid_, z_mid_, s);
+         derivatives(u + c[s - 1], y_mid_, z_mid_, s);
       }
-      for (std::size_t i = 0; i < dim_; ++i) {
+      for (std::size_t i = 0; i < n; ++i) {
          const auto sum = [&](const std::vector<double> &k) {
-            return k[i] + 2.0 * k[dim_ + i] + 2.0 * k[2 * dim_ + i] + k[3 * dim_ + i];
+            return k[i] + 2.0 * k[n + i] + 2.0 * k[2 * n + i] + k[3 * n + i];
          };
-         const double dy = dt / 6.0 * sum(k_y_), dz = dt / 6.0 * sum(k_z_);
-         y_next[i] = y[i] + dy;
-         z_next[i] = z[i] + dz;
+         y_next[i] = y[i] + du / 6.0 * sum(k_y_);
+         z_next[i] = z[i] + du / 6.0 * sum(k_z_);
       }
    }
 
@@ -594,19 +676,23 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       return v;
    }
 
-   std::string         config_text_;
-   std::size_t         dim_ = 0, kernels_ = 0, samples_ = 200, smoothing_ = 3;
-   double              alpha_z_ = 25.0, beta_z_ = 6.25, alpha_x_ = 25.0 / 3.0, tau_ = 1.0;
-   bool                quaternion_ = false;
-   bool                scale_by_offset_ = true; // f ~ x (g - y0); else f ~ x
-   std::size_t         dof_ = 0;                // forcing dimensions: dim, or 3 (quaternion)
-   std::vector<double> scale_;                  // forcing amplitude per dof
-   double              horizon_ = 1.0, h_ = 0.002, ridge_ = 1e-6;
+   std::string config_text_;
+   std::size_t dim_ = 0, kernels_ = 0, samples_ = 200, smoothing_ = 3;
+   double      alpha_z_ = 25.0, beta_z_ = 6.25, alpha_x_ = 25.0 / 3.0, tau_ = 1.0;
+   bool        quaternion_ = false;
+   enum class Scaling { goal_offset, none, hoffmann };
+   Scaling             scaling_ = Scaling::hoffmann;
+   std::size_t         dof_ = 0; // forcing dimensions: dim, or 3 (quaternion)
+   std::vector<double> scale_;   // forcing amplitude per dof
+   std::vector<double> drift_;   // Hoffmann: alpha_z beta_z (g - y0) per dof
+   double              horizon_ = 1.0, h_ = 0.002, ridge_ = 1e-6; // h_: sub-step in u = t / tau
    std::vector<double> centers_, widths_, weights_; // weights_: dimension-major, K per dimension
    std::vector<double> y0_, g_;
-   // Integration state on the grid t = step_ * h_, and preallocated scratch for evaluate.
-   std::size_t         step_ = 0;
-   std::vector<double> y_, z_, y_out_, z_out_, k_y_, k_z_, y_mid_, z_mid_, forcing_;
+   // The rollout table (rows_ x row_width_, row i at u = i * du_) and the integrator's scratch.
+   std::vector<double> table_;
+   std::size_t         rows_ = 0, row_width_ = 0;
+   double              du_ = 1.0;
+   std::vector<double> y_, z_, k_y_, k_z_, y_mid_, z_mid_, forcing_;
 };
 
 } // namespace

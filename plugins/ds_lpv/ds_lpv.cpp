@@ -37,7 +37,8 @@ constexpr const char *ds_lpv_schema = R"json({
                  "description": "rotates the DS frame (unit quaternion w, x, y, z; dim 2: about z)"},
     "max_speed": {"type": "number", "exclusiveMinimum": 0,
                   "description": "speed saturation (m/s or rad/s); default the model's"},
-    "components": {"type": "integer", "minimum": 1, "maximum": 32, "default": 5},
+    "components": {"type": "integer", "minimum": 1, "maximum": 32,
+                   "description": "fit: GMM components; default chosen in 1..10 by the rollout error on the demonstrations"},
     "seed": {"type": "integer", "minimum": 0, "default": 1},
     "rate": {"type": "number", "exclusiveMinimum": 0,
              "description": "fit: guaranteed decay rate of V in 1/s (default 1 / demo duration)"},
@@ -86,6 +87,68 @@ std::vector<double> flatten(const Matrix &m) {
          out.push_back(m(r, c));
    return out;
 }
+
+// The LPV flow in the model frame, xidot = sum_k gamma_k(xi) A_k xi, in fixed 3-stride tables
+// (sized once; velocity() allocates nothing). Shared by evaluate() and the fit's validation
+// rollouts, so a candidate model is judged by exactly the runtime formula.
+struct Flow {
+   std::size_t         d = 0, K = 0;
+   std::vector<double> means, inverse_cov, A, log_norm; // 3 / 9 stride per component
+   std::vector<double> log_gamma;                       // velocity()'s buffer
+
+   explicit Flow(const Model &m) : d(m.dim), K(m.components) {
+      means.assign(K * 3, 0.0);
+      inverse_cov.assign(K * 9, 0.0);
+      A.assign(K * 9, 0.0);
+      log_norm.assign(K, 0.0);
+      log_gamma.assign(K, 0.0);
+      for (std::size_t k = 0; k < K; ++k) {
+         const Matrix       S = as_matrix(&m.covariances[k * d * d], d);
+         Eigen::LLT<Matrix> llt(S);
+         const Matrix       Si = llt.solve(Matrix::Identity(Eigen::Index(d), Eigen::Index(d)));
+         const Matrix       L = llt.matrixL();
+         log_norm[k] = std::log(m.priors[k]) - L.diagonal().array().log().sum();
+         for (std::size_t i = 0; i < d; ++i) {
+            means[k * 3 + i] = m.means[k * d + i];
+            for (std::size_t j = 0; j < d; ++j) {
+               inverse_cov[k * 9 + i * 3 + j] = Si(Eigen::Index(i), Eigen::Index(j));
+               A[k * 9 + i * 3 + j] = m.A[k * d * d + i * d + j];
+            }
+         }
+      }
+   }
+   Flow() = default;
+
+   // False when xi is too far out for the mixture weights (every log-weight -inf or NaN).
+   bool velocity(const std::array<double, 3> &xi, std::array<double, 3> &xidot) noexcept {
+      double top = -std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < K; ++k) { // gamma_k by log-sum-exp
+         const double *S = &inverse_cov[k * 9];
+         double        e[3], quad = 0.0;
+         for (std::size_t i = 0; i < d; ++i)
+            e[i] = xi[i] - means[k * 3 + i];
+         for (std::size_t i = 0; i < d; ++i)
+            for (std::size_t j = 0; j < d; ++j)
+               quad += e[i] * S[i * 3 + j] * e[j];
+         log_gamma[k] = log_norm[k] - 0.5 * quad;
+         top = std::max(top, log_gamma[k]);
+      }
+      if (!std::isfinite(top))
+         return false;
+      double sum = 0.0;
+      for (std::size_t k = 0; k < K; ++k)
+         sum += (log_gamma[k] = std::exp(log_gamma[k] - top));
+      xidot = {0.0, 0.0, 0.0};
+      for (std::size_t k = 0; k < K; ++k) {
+         const double  g = log_gamma[k] / sum;
+         const double *Ak = &A[k * 9];
+         for (std::size_t i = 0; i < d; ++i)
+            for (std::size_t j = 0; j < d; ++j)
+               xidot[i] += g * Ak[i * 3 + j] * xi[j];
+      }
+      return true;
+   }
+};
 
 // ---- Learning (fit only; allocates) ----
 
@@ -189,9 +252,11 @@ Gmm fit_gmm(const Matrix &X, std::size_t K, unsigned seed) {
    return g;
 }
 
-// P = 0.9 LL^T / tr(LL^T) + (0.1 / d) I (trace 1, eigenvalue floor 0.1 / d), L from the CLF-DM
-// cost (violations of grad V . xdot < 0 squared, alignment mildly rewarded), by Nelder-Mead.
-Matrix fit_lyapunov(const Matrix &X, const Matrix &Xdot) {
+// P = 0.9 LL^T / tr(LL^T) + (0.1 / d) I (trace 1, eigenvalue floor 0.1 / d), L by Nelder-Mead on
+// variant 0: the CLF-DM cost (violations of grad V . xdot < 0 squared, alignment mildly
+// rewarded); variant 1: violations of the margin the fit needs, z^T zdot <= -eps |z|^2 in the
+// whitened z = P^1/2 x, squared (normalised by |z| (|zdot| + eps |z|)).
+Matrix fit_lyapunov(const Matrix &X, const Matrix &Xdot, double eps, int variant) {
    const Eigen::Index d = X.cols();
    const auto         to_P = [d](const Vector &theta) {
       Matrix       L = Matrix::Zero(d, d);
@@ -207,9 +272,18 @@ Matrix fit_lyapunov(const Matrix &X, const Matrix &Xdot) {
       const Matrix P = to_P(theta);
       double       J = 0.0;
       for (Eigen::Index n = 0; n < X.rows(); ++n) {
-         const Vector grad = 2.0 * P * X.row(n).transpose();
-         const double c = grad.dot(Xdot.row(n)) / (grad.norm() * Xdot.row(n).norm() + 1e-9);
-         J += c > 0.0 ? c * c : -0.01 * c * c;
+         if (variant == 0) {
+            const Vector grad = 2.0 * P * X.row(n).transpose();
+            const double c = grad.dot(Xdot.row(n)) / (grad.norm() * Xdot.row(n).norm() + 1e-9);
+            J += c > 0.0 ? c * c : -0.01 * c * c;
+         } else {
+            // Margin violation in the whitened metric: z^T zdot + eps |z|^2 > 0.
+            const Vector x = X.row(n).transpose(), v = Xdot.row(n).transpose();
+            const double zz = x.dot(P * x), zv = x.dot(P * v), vv = v.dot(P * v);
+            const double nz = std::sqrt(zz), nv = std::sqrt(vv);
+            const double c = (zv + eps * zz) / (nz * (nv + eps * nz) + 1e-12);
+            J += c > 0.0 ? c * c : 0.0;
+         }
       }
       return J;
    };
@@ -281,25 +355,32 @@ Matrix project_stable(const Matrix &A, double eps) {
    return es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose() + W;
 }
 
-// Whitened projected gradient (FISTA) on sum_n |sum_k h_kn A_k z_n - zdot_n|^2.
-std::vector<Matrix> fit_dynamics(const Matrix &Z, const Matrix &Zdot, const Matrix &H, double eps) {
+// Whitened projected gradient (FISTA) on sum_n |P^-1/2 (sum_k h_kn A~_k z_n - zdot_n)|^2, i.e. the
+// velocity error in the original (Euclidean) metric: without the P^-1 weight, an anisotropic P
+// would let the fit neglect the directions P weighs little. The constraint set is unchanged.
+std::vector<Matrix> fit_dynamics(const Matrix &Z,
+                                 const Matrix &Zdot,
+                                 const Matrix &H,
+                                 const Matrix &P_inv,
+                                 double        eps,
+                                 int           iterations) {
    const Eigen::Index N = Z.rows(), d = Z.cols(), K = H.cols();
    Matrix             Phi(N, K * d);
    for (Eigen::Index k = 0; k < K; ++k)
       Phi.middleCols(k * d, d) = Z.array().colwise() * H.col(k).array();
-   const double L =
-       2.0 * Eigen::SelfAdjointEigenSolver<Matrix>(Phi.transpose() * Phi).eigenvalues().maxCoeff() +
-       1e-12;
    // Theta (K d x d): A_k^T stacked, so that Phi * Theta = predicted zdot (rows).
    const Matrix PtP = Phi.transpose() * Phi, PtY = Phi.transpose() * Zdot;
-   Matrix       Theta(K * d, d), Y, previous;
+   const double L = 2.0 * Eigen::SelfAdjointEigenSolver<Matrix>(PtP).eigenvalues().maxCoeff() *
+                        Eigen::SelfAdjointEigenSolver<Matrix>(P_inv).eigenvalues().maxCoeff() +
+                    1e-12;
+   Matrix Theta(K * d, d), Y, previous;
    for (Eigen::Index k = 0; k < K; ++k)
       Theta.middleRows(k * d, d) = -eps * Matrix::Identity(d, d);
    Y = Theta;
    double t = 1.0;
-   for (int it = 0; it < 4000; ++it) {
+   for (int it = 0; it < iterations; ++it) {
       previous = Theta;
-      const Matrix G = 2.0 * (PtP * Y - PtY);
+      const Matrix G = 2.0 * (PtP * Y - PtY) * P_inv;
       Theta = Y - G / L;
       for (Eigen::Index k = 0; k < K; ++k)
          Theta.middleRows(k * d, d) =
@@ -312,6 +393,106 @@ std::vector<Matrix> fit_dynamics(const Matrix &Z, const Matrix &Zdot, const Matr
    for (Eigen::Index k = 0; k < K; ++k)
       A.push_back(Theta.middleRows(k * d, d).transpose());
    return A;
+}
+
+// Validation of a candidate model on its own demonstrations (model frame): RK4 rollouts of the
+// runtime flow (speed-saturated) from every demo start for 5x the longest demo, scored by the
+// mean distance of the demo samples to the rollout path / workspace size; a candidate that does
+// not reach 1e-4 of the size from every demo start and from 10 random starts (uniform in
+// +- 0.75 x size) is ranked after every one that does.
+struct Validation {
+   double reproduction = 0.0, score = 0.0, final_demo = 0.0, final_random = 0.0;
+};
+Validation validate(const Model                                           &m,
+                    const std::vector<std::vector<std::array<double, 3>>> &paths,
+                    std::span<const segue::Demonstration>                  demos,
+                    unsigned                                               seed) {
+   Flow              flow(m);
+   const std::size_t d = m.dim;
+   double            size = 0.0, longest = 0.0;
+   {
+      std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+      for (const auto &p : paths)
+         for (const auto &x : p)
+            for (std::size_t c = 0; c < d; ++c) {
+               lo[c] = std::min(lo[c], x[c]);
+               hi[c] = std::max(hi[c], x[c]);
+            }
+      for (std::size_t c = 0; c < d; ++c)
+         size += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+      size = std::max(std::sqrt(size), 1e-12);
+      for (const auto &demo : demos)
+         longest = std::max(longest, demo.duration());
+   }
+   const std::size_t steps = 1000;
+   const double      dt = 5.0 * longest / double(steps);
+   const auto        field = [&](const std::array<double, 3> &x, std::array<double, 3> &v) {
+      if (!flow.velocity(x, v))
+         return false;
+      double speed = 0.0;
+      for (std::size_t c = 0; c < d; ++c)
+         speed += v[c] * v[c];
+      speed = std::sqrt(speed);
+      if (m.max_speed > 0.0 && speed > m.max_speed)
+         for (std::size_t c = 0; c < d; ++c)
+            v[c] *= m.max_speed / speed;
+      return std::isfinite(speed);
+   };
+   // The rollout from x0 into `path`; false if it failed or ended farther than 1e-4 x size.
+   std::vector<std::array<double, 3>> path(steps + 1);
+   double                             last_final = 0.0;
+   const auto                         rollout = [&](std::array<double, 3> x) {
+      std::array<double, 3> k1, k2, k3, k4, y;
+      path[0] = x;
+      for (std::size_t n = 1; n <= steps; ++n) {
+         const auto at = [&](const std::array<double, 3> &k, double h) {
+            for (std::size_t c = 0; c < 3; ++c)
+               y[c] = x[c] + h * k[c];
+            return y;
+         };
+         if (!field(x, k1) || !field(at(k1, 0.5 * dt), k2) || !field(at(k2, 0.5 * dt), k3) ||
+             !field(at(k3, dt), k4))
+            return false;
+         for (std::size_t c = 0; c < 3; ++c)
+            x[c] += dt / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c]);
+         path[n] = x;
+      }
+      double r = 0.0;
+      for (std::size_t c = 0; c < d; ++c)
+         r += x[c] * x[c];
+      last_final = std::sqrt(r) / size;
+      return std::sqrt(r) <= 1e-4 * size;
+   };
+   Validation  v;
+   bool        converged = true;
+   std::size_t count = 0;
+   for (const auto &p : paths) {
+      converged = rollout(p.front()) && converged;
+      v.final_demo = std::max(v.final_demo, last_final);
+      for (const auto &x : p) {
+         double best = 1e300;
+         for (const auto &y : path) {
+            double e = 0.0;
+            for (std::size_t c = 0; c < d; ++c)
+               e += (x[c] - y[c]) * (x[c] - y[c]);
+            best = std::min(best, e);
+         }
+         v.reproduction += std::sqrt(best);
+         ++count;
+      }
+   }
+   v.reproduction /= double(count) * size;
+   std::mt19937                           rng(seed + 12345u);
+   std::uniform_real_distribution<double> u(-0.75, 0.75);
+   for (int n = 0; n < 10; ++n) {
+      std::array<double, 3> x0{};
+      for (std::size_t c = 0; c < d; ++c)
+         x0[c] = u(rng) * size;
+      converged = rollout(x0) && converged;
+      v.final_random = std::max(v.final_random, last_final);
+   }
+   v.score = v.reproduction + (converged ? 0.0 : 1e3);
+   return v;
 }
 
 class DsLpv final : public segue::Skill, public segue::Fittable {
@@ -359,35 +540,10 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          for (std::size_t c = 0; c < d_; ++c)
             xi[r] += R_[c * 3 + r] * world[c];
       }
-      // gamma_k by log-sum-exp.
-      double top = -std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < K_; ++k) {
-         const double *S = &inverse_cov_[k * 9];
-         double        e[3], quad = 0.0;
-         for (std::size_t i = 0; i < d_; ++i)
-            e[i] = xi[i] - means_[k * 3 + i];
-         for (std::size_t i = 0; i < d_; ++i)
-            for (std::size_t j = 0; j < d_; ++j)
-               quad += e[i] * S[i * 3 + j] * e[j];
-         log_gamma_[k] = log_norm_[k] - 0.5 * quad;
-         top = std::max(top, log_gamma_[k]);
-      }
-      if (!std::isfinite(top))
-         return err.fail(SEGUE_ERR_NUMERICAL,
-                         "segue.ds_lpv: state too far out (%g) for the "
-                         "mixture weights",
-                         xi[0]);
-      double sum = 0.0;
-      for (std::size_t k = 0; k < K_; ++k)
-         sum += (log_gamma_[k] = std::exp(log_gamma_[k] - top));
       std::array<double, 3> xidot{};
-      for (std::size_t k = 0; k < K_; ++k) {
-         const double  g = log_gamma_[k] / sum;
-         const double *A = &A_[k * 9];
-         for (std::size_t i = 0; i < d_; ++i)
-            for (std::size_t j = 0; j < d_; ++j)
-               xidot[i] += g * A[i * 3 + j] * xi[j];
-      }
+      if (!flow_.velocity(xi, xidot))
+         return err.fail(SEGUE_ERR_NUMERICAL,
+                         "segue.ds_lpv: state too far out (%g) for the mixture weights", xi[0]);
       for (std::size_t r = 0; r < d_; ++r) { // back to the world frame
          v[r] = 0.0;
          for (std::size_t c = 0; c < d_; ++c)
@@ -453,13 +609,20 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                end[i] += last[i] / double(demos.size());
          }
       }
-      const std::size_t needed = 2 * components_ * (d + 1);
-      if (total < needed)
+      // Candidate numbers of components: the configured one, or 1..10 (as many as the samples
+      // allow), each judged by its rollout error on the demonstrations (validate()).
+      std::vector<std::size_t> candidates;
+      for (std::size_t k = components_ > 0 ? components_ : 1;
+           k <= (components_ > 0 ? components_ : 10); ++k)
+         if (total >= 2 * k * (d + 1))
+            candidates.push_back(k);
+      if (candidates.empty())
          throw segue::DemonstrationError::at(
              demos[0].index, std::to_string(total) +
                                  " samples in all demonstrations, the model "
                                  "needs at least " +
-                                 std::to_string(needed) + " (2 (dim + 1) per component)");
+                                 std::to_string(2 * (components_ > 0 ? components_ : 1) * (d + 1)) +
+                                 " (2 (dim + 1) per component)");
       Matrix X(total, d), Xdot(total, d);
       double max_speed = 0.0;
       {
@@ -474,6 +637,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                   for (std::size_t c = 0; c < d; ++c)
                      xs[i][c] = s[c] - end[c];
             }
+            paths.push_back(xs);
             for (std::size_t i = 0; i < demo.size(); ++i) {
                const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == demo.size() ? i : i + 1;
                const double      dt = demo.time[b] - demo.time[a];
@@ -495,14 +659,74 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          Xs.row(i) = X.row(i * Eigen::Index(stride));
          Xds.row(i) = Xdot.row(i * Eigen::Index(stride));
       }
-      const Gmm                             gmm = fit_gmm(Xs, components_, seed_);
-      const Matrix                          H = posteriors(gmm, Xs);
-      const Matrix                          P = fit_lyapunov(Xs, Xds);
-      Eigen::SelfAdjointEigenSolver<Matrix> es(P);
-      const Matrix P_half = es.operatorSqrt(), P_half_inv = es.operatorInverseSqrt();
       const double eps = 0.5 * (rate_ > 0.0 ? rate_ : 1.0 / duration);
-      const Matrix Z = Xs * P_half, Zdot = Xds * P_half; // rows: (P^1/2 x)^T (P symmetric)
-      const std::vector<Matrix> At = fit_dynamics(Z, Zdot, H, eps);
+      // Background component (far field): mean at the attractor, covariance (4 x size)^2 I,
+      // prior 1e-3, A = -kappa I (stable in any metric), kappa = 2 / duration. Where the data
+      // components have a weight it has almost none; far from the demonstrations it takes over
+      // and goes straight to the attractor (instead of the slow spiral a learned rotational A_k
+      // would extrapolate).
+      const double kappa = 2.0 / duration;
+      double       size = 0.0;
+      for (Eigen::Index c = 0; c < Eigen::Index(d); ++c) {
+         const double r = Xs.col(c).maxCoeff() - Xs.col(c).minCoeff();
+         size += r * r;
+      }
+      size = std::sqrt(size) + 1e-12;
+      std::vector<Gmm>    gmms;
+      std::vector<Matrix> Hs;
+      for (const std::size_t K : candidates) {
+         Gmm g = fit_gmm(Xs, K, seed_);
+         g.priors.push_back(1e-3);
+         g.means.push_back(Vector::Zero(Eigen::Index(d)));
+         g.covariances.push_back(Matrix::Identity(Eigen::Index(d), Eigen::Index(d)) *
+                                 (16.0 * size * size));
+         gmms.push_back(g);
+         Hs.push_back(posteriors(g, Xs));
+      }
+      Model  best;
+      double best_score = std::numeric_limits<double>::infinity(), best_error = 0.0;
+      // Candidates: P from the CLF-DM cost or from the margin cost (fit_lyapunov), the fit's
+      // error in the whitened (P) or the Euclidean metric, and K; the best validated one wins.
+      const Matrix I = Matrix::Identity(Eigen::Index(d), Eigen::Index(d));
+      for (const int p_cost : {0, 1}) {
+         const Matrix                          P = fit_lyapunov(Xs, Xds, eps, p_cost);
+         Eigen::SelfAdjointEigenSolver<Matrix> es(P);
+         const Matrix P_half = es.operatorSqrt(), P_half_inv = es.operatorInverseSqrt();
+         const Matrix Z = Xs * P_half, Zdot = Xds * P_half; // rows: (P^1/2 x)^T (P symmetric)
+         for (const bool euclidean : {false, true}) {
+            const Matrix metric = euclidean ? Matrix(P.inverse()) : I;
+            for (std::size_t c = 0; c < candidates.size(); ++c) {
+               const std::size_t K = candidates[c];
+               const Gmm        &gmm = gmms[c];
+               // The background's fixed part -kappa h_bg z moves to the target.
+               const Matrix target =
+                   Zdot +
+                   kappa * (Z.array().colwise() * Hs[c].col(Eigen::Index(K)).array()).matrix();
+               const std::vector<Matrix> At =
+                   fit_dynamics(Z, target, Hs[c].leftCols(Eigen::Index(K)), metric, eps, 2000);
+               Model m;
+               m.dim = d;
+               m.components = K + 1;
+               m.P = flatten(P);
+               m.max_speed = 1.5 * max_speed;
+               for (std::size_t k = 0; k <= K; ++k) {
+                  m.priors.push_back(gmm.priors[k]);
+                  m.means.insert(m.means.end(), gmm.means[k].data(), gmm.means[k].data() + d);
+                  const auto S = flatten(gmm.covariances[k]);
+                  m.covariances.insert(m.covariances.end(), S.begin(), S.end());
+                  const auto A = k < K ? flatten(P_half_inv * At[k] * P_half) // P^-1/2 A~_k P^1/2
+                                       : flatten(-kappa * I);
+                  m.A.insert(m.A.end(), A.begin(), A.end());
+               }
+               const Validation v = validate(m, paths, demos, seed_);
+               if (v.score < best_score) {
+                  best_score = v.score;
+                  best_error = v.reproduction;
+                  best = std::move(m);
+               }
+            }
+         }
+      }
 
       nlohmann::json model;
       model["type"] = "segue.ds_lpv/1";
@@ -510,16 +734,20 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
       model["dim"] = quaternion_ ? 4 : d;
       model["attractor"] = quaternion_ ? std::vector<double>(goal.begin(), goal.end())
                                        : std::vector<double>(end.begin(), end.begin() + long(d));
-      model["P"] = flatten(P);
-      model["max_speed"] = 1.5 * max_speed;
+      model["P"] = best.P;
+      model["max_speed"] = best.max_speed;
       model["rate"] = 2.0 * eps;
+      model["training_reproduction"] = best_error;
       nlohmann::json priors = nlohmann::json::array(), means = nlohmann::json::array(),
                      covs = nlohmann::json::array(), A = nlohmann::json::array();
-      for (std::size_t k = 0; k < components_; ++k) {
-         priors.push_back(gmm.priors[k]);
-         means.push_back(std::vector<double>(gmm.means[k].data(), gmm.means[k].data() + d));
-         covs.push_back(flatten(gmm.covariances[k]));
-         A.push_back(flatten(P_half_inv * At[k] * P_half)); // A_k = P^-1/2 A~_k P^1/2
+      for (std::size_t k = 0; k < best.components; ++k) {
+         priors.push_back(best.priors[k]);
+         means.push_back(std::vector<double>(best.means.begin() + long(k * d),
+                                             best.means.begin() + long((k + 1) * d)));
+         covs.push_back(std::vector<double>(best.covariances.begin() + long(k * d * d),
+                                            best.covariances.begin() + long((k + 1) * d * d)));
+         A.push_back(std::vector<double>(best.A.begin() + long(k * d * d),
+                                         best.A.begin() + long((k + 1) * d * d)));
       }
       model["priors"] = priors;
       model["means"] = means;
@@ -556,7 +784,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          if (!quaternion)
             d = std::size_t(v);
       }
-      const std::size_t components = std::size_t(integer_in(config, "components", 5, 1, 32));
+      const std::size_t components = std::size_t(integer_in(config, "components", 0, 1, 32));
       const unsigned    seed = unsigned(integer_in(config, "seed", 1, 0, 1L << 31));
       double            rate = 0.0;
       if (config.has("rate")) {
@@ -623,25 +851,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
       for (std::size_t i = 0; i < attractor.size() && i < 4; ++i)
          attractor_[i] = attractor[i];
       target_conj_ = conjugate({attractor_[0], attractor_[1], attractor_[2], attractor_[3]});
-      means_.assign(K_ * 3, 0.0);
-      inverse_cov_.assign(K_ * 9, 0.0);
-      A_.assign(K_ * 9, 0.0);
-      log_norm_.assign(K_, 0.0);
-      log_gamma_.assign(K_, 0.0);
-      for (std::size_t k = 0; k < K_; ++k) {
-         const Matrix       S = as_matrix(&m.covariances[k * d * d], d);
-         Eigen::LLT<Matrix> llt(S);
-         const Matrix       Si = llt.solve(Matrix::Identity(d, d));
-         const Matrix       L = llt.matrixL();
-         log_norm_[k] = std::log(m.priors[k]) - L.diagonal().array().log().sum();
-         for (std::size_t i = 0; i < d; ++i) {
-            means_[k * 3 + i] = m.means[k * d + i];
-            for (std::size_t j = 0; j < d; ++j) {
-               inverse_cov_[k * 9 + i * 3 + j] = Si(Eigen::Index(i), Eigen::Index(j));
-               A_[k * 9 + i * 3 + j] = m.A[k * d * d + i * d + j];
-            }
-         }
-      }
+      flow_ = Flow(m);
    }
 
    // Reads and checks a model: sizes, SPD covariances and P, and A_k^T P + P A_k < 0.
@@ -674,6 +884,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
       if (m.max_speed < 0.0)
          throw segue::ConfigError("model.max_speed", "expected a number >= 0");
       model.ignore("rate");
+      model.ignore("training_reproduction");
       m.priors = model.vector("priors");
       m.components = m.priors.size();
       if (m.components < 1 || m.components > 64)
@@ -750,14 +961,13 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
 
    std::string           config_text_;
    bool                  quaternion_ = false;
-   std::size_t           d_ = 0, K_ = 0, components_ = 5;
+   std::size_t           d_ = 0, K_ = 0, components_ = 0; // 0: chosen by validation
    unsigned              seed_ = 1;
    double                rate_ = 0.0, max_speed_ = 0.0;
    std::array<double, 9> R_{};
    std::array<double, 4> attractor_{};
    Quaternion            target_conj_{1.0, 0.0, 0.0, 0.0};
-   std::vector<double>   means_, inverse_cov_, A_, log_norm_; // 3 / 9 stride per component
-   std::vector<double>   log_gamma_;                          // evaluate's buffer
+   Flow                  flow_; // runtime tables of the model
 };
 
 } // namespace

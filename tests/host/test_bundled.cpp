@@ -132,6 +132,33 @@ TEST_CASE("ds_linear: unit vector orientations in 2-D and 3-D") {
    CHECK(-anti[3] == Approx(std::cos(0.4 * pi)).margin(1e-12));
 }
 
+TEST_CASE("ds_linear: max_step and max_angle saturate the speed, not the convergence") {
+   auto skill = registry().create(
+       "segue.ds_linear",
+       R"({"attractor": [1, 0, 0], "orientation": [0.7071067811865476, 0.7071067811865476, 0, 0],
+           "max_step": 0.1, "max_angle": 0.2})");
+   // Far away: the desired point is 0.1 toward the attractor, the orientation turns 0.2 rad about
+   // x.
+   auto out = run(*skill, {-1, 0, 0, 1, 0, 0, 0});
+   CHECK(out[0] == Approx(-0.9).margin(1e-15));
+   CHECK(out[1] == 0.0);
+   CHECK(out[3] == Approx(std::cos(0.1)).margin(1e-15));
+   CHECK(out[4] == Approx(std::sin(0.1)).margin(1e-15));
+   // Near: within the caps, the linear DS as without them (gain 1: the attractor itself).
+   out = run(*skill, {0.95, 0.01, 0, std::cos(pi / 4 - 0.05), std::sin(pi / 4 - 0.05), 0, 0});
+   CHECK(out[0] == Approx(1.0).margin(1e-15));
+   CHECK(out[1] == Approx(0.0).margin(1e-15));
+   CHECK(out[3] == Approx(0.7071067811865476).margin(1e-12));
+   CHECK(out[4] == Approx(0.7071067811865476).margin(1e-12));
+   for (const char *bad : {R"("max_step": -1)", R"("max_angle": -0.1)"}) {
+      INFO(bad);
+      CHECK_THROWS_AS(registry().create(
+                          "segue.ds_linear",
+                          std::string(R"({"attractor": [0], "orientation": [1, 0], )") + bad + "}"),
+                      segue::host::ConfigError);
+   }
+}
+
 TEST_CASE("ds_mlp: the pick and place networks reproduce the reference outputs to 1e-12") {
    const std::array<std::string, 2> networks = {"pick_ds_mlp.json", "place_ds_mlp.json"};
    const std::array<double, 4>      goals = {-8.5, 2.5, 0.0, -9.5};

@@ -30,10 +30,11 @@ add_dependencies(test_skills ${skill_plugins})
 catch_discover_tests(test_skills TEST_PREFIX "skills.")
 
 add_executable(skills_report skills_report.cpp)
-target_link_libraries(skills_report PRIVATE segue::host nlohmann_json::nlohmann_json)
+target_link_libraries(skills_report PRIVATE segue::host nlohmann_json::nlohmann_json
+                                            segue_test_allocator)
 target_compile_definitions(skills_report PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
 segue_strict_warnings(skills_report)
-add_dependencies(skills_report ${skill_plugins})
+add_dependencies(skills_report ${skill_plugins} segue_ds_linear segue_gripper)
 
 # segue.dmp and segue.gripper (grasp window, segue.status/1).
 if(TARGET segue_dmp)

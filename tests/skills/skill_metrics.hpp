@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -117,11 +118,17 @@ struct DsReport {
 // ds_lpv on one family: spatial reproduction error (mean over demo samples of the distance to
 // the reproduced path, / workspace), final distances after 5 x the demo duration (/ workspace),
 // and Vdot = 2 (x - x*)^T P xdot on a dense grid.
-inline DsReport measure_ds(const std::string &shape, const FamilyOptions &o, unsigned seed = 7) {
-   const auto   demos = make_family(shape, o);
-   const auto   dim = demos[0].dim;
-   DsReport     r;
-   const Fitted f = fit_skill("segue.ds_lpv", "{\"dim\": " + std::to_string(dim) + "}", demos);
+// `config`: extra fit keys merged over {"dim": d} (exploration from skills_report --ds-config).
+inline DsReport measure_ds(const std::string    &shape,
+                           const FamilyOptions  &o,
+                           unsigned              seed = 7,
+                           const nlohmann::json &config = nlohmann::json::object()) {
+   const auto     demos = make_family(shape, o);
+   const auto     dim = demos[0].dim;
+   DsReport       r;
+   nlohmann::json c = config;
+   c["dim"] = dim;
+   const Fitted f = fit_skill("segue.ds_lpv", c.dump(), demos);
    r.workspace = workspace_size(demos);
    const auto   attractor = f.config["model"]["attractor"].get<std::vector<double>>();
    const auto   P = f.config["model"]["P"].get<std::vector<double>>();
@@ -231,20 +238,151 @@ inline VmpReport measure_vmp(const std::string &shape, const FamilyOptions &o) {
    return r;
 }
 
-// Median evaluate time in microseconds (after a warm-up).
-inline double
-median_evaluate_us(host::SkillInstance &s, const std::vector<double> &state, int calls = 20001) {
+struct DmpReport {
+   double size = 0, reproduction = 0, reproduction_timed = 0, goal_convergence = 0, start_error = 0,
+          duration_error = 0;
+};
+
+// dmp on one family, fitted with `config` (merged over {"dim": d}): reproduction with each demo's
+// own start, goal and duration (mean over the demo's samples of the distance to the DMP path,
+// spatial, and to the point at the sample's time, timed; / workspace size); convergence to a new
+// goal (start (-1, 0, ...), goal (0.3, 0.5, 0.7), tau 1.5 s, horizon 3, a 1 kHz loop): final
+// distance / range at 3 tau; the error at the new start at phase 0; and duration adaptation: the
+// largest distance between the tau = 1.5 s and tau = 3 s instances at equal t / tau.
+inline DmpReport measure_dmp(const std::string    &shape,
+                             const FamilyOptions  &o,
+                             const nlohmann::json &config = nlohmann::json::object()) {
+   const auto     demos = make_family(shape, o);
+   const auto     D = demos[0].dim;
+   nlohmann::json fc = config;
+   fc["dim"] = D;
+   const Fitted f = fit_skill("segue.dmp", fc.dump(), demos);
+   DmpReport    r;
+   r.size = workspace_size(demos);
+   std::size_t count = 0;
+   for (const auto &d : demos) {
+      auto c = f.config;
+      c["start"] = std::vector<double>(d.values.begin(), d.values.begin() + long(D));
+      c["goal"] = std::vector<double>(d.values.end() - long(D), d.values.end());
+      c["duration"] = d.time.back() - d.time.front();
+      auto                             s = registry().create("segue.dmp", c.dump());
+      std::vector<std::vector<double>> path;
+      for (std::size_t i = 0; i <= 2000; ++i)
+         path.push_back(eval(*s, std::vector<double>(D, 0.0), double(i) / 2000.0));
+      for (std::size_t i = 0; i < d.size(); ++i) {
+         const double phase = (d.time[i] - d.time.front()) / (d.time.back() - d.time.front());
+         r.reproduction_timed +=
+             distance(eval(*s, std::vector<double>(D, 0.0), phase), &d.values[i * D]);
+         double best = 1e300;
+         for (const auto &p : path)
+            best = std::min(best, distance(p, &d.values[i * D]));
+         r.reproduction += best;
+         ++count;
+      }
+   }
+   r.reproduction /= double(count) * r.size;
+   r.reproduction_timed /= double(count) * r.size;
+
+   auto                c = f.config;
+   std::vector<double> goal(D), start(D, 0.0);
+   for (std::size_t k = 0; k < D; ++k)
+      goal[k] = 0.3 + 0.2 * double(k);
+   start[0] = -1.0;
+   c["start"] = start;
+   c["goal"] = goal;
+   c["duration"] = 1.5;
+   c["horizon"] = 3.0;
+   auto   s = registry().create("segue.dmp", c.dump());
+   double range = 0.0;
+   for (std::size_t k = 0; k < D; ++k)
+      range += (goal[k] - start[k]) * (goal[k] - start[k]);
+   range = std::sqrt(range);
+   std::vector<double> y;
+   for (int i = 0; i <= 3000; ++i) // a 1 kHz loop over 3 tau
+      y = eval(*s, std::vector<double>(D, 0.0), i / 3000.0, i * 0.0015, 0.0015);
+   r.goal_convergence = distance(goal, y.data()) / range;
+   r.start_error = distance(start, eval(*s, std::vector<double>(D, 0.0), 0.0).data());
+   c["duration"] = 3.0;
+   auto slow = registry().create("segue.dmp", c.dump());
+   for (int i = 0; i <= 1000; ++i) // equal t / tau is equal phase (same horizon)
+      r.duration_error = std::max(
+          r.duration_error, distance(eval(*slow, std::vector<double>(D, 0.0), i / 1000.0),
+                                     eval(*s, std::vector<double>(D, 0.0), i / 1000.0).data()));
+   return r;
+}
+
+// Rotation angle of a (x) b^-1, by atan2 (acos loses everything below ~1e-8 rad).
+inline double quaternion_angle(const std::vector<double> &a, const double *b) {
+   const double w = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+   const double x = -a[0] * b[1] + a[1] * b[0] - a[2] * b[3] + a[3] * b[2];
+   const double y = -a[0] * b[2] + a[1] * b[3] + a[2] * b[0] - a[3] * b[1];
+   const double z = -a[0] * b[3] - a[1] * b[2] + a[2] * b[1] + a[3] * b[0];
+   return 2.0 * std::atan2(std::sqrt(x * x + y * y + z * z), std::abs(w));
+}
+
+struct DmpQuaternionReport {
+   double range = 0, reproduction_timed = 0, goal_convergence = 0;
+};
+
+// The quaternion dmp on the orientation family of a 3-D shape (make_quaternion_family, goal a
+// rotation of 0.6 rad about y): reproduction with each demo's own start, goal and duration
+// (mean angle to the demo at the same time / largest start-goal angle), and the final angle to
+// a new goal from a new start at 3 tau / their angle.
+inline DmpQuaternionReport measure_dmp_quaternion(const std::string   &shape,
+                                                  const FamilyOptions &o) {
+   const std::array<double, 4> goal{std::cos(0.3), 0.0, std::sin(0.3), 0.0};
+   const auto                  demos = make_quaternion_family(shape, o, goal);
+   const Fitted        f = fit_skill("segue.dmp", R"({"geometry": "unit_quaternion"})", demos);
+   DmpQuaternionReport r;
+   std::size_t         count = 0;
+   const std::vector<double> id{1, 0, 0, 0};
+   for (const auto &d : demos) {
+      auto                      c = f.config;
+      const std::vector<double> q0(d.values.begin(), d.values.begin() + 4),
+          q1(d.values.end() - 4, d.values.end());
+      c["start"] = q0;
+      c["goal"] = q1;
+      c["duration"] = d.time.back() - d.time.front();
+      r.range = std::max(r.range, quaternion_angle(q0, q1.data()));
+      auto s = registry().create("segue.dmp", c.dump());
+      for (std::size_t i = 0; i < d.size(); ++i) {
+         const double phase = (d.time[i] - d.time.front()) / (d.time.back() - d.time.front());
+         r.reproduction_timed += quaternion_angle(eval(*s, id, phase), &d.values[4 * i]);
+         ++count;
+      }
+   }
+   r.reproduction_timed /= double(count) * r.range;
+   auto                      c = f.config;
+   const std::vector<double> start{0.0, 1.0, 0.0, 0.0}, end{0.5, 0.5, 0.5, 0.5};
+   c["start"] = start;
+   c["goal"] = end;
+   c["horizon"] = 3.0;
+   auto s = registry().create("segue.dmp", c.dump());
+   r.goal_convergence =
+       quaternion_angle(eval(*s, id, 1.0), end.data()) / quaternion_angle(start, end.data());
+   return r;
+}
+
+// Median evaluate time in microseconds; `around(true)` / `around(false)` is called just before /
+// after the timed calls (e.g. to count heap allocations during them only).
+inline void no_hook(bool) {}
+template <class Hook = void (*)(bool)>
+double median_evaluate_us(host::SkillInstance       &s,
+                          const std::vector<double> &state,
+                          int                        calls = 20001,
+                          Hook                       around = no_hook) {
    std::vector<double> out(std::size_t(s.info().output_size()));
-   std::vector<double> times;
-   times.reserve(std::size_t(calls));
+   std::vector<double> times(std::size_t(calls), 0.0);
+   around(true);
    for (int i = 0; i < calls; ++i) {
       const double phase = double(i % 1000) / 999.0;
       const auto   t0 = std::chrono::steady_clock::now();
       (void)s.evaluate(state.data(), int(state.size()), phase, phase, 0.01, out.data(),
                        int(out.size()));
-      times.push_back(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      times[std::size_t(i)] =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
    }
+   around(false);
    std::nth_element(times.begin(), times.begin() + long(times.size() / 2), times.end());
    return times[times.size() / 2];
 }

@@ -105,6 +105,20 @@ TEST_CASE("bad demonstrations and configs give errors naming the field", "[error
       CHECK_THROWS_WITH(segue::host::fit(*s, to_host({d})),
                         Catch::Contains("demos[0]") && Catch::Contains("at least 20"));
    }
+   SECTION("too few samples for the DS") {
+      Demo d = demos[0];
+      d.time.resize(5);
+      d.values.resize(10);
+      auto s = registry().create("segue.ds_lpv", R"({"dim": 2})");
+      CHECK_THROWS_WITH(segue::host::fit(*s, to_host({d})),
+                        Catch::Contains("demos[0]") && Catch::Contains("at least 6"));
+      auto five = registry().create("segue.ds_lpv", R"({"dim": 2, "components": 5})");
+      d = demos[0];
+      d.time.resize(20);
+      d.values.resize(40);
+      CHECK_THROWS_WITH(segue::host::fit(*five, to_host({d})),
+                        Catch::Contains("demos[0]") && Catch::Contains("at least 30"));
+   }
    SECTION("non-finite value") {
       auto s = registry().create("segue.ds_lpv", R"({"dim": 2})");
       Demo d = demos[0];
@@ -117,6 +131,7 @@ TEST_CASE("bad demonstrations and configs give errors naming the field", "[error
       Demo d = demos[0];
       std::fill(d.time.begin(), d.time.end(), 1.0);
       CHECK_THROWS_AS(segue::host::fit(*s, to_host({d})), DemonstrationError);
+      CHECK_THROWS_WITH(segue::host::fit(*s, to_host({d})), Catch::Contains("demos[0]"));
    }
    SECTION("quaternions that are not unit") {
       auto q = make_quaternion_family("arc3d", FamilyOptions{}, {1, 0, 0, 0});
@@ -133,6 +148,12 @@ TEST_CASE("bad demonstrations and configs give errors naming the field", "[error
       auto         c = f.config;
       c["dim"] = 3;
       CHECK_THROWS_WITH(registry().create("segue.ds_lpv", c.dump()), Catch::Contains("model.dim"));
+      c = f.config;
+      c["attractor"] = {0.0, 0.0, 0.0};
+      CHECK_THROWS_WITH(registry().create("segue.ds_lpv", c.dump()), Catch::Contains("attractor"));
+      c = f.config;
+      c["model"]["A"][0] = {-1.0, 0.0, 0.0};
+      CHECK_THROWS_WITH(registry().create("segue.ds_lpv", c.dump()), Catch::Contains("model.A[0]"));
       const Fitted v = fit_skill("segue.vmp", R"({"dim": 2})", demos);
       c = v.config;
       c["dim"] = 3;
