@@ -275,6 +275,45 @@ TEST_CASE("URDF defaults: continuous joints, missing velocity, prismatic joints"
    check_jacobians(model);
 }
 
+TEST_CASE("extra joints: actuated joints after the chains' that move no frame") {
+   const auto model = parse_robot(nlohmann::json::parse(R"({
+      "type": "urdf", "file": "wam.urdf", "base": "/wam_base", "tip": "/wam7",
+      "frames": {"tool": "/wam7"}, "velocity_limit": 3,
+      "extra_joints": [{"name": "thumb", "limits": [0, 1.6], "velocity_limit": 4},
+                       {"name": "index", "limits": 1.5}]})"),
+                                  "/robot", robots);
+   REQUIRE(model->dof() == 9);
+   CHECK(model->joint_names()[6] == "/j7");
+   CHECK(model->joint_names()[7] == "thumb");
+   CHECK(model->joint_names()[8] == "index");
+   CHECK(model->limits()[7].lower == 0.0);
+   CHECK(model->limits()[7].upper == 1.6);
+   CHECK(model->limits()[7].velocity == 4.0);
+   CHECK(model->limits()[8].lower == -1.5);
+   CHECK(model->limits()[8].velocity == 3.0); // the robot's velocity_limit
+   auto            cache = model->make_cache();
+   Eigen::VectorXd q = Eigen::VectorXd::Constant(9, 0.3);
+   model->forward(q, *cache);
+   Eigen::MatrixXd J(3, 9);
+   Eigen::VectorXd p_before(3), p_after(3);
+   const int       tool = model->frame_index("tool");
+   model->position_jacobian(*cache, tool, J);
+   CHECK(J.rightCols(2).norm() == 0.0);
+   CHECK(J.leftCols(7).norm() > 0.1);
+   model->frame_position(*cache, tool, p_before);
+   q.tail(2).setConstant(1.2); // the fingers move, the tool does not
+   model->forward(q, *cache);
+   model->frame_position(*cache, tool, p_after);
+   CHECK((p_after - p_before).norm() == 0.0);
+
+   CHECK(starts_with(parse_error(R"({"type": "urdf", "file": "wam.urdf", "base": "/wam_base",
+                                    "tip": "/wam7", "extra_joints": [{"name": "/j3", "limits": 1}]})"),
+                     "/robot/extra_joints/0/name: '/j3' is empty or already a joint"));
+   CHECK(starts_with(parse_error(R"({"type": "urdf", "file": "wam.urdf", "base": "/wam_base",
+                                    "tip": "/wam7", "extra_joints": [{"name": "thumb"}]})"),
+                     "/robot/extra_joints/0: an extra joint needs"));
+}
+
 TEST_CASE("URDF errors name the JSON pointer and say what to try") {
    const std::string missing = parse_error(
        R"({"type": "urdf", "file": "nowhere.urdf", "base": "/wam_base", "tip": "/wam7"})");

@@ -48,12 +48,13 @@ struct UrdfOptions {
    // The last link of each chain; each must be a descendant of `base`. At least one.
    std::vector<std::string> tips;
    std::vector<LinkAlias>   frames;
-   std::vector<ExtraJoint>  extra_joints;
    // [rad/s or m/s] for a joint whose URDF gives no positive velocity limit (a continuous joint
    // without <limit>, or velocity="0").
    double default_velocity = 1.0;
    // [rad] the range reported for a continuous joint: [−r, r].
    double continuous_range = 1e6;
+   // Joints outside the chains, after their joints in q (a hand the URDF does not model).
+   std::vector<ExtraJoint> extra_joints{};
 };
 
 class UrdfChain final : public RobotModel {
