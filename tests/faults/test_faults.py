@@ -75,7 +75,7 @@ check(json.load(open(os.path.join(work, "clean", "metrics.json")))["excluded"] =
 # The host turns a non-finite output into an error before the executor sees it (SkillInstance checks
 # every output), so a NaN arrives as skill_error with the reason in the message.
 for fault, budget, expected in (("error", 0, "skill_error"), ("nan", 0, "skill_error"),
-                                ("slow", 500, "skill_overrun")):
+                                ("slow", 2000, "skill_overrun")):  # busy 3000 us; margin for preemption
     path = write(f"{fault}.json", manifest(fault, budget_us=budget))
     out_dir = os.path.join(work, fault)
     code, out, err = run("run", path, "--model", os.path.join(work, "model.json"), "-o", out_dir,

@@ -613,13 +613,15 @@ nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome)
                           {"message", std::string(e.message.data())}});
    j["excluded"] = excluded;
    nlohmann::ordered_json checks = nlohmann::ordered_json::object();
-   for (const auto &c : outcome.checks)
+   for (const auto &c : outcome.checks) {
       checks[c.name] = {
           {"value",
            std::isfinite(c.value) ? nlohmann::ordered_json(c.value) : nlohmann::ordered_json()},
           {"bound", c.bound ? nlohmann::ordered_json(*c.bound) : nlohmann::ordered_json()},
-          {"min", c.min_bound ? nlohmann::ordered_json(*c.min_bound) : nlohmann::ordered_json()},
           {"pass", c.pass}};
+      if (c.min_bound) // a lower bound too (tilt_duration, ...): only then, so older readers
+         checks[c.name]["min"] = *c.min_bound; // of metrics.json see what they know
+   }
    j["checks"] = checks;
    return j;
 }
