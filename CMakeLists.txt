@@ -5,7 +5,7 @@ project(segue VERSION 0.1.0 DESCRIPTION "Sequence and blend robot skills via dif
 option(SEGUE_BUILD_TESTS "Build the test suite" ON)
 option(SEGUE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SEGUE_NATIVE "Compile with -march=native (benchmarks only; off by default, see docs/architecture.md)" OFF)
-option(SEGUE_SANITIZE "Tests built with ASan+UBSan (.ci/sanitize): tests that interpose malloc are skipped" OFF)
+option(SEGUE_SANITIZE "Set by .ci/sanitize: this build has ASan+UBSan (for tests that cannot run under ASan)" OFF)
 option(SEGUE_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang; .ci/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -16,8 +16,8 @@ void  __libc_free(void *p);
 
 namespace {
 std::atomic<std::uint64_t> allocations{0};
-void                       count() noexcept {
-                         allocations.fetch_add(1, std::memory_order_relaxed);
+[[maybe_unused]] void      count() noexcept {
+        allocations.fetch_add(1, std::memory_order_relaxed);
 }
 } // namespace
 
@@ -25,6 +25,9 @@ std::uint64_t segue::cli::allocation_count() noexcept {
    return allocations.load(std::memory_order_relaxed);
 }
 
+// Under AddressSanitizer the sanitizer owns malloc and operator new: interposing them here would
+// bypass it (and crash during its start-up). `segue bench` then counts nothing.
+#if !defined(__SANITIZE_ADDRESS__)
 extern "C" {
 void *malloc(std::size_t size) {
    count();
@@ -109,3 +112,4 @@ void operator delete(void *p, std::size_t, std::align_val_t) noexcept {
 void operator delete[](void *p, std::size_t, std::align_val_t) noexcept {
    __libc_free(p);
 }
+#endif // !__SANITIZE_ADDRESS__

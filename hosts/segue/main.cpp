@@ -1,5 +1,6 @@
 // The `segue` command line tool: dispatches to the sub-commands listed in commands.hpp.
 #include "commands.hpp"
+#include "task_cli.hpp"
 
 #include <segue/host/skill_info.hpp>
 
@@ -32,14 +33,25 @@ std::string_view summary(const char *help) {
    return text.substr(0, text.find('\n'));
 }
 
+// Shown by `segue --help` and at the end of every command's help.
+constexpr const char *global_options =
+    "Every command accepts:\n"
+    "  --verbose               what the host does, on stderr: the plugin search path, each\n"
+    "                          library loaded or refused, the manifest and files read, stage\n"
+    "                          timings (not with --quiet)\n"
+    "  --allow-unsafe-plugins  load plugins from paths other users could write (refused by\n"
+    "                          default, like ssh and sudo refuse unsafe paths)\n";
+
+void print_command_help(const segue::cli::Command &command) {
+   fmt::print("{}\n\n{}", command.help, global_options);
+}
+
 void print_usage(std::FILE *out) {
    fmt::print(out, "usage: segue <command> [options]\n\ncommands:\n");
    for (const auto &c : commands)
       fmt::print(out, "  {:<14} {}\n", display_name(c.name), summary(c.help));
    fmt::print(out, "  {:<14} {}\n", "help", "Show the help of a command: segue help <command>");
-   fmt::print(
-       out, "\nEvery command accepts --allow-unsafe-plugins: load plugins from paths other users\n"
-            "could write (refused by default, like ssh and sudo refuse unsafe paths).\n");
+   fmt::print(out, "\n{}", global_options);
    fmt::print(out, "\nExit codes: 0 success, 1 task failed, 2 bad input, 3 plugin misbehaved.\n");
 }
 
@@ -87,7 +99,7 @@ int main(int argc, char **argv) {
       const auto *command = find_command(argv[2]);
       if (command == nullptr)
          return unknown_command(argv[2]);
-      fmt::print("{}\n", command->help);
+      print_command_help(*command);
       return 0;
    }
    const auto *command = find_command(name);
@@ -95,7 +107,7 @@ int main(int argc, char **argv) {
       return unknown_command(name);
    for (int i = 2; i < argc; ++i)
       if (is_help_flag(argv[i])) {
-         fmt::print("{}\n", command->help);
+         print_command_help(*command);
          return 0;
       }
    // --allow-unsafe-plugins works with every command: it is taken out here and passed on to the
@@ -107,6 +119,20 @@ int main(int argc, char **argv) {
    if (unsafe != args.end()) {
       args.erase(unsafe);
       ::setenv("SEGUE_ALLOW_UNSAFE_PLUGINS", "1", 1);
+   }
+   // --verbose too: it switches on the host's "segue: ..." lines (task_cli.hpp).
+   const auto verbose = std::find_if(
+       args.begin(), args.end(), [](const char *a) { return std::strcmp(a, "--verbose") == 0; });
+   if (verbose != args.end()) {
+      args.erase(verbose);
+      if (std::any_of(args.begin(), args.end(),
+                      [](const char *a) { return std::strcmp(a, "--quiet") == 0; })) {
+         fmt::print(stderr,
+                    "segue {}: --quiet and --verbose exclude each other; see 'segue help {}'\n",
+                    display_name(command->name), display_name(command->name));
+         return 2;
+      }
+      segue::cli::set_verbose(true);
    }
    args.push_back(nullptr);
    return command->run(int(args.size()) - 1, args.data());

@@ -1,11 +1,13 @@
 #include "task_cli.hpp"
 
+#include <segue/host/plugin_registry.hpp>
 #include <segue/task/errors.hpp>
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cstring>
 #include <exception>
 
@@ -105,15 +107,84 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
    return args;
 }
 
+namespace {
+
+bool verbose_on = false;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The files a plugin config names (keys ending in "_file", resolved by the manifest reader).
+void config_files(const nlohmann::json &config, std::vector<std::string> &out) {
+   if (config.is_object()) {
+      for (auto it = config.begin(); it != config.end(); ++it)
+         if (it->is_string() && it.key().size() > 5 && it.key().ends_with("_file"))
+            out.push_back(it->get<std::string>());
+         else
+            config_files(*it, out);
+   } else if (config.is_array()) {
+      for (const auto &v : config)
+         config_files(v, out);
+   }
+}
+
+} // namespace
+
+void set_verbose(bool on) {
+   verbose_on = on;
+}
+
+bool verbose() {
+   return verbose_on;
+}
+
 task::Task load_task(const TaskArguments &args) {
-   return task::load_task(args.manifest, args.plugin_paths,
-                          args.variables.empty() ? task::Variables{}
-                                                 : task::read_variables_file(args.variables));
+   const auto start = Clock::now();
+   if (verbose_on) {
+      host::DiscoverOptions options;
+      options.paths = args.plugin_paths;
+      verbose_line("plugin search path: {}",
+                   fmt::join(host::PluginRegistry::search_path(options), ":"));
+      verbose_line("reading manifest {}", args.manifest);
+      if (!args.variables.empty())
+         verbose_line("reading variables {}", args.variables);
+   }
+   auto task = task::load_task(args.manifest, args.plugin_paths,
+                               args.variables.empty() ? task::Variables{}
+                                                      : task::read_variables_file(args.variables));
+   if (verbose_on) {
+      for (const auto &skill : task.registry->skills())
+         verbose_line("loaded {} {} from {}", skill.id, skill.version, skill.library_path);
+      for (const auto &r : task.registry->rejected())
+         verbose_line("refused {}: {}", r.library_path, r.reason);
+      const auto &m = task.manifest;
+      if (m.robot_file != m.file)
+         verbose_line("read robot {}", m.robot_file);
+      std::vector<std::string> files;
+      for (const auto &skill : m.skills)
+         config_files(skill.config, files);
+      for (const auto &f : files)
+         verbose_line("skill config names {}", f);
+      if (m.training)
+         for (const auto &d : m.training->demonstrations)
+            verbose_line("demonstration {}", d.file);
+      verbose_line("task loaded in {:.3f} s: {} skills on {} quantities, z has {} entries",
+                   seconds_since(start), task.layout.skills.size(), task.layout.quantities.size(),
+                   task.layout.n_z);
+      if (!args.model.empty())
+         verbose_line("reading model {}", args.model);
+   }
+   return task;
 }
 
 int guarded(const char *command, const std::function<int()> &body) {
+   const auto start = Clock::now();
    try {
-      return body();
+      const int code = body();
+      verbose_line("{} finished in {:.3f} s, exit {}", command, seconds_since(start), code);
+      return code;
    } catch (const task::InputError &e) {
       fmt::print(stderr, "segue {}: error: {}\n", command, e.what());
       return 2;

@@ -4,9 +4,12 @@
 
 #include <segue/task/task.hpp>
 
+#include <fmt/format.h>
+
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace segue::cli {
@@ -36,7 +39,20 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
 // The task of the command line: its manifest, --plugin-path and --variables.
 task::Task load_task(const TaskArguments &args);
 
-// Runs `body`, turning the task layer's exceptions into one-line errors on stderr and exit codes.
+// --verbose (a global flag, taken out by main()): what the host does, on stderr, one
+// "segue: ..." line each: the plugin search path, each library loaded or refused, the files read,
+// stage timings. Never with --quiet.
+void set_verbose(bool on);
+
+bool verbose();
+
+template <typename... Args> void verbose_line(fmt::format_string<Args...> format, Args &&...args) {
+   if (verbose())
+      fmt::print(stderr, "segue: {}\n", fmt::format(format, std::forward<Args>(args)...));
+}
+
+// Runs `body`, turning the task layer's exceptions into one-line errors on stderr and exit codes
+// (with --verbose, also its duration).
 int guarded(const char *command, const std::function<int()> &body);
 
 } // namespace segue::cli
