@@ -6,6 +6,16 @@
 
 namespace segue::exec {
 
+void diagonal_weights(const BlendLayout                       &layout,
+                      const Eigen::Ref<const Eigen::VectorXd> &w,
+                      Eigen::Ref<Eigen::MatrixXd>              W) noexcept {
+   W.setZero();
+   for (std::size_t k = 0; k < layout.skills.size(); ++k) {
+      const auto &skill = layout.skills[k];
+      W.diagonal().segment(skill.z_offset, skill.z_dim).setConstant(w[Eigen::Index(k)]);
+   }
+}
+
 FixedWeights::FixedWeights(const BlendLayout &layout, std::vector<double> skill_weights)
     : w_(Eigen::VectorXd::Zero(Eigen::Index(layout.skills.size()))),
       diagonal_(Eigen::VectorXd::Zero(layout.n_z)) {

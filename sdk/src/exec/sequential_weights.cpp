@@ -54,11 +54,7 @@ void SequentialWeights::observe(const StepRecord &record) noexcept {
 }
 
 void SequentialWeights::weights(double, Eigen::Ref<Eigen::MatrixXd> W) noexcept {
-   W.setZero();
-   for (std::size_t k = 0; k < layout_->skills.size(); ++k) {
-      const auto &skill = layout_->skills[k];
-      W.diagonal().segment(skill.z_offset, skill.z_dim).setConstant(w_[Eigen::Index(k)]);
-   }
+   diagonal_weights(*layout_, w_, W);
 }
 
 void SequentialWeights::skill_weights(double, Eigen::Ref<Eigen::VectorXd> w) noexcept {

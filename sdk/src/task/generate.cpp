@@ -39,11 +39,7 @@ class ProfileWeights final : public exec::WeightSource {
 
    void weights(double s, Eigen::Ref<Eigen::MatrixXd> W) noexcept override {
       skill_weights(s, current_);
-      W.setZero();
-      for (std::size_t k = 0; k < layout_->skills.size(); ++k) {
-         const auto &skill = layout_->skills[k];
-         W.diagonal().segment(skill.z_offset, skill.z_dim).setConstant(current_[long(k)]);
-      }
+      exec::diagonal_weights(*layout_, current_, W);
    }
 
    void skill_weights(double s, Eigen::Ref<Eigen::VectorXd> w) noexcept override {

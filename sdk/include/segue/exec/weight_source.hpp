@@ -29,6 +29,11 @@ struct WeightSource {
    virtual void skill_weights(double s, Eigen::Ref<Eigen::VectorXd> w) noexcept = 0;
 };
 
+// W = diag(w_1 I_1, ..., w_K I_K) from one weight per skill (`w`, layout order). [realtime]
+void diagonal_weights(const BlendLayout                       &layout,
+                      const Eigen::Ref<const Eigen::VectorXd> &w,
+                      Eigen::Ref<Eigen::MatrixXd>              W) noexcept;
+
 // A constant diagonal W = diag(w_1 I_1, ..., w_K I_K), one weight per skill.
 class FixedWeights final : public WeightSource {
  public:
