@@ -104,6 +104,39 @@ void BM_Train2000EpochsDiagonalThenFull(benchmark::State &state) {
 }
 BENCHMARK(BM_Train2000EpochsDiagonalThenFull)->Iterations(1)->Unit(benchmark::kSecond);
 
+// One full-W step (paper loss, closed form) on the pouring sample's shape, n_z = 34, batch 256 as
+// samples/pouring trains it; range(0): 0 = every skill pair coupled, 1 = coupling within groups.
+// Random samples: the cost does not depend on the data.
+void BM_TrainStepFullPouring(benchmark::State &state) {
+   static const BlendLayout   pouring = learn_test::pouring_layout();
+   std::vector<train::Sample> data(1024);
+   Random                     random(5);
+   for (int t = 0; t < int(data.size()); ++t) {
+      data[t].phase = t / 1023.0;
+      data[t].z_hat = Eigen::VectorXd::NullaryExpr(pouring.n_z, [&] { return random.normal(); });
+      data[t].z_tilde = data[t].z_hat + 0.1 * Eigen::VectorXd::NullaryExpr(
+                                                  pouring.n_z, [&] { return random.normal(); });
+   }
+   FullOptions full_options;
+   full_options.coupling = state.range(0) == 1 ? Coupling::groups : Coupling::all;
+   const FullWeights   model(DiagonalWeights(pouring, {}, 1), full_options, 2);
+   train::TrainOptions options;
+   options.epochs = 10;
+   options.batch_size = 256;
+   for (auto _ : state) {
+      auto m = model.clone();
+      benchmark::DoNotOptimize(segue::train::train(*m, pouring, data, options));
+   }
+   state.counters["s_per_step"] =
+       benchmark::Counter(double(state.iterations() * options.epochs * 4),
+                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TrainStepFullPouring)
+    ->ArgName("groups")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
+
 // The executor's per-step cost: W(s) for one phase.
 void BM_EvaluateDiagonal(benchmark::State &state) {
    DiagonalWeights model(layout(), {}, 1);

@@ -31,6 +31,42 @@ inline BlendLayout pickplace_layout() {
    return compose(quantities, {arm("pick"), arm("place"), hand("close"), hand("open")});
 }
 
+// The shape of samples/pouring (n_z = 34): approach, pour, place, retreat on the tool's position
+// and unit-quaternion orientation, open and close on 5 finger joints; two groups.
+inline BlendLayout pouring_layout() {
+   const std::vector<QuantitySpec> quantities{{"tool.position", Geometry::euclidean, 3},
+                                              {"tool.orientation", Geometry::unit_quaternion, 4},
+                                              {"hand.joints", Geometry::euclidean, 5}};
+   auto                            arm = [](const std::string &name) {
+      return SkillSpec{
+          name,
+          {{"position", Geometry::euclidean, 3, Level::target, "tool.position"},
+           {"orientation", Geometry::unit_quaternion, 4, Level::target, "tool.orientation"}},
+          -1};
+   };
+   auto hand = [](const std::string &name) {
+      return SkillSpec{
+          name, {{"joints", Geometry::euclidean, 5, Level::target, "hand.joints"}}, -1};
+   };
+   return compose(quantities, {arm("approach"), arm("pour"), arm("place"), arm("retreat"),
+                               hand("open"), hand("close")});
+}
+
+// The same skills with the groups interleaved in z order (pick, close, place, open; groups arm =
+// {pick, place}, hand = {close, open}): coupled ranges that are not contiguous.
+inline BlendLayout interleaved_layout() {
+   const std::vector<QuantitySpec> quantities{{"wrist.position", Geometry::euclidean, 2},
+                                              {"fingers", Geometry::euclidean, 3}};
+   auto                            arm = [](const std::string &name) {
+      return SkillSpec{
+          name, {{"position", Geometry::euclidean, 2, Level::target, "wrist.position"}}, -1};
+   };
+   auto hand = [](const std::string &name) {
+      return SkillSpec{name, {{"joints", Geometry::euclidean, 3, Level::target, "fingers"}}, -1};
+   };
+   return compose(quantities, {arm("pick"), hand("close"), arm("place"), hand("open")});
+}
+
 inline double sigmoid(double x) {
    return 1.0 / (1.0 + std::exp(-x));
 }

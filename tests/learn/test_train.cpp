@@ -73,6 +73,14 @@ TEST_CASE("End-to-end loss gradients match finite differences", "[learn][train]"
       CHECK(loss_gradient_error(full, layout, samples, loss, SolverPath::qp) < 1e-5);
    }
    CHECK(loss_gradient_error(full, layout, samples, Loss::paper, SolverPath::closed_form) < 1e-5);
+   const auto  split = learn_test::interleaved_layout();
+   const auto  split_samples = noisy_samples(split, 12, 5);
+   const auto  split_diagonal = DiagonalWeights(split, {}, 5);
+   FullWeights grouped(
+       split_diagonal,
+       {.v_max = 0.9, .coupling = Coupling::groups, .output_scale = 1.0, .norm_bias = 0.0}, 6);
+   for (SolverPath path : {SolverPath::closed_form, SolverPath::qp})
+      CHECK(loss_gradient_error(grouped, split, split_samples, Loss::paper, path) < 1e-5);
 }
 
 TEST_CASE("Closed form and QP give the same loss history", "[learn][train]") {
@@ -108,6 +116,11 @@ TEST_CASE("Closed form and QP give the same loss history", "[learn][train]") {
    }
    SECTION("full, paper loss") {
       compare(full, Loss::paper);
+   }
+   SECTION("full with coupling 'groups', paper loss") {
+      compare(FullWeights(diagonal,
+                          {.coupling = Coupling::groups, .output_scale = 1.0, .norm_bias = 0.0}, 8),
+              Loss::paper);
    }
    SECTION("full, reference loss has no closed form") {
       auto m = full.clone();

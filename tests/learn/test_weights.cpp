@@ -118,6 +118,49 @@ TEST_CASE("Full W gradient (through Y, Z and the heads) matches finite differenc
       CHECK(gradient_error(model, s, 2) < 1e-6);
 }
 
+TEST_CASE("Full W with coupling 'groups' is block diagonal per softmax group", "[learn][weights]") {
+   for (const auto &layout : {learn_test::pickplace_layout(), learn_test::interleaved_layout()}) {
+      CAPTURE(layout.n_z);
+      DiagonalWeights diagonal(layout, {}, 3);
+      FullWeights     all(diagonal, {}, 4);
+      FullWeights     model(diagonal, {.coupling = Coupling::groups}, 4);
+      CHECK(model.coupling() == Coupling::groups);
+      CHECK(model.offdiag().n_outputs() < all.offdiag().n_outputs());
+      const int       n = layout.n_z;
+      auto            ws = model.make_workspace();
+      Eigen::MatrixXd W(n, n);
+      Eigen::VectorXd w(4);
+      double          same_group = 0.0; // the within-group blocks are learnt, not zero
+      for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+         randomize(model, seed, 2.0);
+         for (double s : {0.0, 0.5, 1.0}) {
+            model.evaluate(s, W, *ws);
+            model.skill_weights(s, w, *ws);
+            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(W);
+            CHECK(eig.eigenvalues().minCoeff() > 1e-6 * w.minCoeff());
+            for (int j = 0; j < 4; ++j)
+               for (int k = 0; k < 4; ++k) {
+                  const auto &a = layout.skills[j], &b = layout.skills[k];
+                  const auto  block = W.block(a.z_offset, b.z_offset, a.z_dim, b.z_dim);
+                  if (a.group != b.group)
+                     CHECK(block.cwiseAbs().maxCoeff() == 0.0);
+                  else if (j != k) // relative to √(w_j w_k), the scale of that block
+                     same_group =
+                         std::max(same_group, block.cwiseAbs().maxCoeff() / std::sqrt(w[j] * w[k]));
+                  else
+                     CHECK((block - w[k] * Eigen::MatrixXd::Identity(a.z_dim, a.z_dim))
+                               .cwiseAbs()
+                               .maxCoeff() < 1e-14);
+               }
+         }
+      }
+      CHECK(same_group > 0.1);
+      randomize(model, 12, 0.8);
+      for (double s : {0.05, 0.5, 0.9})
+         CHECK(gradient_error(model, s, 2) < 1e-6);
+   }
+}
+
 TEST_CASE("Full model starts close to its diagonal model", "[learn][weights]") {
    const auto      layout = learn_test::pickplace_layout();
    DiagonalWeights diagonal(layout, {}, 6);
@@ -156,4 +199,29 @@ TEST_CASE("Weight models round-trip through JSON and check the layout", "[learn]
       versioned["version"] = 2;
       CHECK_THROWS_WITH(weight_model_from_json(versioned, layout), Catch::Contains("/version"));
    }
+}
+
+TEST_CASE("The full model's coupling is kept in its file; older files couple every skill",
+          "[learn][weights]") {
+   const auto      layout = learn_test::interleaved_layout();
+   DiagonalWeights diagonal(layout, {}, 6);
+   FullWeights     groups(diagonal, {.coupling = Coupling::groups}, 8);
+   FullWeights     all(diagonal, {}, 8);
+   randomize(groups, 3, 0.5);
+   auto json = groups.to_json();
+   CHECK(json["coupling"] == "groups");
+   const auto back = weight_model_from_json(json, layout);
+   CHECK(static_cast<const FullWeights &>(*back).coupling() == Coupling::groups);
+   CHECK(back->to_json().dump() == json.dump());
+
+   auto old = all.to_json();
+   CHECK(old["coupling"] == "all");
+   old.erase("coupling"); // written before the option existed
+   CHECK(static_cast<const FullWeights &>(*weight_model_from_json(old, layout)).coupling() ==
+         Coupling::all);
+
+   json["coupling"] = "pairs";
+   CHECK_THROWS_WITH(weight_model_from_json(json, layout), Catch::Contains("/coupling: 'pairs'"));
+   json["coupling"] = "all"; // the network has the 'groups' output count
+   CHECK_THROWS_WITH(weight_model_from_json(json, layout), Catch::Contains("coupling 'all'"));
 }

@@ -590,7 +590,7 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
    }
 
    if (auto weights = root.find("weights")) {
-      weights->allow_only({"type", "hidden", "activation", "max_correlation"});
+      weights->allow_only({"type", "hidden", "activation", "max_correlation", "coupling"});
       m.weights.type = weights->get_string("type", m.weights.type);
       if (m.weights.type != "diagonal" && m.weights.type != "full" && m.weights.type != "baseline")
          weights->at("type").fail("expected 'diagonal', 'full' or 'baseline'");
@@ -608,6 +608,9 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
       m.weights.max_correlation = weights->get_number("max_correlation", m.weights.max_correlation);
       if (m.weights.max_correlation <= 0.0 || m.weights.max_correlation >= 1.0)
          weights->at("max_correlation").fail("expected a number in (0, 1)");
+      m.weights.coupling = weights->get_string("coupling", m.weights.coupling);
+      if (m.weights.coupling != "all" && m.weights.coupling != "groups")
+         weights->at("coupling").fail("expected 'all' or 'groups'");
    }
    if (auto training = root.find("training"))
       m.training = parse_training(*training, m);

@@ -371,6 +371,8 @@ TrainOutcome train_task(Task                        &task,
       full_options.hidden = m.weights.hidden;
       full_options.activation = activation(m.weights.activation);
       full_options.v_max = m.weights.max_correlation;
+      full_options.coupling =
+          m.weights.coupling == "groups" ? weights::Coupling::groups : weights::Coupling::all;
       auto full =
           std::make_unique<weights::FullWeights>(trained, full_options, derive_seed(seed, 2));
       stage(*full, "full", t.full_epochs, 3);
@@ -432,6 +434,8 @@ nlohmann::json fingerprint(const Task &task) {
                    {"activation", m.weights.activation}};
    if (m.weights.type == "full")
       f["weights"]["max_correlation"] = m.weights.max_correlation;
+   if (m.weights.type == "full" && m.weights.coupling != "all") // older fingerprints unchanged
+      f["weights"]["coupling"] = m.weights.coupling;
    return f;
 }
 

@@ -65,6 +65,9 @@ double KktLoss::evaluate(const weights::WeightModel      &model,
    const int B = int(indices.size());
    for (int b = 0; b < B; ++b)
       batch_phases_[b] = phases_[indices[b]];
+   // The closed-form paper loss has a rank-one dL/dW: full models that can then skip W do.
+   ws.factored =
+       path_ != SolverPath::qp && Loss_ == Loss::paper && !diagonal_ && model.factored_gradients();
    model.forward_batch(std::span<const double>(batch_phases_.data(), B), ws);
    double sum = 0.0;
    for (int b = 0; b < B; ++b) {
@@ -81,7 +84,7 @@ double KktLoss::evaluate(const weights::WeightModel      &model,
          if (diagonal_)
             sum += sample_closed_paper_diag(ws.w_diag.col(b), i, ws.dw_diag.col(b));
          else
-            sum += sample_closed_paper_full(ws.W[b], i, ws.dW[b]);
+            sum += sample_closed_paper_full(model, ws, b, i);
       } else {
          sum += sample_closed_reference_diag(ws.w_diag.col(b), i, ws.dw_diag.col(b));
       }
@@ -99,10 +102,18 @@ double KktLoss::sample_closed_paper_diag(const Eigen::Ref<const Eigen::VectorXd>
    return r_.squaredNorm();
 }
 
-double KktLoss::sample_closed_paper_full(const Eigen::MatrixXd &W, int i, Eigen::MatrixXd &dW) {
-   u_.noalias() = W * d_.col(i);
+double KktLoss::sample_closed_paper_full(const weights::WeightModel      &model,
+                                         weights::WeightModel::Workspace &ws,
+                                         int                              b,
+                                         int                              i) {
+   model.batch_multiply(ws, b, d_.col(i), u_);
    r_.noalias() = Pi_ * u_;
-   dW.noalias() = 2.0 * r_ * d_.col(i).transpose();
+   if (ws.factored) {
+      ws.dW_left.col(b) = 2.0 * r_;
+      ws.dW_right.col(b) = d_.col(i);
+   } else {
+      ws.dW[b].noalias() = 2.0 * r_ * d_.col(i).transpose();
+   }
    return r_.squaredNorm();
 }
 

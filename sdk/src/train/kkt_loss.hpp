@@ -29,7 +29,10 @@ class KktLoss {
    double sample_closed_paper_diag(const Eigen::Ref<const Eigen::VectorXd> &w,
                                    int                                      i,
                                    Eigen::Ref<Eigen::VectorXd>              dw);
-   double sample_closed_paper_full(const Eigen::MatrixXd &W, int i, Eigen::MatrixXd &dW);
+   double sample_closed_paper_full(const weights::WeightModel      &model,
+                                   weights::WeightModel::Workspace &ws,
+                                   int                              b,
+                                   int                              i);
    double sample_closed_reference_diag(const Eigen::Ref<const Eigen::VectorXd> &w,
                                        int                                      i,
                                        Eigen::Ref<Eigen::VectorXd>              dw);

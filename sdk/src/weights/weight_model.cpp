@@ -35,6 +35,7 @@ SkillBlocks SkillBlocks::from_layout(const BlendLayout &layout) {
 
 void WeightModel::evaluate(double s, Eigen::Ref<Eigen::MatrixXd> W, Workspace &ws) const noexcept {
    const double phase[1] = {s};
+   ws.factored = false;
    forward_batch(phase, ws);
    if (is_diagonal()) {
       W.setZero();
@@ -42,6 +43,16 @@ void WeightModel::evaluate(double s, Eigen::Ref<Eigen::MatrixXd> W, Workspace &w
    } else {
       W = ws.W[0];
    }
+}
+
+void WeightModel::batch_multiply(Workspace                               &ws,
+                                 int                                      b,
+                                 const Eigen::Ref<const Eigen::VectorXd> &x,
+                                 Eigen::Ref<Eigen::VectorXd>              y) const noexcept {
+   if (is_diagonal())
+      y = ws.w_diag.col(b).cwiseProduct(x);
+   else
+      y.noalias() = ws.W[b] * x;
 }
 
 void WeightModel::skill_weights(double                      s,
@@ -57,6 +68,7 @@ void WeightModel::gradient(double                                   s,
                            Eigen::Ref<Eigen::VectorXd>              grad,
                            Workspace                               &ws) const noexcept {
    const double phase[1] = {s};
+   ws.factored = false;
    forward_batch(phase, ws);
    if (is_diagonal())
       ws.dw_diag.col(0) = dL_dW.diagonal();
@@ -129,9 +141,15 @@ std::unique_ptr<WeightModel> weight_model_from_json(const nlohmann::json &json,
    if (type == "full") {
       if (!json.contains("diagonal") || !json.contains("offdiag"))
          throw std::invalid_argument("/diagonal, /offdiag: a full model needs both networks");
+      // Absent in files older than the option: every skill pair coupled.
+      const std::string coupling = json.value("coupling", "all");
+      if (coupling != "all" && coupling != "groups")
+         throw std::invalid_argument(
+             fmt::format("/coupling: '{}'; expected \"all\" or \"groups\"", coupling));
       return std::make_unique<FullWeights>(Mlp::from_json(json["offdiag"], "/offdiag"),
                                            diagonal_from(json["diagonal"], blocks, "/diagonal"),
-                                           json.value("v_max", 0.9));
+                                           json.value("v_max", 0.9),
+                                           coupling == "groups" ? Coupling::groups : Coupling::all);
    }
    if (type == "phase_table")
       return std::make_unique<PhaseTableWeights>(PhaseTableWeights::from_json(json, blocks));

@@ -35,6 +35,7 @@ struct WeightsEntry {
    std::vector<int> hidden{20, 20};
    std::string      activation = "silu";
    double           max_correlation = 0.9; // full W: v_max of eq. 9's contraction norm
+   std::string      coupling = "all";      // full W: all | groups (weights::Coupling)
 };
 
 // Task variables (docs/manifest.md, "variables"): name → JSON value. A string "$name" anywhere in

@@ -51,6 +51,12 @@ class WeightModel {
       std::vector<Eigen::MatrixXd> W;       // capacity matrices n_z × n_z (full models only)
       Eigen::MatrixXd              dw_diag; // n_z × capacity: dL/dW_ii (diagonal models)
       std::vector<Eigen::MatrixXd> dW;      // capacity matrices n_z × n_z: dL/dW (full models)
+      // Rank-one gradients, for models whose factored_gradients() is true. A caller that sets
+      // `factored` before forward_batch reads W x through batch_multiply() (W may be left unset)
+      // and gives dL/dW = dW_left.col(b) dW_right.col(b)ᵀ instead of dW: O(n_z²) per sample where
+      // forming W and using a dense dW costs O(n_z³).
+      bool            factored = false;
+      Eigen::MatrixXd dW_left, dW_right; // n_z × capacity
    };
 
    virtual ~WeightModel() = default;
@@ -85,6 +91,14 @@ class WeightModel {
    // ws.dw_diag (diagonal models) or ws.dW (full models, any n_z × n_z matrix: dL/dW_ij for every
    // entry). [realtime]
    virtual void backward_batch(Workspace &ws, Eigen::Ref<Eigen::VectorXd> grad) const noexcept = 0;
+   // True when forward_batch/backward_batch honour Workspace::factored (default: false).
+   virtual bool factored_gradients() const noexcept { return false; }
+   // y = W x for sample b of the last forward_batch (W from ws.W, or the diagonal, by default).
+   // [realtime]
+   virtual void batch_multiply(Workspace                               &ws,
+                               int                                      b,
+                               const Eigen::Ref<const Eigen::VectorXd> &x,
+                               Eigen::Ref<Eigen::VectorXd>              y) const noexcept;
    // Convenience for tests: dL/dθ of a scalar L with dL/dW = dL_dW at phase s (added to grad).
    void gradient(double                                   s,
                  const Eigen::Ref<const Eigen::MatrixXd> &dL_dW,
