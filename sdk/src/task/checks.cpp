@@ -108,13 +108,11 @@ double mean_squared_jerk(const Eigen::MatrixXd &x, double dt) {
    return sum / double(n);
 }
 
-// Indices of the named skills.
+// Indices of the named skills (the manifest reader checked that they exist).
 std::vector<int> skill_indices(const Manifest &m, const std::vector<std::string> &names) {
    std::vector<int> k;
    for (const auto &name : names)
-      for (std::size_t i = 0; i < m.skills.size(); ++i)
-         if (m.skills[i].name == name)
-            k.push_back(int(i));
+      k.push_back(m.skill_index(name));
    return k;
 }
 
@@ -220,10 +218,7 @@ evaluate_checks(const Manifest                     &manifest,
          double      sum = 0.0;
          long        count = 0;
          for (const auto &[skill, column] : check.weight_columns) {
-            int k = 0;
-            while (manifest.skills[std::size_t(k)].name != skill)
-               ++k;
-            const int c = demo.column(column);
+            const int k = manifest.skill_index(skill), c = demo.column(column);
             for (long r = 0; r < demo.rows.rows(); ++r, ++count)
                sum += std::pow(learned(r, k) - demo.rows(r, c), 2);
          }

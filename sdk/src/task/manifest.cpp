@@ -430,9 +430,7 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
       const auto columns = node.at("columns");
       columns.expect_object();
       for (auto it = columns.value().begin(); it != columns.value().end(); ++it) {
-         const bool known = std::any_of(m.skills.begin(), m.skills.end(),
-                                        [&](const SkillEntry &s) { return s.name == it.key(); });
-         if (!known)
+         if (m.skill_index(it.key()) < 0)
             columns.find(it.key())->fail(fmt::format("no skill named '{}'", it.key()));
          c.weight_columns[it.key()] = columns.find(it.key())->as_string();
       }
@@ -499,6 +497,13 @@ CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
 }
 
 } // namespace
+
+int Manifest::skill_index(const std::string &name) const noexcept {
+   for (std::size_t k = 0; k < skills.size(); ++k)
+      if (skills[k].name == name)
+         return int(k);
+   return -1;
+}
 
 std::vector<QuantitySpec> Manifest::quantity_specs() const {
    std::vector<QuantitySpec> specs;

@@ -574,9 +574,7 @@ RunOutcome run_task_manual(Task &task) {
    const Manifest  &m = task.manifest;
    std::vector<int> order;
    for (const auto &name : m.execution.manual_order)
-      for (std::size_t k = 0; k < m.skills.size(); ++k)
-         if (m.skills[k].name == name)
-            order.push_back(int(k));
+      order.push_back(m.skill_index(name)); // the manifest reader checked the names
    if (order.empty()) // default: the skills in manifest order
       for (std::size_t k = 0; k < m.skills.size(); ++k)
          order.push_back(int(k));

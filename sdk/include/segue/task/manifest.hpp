@@ -122,6 +122,8 @@ struct Manifest {
    std::vector<CheckEntry>      checks;
 
    std::vector<QuantitySpec> quantity_specs() const;
+   // Index of the skill with this name in `skills` (and in the task's layout), −1 when absent.
+   int skill_index(const std::string &name) const noexcept;
 };
 
 // Reads and checks a manifest's structure (types, unknown keys, cross-references between its own
