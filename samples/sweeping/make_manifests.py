@@ -1,9 +1,8 @@
 #!/usr/bin/env python3
 """Writes the sweeping sample's manifests (<arm>_<weights>.json) from the fitted skills.
 
-A manifest's skill config must be inline JSON (segue.vmp has no *_file key), so each manifest
-embeds the learned config of skills/<arm>_<skill>[_orientation].json (what `segue fit` wrote),
-minus the weight covariance, which the plugin does not use at run time. The expected transition
+Each skill's config is the file `segue fit` wrote, skills/<arm>_<skill>[_orientation].json, named
+by the manifest's `config_file` (the plugin ignores the weight covariance in it). The expected transition
 phases of the `transitions` checks are subject 2's (data/transitions.json, the mean of its three
 demonstrations). Usage: make_manifests.py [--check] — with --check, fail if a committed manifest
 differs from what this script would write (run.sh calls it after refitting the skills).
@@ -20,12 +19,6 @@ TRAINING = {"gain": 1.0, "loss": "paper", "epochs": 1000, "full_epochs": 300, "b
             "learning_rate": 0.03, "schedule": "cosine", "seed": 0}
 
 
-def learned(arm, skill, suffix):
-    config = json.loads((HERE / "skills" / f"{arm}_{skill}{suffix}.json").read_text())
-    config["model"].pop("covariance", None)
-    return config
-
-
 def manifest(arm, weights):
     names = SKILLS[arm]
     transitions = json.loads((HERE / "data" / "transitions.json").read_text())
@@ -35,11 +28,12 @@ def manifest(arm, weights):
     q0 = [first[i] for i, c in enumerate(header) if c.startswith("q_")]
     skills = []
     for name in names:  # position skills, then orientation skills: two softmax groups
-        skills.append({"name": name, "plugin": "segue.vmp", "config": learned(arm, name, ""),
+        skills.append({"name": name, "plugin": "segue.vmp",
+                       "config_file": f"skills/{arm}_{name}.json",
                        "bind": {"trajectory": "hand.position"}})
     for name in names:
         skills.append({"name": f"{name}_orientation", "plugin": "segue.vmp",
-                       "config": learned(arm, name, "_orientation"),
+                       "config_file": f"skills/{arm}_{name}_orientation.json",
                        "bind": {"trajectory": "hand.orientation"}})
     checks = []
     for d in range(3):
@@ -89,7 +83,7 @@ def main():
             else:
                 path.write_text(text)
     if stale:
-        print("make_manifests.py: out of date with skills/ and data/: " + ", ".join(stale) +
+        print("make_manifests.py: out of date with data/ (or this script): " + ", ".join(stale) +
               " (run samples/sweeping/make_manifests.py)", file=sys.stderr)
         return 1
     return 0

@@ -173,20 +173,33 @@ QuantityEntry parse_quantity(const JsonNode &node, const std::string &name) {
 }
 
 SkillEntry parse_skill(const JsonNode &node, const Manifest &m) {
-   node.allow_only({"name", "plugin", "config", "bind", "group"});
+   node.allow_only({"name", "plugin", "config", "config_file", "bind", "group"});
    SkillEntry s;
    s.pointer = node.pointer();
    s.name = node.get_string("name");
    if (s.name.empty())
       node.at("name").fail("a skill name must not be empty");
    s.plugin = node.get_string("plugin");
+   s.config = nlohmann::json::object();
+   // config_file: a JSON object (what `segue fit` writes), its *_file keys relative to itself; the
+   // keys of an inline config replace the file's.
+   if (auto file = node.find("config_file")) {
+      const std::string path = resolve(m.folder, file->as_string());
+      try {
+         s.config = read_json_file(path);
+         JsonNode(s.config, path).expect_object();
+      } catch (const InputError &e) { // "FILE: what": say which manifest entry named the file
+         file->fail(e.what());
+      }
+      resolve_file_keys(s.config, fs::path(path).parent_path().string());
+   }
    if (auto config = node.find("config")) {
       config->expect_object();
-      s.config = config->value();
-   } else {
-      s.config = nlohmann::json::object();
+      nlohmann::json inline_config = config->value();
+      resolve_file_keys(inline_config, m.folder);
+      for (auto it = inline_config.begin(); it != inline_config.end(); ++it)
+         s.config[it.key()] = it.value();
    }
-   resolve_file_keys(s.config, m.folder);
    auto bind = node.at("bind");
    bind.expect_object();
    if (bind.size() == 0)
