@@ -142,7 +142,10 @@ std::unique_ptr<WeightModel> weight_model_from_json(const nlohmann::json &json,
       if (!json.contains("diagonal") || !json.contains("offdiag"))
          throw std::invalid_argument("/diagonal, /offdiag: a full model needs both networks");
       // Absent in files older than the option: every skill pair coupled.
-      const std::string coupling = json.value("coupling", "all");
+      const auto        field = json.find("coupling");
+      const std::string coupling = field == json.end()  ? "all"
+                                   : field->is_string() ? field->get<std::string>()
+                                                        : field->dump();
       if (coupling != "all" && coupling != "groups")
          throw std::invalid_argument(
              fmt::format("/coupling: '{}'; expected \"all\" or \"groups\"", coupling));

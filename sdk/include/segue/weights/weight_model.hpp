@@ -37,8 +37,9 @@ struct SkillBlocks {
 
 class WeightModel {
  public:
-   // Scratch and forward caches of one caller. Use a Workspace only with the model (or a clone or
-   // same-type model of the same layout) whose make_workspace() created it. The public matrices are
+   // Scratch and forward caches of one caller. Use a Workspace only with the model (or a clone, or
+   // a model of the same type, layout and network shapes — for full models the same coupling) whose
+   // make_workspace() created it. The public matrices are
    // the batch interface used by the trainer: forward_batch() fills w_diag (always) and W (full
    // models only); the caller fills dw_diag (diagonal models) or dW (full models) with dL/dW and
    // calls backward_batch().
