@@ -5,8 +5,12 @@ target_compile_definitions(test_learn PRIVATE SEGUE_LEARN_TEST_DATA="${CMAKE_CUR
 segue_strict_warnings(test_learn)
 catch_discover_tests(test_learn)
 
-# Separate binary: it replaces the global operator new to count allocations.
-add_executable(test_learn_realtime test_main.cpp test_realtime.cpp)
-target_link_libraries(test_learn_realtime PRIVATE segue::weights Catch2::Catch2)
-segue_strict_warnings(test_learn_realtime)
-catch_discover_tests(test_learn_realtime)
+# Separate binary: it replaces the global operator new to count allocations. Not in a sanitized
+# build (SEGUE_SANITIZE): ASan reports the interposed allocator as alloc-dealloc-mismatch, already
+# when the tests are listed.
+if(NOT SEGUE_SANITIZE)
+  add_executable(test_learn_realtime test_main.cpp test_realtime.cpp)
+  target_link_libraries(test_learn_realtime PRIVATE segue::weights Catch2::Catch2)
+  segue_strict_warnings(test_learn_realtime)
+  catch_discover_tests(test_learn_realtime)
+endif()
