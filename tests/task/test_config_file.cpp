@@ -42,16 +42,15 @@ TEST_CASE("config_file: the file is the config, inline keys replace its keys") {
    std::filesystem::create_directories(dir.path() / "skills");
    dir.write("skills/grip.json",
              R"({"targets": {"t": [0.5]}, "speed": 2.0, "table_file": "table.csv"})");
-   const auto only_file =
-       load_manifest(manifest_with(dir, {{"config_file", "skills/grip.json"}}));
+   const auto  only_file = load_manifest(manifest_with(dir, {{"config_file", "skills/grip.json"}}));
    const auto &c = only_file.skills[0].config;
    CHECK(c["targets"]["t"] == json::parse("[0.5]"));
    CHECK(c["speed"] == 2.0);
    // *_file keys inside the file are relative to the file's own folder.
    CHECK(c["table_file"] == (dir.path() / "skills" / "table.csv").lexically_normal().string());
 
-   const auto both = load_manifest(manifest_with(
-       dir, {{"config_file", "skills/grip.json"}, {"config", {{"speed", 3.0}}}}));
+   const auto both = load_manifest(
+       manifest_with(dir, {{"config_file", "skills/grip.json"}, {"config", {{"speed", 3.0}}}}));
    CHECK(both.skills[0].config["speed"] == 3.0);
    CHECK(both.skills[0].config["targets"]["t"] == json::parse("[0.5]"));
 }

@@ -573,9 +573,10 @@ RunOutcome run_task(Task &task, const weights::WeightModel &model) {
 RunOutcome run_task_manual(Task &task) {
    const Manifest  &m = task.manifest;
    std::vector<int> order;
+   // The manifest reader checked the names; no order given: the skills in manifest order.
    for (const auto &name : m.execution.manual_order)
-      order.push_back(m.skill_index(name)); // the manifest reader checked the names
-   if (order.empty()) // default: the skills in manifest order
+      order.push_back(m.skill_index(name));
+   if (order.empty())
       for (std::size_t k = 0; k < m.skills.size(); ++k)
          order.push_back(int(k));
    const auto execution =
