@@ -1,6 +1,7 @@
 #include "segue/task/manifest.hpp"
 
 #include "segue/task/json_reader.hpp"
+#include "segue/weights/full_weights.hpp"
 
 #include <Eigen/Core>
 #include <fmt/format.h>
@@ -627,7 +628,7 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
       if (m.weights.max_correlation <= 0.0 || m.weights.max_correlation >= 1.0)
          weights->at("max_correlation").fail("expected a number in (0, 1)");
       m.weights.coupling = weights->get_string("coupling", m.weights.coupling);
-      if (m.weights.coupling != "all" && m.weights.coupling != "groups")
+      if (!weights::coupling_from_string(m.weights.coupling))
          weights->at("coupling").fail("expected 'all' or 'groups'");
    }
    if (auto training = root.find("training"))

@@ -371,8 +371,7 @@ TrainOutcome train_task(Task                        &task,
       full_options.hidden = m.weights.hidden;
       full_options.activation = activation(m.weights.activation);
       full_options.v_max = m.weights.max_correlation;
-      full_options.coupling =
-          m.weights.coupling == "groups" ? weights::Coupling::groups : weights::Coupling::all;
+      full_options.coupling = *weights::coupling_from_string(m.weights.coupling); // checked
       auto full =
           std::make_unique<weights::FullWeights>(trained, full_options, derive_seed(seed, 2));
       stage(*full, "full", t.full_epochs, 3);

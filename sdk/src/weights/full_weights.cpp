@@ -87,6 +87,14 @@ const char *to_string(Coupling coupling) noexcept {
    return coupling == Coupling::groups ? "groups" : "all";
 }
 
+std::optional<Coupling> coupling_from_string(std::string_view name) noexcept {
+   if (name == "all")
+      return Coupling::all;
+   if (name == "groups")
+      return Coupling::groups;
+   return std::nullopt;
+}
+
 // Per sample and skill k ≥ 1 (index k−1): U_k = tanh(head), K_k (the coupled rows only:
 // n_coupled_k × d_k) and M_k = chol(I − K_kᵀK_k).
 struct FullWeights::FullWorkspace final : WeightModel::Workspace {

@@ -146,13 +146,13 @@ std::unique_ptr<WeightModel> weight_model_from_json(const nlohmann::json &json,
       const std::string coupling = field == json.end()  ? "all"
                                    : field->is_string() ? field->get<std::string>()
                                                         : field->dump();
-      if (coupling != "all" && coupling != "groups")
+      const auto        parsed = coupling_from_string(coupling);
+      if (!parsed)
          throw std::invalid_argument(
              fmt::format("/coupling: '{}'; expected \"all\" or \"groups\"", coupling));
       return std::make_unique<FullWeights>(Mlp::from_json(json["offdiag"], "/offdiag"),
                                            diagonal_from(json["diagonal"], blocks, "/diagonal"),
-                                           json.value("v_max", 0.9),
-                                           coupling == "groups" ? Coupling::groups : Coupling::all);
+                                           json.value("v_max", 0.9), *parsed);
    }
    if (type == "phase_table")
       return std::make_unique<PhaseTableWeights>(PhaseTableWeights::from_json(json, blocks));

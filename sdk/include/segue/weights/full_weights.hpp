@@ -26,12 +26,16 @@
 
 #include "segue/weights/diagonal_weights.hpp"
 
+#include <optional>
+#include <string_view>
+
 namespace segue::weights {
 
 // Which off-diagonal blocks of W are learnt: between every pair of skills (the paper's), or only
 // between skills of the same softmax group.
 enum class Coupling { all, groups };
-const char *to_string(Coupling coupling) noexcept;
+const char             *to_string(Coupling coupling) noexcept;
+std::optional<Coupling> coupling_from_string(std::string_view name) noexcept; // "all" | "groups"
 
 struct FullOptions {
    std::vector<int> hidden{20, 20};
