@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Set-ups and weight profiles of the pouring sample (docs/results.md, "Pouring").
 
-The paper's pouring data is not public; this generator follows its description (METHOD.md §5 B):
+The paper's pouring data is not public; this generator follows its description (docs/method.md §5 B):
 7 demonstrations with the bottle moved within +-10 cm and the glass within +-20 cm of their nominal
 places, by a scripted teacher whose timing varies like a person's. For each demonstration it writes
 setups/demo_K.json (the manifest's variables: where the bottle is grasped, where the bottle is

@@ -1,4 +1,4 @@
-// Demonstrations of the bimanual sweeping task (METHOD.md §5C) on the Atlas v3 upper body.
+// Demonstrations of the bimanual sweeping task (docs/method.md §5C) on the Atlas v3 upper body.
 //
 // The paper's human data (KIT motion database) is not public, so two scripted "subjects" perform
 // the task: each arm goes through four segments (left: approach, hold, place, retreat; right:

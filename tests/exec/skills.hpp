@@ -20,7 +20,7 @@ namespace segue::test {
 inline constexpr double pi = std::numbers::pi;
 
 // Target level on [position (2), orientation (2)]: a linear attractor x̂ = x + α (goal − x) and a
-// constant desired orientation (the pick / place skills of METHOD.md §5A, with a linear DS).
+// constant desired orientation (the pick / place skills of docs/method.md §5A, with a linear DS).
 class PoseAttractor final : public exec::SkillEvaluator {
  public:
    PoseAttractor(Eigen::Vector2d goal, double angle, double alpha = 1.0)
@@ -138,7 +138,8 @@ inline PaperTask paper_task(Level arm_level = Level::target, bool orientation = 
    return {compose(quantities, skills), bindings};
 }
 
-// q0 of the student (pickplace README) and a teacher start pose with a folded arm.
+// q0 of the student (samples/pick_and_place/student_diagonal.json) and a teacher start pose with a
+// folded arm.
 inline Eigen::VectorXd student_q0() {
    Eigen::VectorXd q(16);
    q << pi / 5, pi / 10, pi / 10, pi / 10, pi / 10, pi / 20, pi / 20, pi / 20, pi / 20, pi / 20,

@@ -1,4 +1,5 @@
-// Counts every heap allocation of the process while control steps run: expected zero (STYLE.md §4).
+// Counts every heap allocation of the process while control steps run: expected zero
+// (docs/execution.md: a control step never allocates).
 #include "skills.hpp"
 
 #include "segue/exec/executor.hpp"

@@ -1,4 +1,4 @@
-// Shared test fixtures: a layout shaped like the planar pick-and-place task (METHOD.md §5 A) and
+// Shared test fixtures: a layout shaped like the planar pick-and-place task (docs/method.md §5 A) and
 // synthetic samples made by blending random skill outputs with known weights.
 #pragma once
 

@@ -1,5 +1,5 @@
 // Counts every heap allocation of the process while URDF kinematics run after make_cache():
-// expected zero (STYLE.md §4), KDL's solvers included.
+// expected zero (docs/execution.md: a control step never allocates), KDL's solvers included.
 #include "segue/robot/urdf_chain.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,6 +1,6 @@
 // Counting replacements of malloc & co. and operator new/delete for test executables that assert
-// "no heap allocation" (STYLE.md §4); glibc 2.36 has no malloc hooks. Link the OBJECT library
-// segue_test_allocator into the test executable.
+// "no heap allocation" (docs/execution.md: a control step never allocates); glibc 2.36 has no
+// malloc hooks. Link the OBJECT library segue_test_allocator into the test executable.
 #include "counting_allocator.hpp"
 
 #include <cerrno>

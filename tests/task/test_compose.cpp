@@ -1,4 +1,4 @@
-// compose(): the blend problem's structure from the bindings (METHOD.md §1–3, eq. 3–4, 6). Checked
+// compose(): the blend problem's structure from the bindings (docs/method.md §1–3, eq. 3–4, 6). Checked
 // against properties any correct layout must have, not against a copy of the algorithm.
 #include <segue/compose/blend_layout.hpp>
 

@@ -1,4 +1,4 @@
-// The executor: one control step of the blended skills in joint space (METHOD.md §2, eq. 5).
+// The executor: one control step of the blended skills in joint space (docs/method.md §2, eq. 5).
 //
 // A user calls it from their own control loop: measured joint state q in, joint velocity command q̇
 // out; the caller integrates (q ← q + q̇·dt on a simulated robot). Per step at phase s and time t:

@@ -1,4 +1,4 @@
-// How the executor reaches a skill: one real-time call per control step (METHOD.md §1: skills are
+// How the executor reaches a skill: one real-time call per control step (docs/method.md §1: skills are
 // black boxes that map the current value of their quantities, the time and the phase to a desired
 // value). The host adapts a plugin's SkillInstance to it; tests and embedders may implement it in
 // process.

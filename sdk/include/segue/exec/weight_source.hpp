@@ -1,4 +1,4 @@
-// Where the executor gets W(s), the blend weights of eq. (3) (METHOD.md §3). The learned
+// Where the executor gets W(s), the blend weights of eq. (3) (docs/method.md §3). The learned
 // WeightModel is adapted to it by the host; FixedWeights is a constant diagonal W for tests and
 // hand-made sequences.
 #pragma once

@@ -1,5 +1,5 @@
 // The geometries a control quantity can have, and the maps between points and tangent vectors that
-// turn a skill's target point into a tangent error (METHOD.md §1) and integrate a tangent step
+// turn a skill's target point into a tangent error (docs/method.md §1) and integrate a tangent step
 // back.
 //
 //   euclidean        R^n, tangent R^n, Log_x(y) = y − x

@@ -1,4 +1,5 @@
-// The planar robots of the paper's pick-and-place experiment (METHOD.md §5A; pickplace README):
+// The planar robots of the paper's pick-and-place experiment (docs/method.md §5A;
+// samples/pick_and_place/robots/):
 //   teacher  4 arm links of 4.0 ("arm0".."arm3"), student  10 arm links of 2.0 ("arm0".."arm9"),
 //   both with two fingers of 3 links of 2.0 at the wrist: "lf0".."lf2" then "rf0".."rf2";
 //   frame "wrist" = end of the last arm link; limits |q| ≤ 2π − 0.2, |q̇| ≤ 10.

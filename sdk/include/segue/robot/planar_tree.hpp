@@ -1,4 +1,4 @@
-// A planar kinematic tree of revolute joints (METHOD.md §5A; data/pickplace README "Robots").
+// A planar kinematic tree of revolute joints (docs/method.md §5A; samples/pick_and_place/robots/).
 //
 // Each joint's angle adds to its parent's absolute angle; a joint sits at the end of its parent's
 // link (the base joints at the origin); its own link of `length` follows it. The frame of a joint

@@ -1,5 +1,5 @@
 // The task map: the value of every task quantity at q and its Jacobian in tangent coordinates,
-// stacked the way the executor's joint-space QP needs them (METHOD.md §2, eq. 5).
+// stacked the way the executor's joint-space QP needs them (docs/method.md §2, eq. 5).
 //
 //   position     of a frame: euclidean, dim = workspace_dim (2 planar, 3 spatial)
 //   orientation  of a frame: planar unit_vector (cos θ, sin θ), dim 2, tangent 1 (θ);

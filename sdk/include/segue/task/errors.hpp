@@ -1,4 +1,4 @@
-// Errors of the task layer, each mapped to one exit code of the `segue` command (DESIGN.md):
+// Errors of the task layer, each mapped to one exit code of the `segue` command (README.md):
 // InputError → 2 (bad manifest, data, config or model file), PluginFailure → 3, TaskFailure → 1.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Training a WeightModel on demonstrations with the KKT loss of eq. (6) (METHOD.md §4).
+// Training a WeightModel on demonstrations with the KKT loss of eq. (6) (docs/method.md §4).
 //
 // One Sample per demonstrated control step (several demonstrations: concatenate their samples). The
 // loss of one sample, with W = W(s; θ) and z* the blend QP's solution (Q = W, c = −W ẑ, P z = 0):

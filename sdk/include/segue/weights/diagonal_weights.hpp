@@ -13,7 +13,7 @@ struct DiagonalOptions {
    double           negative_slope = 0.01; // LeakyReLU only
    // Logits more than this far below their group's maximum are clamped to it: the weight stays
    // ≥ e^logit_floor / K and never becomes a denormal (the reference's softmax saturated into
-   // denormals, METHOD.md §6). Clamped entries pass no gradient.
+   // denormals, docs/method.md §6). Clamped entries pass no gradient.
    double logit_floor = -30.0;
 };
 

@@ -11,7 +11,7 @@
 // so W = L Lᵀ exactly, and full gradients (through Y and Z, unlike the reference's stop-gradient)
 // are the chain rule through a product, a small Cholesky factor and the heads.
 //
-// Guard against the collapse of METHOD.md §6: v_max < 1 bounds ‖K_k‖₂ ≤ v_max, so every Schur
+// Guard against the collapse of docs/method.md §6: v_max < 1 bounds ‖K_k‖₂ ≤ v_max, so every Schur
 // complement is ⪰ w_k (1 − v_max²) I and W stays well away from singular (docs/learning.md).
 // The offdiag network's outputs: K−1 norm logits (v_2..v_K), then U_2, …, U_K, each
 // (Σ_{j<k} z_dim_j) × z_dim_k in row-major order (the reference's layout).

@@ -1,4 +1,4 @@
-// A small fully connected network with hand-written forward and backward passes (METHOD.md §3: the
+// A small fully connected network with hand-written forward and backward passes (docs/method.md §3: the
 // reference maps the phase s through 1→20→20→out, SiLU, no output activation).
 //
 // Parameters live in one flat vector, layer by layer: the weight (out × in, row-major, as in the

@@ -1,4 +1,4 @@
-// W(s): the phase-dependent weight matrix of the blend QP (METHOD.md §3, eq. 3, 7, 8).
+// W(s): the phase-dependent weight matrix of the blend QP (docs/method.md §3, eq. 3, 7, 8).
 //
 // A WeightModel maps the phase s to an n_z × n_z symmetric positive (semi)definite W laid out like
 // z (BlendLayout: skill blocks at z_offset, z_dim wide). It knows nothing of skills beyond that
