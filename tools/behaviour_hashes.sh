@@ -24,9 +24,10 @@ bash "$root/samples/pick_and_place/run.sh" "$out/pick_and_place" > /dev/null
 bash "$root/samples/pouring/run.sh" "$out/pouring" > /dev/null
 bash "$root/samples/sweeping/run.sh" "$out/sweeping" > /dev/null 2>&1
 
-# The catalogue: the line segue prints for every malformed input.
+# The catalogue: the line segue prints for every malformed input (--record's lines, with placeholders
+# for the paths; the status lines are cut at 150 characters, so their text depends on the paths).
 python3 "$root/tests/catalogue/run_catalogue.py" --segue "$segue" --source-dir "$root" \
-  --work "$out/catalogue_work" --record > "$out/catalogue.txt"
+  --work "$out/catalogue_work" --record | grep '^{' > "$out/catalogue.txt"
 
 normalise() { sed -e "s#$root#<repo>#g" -e "s#$out#<out>#g" "$1"; }
 {
