@@ -9,7 +9,7 @@
 # Usage: tools/behaviour_hashes.sh OUT_DIR            print the hashes (OUT_DIR: scratch space)
 #        tools/behaviour_hashes.sh OUT_DIR --check    compare with tools/behaviour_hashes.txt
 # SEGUE=path/to/segue overrides the binary (default build/hosts/segue/segue of this checkout).
-# Takes about 10 minutes on 2 cores.
+# Takes about 3 minutes on 2 idle cores.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=$(mkdir -p "$1" && cd "$1" && pwd)
