@@ -9,11 +9,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <string>
 
 #include <unistd.h>
@@ -31,19 +28,6 @@ int cmd_train(int argc, char **argv) {
    checkpoints.path = args->checkpoint;
    checkpoints.every = args->checkpoint_every;
    checkpoints.resume = args->resume;
-   // For tests of --resume: stop, as if interrupted, once a checkpoint at or after epoch N is
-   // written.
-   if (const char *stop = std::getenv("SEGUE_TRAIN_STOP_AFTER_EPOCHS");
-       stop != nullptr && *stop != '\0') {
-      const auto parsed = std::from_chars(stop, stop + std::strlen(stop), checkpoints.stop_after);
-      if (parsed.ec != std::errc() || parsed.ptr != stop + std::strlen(stop) ||
-          checkpoints.stop_after < 1) {
-         fmt::print(stderr,
-                    "segue train: SEGUE_TRAIN_STOP_AFTER_EPOCHS='{}' is not a positive integer\n",
-                    stop);
-         return 2;
-      }
-   }
    return guarded("train", [&] {
       auto        task = load_task(*args);
       const auto  data = task::build_dataset(task);
@@ -72,17 +56,7 @@ int cmd_train(int argc, char **argv) {
          if (epoch == epochs)
             fmt::print(stderr, "\n");
       };
-      task::TrainOutcome outcome;
-      try {
-         outcome = task::train_task(task, data, args->seed, progress, checkpoints);
-      } catch (const task::TrainingStopped &e) {
-         if (bar)
-            fmt::print(stderr, "\n");
-         fmt::print(stderr,
-                    "segue train: {} (SEGUE_TRAIN_STOP_AFTER_EPOCHS); continue with --resume\n",
-                    e.what());
-         return 1;
-      }
+      const auto outcome = task::train_task(task, data, args->seed, progress, checkpoints);
       task::write_model_file(args->output, outcome.model_file);
       if (args->json) {
          nlohmann::ordered_json j;
@@ -91,13 +65,13 @@ int cmd_train(int argc, char **argv) {
          j["epochs"] = outcome.epochs;
          j["final_loss"] = outcome.final_loss;
          j["samples"] = data.phase.size();
-         j["weights"] = task.manifest.weights.type;
-         j["loss"] = task.manifest.training->loss;
+         j["weights"] = weights::to_string(task.manifest.weights.type);
+         j["loss"] = train::to_string(task.manifest.training->loss);
          fmt::print("{}\n", j.dump());
       } else if (!args->quiet) {
          fmt::print("trained {} W on {} samples: {} epochs in {:.2f} s, final loss {:.6g} -> {}\n",
-                    task.manifest.weights.type, data.phase.size(), outcome.epochs, outcome.seconds,
-                    outcome.final_loss, args->output);
+                    weights::to_string(task.manifest.weights.type), data.phase.size(),
+                    outcome.epochs, outcome.seconds, outcome.final_loss, args->output);
       }
       return 0;
    });

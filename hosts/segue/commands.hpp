@@ -70,7 +70,7 @@
             "           --variables samples/pouring/setups/new_0.json -o out/manual\n"             \
             "\n"                                                                                   \
             "  --model MODEL  the trained weights W(s) (segue train)\n"                            \
-            "  --manual       no model: the manually sequenced baseline without blending\n"        \
+            "  --manual       no model: the manual sequence, without blending\n"                   \
             "                 (/execution/manual: each skill alone at full weight until\n"         \
             "                 it slows to speed_fraction of its peak, then the next)\n"            \
             "  --variables FILE  values of the manifest's /variables (a JSON object name ->\n"     \

@@ -1,17 +1,19 @@
 #!/usr/bin/env python3
 """CLI tests of `segue train --checkpoint/--resume`, one case per ctest test.
 
-usage: checkpoint_test.py --segue BIN --samples DIR --work DIR CASE
+usage: checkpoint_test.py --segue BIN --shim LIB --samples DIR --work DIR CASE
 
 Reuses tests/task/cli_test.py's helpers (sample manifests made portable, running segue, one-line
-error checks). An interruption is simulated with SEGUE_TRAIN_STOP_AFTER_EPOCHS=N: segue stops with
-exit 1 once a checkpoint at or after epoch N (counted over both stages) is written.
+error checks). An interruption is real: segue runs with LIB (kill_after_rename.c) preloaded, which
+kills it with SIGKILL right after the Nth checkpoint it writes; N is chosen so that the training
+dies at the first checkpoint at or after a given epoch (counted over both stages).
 Exit 0 pass, 1 fail (with the reason on stderr).
 """
 import argparse
 import json
 import os
 import shutil
+import signal
 import sys
 import tempfile
 
@@ -21,6 +23,28 @@ from cli_test import Failure, expect, expect_bad_input, expect_code, quick, samp
 
 EPOCHS = 60  # per stage
 EVERY = 25   # checkpoints at 25, 50 and 60 of each stage
+STAGE_CHECKPOINTS = (25, 50, 60)
+
+
+def checkpoint_epochs(stages):
+    """The epochs (counted over the stages) after which a training of `stages` stages checkpoints."""
+    return [stage * EPOCHS + e for stage in range(stages) for e in STAGE_CHECKPOINTS]
+
+
+def killed_at(stop, done, stages, ckpt, argv):
+    """Runs segue `argv`, resumed after `done` epochs, killed right after its first checkpoint at or
+    after epoch `stop`. Returns (that checkpoint's epoch, the result)."""
+    epochs = checkpoint_epochs(stages)
+    target = min(e for e in epochs if e >= stop)
+    renames = sum(1 for e in epochs if done < e <= target)
+    env = {"LD_PRELOAD": cli_test.ARGS.shim,
+           "SEGUE_TEST_KILL_RENAME_TO": os.path.basename(ckpt),
+           "SEGUE_TEST_KILL_AT_RENAME": str(renames),
+           # ASan (.ci/sanitize) wants its runtime first in the library list; the shim is fine.
+           "ASAN_OPTIONS": ":".join(filter(None, [os.environ.get("ASAN_OPTIONS"), "verify_asan_link_order=0"]))}
+    r = segue(*argv, env=env)
+    expect_code(r, -signal.SIGKILL)
+    return target, r
 
 
 def work(name):
@@ -38,20 +62,19 @@ def uninterrupted(manifest):
     return read(model)
 
 
-def interrupted(manifest, stops, name):
-    """Trains with a stop after each epoch in `stops` (resuming in between), then to the end."""
+def interrupted(manifest, stops, name, stages):
+    """Trains killed after each epoch in `stops` (resuming in between), then to the end."""
     ckpt, model = work(name + ".ckpt.json"), work(name + ".model.json")
+    done = 0
     for i, stop in enumerate(stops):
         argv = ["train", manifest, "-o", model, "--quiet"]
         argv += ["--checkpoint", ckpt, "--checkpoint-every", EVERY] if i == 0 else ["--resume", ckpt]
-        r = segue(*argv, env={"SEGUE_TRAIN_STOP_AFTER_EPOCHS": str(stop)})
-        expect_code(r, 1)
-        expect("stopped after epoch" in r.stderr and ckpt in r.stderr, f"no stop message\n{r}")
+        target, r = killed_at(stop, done, stages, ckpt, argv)
         expect(not os.path.exists(model), f"a model was written by an interrupted run\n{r}")
         c = json.loads(read(ckpt))
         expect(c["format"] == "segue.checkpoint" and c["version"] == 1, f"not a checkpoint: {c.get('format')}")
         done = c["epochs_done"] + (EPOCHS if c["stage"] == "full" else 0)
-        expect(done >= stop and len(c["loss_history"]) == done,
+        expect(done == target and done >= stop and len(c["loss_history"]) == done,
                f"stop {stop}: checkpoint at {c['stage']} epoch {c['epochs_done']}, {len(c['loss_history'])} losses")
     expect_code(segue("train", manifest, "-o", model, "--quiet", "--resume", ckpt), 0)
     return read(model)
@@ -68,8 +91,8 @@ def diagonal_manifest():
 def case_resume_diagonal_is_byte_identical():
     m = diagonal_manifest()
     reference = uninterrupted(m)
-    expect(interrupted(m, [25], "mid") == reference, "resumed at epoch 25: the model differs")
-    expect(interrupted(m, [20, 50], "twice") == reference, "resumed at 25 then 50: the model differs")
+    expect(interrupted(m, [25], "mid", 1) == reference, "resumed at epoch 25: the model differs")
+    expect(interrupted(m, [20, 50], "twice", 1) == reference, "resumed at 25 then 50: the model differs")
 
 
 def case_resume_full_is_byte_identical():
@@ -77,14 +100,13 @@ def case_resume_full_is_byte_identical():
     reference = uninterrupted(m)
     # Mid-diagonal, the end of the diagonal stage, mid-full, and all of them in one chain.
     for stops, name in (([25], "diag"), ([60], "stage_end"), ([85], "full"), ([25, 60, 85, 110], "chain")):
-        expect(interrupted(m, stops, name) == reference, f"resumed after {stops}: the model differs")
+        expect(interrupted(m, stops, name, 2) == reference, f"resumed after {stops}: the model differs")
 
 
 def stopped_checkpoint(manifest, stop=25):
     ckpt = work("stopped.ckpt.json")
-    r = segue("train", manifest, "-o", work("x.model.json"), "--quiet", "--checkpoint", ckpt,
-              "--checkpoint-every", EVERY, env={"SEGUE_TRAIN_STOP_AFTER_EPOCHS": str(stop)})
-    expect_code(r, 1)
+    killed_at(stop, 0, 2, ckpt, ["train", manifest, "-o", work("x.model.json"), "--quiet",
+                                 "--checkpoint", ckpt, "--checkpoint-every", EVERY])
     return ckpt
 
 
@@ -147,12 +169,14 @@ def case_resume_refuses_corrupt_checkpoint():
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--segue", required=True)
+    parser.add_argument("--shim", required=True)
     parser.add_argument("--samples", required=True)
     parser.add_argument("--work", required=True)
     parser.add_argument("case")
     args = parser.parse_args()
     args.samples = os.path.abspath(args.samples)
     args.segue = os.path.abspath(args.segue)
+    args.shim = os.path.abspath(args.shim)
     cli_test.ARGS = args
     case = globals().get("case_" + args.case)
     if case is None:

@@ -198,7 +198,7 @@ std::string header_section(const Inputs &in) {
                       escape_html(fs::absolute(in.dir).lexically_normal().string()),
                       escape_html(in.metrics.value("mode", std::string()) == "manual"
                                       ? std::string("manual sequence (no blending)")
-                                      : in.manifest.weights.type),
+                                      : std::string(weights::to_string(in.manifest.weights.type))),
                       escape_html(in.manifest.robot.value("name", in.manifest.robot_file)));
    return out;
 }

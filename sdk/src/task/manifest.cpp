@@ -38,6 +38,31 @@ void resolve_file_keys(nlohmann::json &config, const std::string &folder) {
    }
 }
 
+// The value of the optional string `key` of `node` read by `from_string` (the owning library's
+// parser, nullopt for an unknown name); `fallback` when absent. Unknown: `expected` at the key.
+template <class Parser, class T>
+T parsed(
+    const JsonNode &node, const char *key, Parser from_string, T fallback, const char *expected) {
+   const auto value = node.find(key);
+   if (!value)
+      return fallback;
+   const auto result = from_string(value->as_string());
+   if (!result)
+      value->fail(expected);
+   return *result;
+}
+
+// A manifest offers the MLP's smooth activations only: its layers have no slope to set.
+std::optional<weights::Activation> manifest_activation(std::string_view name) {
+   try {
+      const auto activation = weights::activation_from_string(name);
+      if (activation == weights::Activation::silu || activation == weights::Activation::tanh)
+         return activation;
+   } catch (const std::invalid_argument &) { // the manifest's message lists what it offers
+   }
+   return std::nullopt;
+}
+
 std::vector<std::string> names_of(const Variables &variables) {
    std::vector<std::string> names;
    for (const auto &[name, value] : variables)
@@ -214,6 +239,29 @@ SkillEntry parse_skill(const JsonNode &node, const Manifest &m) {
    return s;
 }
 
+WeightsEntry parse_weights(const JsonNode &node) {
+   node.allow_only({"type", "hidden", "activation", "max_correlation", "coupling"});
+   WeightsEntry w;
+   w.type = parsed(node, "type", weights::weight_type_from_string, w.type,
+                   "expected 'diagonal', 'full' or 'phase_table'");
+   if (auto hidden = node.find("hidden")) {
+      w.hidden.clear();
+      for (double h : hidden->as_numbers()) {
+         if (h < 1 || h > 1e9 || h != double(int(h))) // int(h) of 1e300 is undefined
+            hidden->fail("expected positive integer layer widths");
+         w.hidden.push_back(int(h));
+      }
+   }
+   w.activation =
+       parsed(node, "activation", manifest_activation, w.activation, "expected 'silu' or 'tanh'");
+   w.max_correlation = node.get_number("max_correlation", w.max_correlation);
+   if (w.max_correlation <= 0.0 || w.max_correlation >= 1.0)
+      node.at("max_correlation").fail("expected a number in (0, 1)");
+   w.coupling = parsed(node, "coupling", weights::coupling_from_string, w.coupling,
+                       "expected 'all' or 'groups'");
+   return w;
+}
+
 DemonstrationEntry
 parse_demonstration(const JsonNode &node, const Manifest &m, const JsonNode *shared_columns) {
    DemonstrationEntry d;
@@ -274,9 +322,8 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
    t.gain = node.get_number("gain", t.gain);
    if (t.gain <= 0.0)
       node.at("gain").fail("the gain must be positive");
-   t.loss = node.get_string("loss", t.loss);
-   if (t.loss != "paper" && t.loss != "reference")
-      node.at("loss").fail("expected 'paper' or 'reference'");
+   t.loss =
+       parsed(node, "loss", train::loss_from_string, t.loss, "expected 'paper' or 'reference'");
    t.epochs = node.get_int("epochs", t.epochs);
    if (t.epochs < 0)
       node.at("epochs").fail("expected a non-negative integer");
@@ -289,9 +336,8 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
    t.learning_rate = node.get_number("learning_rate", t.learning_rate);
    if (t.learning_rate <= 0.0)
       node.at("learning_rate").fail("expected a positive number");
-   t.schedule = node.get_string("schedule", t.schedule);
-   if (t.schedule != "constant" && t.schedule != "cosine" && t.schedule != "step")
-      node.at("schedule").fail("expected 'constant', 'cosine' or 'step'");
+   t.schedule = parsed(node, "schedule", train::decay_from_string, t.schedule,
+                       "expected 'constant', 'cosine' or 'step'");
    if (auto seed = node.find("seed")) {
       if (!seed->value().is_number_unsigned())
          seed->fail("expected a non-negative integer");
@@ -303,9 +349,8 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
    t.restart_epochs = node.get_int("restart_epochs", std::max(1, t.epochs / 10));
    if (t.restart_epochs < 1)
       node.at("restart_epochs").fail("expected a positive number of epochs");
-   t.solver = node.get_string("solver", t.solver);
-   if (t.solver != "auto" && t.solver != "closed_form" && t.solver != "qp")
-      node.at("solver").fail("expected 'auto', 'closed_form' or 'qp'");
+   t.solver = parsed(node, "solver", train::solver_path_from_string, t.solver,
+                     "expected 'auto', 'closed_form' or 'qp'");
    return t;
 }
 
@@ -608,29 +653,8 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
          quantities.find(q.spec.name)->fail("no skill is bound to this quantity");
    }
 
-   if (auto weights = root.find("weights")) {
-      weights->allow_only({"type", "hidden", "activation", "max_correlation", "coupling"});
-      m.weights.type = weights->get_string("type", m.weights.type);
-      if (m.weights.type != "diagonal" && m.weights.type != "full" && m.weights.type != "baseline")
-         weights->at("type").fail("expected 'diagonal', 'full' or 'baseline'");
-      if (auto hidden = weights->find("hidden")) {
-         m.weights.hidden.clear();
-         for (double h : hidden->as_numbers()) {
-            if (h < 1 || h > 1e9 || h != double(int(h))) // int(h) of 1e300 is undefined
-               hidden->fail("expected positive integer layer widths");
-            m.weights.hidden.push_back(int(h));
-         }
-      }
-      m.weights.activation = weights->get_string("activation", m.weights.activation);
-      if (m.weights.activation != "silu" && m.weights.activation != "tanh")
-         weights->at("activation").fail("expected 'silu' or 'tanh'");
-      m.weights.max_correlation = weights->get_number("max_correlation", m.weights.max_correlation);
-      if (m.weights.max_correlation <= 0.0 || m.weights.max_correlation >= 1.0)
-         weights->at("max_correlation").fail("expected a number in (0, 1)");
-      m.weights.coupling = weights->get_string("coupling", m.weights.coupling);
-      if (!weights::coupling_from_string(m.weights.coupling))
-         weights->at("coupling").fail("expected 'all' or 'groups'");
-   }
+   if (auto weights = root.find("weights"))
+      m.weights = parse_weights(*weights);
    if (auto training = root.find("training"))
       m.training = parse_training(*training, m);
    m.execution = parse_execution(root.at("execution"), m);

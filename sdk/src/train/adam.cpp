@@ -9,6 +9,25 @@
 
 namespace segue::train {
 
+const char *to_string(Decay decay) noexcept {
+   switch (decay) {
+   case Decay::constant:
+      return "constant";
+   case Decay::cosine:
+      return "cosine";
+   case Decay::step:
+      return "step";
+   }
+   return "cosine";
+}
+
+std::optional<Decay> decay_from_string(std::string_view name) noexcept {
+   for (const auto decay : {Decay::constant, Decay::cosine, Decay::step})
+      if (name == to_string(decay))
+         return decay;
+   return std::nullopt;
+}
+
 Adam::Adam(int n, const AdamOptions &options, int total_steps)
     : options_(options), total_steps_(std::max(total_steps, 1)), m_(Eigen::VectorXd::Zero(n)),
       v_(Eigen::VectorXd::Zero(n)), g_(Eigen::VectorXd::Zero(n)) {}

@@ -29,6 +29,20 @@ const char *to_string(SolverPath path) noexcept {
    return "auto";
 }
 
+std::optional<Loss> loss_from_string(std::string_view name) noexcept {
+   for (const auto loss : {Loss::paper, Loss::reference})
+      if (name == to_string(loss))
+         return loss;
+   return std::nullopt;
+}
+
+std::optional<SolverPath> solver_path_from_string(std::string_view name) noexcept {
+   for (const auto path : {SolverPath::automatic, SolverPath::closed_form, SolverPath::qp})
+      if (name == to_string(path))
+         return path;
+   return std::nullopt;
+}
+
 SolverPath resolve_solver(SolverPath requested, Loss loss, const weights::WeightModel &model) {
    const bool closed_exists = loss == Loss::paper || model.is_diagonal();
    if (requested == SolverPath::closed_form && !closed_exists)

@@ -58,36 +58,37 @@ void scale_by_derivative(Activation                               a,
    }
 }
 
-Activation parse_activation(const std::string &name, double &slope, const std::string &where) {
+} // namespace
+
+Activation activation_from_string(std::string_view name, double *negative_slope) {
+   double slope = 0.01;
+   if (negative_slope != nullptr)
+      *negative_slope = slope;
    if (name == "silu")
       return Activation::silu;
    if (name == "tanh")
       return Activation::tanh;
    if (name == "identity" || name == "linear")
       return Activation::identity;
-   if (name.rfind("leaky_relu", 0) == 0) {
-      slope = 0.01;
+   if (name.starts_with("leaky_relu")) {
       if (name.size() > 10) {
          if (name[10] != '(' || name.back() != ')')
-            throw std::invalid_argument(fmt::format(
-                "{}/activation: '{}' is not valid; expected leaky_relu or leaky_relu(<slope>)",
-                where, name));
+            throw std::invalid_argument(
+                fmt::format("'{}' is not valid; expected leaky_relu or leaky_relu(<slope>)", name));
          try {
-            slope = std::stod(name.substr(11, name.size() - 12));
+            slope = std::stod(std::string(name.substr(11, name.size() - 12)));
          } catch (const std::exception &) {
-            throw std::invalid_argument(fmt::format(
-                "{}/activation: cannot read the slope of '{}'; expected e.g. leaky_relu(0.01)",
-                where, name));
+            throw std::invalid_argument(
+                fmt::format("cannot read the slope of '{}'; expected e.g. leaky_relu(0.01)", name));
          }
       }
+      if (negative_slope != nullptr)
+         *negative_slope = slope;
       return Activation::leaky_relu;
    }
-   throw std::invalid_argument(fmt::format("{}/activation: unknown activation '{}'; expected silu, "
-                                           "tanh, leaky_relu(<slope>) or identity",
-                                           where, name));
+   throw std::invalid_argument(fmt::format(
+       "unknown activation '{}'; expected silu, tanh, leaky_relu(<slope>) or identity", name));
 }
-
-} // namespace
 
 std::string activation_name(Activation activation, double negative_slope) {
    switch (activation) {
@@ -223,8 +224,12 @@ Mlp Mlp::from_json(const nlohmann::json &json, const std::string &where) {
       throw std::invalid_argument(fmt::format(
           "{}/layers: missing or empty; expected [{{\"weight\": ..., \"bias\": ...}}]", where));
    MlpArchitecture arch;
-   arch.activation =
-       parse_activation(json["activation"].get<std::string>(), arch.negative_slope, where);
+   try {
+      arch.activation =
+          activation_from_string(json["activation"].get<std::string>(), &arch.negative_slope);
+   } catch (const std::invalid_argument &e) {
+      throw std::invalid_argument(fmt::format("{}/activation: {}", where, e.what()));
+   }
    const auto &layers = json["layers"];
    arch.sizes.clear();
    for (std::size_t l = 0; l < layers.size(); ++l) {

@@ -11,6 +11,27 @@
 
 namespace segue::weights {
 
+const char *to_string(WeightType type) noexcept {
+   switch (type) {
+   case WeightType::diagonal:
+      return "diagonal";
+   case WeightType::full:
+      return "full";
+   case WeightType::phase_table:
+      return "phase_table";
+   }
+   return "diagonal";
+}
+
+std::optional<WeightType> weight_type_from_string(std::string_view name) noexcept {
+   for (const auto type : {WeightType::diagonal, WeightType::full, WeightType::phase_table})
+      if (name == to_string(type))
+         return type;
+   if (name == "baseline") // manifests written before the per-phase fit had one name
+      return WeightType::phase_table;
+   return std::nullopt;
+}
+
 SkillBlocks SkillBlocks::from_layout(const BlendLayout &layout) {
    SkillBlocks blocks;
    int         z = 0;

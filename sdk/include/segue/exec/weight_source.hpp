@@ -49,10 +49,10 @@ class FixedWeights final : public WeightSource {
    Eigen::VectorXd diagonal_; // per z entry
 };
 
-// The manually sequenced baseline without blending (the paper's pouring baseline): the skills of
-// `order` run one at a time at full weight, each until its speed — the norm of its desired
-// displacement per step — falls below `speed_fraction` of the peak it reached, then the next. A
-// skill of another softmax group keeps the weight it was given last (a closed hand stays
+// The manual sequence, without blending (what the paper's pouring experiment compares against):
+// the skills of `order` run one at a time at full weight, each until its speed — the norm of its
+// desired displacement per step — falls below `speed_fraction` of the peak it reached, then the
+// next. A skill of another softmax group keeps the weight it was given last (a closed hand stays
 // closed); a group none of whose skills has run yet has weight 0 (its quantities hold still).
 class SequentialWeights final : public WeightSource {
  public:

@@ -4,6 +4,8 @@
 #pragma once
 
 #include "segue/compose/blend_layout.hpp"
+#include "segue/train/trainer.hpp"
+#include "segue/weights/full_weights.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -31,11 +33,11 @@ struct SkillEntry {
 };
 
 struct WeightsEntry {
-   std::string      type = "diagonal"; // diagonal | full | baseline (per-phase fit, no network)
-   std::vector<int> hidden{20, 20};
-   std::string      activation = "silu";
-   double           max_correlation = 0.9; // full W: v_max of eq. 9's contraction norm
-   std::string      coupling = "all";      // full W: all | groups (weights::Coupling)
+   weights::WeightType type = weights::WeightType::diagonal;
+   std::vector<int>    hidden{20, 20};
+   weights::Activation activation = weights::Activation::silu; // silu | tanh
+   double              max_correlation = 0.9; // full W: v_max of eq. 9's contraction norm
+   weights::Coupling   coupling = weights::Coupling::all; // full W
 };
 
 // Task variables (docs/manifest.md, "variables"): name → JSON value. A string "$name" anywhere in
@@ -52,15 +54,15 @@ struct DemonstrationEntry {
 
 struct TrainingEntry {
    std::vector<DemonstrationEntry> demonstrations;
-   double        gain = 0.05;    // the demonstrator's fraction of the error removed per step
-   std::string   loss = "paper"; // paper | reference
-   int           epochs = 2000;
-   int           full_epochs = 2000; // second stage for full W
-   int           batch = 100;
-   double        learning_rate = 0.01;
-   std::string   schedule = "cosine";
-   std::uint64_t seed = 0;
-   std::string   solver = "auto"; // auto | closed_form | qp
+   double            gain = 0.05; // the demonstrator's fraction of the error removed per step
+   train::Loss       loss = train::Loss::paper;
+   int               epochs = 2000;
+   int               full_epochs = 2000; // second stage for full W
+   int               batch = 100;
+   double            learning_rate = 0.01;
+   train::Decay      schedule = train::Decay::cosine;
+   std::uint64_t     seed = 0;
+   train::SolverPath solver = train::SolverPath::automatic;
    int restarts = 1;       // initialisations of the diagonal model tried; the best one is trained
    int restart_epochs = 0; // epochs each is tried for (0: a tenth of epochs, at least 1)
 };

@@ -4,6 +4,9 @@
 
 #include <Eigen/Core>
 
+#include <optional>
+#include <string_view>
+
 namespace segue::train {
 
 enum class Decay {
@@ -11,6 +14,10 @@ enum class Decay {
    cosine,   // lr · (f + (1 − f)·½(1 + cos(π t))), t = progress after warm-up ∈ [0, 1]
    step,     // lr · factor^⌊steps after warm-up / step_every⌋
 };
+
+// "constant", "cosine", "step" (a manifest's /training/schedule) and back; nullopt for any other.
+const char          *to_string(Decay decay) noexcept;
+std::optional<Decay> decay_from_string(std::string_view name) noexcept;
 
 struct Schedule {
    Decay  decay = Decay::cosine;

@@ -23,6 +23,7 @@
 #include <functional>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace segue::train {
@@ -36,8 +37,12 @@ struct Sample {
 enum class Loss { paper, reference };
 enum class SolverPath { automatic, closed_form, qp };
 
-const char *to_string(Loss loss) noexcept;
-const char *to_string(SolverPath path) noexcept;
+// "paper", "reference" (a manifest's /training/loss) and back; nullopt for any other.
+const char         *to_string(Loss loss) noexcept;
+std::optional<Loss> loss_from_string(std::string_view name) noexcept;
+// "auto", "closed_form", "qp" (a manifest's /training/solver) and back; nullopt for any other.
+const char               *to_string(SolverPath path) noexcept;
+std::optional<SolverPath> solver_path_from_string(std::string_view name) noexcept;
 
 // Called after every epoch (1-based) with that epoch's mean loss; runs on the training thread.
 using ProgressCallback = std::function<void(int epoch, double loss)>;

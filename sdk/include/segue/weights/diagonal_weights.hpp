@@ -24,7 +24,7 @@ class DiagonalWeights final : public WeightModel {
    // A given network; its output size must be the layout's skill count.
    DiagonalWeights(SkillBlocks blocks, Mlp network, double logit_floor = -30.0);
 
-   std::string                  type() const override { return "diagonal"; }
+   std::string                  type() const override { return to_string(WeightType::diagonal); }
    bool                         is_diagonal() const noexcept override { return true; }
    std::unique_ptr<WeightModel> clone() const override;
    int  n_parameters() const noexcept override { return network_.n_parameters(); }

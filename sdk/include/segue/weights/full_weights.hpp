@@ -61,7 +61,7 @@ class FullWeights final : public WeightModel {
 
    static int offdiag_output_size(const SkillBlocks &blocks, Coupling coupling);
 
-   std::string                  type() const override { return "full"; }
+   std::string                  type() const override { return to_string(WeightType::full); }
    bool                         is_diagonal() const noexcept override { return false; }
    std::unique_ptr<WeightModel> clone() const override;
    // θ = [θ_diagonal, θ_offdiag].

@@ -12,6 +12,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace segue::weights {
@@ -19,7 +20,11 @@ namespace segue::weights {
 enum class Activation { identity, silu, tanh, leaky_relu };
 
 // JSON spelling of the reference's format: "identity", "silu", "tanh", "leaky_relu(<slope>)".
-std::string activation_name(Activation activation, double negative_slope);
+std::string activation_name(Activation activation, double negative_slope = 0.01);
+// The one reader of that spelling (networks in JSON, the manifest's /weights/activation): also
+// "linear" for identity, and "leaky_relu" with the slope 0.01. The slope goes to *negative_slope
+// when given. Throws std::invalid_argument saying what is wrong with `name` (without a location).
+Activation activation_from_string(std::string_view name, double *negative_slope = nullptr);
 
 struct MlpArchitecture {
    std::vector<int> sizes{1, 20, 20, 1}; // input, hidden..., output; at least 2 entries, all ≥ 1

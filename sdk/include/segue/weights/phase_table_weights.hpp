@@ -1,4 +1,5 @@
-// The paper's baseline (§V-A): no network, W(s) fitted independently at every demonstrated phase.
+// The per-phase fit (/weights/type "phase_table"; the paper's comparison of §V-A): no network, W(s)
+// fitted independently at every demonstrated phase.
 // With diagonal W and only the shared-variable equalities the QP has the closed form
 // z*_q = Σ_k w_k ẑ_k, and the loss (6) becomes, per sample, a small convex QP in the skill weights:
 //   min_w Σ_q (1/m_q) ‖Σ_{k on q} w_k (z̃_q − ẑ_k)‖²   s.t. Σ_{k in g} w_k = 1 per group, w ≥ 0,
@@ -26,7 +27,7 @@ class PhaseTableWeights final : public WeightModel {
                                 const Eigen::Ref<const Eigen::MatrixXd> &z_hat,
                                 const Eigen::Ref<const Eigen::MatrixXd> &z_tilde);
 
-   std::string                  type() const override { return "phase_table"; }
+   std::string                  type() const override { return to_string(WeightType::phase_table); }
    bool                         is_diagonal() const noexcept override { return true; }
    std::unique_ptr<WeightModel> clone() const override;
    int                          n_parameters() const noexcept override { return 0; }

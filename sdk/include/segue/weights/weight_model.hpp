@@ -16,11 +16,22 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace segue::weights {
+
+// The weight model families, as a task chooses them (/weights/type of a manifest):
+// diagonal (DiagonalWeights, eq. 7), full (FullWeights, eq. 8–9, trained after the diagonal model
+// it starts from) and phase_table (PhaseTableWeights: fitted per demonstrated phase, no network).
+enum class WeightType { diagonal, full, phase_table };
+// "diagonal", "full", "phase_table": WeightModel::type() of the model trained for it.
+const char *to_string(WeightType type) noexcept;
+// Those names, and "baseline", the manifests' older name of phase_table. nullopt for any other.
+std::optional<WeightType> weight_type_from_string(std::string_view name) noexcept;
 
 // The part of a BlendLayout a weight model needs: skill blocks and softmax groups.
 struct SkillBlocks {
@@ -62,7 +73,7 @@ class WeightModel {
 
    virtual ~WeightModel() = default;
 
-   // "diagonal" or "full", the JSON "type".
+   // "diagonal", "full" or "phase_table", the JSON "type" (to_string(WeightType)).
    virtual std::string type() const = 0;
    // True when W is always diagonal (the trainer then uses w_diag / dw_diag only).
    virtual bool                         is_diagonal() const noexcept = 0;
