@@ -5,23 +5,30 @@
 #include <segue/task/dataset.hpp>
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <numbers>
 
 using segue::Geometry;
 using segue::Level;
-using segue::task::CheckEntry;
 using segue::task::CheckOutcome;
 using segue::task::CsvTable;
 using segue::task::Manifest;
 using segue::task::RunRecord;
+using json = nlohmann::json;
 
 namespace {
 
 constexpr double pi = std::numbers::pi;
 
-Manifest manifest_with(std::vector<CheckEntry> checks) {
+// The check /checks/N as the manifest reader reads it.
+segue::task::Check parsed(const json &check, const Manifest &m, std::size_t n = 0) {
+   return segue::task::parse_check(
+       segue::task::JsonNode(check, m.file, "/checks/" + std::to_string(n)), m);
+}
+
+Manifest manifest_with(const std::vector<json> &checks) {
    Manifest m;
    m.file = "task.json";
    for (const auto &[name, geometry] :
@@ -37,7 +44,8 @@ Manifest manifest_with(std::vector<CheckEntry> checks) {
    m.skills.resize(2);
    m.skills[0].name = "reach";
    m.skills[1].name = "close";
-   m.checks = std::move(checks);
+   for (std::size_t i = 0; i < checks.size(); ++i)
+      m.checks.push_back(parsed(checks[i], m, i));
    return m;
 }
 
@@ -59,13 +67,13 @@ RunRecord record() {
    return r;
 }
 
-CheckEntry
-check(std::string name, std::string type, std::string quantity, std::vector<double> point) {
-   CheckEntry c;
-   c.name = std::move(name);
-   c.type = std::move(type);
-   c.quantity = std::move(quantity);
-   c.point = std::move(point);
+// A check as written in a manifest: `point` is "point" or (final_within, grasp_window) "target".
+json check(std::string name, std::string type, std::string quantity, std::vector<double> point) {
+   json c = {{"name", name}, {"type", type}};
+   if (!quantity.empty())
+      c["quantity"] = quantity;
+   if (!point.empty())
+      c[type == "final_within" || type == "grasp_window" ? "target" : "point"] = point;
    return c;
 }
 
@@ -77,11 +85,11 @@ std::vector<CheckOutcome> evaluate(const Manifest &m, const RunRecord &r) {
 
 TEST_CASE("checks: min_distance is the closest approach, final_distance the last (or given) step") {
    auto min = check("closest", "min_distance", "pos", {0, 0});
-   min.max = 0.1;
+   min["max"] = 0.1;
    auto final = check("end", "final_distance", "pos", {0, 0});
-   final.max = 4.9; // the end is 5 away
+   final["max"] = 4.9; // the end is 5 away
    auto at = check("at1", "final_distance", "pos", {0, 0});
-   at.at_step = 1;
+   at["step"] = 1;
    const auto out = evaluate(manifest_with({min, final, at}), record());
    REQUIRE(out.size() == 3);
    CHECK(out[0].name == "closest");
@@ -98,11 +106,11 @@ TEST_CASE("checks: min_distance is the closest approach, final_distance the last
 TEST_CASE("checks: distances on a unit geometry are geodesic, in degrees on request") {
    auto rad = check("ori", "final_distance", "ori", {1, 0});
    auto deg = rad;
-   deg.name = "ori_deg";
-   deg.degrees = true;
-   deg.max = 39.0;
+   deg["name"] = "ori_deg";
+   deg["unit"] = "deg";
+   deg["max"] = 39.0;
    auto closest = check("ori_min_deg", "min_distance", "ori", {0, 1}); // 90°: closest is 40° → 50°
-   closest.degrees = true;
+   closest["unit"] = "deg";
    const auto out = evaluate(manifest_with({rad, deg, closest}), record());
    CHECK(out[0].value == Approx(40.0 * pi / 180.0));
    CHECK(out[1].value == Approx(40.0));
@@ -113,13 +121,13 @@ TEST_CASE("checks: distances on a unit geometry are geodesic, in degrees on requ
 TEST_CASE(
     "checks: final_within takes the worst coordinate and defaults its bound to the tolerance") {
    auto within = check("release", "final_within", "grip", {1, 1});
-   within.tolerance = 0.03;
+   within["tolerance"] = 0.03;
    auto tight = within;
-   tight.name = "tight";
-   tight.tolerance = 0.01;
+   tight["name"] = "tight";
+   tight["tolerance"] = 0.01;
    auto earlier = within;
-   earlier.name = "earlier";
-   earlier.at_step = 3; // (0.8, 0.85): worst is 0.2
+   earlier["name"] = "earlier";
+   earlier["step"] = 3; // (0.8, 0.85): worst is 0.2
    const auto out = evaluate(manifest_with({within, tight, earlier}), record());
    CHECK(out[0].value == Approx(0.02));
    CHECK(out[0].bound == 0.03);
@@ -131,16 +139,17 @@ TEST_CASE(
 
 TEST_CASE("checks: grasp_window looks only within ± window steps of the closest approach") {
    auto grasp = check("grasp", "grasp_window", "grip", {1, 1});
-   grasp.near_quantity = "pos";
-   grasp.near_point = {0, 0}; // closest at step 2
-   grasp.tolerance = 0.05;
-   grasp.window = 1; // steps 1..3: best is step 3 (worst coordinate 0.2)
+   grasp["near"]["quantity"] = "pos";
+   grasp["near"]["point"] = {0, 0}; // closest at step 2
+   grasp["tolerance"] = 0.05;
+   grasp["window"] = 1; // steps 1..3: best is step 3 (worst coordinate 0.2)
    auto wide = grasp;
-   wide.name = "wide";
-   wide.window = 2; // steps 0..4: step 4 (0.02)
+   wide["name"] = "wide";
+   wide["window"] = 2; // steps 0..4: step 4 (0.02)
    auto elsewhere = grasp;
-   elsewhere.name = "elsewhere";
-   elsewhere.near_point = {3, 4}; // closest at the last step: the window is clipped at the end
+   elsewhere["name"] = "elsewhere";
+   elsewhere["near"]["point"] = {3,
+                                 4}; // closest at the last step: the window is clipped at the end
    const auto out = evaluate(manifest_with({grasp, wide, elsewhere}), record());
    CHECK(out[0].value == Approx(0.2));
    CHECK(out[0].bound == 0.05);
@@ -153,9 +162,9 @@ TEST_CASE("checks: grasp_window looks only within ± window steps of the closest
 
 TEST_CASE("checks: a step the run never reached gives no value and fails") {
    auto late = check("late", "final_distance", "pos", {0, 0});
-   late.at_step = 5; // steps are 0..4
+   late["step"] = 5; // steps are 0..4
    auto within = check("within", "final_within", "grip", {1, 1});
-   within.at_step = 7;
+   within["step"] = 7;
    const auto out = evaluate(manifest_with({late, within}), record());
    CHECK(std::isnan(out[0].value));
    CHECK_FALSE(out[0].pass); // even without a bound
@@ -193,11 +202,11 @@ TEST_CASE("checks: weight_rmse and path_rmse compare with the demonstration row 
    learned.col(1) << 0, 0, 0, 0, 0.4; // one of ten entries off by 0.4: rmse sqrt(0.16 / 10)
 
    auto weights = check("w", "weight_rmse", "", {});
-   weights.weight_columns = {{"reach", "w_reach"}, {"close", "w_close"}};
-   weights.max = 0.2;
+   weights["columns"] = {{"reach", "w_reach"}, {"close", "w_close"}};
+   weights["max"] = 0.2;
    auto path = check("path", "path_rmse", "pos", {});
-   path.max = 1.0;
-   m.checks = {weights, path};
+   path["max"] = 1.0;
+   m.checks = {parsed(weights, m, 0), parsed(path, m, 1)};
    const auto out = segue::task::evaluate_checks(m, r, {table}, {learned});
    CHECK(out[0].value == Approx(std::sqrt(0.16 / 10.0)));
    CHECK(out[0].pass);
@@ -205,7 +214,8 @@ TEST_CASE("checks: weight_rmse and path_rmse compare with the demonstration row 
    CHECK_FALSE(out[1].pass);
 
    // only the reach column compared: all equal
-   m.checks[0].weight_columns = {{"reach", "w_reach"}};
+   weights["columns"] = {{"reach", "w_reach"}};
+   m.checks[0] = parsed(weights, m, 0);
    CHECK(segue::task::evaluate_checks(m, r, {table}, {learned})[0].value == 0.0);
 }
 

@@ -4,15 +4,16 @@
 #include <segue/task/checks.hpp>
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <numbers>
 
 using segue::Geometry;
-using segue::task::CheckEntry;
 using segue::task::CheckOutcome;
 using segue::task::Manifest;
 using segue::task::RunRecord;
+using json = nlohmann::json;
 
 namespace {
 
@@ -20,7 +21,7 @@ constexpr double pi = std::numbers::pi;
 
 // Quantities: "pos" (euclidean 1-D), "ori" (unit quaternion), "grip" (euclidean 1-D); skills a, b,
 // c.
-Manifest manifest_with(std::vector<CheckEntry> checks) {
+Manifest manifest_with(const std::vector<json> &checks) {
    Manifest m;
    m.file = "task.json";
    for (const auto &[name, geometry, dim] :
@@ -37,7 +38,9 @@ Manifest manifest_with(std::vector<CheckEntry> checks) {
    m.skills[0].name = "a";
    m.skills[1].name = "b";
    m.skills[2].name = "c";
-   m.checks = std::move(checks);
+   for (std::size_t i = 0; i < checks.size(); ++i)
+      m.checks.push_back(segue::task::parse_check(
+          segue::task::JsonNode(checks[i], m.file, "/checks/" + std::to_string(i)), m));
    return m;
 }
 
@@ -58,11 +61,11 @@ RunRecord run_of(const std::vector<double> &pos, double dt = 0.01) {
    return r;
 }
 
-CheckEntry check(std::string name, std::string type, std::string quantity) {
-   CheckEntry c;
-   c.name = std::move(name);
-   c.type = std::move(type);
-   c.quantity = std::move(quantity);
+// A check as written in a manifest.
+json check(std::string name, std::string type, std::string quantity) {
+   json c = {{"name", name}, {"type", type}};
+   if (!quantity.empty())
+      c["quantity"] = quantity;
    return c;
 }
 
@@ -86,11 +89,11 @@ TEST_CASE("checks: tilt_duration is the longest contiguous time at or above the 
    for (std::size_t t = 0; t < tilt.size(); ++t)
       r.quantities[1].row(Eigen::Index(t)) = about_y(tilt[t]);
    auto c = check("tilt", "tilt_duration", "ori");
-   c.axis = {0, 0, 1};
-   c.reference = {0, 0, 1};
-   c.threshold = 60.0;
-   c.min = 1.5;
-   c.max = 2.5;
+   c["axis"] = {0, 0, 1};
+   c["reference"] = {0, 0, 1};
+   c["threshold"] = 60.0;
+   c["min"] = 1.5;
+   c["max"] = 2.5;
    auto out = evaluate(manifest_with({c}), r);
    REQUIRE(out.size() == 1);
    CHECK(out[0].value == Approx(2.0).margin(1e-12));
@@ -99,27 +102,27 @@ TEST_CASE("checks: tilt_duration is the longest contiguous time at or above the 
    CHECK(*out[0].min_bound == 1.5);
 
    // The lower bound fails the check: a longer pour is required.
-   c.min = 2.5;
-   c.max.reset();
+   c["min"] = 2.5;
+   c.erase("max");
    out = evaluate(manifest_with({c}), r);
    CHECK(out[0].value == Approx(2.0).margin(1e-12));
    CHECK_FALSE(out[0].pass);
 
    // Another axis: the frame's x axis starts horizontal (90 deg from world z) and tilts towards
    // -z (rotation about +y by a takes x to (cos a, 0, -sin a)): angle from z = 90 + a >= 60 always.
-   c.axis = {1, 0, 0};
-   c.min.reset();
+   c["axis"] = {1, 0, 0};
+   c.erase("min");
    out = evaluate(manifest_with({c}), r);
    CHECK(out[0].value == Approx(5.0).margin(1e-12));
    // ... measured from -x instead: angle = a, the same runs as the z axis from z.
-   c.reference = {-1, 0, 0};
-   c.axis = {-1, 0, 0};
+   c["reference"] = {-1, 0, 0};
+   c["axis"] = {-1, 0, 0};
    out = evaluate(manifest_with({c}), r);
    CHECK(out[0].value == Approx(2.0).margin(1e-12));
    // Threshold exactly met (>= counts): 90 deg at step 8 only.
-   c.axis = {0, 0, 1};
-   c.reference = {0, 0, 1};
-   c.threshold = 90.0 - 1e-9;
+   c["axis"] = {0, 0, 1};
+   c["reference"] = {0, 0, 1};
+   c["threshold"] = 90.0 - 1e-9;
    out = evaluate(manifest_with({c}), r);
    CHECK(out[0].value == Approx(0.5).margin(1e-12));
 }
@@ -130,8 +133,8 @@ TEST_CASE("checks: mean_squared_jerk of x = t^3 is 6^2 = 36") {
    for (int t = 0; t < 8; ++t)
       x.push_back(std::pow(t * dt, 3));
    auto c = check("jerk", "mean_squared_jerk", "pos");
-   c.max = 36.0 + 1e-6;
-   c.min = 36.0 - 1e-6;
+   c["max"] = 36.0 + 1e-6;
+   c["min"] = 36.0 - 1e-6;
    const auto out = evaluate(manifest_with({c}), run_of(x, dt));
    REQUIRE(out.size() == 1);
    CHECK(out[0].value == Approx(36.0).epsilon(1e-9));
@@ -161,26 +164,26 @@ TEST_CASE("checks: velocity_dips counts pauses inside the motion") {
       x.push_back(x.back() + s);
    RunRecord r = run_of(x);
    auto      c = check("dips", "velocity_dips", "pos");
-   c.threshold = 0.05;
-   c.max = 1.0;
+   c["fraction"] = 0.05;
+   c["max"] = 1.0;
    auto out = evaluate(manifest_with({c}), r);
    REQUIRE(out.size() == 1);
    CHECK(out[0].value == 2.0);
    CHECK_FALSE(out[0].pass);
 
    // A larger fraction: 0.5 still makes the same two pauses.
-   c.threshold = 0.5;
+   c["fraction"] = 0.5;
    CHECK(evaluate(manifest_with({c}), r)[0].value == 2.0);
    // A smaller one: 0.01 leaves only the full stop.
-   c.threshold = 0.01;
+   c["fraction"] = 0.01;
    CHECK(evaluate(manifest_with({c}), r)[0].value == 1.0);
 
    // With skills: a pause counts only when the dominant listed skill changes across it. Speed[t]
    // is the motion of step t + 1 (weights row t + 1). Skill a dominates rows 0-6, b from row 7 on:
    // the first pause (speeds 4-5, rows 5-6, then moving at speed 6 = row 7) hands a → b and counts;
    // the dip at speed 7 (row 8, b) → speed 8 (row 9, b) does not.
-   c.threshold = 0.05;
-   c.skills = {"a", "b"};
+   c["fraction"] = 0.05;
+   c["skills"] = {"a", "b"};
    for (int t = 0; t < r.steps(); ++t) {
       r.skill_weights(t, 0) = t <= 6 ? 1.0 : 0.0;
       r.skill_weights(t, 1) = t <= 6 ? 0.0 : 1.0;
@@ -206,28 +209,28 @@ TEST_CASE("checks: transitions is the largest error of the hand-over phases") {
       r.skill_weights(t, 2) = t < 7 ? 0.0 : 0.8;
    }
    auto c = check("handovers", "transitions", "");
-   c.skills = {"a", "b", "c"};
-   c.expected = {0.25, 0.7};
-   c.max = 0.06;
-   c.min = 0.01;
+   c["skills"] = {"a", "b", "c"};
+   c["expected"] = {0.25, 0.7};
+   c["max"] = 0.06;
+   c["min"] = 0.01;
    auto out = evaluate(manifest_with({c}), r);
    REQUIRE(out.size() == 1);
    CHECK(out[0].value == Approx(0.05).margin(1e-12)); // |0.3 - 0.25| vs |0.7 - 0.7|
    CHECK(out[0].pass);
 
-   c.expected = {0.3, 0.5};
+   c["expected"] = {0.3, 0.5};
    out = evaluate(manifest_with({c}), r);
    CHECK(out[0].value == Approx(0.2).margin(1e-12));
    CHECK_FALSE(out[0].pass);
 
    // The exact match is below the lower bound: fails.
-   c.expected = {0.3, 0.7};
+   c["expected"] = {0.3, 0.7};
    out = evaluate(manifest_with({c}), r);
    CHECK(out[0].value == Approx(0.0).margin(1e-12));
    CHECK_FALSE(out[0].pass);
 
    // A hand-over that never happens: NaN, fails.
-   c.skills = {"a", "b", "c"};
+   c["skills"] = {"a", "b", "c"};
    r.skill_weights.col(2).setZero();
    out = evaluate(manifest_with({c}), r);
    CHECK(std::isnan(out[0].value));
@@ -241,16 +244,16 @@ TEST_CASE("checks: grasp_window sides and arrivals within a radius") {
    r.quantities[2].setZero();
    r.quantities[2](3, 0) = 1.0;
    r.quantities[2](5, 0) = 2.0;
-   CheckEntry c = check("grip", "grasp_window", "grip");
-   c.point = {1.0};
-   c.tolerance = 0.1;
-   c.near_quantity = "pos";
-   c.near_point = {0.0};
-   c.near_radius = 0.5;
+   json c = check("grip", "grasp_window", "grip");
+   c["target"] = json::array({1.0});
+   c["tolerance"] = 0.1;
+   c["near"]["quantity"] = "pos";
+   c["near"]["point"] = json::array({0.0});
+   c["near"]["radius"] = 0.5;
 
    // within the first arrival (steps 2-3): grip hits 1 at step 3 → 0.
-   c.near_when = "first";
-   c.side = "within";
+   c["near"]["when"] = "first";
+   c["side"] = "within";
    auto out = evaluate(manifest_with({c}), r);
    REQUIRE(out.size() == 1);
    CHECK(out[0].value == Approx(0.0).margin(1e-12));
@@ -258,38 +261,38 @@ TEST_CASE("checks: grasp_window sides and arrivals within a radius") {
    CHECK(*out[0].bound == 0.1);
 
    // within the last arrival (steps 7-9): grip 0 there → 1.
-   c.near_when = "last";
+   c["near"]["when"] = "last";
    out = evaluate(manifest_with({c}), r);
    CHECK(out[0].value == Approx(1.0).margin(1e-12));
    CHECK_FALSE(out[0].pass);
 
    // before the first arrival (step 2), window 2: steps 0-2 → 1; after it: steps 2-4 → 0.
-   c.near_when = "first";
-   c.window = 2;
-   c.side = "before";
+   c["near"]["when"] = "first";
+   c["window"] = 2;
+   c["side"] = "before";
    CHECK(evaluate(manifest_with({c}), r)[0].value == Approx(1.0).margin(1e-12));
-   c.side = "after";
+   c["side"] = "after";
    CHECK(evaluate(manifest_with({c}), r)[0].value == Approx(0.0).margin(1e-12));
    // after the last arrival (step 7), window 2: steps 7-9, grip 0 → 1; around it: 5-9, grip 2 at 5
    // → min(|2 - 1|, |0 - 1|) = 1.
-   c.near_when = "last";
-   c.side = "after";
+   c["near"]["when"] = "last";
+   c["side"] = "after";
    CHECK(evaluate(manifest_with({c}), r)[0].value == Approx(1.0).margin(1e-12));
-   c.side = "around";
-   c.window = 3; // steps 4-10: grip 0 or 2 → 1
+   c["side"] = "around";
+   c["window"] = 3; // steps 4-10: grip 0 or 2 → 1
    CHECK(evaluate(manifest_with({c}), r)[0].value == Approx(1.0).margin(1e-12));
-   c.window = 4; // steps 3-11: includes step 3 → 0
+   c["window"] = 4; // steps 3-11: includes step 3 → 0
    CHECK(evaluate(manifest_with({c}), r)[0].value == Approx(0.0).margin(1e-12));
 
    // closest approach (step 8, pos 0) around ±1: steps 7-9 → 1.
-   c.near_when = "closest";
-   c.window = 1;
+   c["near"]["when"] = "closest";
+   c["window"] = 1;
    CHECK(evaluate(manifest_with({c}), r)[0].value == Approx(1.0).margin(1e-12));
 
    // Never within the radius: NaN, fails.
-   c.near_when = "first";
-   c.side = "within";
-   c.near_point = {10.0};
+   c["near"]["when"] = "first";
+   c["side"] = "within";
+   c["near"]["point"] = json::array({10.0});
    out = evaluate(manifest_with({c}), r);
    CHECK(std::isnan(out[0].value));
    CHECK_FALSE(out[0].pass);

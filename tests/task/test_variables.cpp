@@ -1,5 +1,6 @@
 // Task variables (docs/manifest.md, "variables"): "$name" substitution, the "$$" escape, errors
 // naming the JSON pointer, overrides, and per-demonstration set-ups in build_dataset.
+#include <segue/task/checks.hpp>
 #include <segue/task/dataset.hpp>
 #include <segue/task/errors.hpp>
 #include <segue/task/manifest.hpp>
@@ -64,7 +65,7 @@ TEST_CASE("variables: \"$name\" is replaced everywhere, \"$$\" is a literal \"$\
    const auto m = load_manifest(write_manifest(dir, manifest()));
    CHECK(m.execution.steps == 50);
    REQUIRE(m.checks.size() == 1);
-   CHECK(m.checks[0].point == std::vector<double>{0.25, -0.5});
+   CHECK(m.checks[0].parameters->points().at(0).point == std::vector<double>{0.25, -0.5});
    CHECK(m.checks[0].name == "$money");
    CHECK(m.skills[0].config["targets"]["t"] == json::parse("[0.25, -0.5]"));
    // The definitions themselves are kept as declared ("$$literal" is a value, not a reference).
@@ -78,7 +79,7 @@ TEST_CASE("variables: overrides replace declared values; an undeclared name is r
    const std::string path = write_manifest(dir, manifest());
    const auto m = load_manifest(path, Variables{{"steps", 7}, {"goal", json::parse("[1, 2]")}});
    CHECK(m.execution.steps == 7);
-   CHECK(m.checks[0].point == std::vector<double>{1.0, 2.0});
+   CHECK(m.checks[0].parameters->points().at(0).point == std::vector<double>{1.0, 2.0});
    CHECK(m.variables.at("steps") == 7);
 
    REQUIRE_THROWS_AS(load_manifest(path, Variables{{"stepz", 7}}), InputError);

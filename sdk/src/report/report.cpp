@@ -5,6 +5,7 @@
 #include "segue/compose/blend_layout.hpp"
 #include "segue/robot/description.hpp"
 #include "segue/robot/planar_tree.hpp"
+#include "segue/task/checks.hpp"
 #include "segue/task/csv_table.hpp"
 #include "segue/task/errors.hpp"
 #include "segue/task/json_reader.hpp"
@@ -213,6 +214,7 @@ std::string checks_section(const Inputs &in) {
        "<th>result</th></tr>\n";
    const auto &checks = in.metrics.value("checks", nlohmann::json::object());
    for (const auto &c : in.manifest.checks) {
+      const auto  quantity = c.parameters->quantity();
       const auto  it = checks.find(c.name);
       std::string value = "—", bound = "—", result = "missing", css = "fail";
       if (it != checks.end()) {
@@ -232,22 +234,23 @@ std::string checks_section(const Inputs &in) {
           R"(<tr><td>{}</td><td>{}</td><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="{}">{}</td></tr>)"
           "\n",
           escape_html(c.name), escape_html(c.type),
-          escape_html(c.quantity.empty() ? "weights" : c.quantity), value, bound, css, result);
+          escape_html(quantity.empty() ? "weights" : quantity), value, bound, css, result);
    }
    return out + "</table>\n";
 }
 
-// The teacher's weights when a weight_rmse check names demonstration columns for every skill of the
-// group.
-const task::CheckEntry *teacher_weights(const Inputs &in, const std::vector<int> &group) {
+// The teacher's weights when a check (weight_rmse) names demonstration columns for every skill of
+// the group.
+const task::TeacherWeights *teacher_weights(const Inputs &in, const std::vector<int> &group) {
    for (const auto &c : in.manifest.checks) {
-      if (c.type != "weight_rmse" || std::size_t(c.demonstration) >= in.demos.size())
+      const auto *teacher = c.parameters->teacher_weights();
+      if (!teacher || std::size_t(teacher->demonstration) >= in.demos.size())
          continue;
       const bool covers = std::all_of(group.begin(), group.end(), [&](int k) {
-         return c.weight_columns.count(in.layout.skills[std::size_t(k)].name) > 0;
+         return teacher->columns.count(in.layout.skills[std::size_t(k)].name) > 0;
       });
       if (covers)
-         return &c;
+         return teacher;
    }
    return nullptr;
 }
@@ -280,9 +283,8 @@ std::string weights_section(const Inputs &in) {
          const auto          s = column(demo.table, demo.entry->phase_column);
          std::vector<double> cumulative(s.size(), 0.0);
          for (std::size_t i = 0; i + 1 < group.size(); ++i) {
-            const auto w =
-                column(demo.table,
-                       teacher->weight_columns.at(in.layout.skills[std::size_t(group[i])].name));
+            const auto w = column(
+                demo.table, teacher->columns.at(in.layout.skills[std::size_t(group[i])].name));
             for (std::size_t t = 0; t < s.size(); ++t)
                cumulative[t] += w[t];
             plot.line(s, cumulative, {"#111", 1.6, "5 3", 0.9});
@@ -317,12 +319,10 @@ std::map<std::pair<double, double>, std::string> check_points(const task::Manife
       auto &label = points[{p[0], p[1]}];
       label += (label.empty() ? "" : ", ") + name;
    };
-   for (const auto &c : m.checks) {
-      if (c.quantity == quantity && (c.type == "min_distance" || c.type == "final_distance"))
-         add(c.point, c.name);
-      if (c.near_quantity == quantity)
-         add(c.near_point, c.name);
-   }
+   for (const auto &c : m.checks)
+      for (const auto &p : c.parameters->points())
+         if (p.quantity == quantity)
+            add(p.point, c.name);
    return points;
 }
 

@@ -1,9 +1,10 @@
 #include "segue/task/manifest.hpp"
 
+#include "manifest_refs.hpp"
+#include "segue/task/checks.hpp"
 #include "segue/task/json_reader.hpp"
 #include "segue/weights/full_weights.hpp"
 
-#include <Eigen/Core>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -114,6 +115,8 @@ Variables checked_overrides(const JsonNode &node, const Variables &declared) {
    return values;
 }
 
+} // namespace
+
 const QuantityEntry *find_quantity(const std::vector<QuantityEntry> &quantities,
                                    const std::string                &name) {
    for (const auto &q : quantities)
@@ -122,12 +125,16 @@ const QuantityEntry *find_quantity(const std::vector<QuantityEntry> &quantities,
    return nullptr;
 }
 
+namespace {
+
 std::vector<std::string> quantity_names(const std::vector<QuantityEntry> &quantities) {
    std::vector<std::string> names;
    for (const auto &q : quantities)
       names.push_back(q.spec.name);
    return names;
 }
+
+} // namespace
 
 void expect_quantity(const JsonNode &node, const std::vector<QuantityEntry> &quantities) {
    const std::string name = node.as_string();
@@ -139,6 +146,8 @@ void expect_quantity(const JsonNode &node, const std::vector<QuantityEntry> &qua
                  : fmt::format("quantity '{}' is not declared in /quantities (did you mean '{}'?)",
                                name, hint));
 }
+
+namespace {
 
 QuantityEntry parse_quantity(const JsonNode &node, const std::string &name) {
    node.allow_only({"geometry", "dim", "robot"});
@@ -358,156 +367,6 @@ ExecutionEntry parse_execution(const JsonNode &node, const Manifest &m) {
          manual->at("min_steps").fail("expected a positive number of steps");
    }
    return e;
-}
-
-// At least two names of the manifest's skills.
-std::vector<std::string> skill_names(const JsonNode &node, const Manifest &m) {
-   auto names = node.as_strings();
-   if (names.size() < 2)
-      node.fail("expected at least 2 skill names");
-   for (std::size_t i = 0; i < names.size(); ++i)
-      if (std::none_of(m.skills.begin(), m.skills.end(),
-                       [&](const SkillEntry &s) { return s.name == names[i]; }))
-         node[i].fail(fmt::format("no skill named '{}'", names[i]));
-   return names;
-}
-
-CheckEntry parse_check(const JsonNode &node, const Manifest &m) {
-   CheckEntry c;
-   c.pointer = node.pointer();
-   c.name = node.get_string("name");
-   c.type = node.get_string("type");
-   if (auto max = node.find("max"))
-      c.max = max->as_number();
-   if (auto min = node.find("min"))
-      c.min = min->as_number();
-   const auto quantity = [&](const char *key) {
-      const auto q = node.at(key);
-      expect_quantity(q, m.quantities);
-      return q.as_string();
-   };
-   const auto sized = [&](const char *key, const std::string &q) {
-      const auto values = node.at(key);
-      auto       v = values.as_numbers();
-      if (int(v.size()) != find_quantity(m.quantities, q)->spec.dim)
-         values.fail(fmt::format("expected {} values for quantity '{}'",
-                                 find_quantity(m.quantities, q)->spec.dim, q));
-      return v;
-   };
-   if (c.type == "min_distance" || c.type == "final_distance") {
-      node.allow_only({"name", "type", "max", "quantity", "point", "unit", "step"});
-      c.quantity = quantity("quantity");
-      if (c.type == "final_distance")
-         c.at_step = node.get_int("step", -1);
-      c.point = sized("point", c.quantity);
-      const auto unit = node.get_string("unit", std::string("native"));
-      if (unit != "native" && unit != "deg")
-         node.at("unit").fail("expected 'native' or 'deg'");
-      c.degrees = unit == "deg";
-   } else if (c.type == "final_within") {
-      node.allow_only({"name", "type", "max", "quantity", "target", "tolerance", "step"});
-      c.quantity = quantity("quantity");
-      c.at_step = node.get_int("step", -1);
-      c.point = sized("target", c.quantity);
-      c.tolerance = node.get_number("tolerance", c.tolerance);
-   } else if (c.type == "grasp_window") {
-      node.allow_only(
-          {"name", "type", "quantity", "target", "tolerance", "near", "window", "side"});
-      c.quantity = quantity("quantity");
-      c.point = sized("target", c.quantity);
-      c.tolerance = node.get_number("tolerance", c.tolerance);
-      c.window = node.get_int("window", c.window);
-      if (c.window < 0)
-         node.at("window").fail("expected a non-negative number of steps");
-      c.side = node.get_string("side", c.side);
-      if (c.side != "around" && c.side != "before" && c.side != "after" && c.side != "within")
-         node.at("side").fail("expected 'around', 'before', 'after' or 'within'");
-      const auto near = node.at("near");
-      near.allow_only({"quantity", "point", "radius", "when"});
-      c.near_radius = near.get_number("radius", 0.0);
-      c.near_when = near.get_string("when", c.near_radius > 0.0 ? "first" : "closest");
-      if (c.near_radius < 0.0)
-         near.at("radius").fail("expected a non-negative distance");
-      if (c.near_when != "closest" && c.near_when != "first" && c.near_when != "last")
-         near.at("when").fail("expected 'closest', 'first' or 'last'");
-      if ((c.near_when != "closest" || c.side == "within") && !(c.near_radius > 0.0))
-         near.fail("'first', 'last' and side 'within' need a \"radius\" > 0");
-      const auto nq = near.at("quantity");
-      expect_quantity(nq, m.quantities);
-      c.near_quantity = nq.as_string();
-      c.near_point = near.at("point").as_numbers();
-      if (int(c.near_point.size()) != find_quantity(m.quantities, c.near_quantity)->spec.dim)
-         near.at("point").fail("wrong number of values for the quantity");
-   } else if (c.type == "weight_rmse") {
-      node.allow_only({"name", "type", "max", "demonstration", "columns"});
-      c.demonstration = node.get_int("demonstration", 0);
-      const auto columns = node.at("columns");
-      columns.expect_object();
-      for (auto it = columns.value().begin(); it != columns.value().end(); ++it) {
-         if (m.skill_index(it.key()) < 0)
-            columns.find(it.key())->fail(fmt::format("no skill named '{}'", it.key()));
-         c.weight_columns[it.key()] = columns.find(it.key())->as_string();
-      }
-   } else if (c.type == "path_rmse") {
-      node.allow_only({"name", "type", "max", "quantity", "demonstration"});
-      c.quantity = quantity("quantity");
-      c.demonstration = node.get_int("demonstration", 0);
-   } else if (c.type == "tilt_duration") {
-      node.allow_only({"name", "type", "max", "min", "quantity", "axis", "reference", "threshold"});
-      c.quantity = quantity("quantity");
-      if (find_quantity(m.quantities, c.quantity)->spec.geometry != Geometry::unit_quaternion)
-         node.at("quantity").fail("tilt_duration needs a unit_quaternion quantity");
-      const auto direction = [&](const char *key) {
-         auto v = node.find(key) ? node.at(key).as_numbers() : std::vector<double>{0.0, 0.0, 1.0};
-         if (v.size() != 3 || Eigen::Vector3d(v.data()).norm() < 1e-9)
-            node.at(key).fail("expected a non-zero 3-D direction");
-         return v;
-      };
-      c.axis = direction("axis");
-      c.reference = direction("reference");
-      c.threshold = node.get_number("threshold");
-      if (c.threshold <= 0.0 || c.threshold >= 180.0)
-         node.at("threshold").fail("expected an angle in (0, 180) degrees");
-   } else if (c.type == "mean_squared_jerk" || c.type == "velocity_dips") {
-      node.allow_only({"name", "type", "max", "min", "quantity", "fraction", "skills"});
-      c.quantity = quantity("quantity");
-      if (find_quantity(m.quantities, c.quantity)->spec.geometry != Geometry::euclidean)
-         node.at("quantity").fail(fmt::format("{} needs a euclidean quantity", c.type));
-      if (c.type == "velocity_dips") {
-         if (node.has("skills"))
-            c.skills = skill_names(node.at("skills"), m);
-         c.threshold = node.get_number("fraction", 0.05);
-         if (c.threshold <= 0.0 || c.threshold >= 1.0)
-            node.at("fraction").fail("expected a fraction of the peak speed in (0, 1)");
-      } else {
-         for (const char *key : {"fraction", "skills"})
-            if (node.has(key))
-               node.at(key).fail(fmt::format("only velocity_dips has '{}'", key));
-      }
-   } else if (c.type == "transitions") {
-      node.allow_only({"name", "type", "max", "min", "skills", "expected"});
-      c.skills = skill_names(node.at("skills"), m);
-      c.expected = node.at("expected").as_numbers();
-      if (c.expected.size() + 1 != c.skills.size())
-         node.at("expected")
-             .fail(fmt::format("expected {} phases (one per hand-over)", c.skills.size() - 1));
-   } else {
-      node.at("type").fail(fmt::format("unknown check type '{}' (expected min_distance, "
-                                       "final_distance, final_within, grasp_window, "
-                                       "weight_rmse, path_rmse, tilt_duration, "
-                                       "mean_squared_jerk, velocity_dips or transitions)",
-                                       c.type));
-   }
-
-   if (c.at_step < -1)
-      node.at("step").fail("expected a step index >= 0");
-   if (c.type == "weight_rmse" || c.type == "path_rmse") {
-      const int n = m.training ? int(m.training->demonstrations.size()) : 0;
-      if (c.demonstration < 0 || c.demonstration >= n)
-         node.fail(fmt::format("demonstration {} does not exist ({} in /training/demonstrations)",
-                               c.demonstration, n));
-   }
-   return c;
 }
 
 } // namespace

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -79,32 +80,17 @@ struct ExecutionEntry {
    std::vector<double>      q0;
 };
 
-struct CheckEntry {
-   std::string name;
-   std::string type; // min_distance | final_distance | grasp_window | final_within | weight_rmse |
-                     // path_rmse | tilt_duration | mean_squared_jerk | velocity_dips | transitions
-   std::string pointer;
-   std::string quantity;
-   std::vector<double>
-       point; // min/final distance: the point; grasp_window/final_within: the target
-   std::optional<double> max;             // bound; none: reported only
-   std::optional<double> min;             // lower bound (value >= min passes); none: no lower bound
-   bool                  degrees = false; // final_distance on a unit geometry reported in degrees
-   double                tolerance = 0.1; // grasp_window, final_within
-   std::string           near_quantity;   // grasp_window: closest approach of this quantity ...
-   std::vector<double>   near_point;      // ... to this point
-   int                   window = 10;     // grasp_window: ± steps around the closest approach
-   std::string           side = "around"; // grasp_window: around | before | after | within
-   double      near_radius = 0.0; // grasp_window: > 0: arrivals within this distance of the point
-   std::string near_when = "closest"; // grasp_window: closest | first | last (arrival)
-   std::vector<double> axis;          // tilt_duration: the frame's axis (in its own coordinates)
-   std::vector<double> reference; // tilt_duration: the world direction the tilt is measured from
-   double threshold = 0.0;        // tilt_duration: [deg]; velocity_dips: fraction of the peak speed
-   std::vector<std::string> skills;   // transitions: skills in their order of activation
-   std::vector<double>      expected; // transitions: the phases of the expected hand-overs
-   int at_step = -1;                  // final_distance, final_within: this step instead of the last
-   int demonstration = 0;             // weight_rmse, path_rmse: index into training demonstrations
-   std::map<std::string, std::string> weight_columns; // weight_rmse: skill name → teacher column
+class CheckType; // a check type's own parameters and evaluation (segue/task/checks.hpp)
+
+// One task check (docs/manifest.md, "checks"): the fields every type has; the rest is its type's,
+// parsed and evaluated by the type's unit (sdk/src/task/checks/<type>.cpp).
+struct Check {
+   std::string                      name;
+   std::string                      type;    // a name of the table check_types()
+   std::string                      pointer; // /checks/N
+   std::optional<double>            max;     // bound (value <= max passes); none: reported only
+   std::optional<double>            min; // lower bound (value >= min passes); none: no lower bound
+   std::shared_ptr<const CheckType> parameters;
 };
 
 struct Manifest {
@@ -119,7 +105,7 @@ struct Manifest {
    WeightsEntry                 weights;
    std::optional<TrainingEntry> training;
    ExecutionEntry               execution;
-   std::vector<CheckEntry>      checks;
+   std::vector<Check>           checks;
 
    std::vector<QuantitySpec> quantity_specs() const;
    // Index of the skill with this name in `skills` (and in the task's layout), −1 when absent.
