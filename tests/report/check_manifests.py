@@ -121,18 +121,25 @@ def main():
         return sorted(validator.iter_errors(doc), key=lambda e: list(e.absolute_path))
 
     # 0. the schema closes the same objects, with the same keys, as the parser's allow_only() lists
-    #    (a key added to sdk/src/task/manifest.cpp but not to the schema fails here)
-    parser_source = open(os.path.join(args.source_dir, "sdk", "src", "task", "manifest.cpp")).read()
+    #    (a key added to sdk/src/task/manifest.cpp or to a check type's unit, sdk/src/task/checks/,
+    #    but not to the schema fails here)
+    task_dir = os.path.join(args.source_dir, "sdk", "src", "task")
+    parser_files = [os.path.join(task_dir, "manifest.cpp")] + \
+        sorted(glob.glob(os.path.join(task_dir, "checks", "*.cpp")))
     schema_sets = set(closed_key_sets(schema, []))
-    parser_sets = parser_key_sets(parser_source)
-    if not parser_sets:
-        failures.append("no allow_only() call found in sdk/src/task/manifest.cpp")
-    for keys in parser_sets:
-        if keys not in schema_sets:
-            closest = max(schema_sets, key=lambda s: len(s & keys) - len(s ^ keys))
-            failures.append(f"manifest.cpp allows {sorted(keys)}, no closed schema object has exactly these "
-                            f"keys (closest: missing {sorted(keys - closest)}, extra {sorted(closest - keys)})")
-    print(f"{len(parser_sets)} allow_only() key lists of manifest.cpp found in the schema")
+    n_lists = 0
+    for parser_file in parser_files:
+        rel = os.path.relpath(parser_file, args.source_dir)
+        parser_sets = parser_key_sets(open(parser_file).read())
+        n_lists += len(parser_sets)
+        for keys in parser_sets:
+            if keys not in schema_sets:
+                closest = max(schema_sets, key=lambda s: len(s & keys) - len(s ^ keys))
+                failures.append(f"{rel} allows {sorted(keys)}, no closed schema object has exactly these "
+                                f"keys (closest: missing {sorted(keys - closest)}, extra {sorted(closest - keys)})")
+    if n_lists == 0:
+        failures.append("no allow_only() call found in sdk/src/task/manifest.cpp and checks/")
+    print(f"{n_lists} allow_only() key lists of manifest.cpp and checks/*.cpp found in the schema")
 
     # 1. every sample task manifest is valid for both
     samples = sorted(glob.glob(os.path.join(args.source_dir, "samples", "**", "*.json"), recursive=True))
