@@ -20,6 +20,11 @@
 #include <segue/plugin/fit.hpp>
 #include <segue/plugin/quaternion.hpp>
 
+#include "dmp/lwr.hpp"
+#include "support/config_readers.hpp"
+#include "support/demonstrations.hpp"
+#include "support/model_tag.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -68,6 +73,7 @@ constexpr const char *dmp_schema = R"json({
 })json";
 
 using namespace segue::quaternion;
+namespace support = segue::plugin_support;
 
 class Dmp final : public segue::Skill, public segue::Fittable {
  public:
@@ -130,7 +136,7 @@ class Dmp final : public segue::Skill, public segue::Fittable {
 
    std::string fit(std::span<const segue::Demonstration> demos) override {
       const std::size_t   n = samples_, K = kernels_, D = dim_, F = dof_;
-      std::vector<double> num(F * K, 0.0), den(F * K, 0.0), psi_sum(K, 0.0);
+      segue::dmp::Lwr     lwr(F, K);
       std::vector<double> start_sum(D, 0.0), goal_sum(D, 0.0);
       double              tau_sum = 0.0;
       std::vector<double> Y(n * D), V(n * F), A(n * F), psi(K);
@@ -143,7 +149,8 @@ class Dmp final : public segue::Skill, public segue::Fittable {
          const double tau = demo.duration();
          if (!(tau > 0.0))
             throw segue::DemonstrationError::at(demo.index, "zero duration");
-         check_quaternions(demo);
+         if (quaternion_)
+            support::check_unit_quaternions(demo, "trajectory");
          resample(demo, Y);
          const double dt = tau / double(n - 1);
          if (quaternion_)
@@ -159,7 +166,7 @@ class Dmp final : public segue::Skill, public segue::Fittable {
          };
          for (std::size_t j = 0; j < n; ++j) {
             const double x = std::exp(-alpha_x_ * double(j) / double(n - 1));
-            basis(x, psi);
+            segue::dmp::basis(x, centers_, widths_, psi);
             for (std::size_t d = 0; d < F; ++d) {
                // Hoffmann: the moving-target term is part of the system, not of f.
                const double drift =
@@ -167,13 +174,9 @@ class Dmp final : public segue::Skill, public segue::Fittable {
                const double f = tau * tau * A[j * F + d] -
                                 alpha_z_ * (beta_z_ * error(j, d) - tau * V[j * F + d]) + drift;
                const double s = x * (scaling_ == Scaling::goal_offset ? error(0, d) : 1.0);
-               for (std::size_t k = 0; k < K; ++k) {
-                  num[d * K + k] += psi[k] * s * f;
-                  den[d * K + k] += psi[k] * s * s;
-               }
+               lwr.add(d, psi, s, f);
             }
-            for (std::size_t k = 0; k < K; ++k)
-               psi_sum[k] += psi[k];
+            lwr.add_basis(psi);
          }
          if (quaternion_ && demo.index == demos[0].index)
             reference = row(Y, 0);
@@ -187,12 +190,8 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       }
       const double   count = double(demos.size());
       nlohmann::json weights = nlohmann::json::array();
-      for (std::size_t d = 0; d < F; ++d) {
-         std::vector<double> w(K);
-         for (std::size_t k = 0; k < K; ++k) // eq. LWR: w = s^T Psi f / (s^T Psi s + lambda)
-            w[k] = num[d * K + k] / (den[d * K + k] + ridge_ * psi_sum[k]);
-         weights.push_back(w);
-      }
+      for (std::size_t d = 0; d < F; ++d)
+         weights.push_back(lwr.weights(d, ridge_));
       std::vector<double> start(D), goal(D);
       for (std::size_t d = 0; d < D; ++d) {
          start[d] = start_sum[d] / count;
@@ -231,165 +230,193 @@ class Dmp final : public segue::Skill, public segue::Fittable {
    }
 
  private:
-   void configure(std::string_view text) {
-      const nlohmann::json  json = segue::config::Object::parse(text);
-      segue::config::Object config(json, "");
+   enum class Scaling { goal_offset, none, hoffmann };
 
-      bool quaternion = false;
-      if (config.has("geometry")) {
-         const std::string g = config.string("geometry");
-         if (g == "unit_quaternion")
-            quaternion = true;
-         else if (g != "euclidean")
-            throw segue::ConfigError(
-                "geometry", "expected \"euclidean\" or \"unit_quaternion\", got \"" + g + "\"");
-      }
-      std::size_t dim = quaternion ? 4 : 0;
-      if (config.has("dim")) {
-         dim = std::size_t(integer_in(config, "dim", 1, 1, 64));
-         if (quaternion && dim != 4)
-            throw segue::ConfigError("dim",
-                                     "a unit quaternion has dim 4, got " + std::to_string(dim));
-      }
-      const double      horizon = number_in(config, "horizon", 1.0, 1.0, 10.0);
-      const double      substep = number_in(config, "substep", 0.002, 1e-4, 0.05);
-      const double      ridge = number_in(config, "ridge", 1e-6, 0.0, 1e300);
-      const std::size_t samples = std::size_t(integer_in(config, "samples", 200, 10, 100000));
-      const std::size_t smoothing = std::size_t(integer_in(config, "smoothing", 3, 0, 50));
-      // Default hoffmann: g - y0 scaling is ill-posed where a dimension's g - y0 is near zero
-      // (docs/skills.md, "scaling").
-      Scaling scaling = Scaling::hoffmann;
-      if (config.has("scaling")) {
-         const std::string m = config.string("scaling");
-         if (m == "none")
-            scaling = Scaling::none;
-         else if (m == "goal_offset")
-            scaling = Scaling::goal_offset;
-         else if (m != "hoffmann")
-            throw segue::ConfigError("scaling", "expected \"goal_offset\", \"none\" or "
-                                                "\"hoffmann\", got \"" +
-                                                    m + "\"");
-      }
-
+   // The geometry and the settings of integration and fitting.
+   struct Settings {
+      bool        quaternion = false;
+      std::size_t dim = 0, samples = 200, smoothing = 3;
+      double      horizon = 1.0, substep = 0.002, ridge = 1e-6;
+      Scaling     scaling = Scaling::hoffmann;
+   };
+   // The learned system (or the untrained one): gains, kernels, weights, tau, y0 and g.
+   struct System {
       std::size_t         kernels = 0;
       double              alpha_z = 25.0, beta_z = 0.0, alpha_x = 0.0, tau = 1.0;
       std::vector<double> centers, widths, weights, start, goal;
+   };
+
+   // Parses and checks the whole config first, then commits: a failed fit keeps the old model.
+   void configure(std::string_view text) {
+      const nlohmann::json  json = segue::config::Object::parse(text);
+      segue::config::Object config(json, "");
+      Settings              st = read_settings(config);
+      System                sys;
       if (config.has("model")) {
          for (const char *key : {"kernels", "alpha_z", "beta_z", "alpha_x"})
             if (config.has(key))
                throw segue::ConfigError(key, "fixed by the learned model; remove it (or edit "
                                              "model." +
                                                  std::string(key) + ")");
-         segue::config::Object model = config.object("model");
-         const std::string     format = model.string("format");
-         if (format != "segue.dmp/1")
-            throw segue::ConfigError("model.format", "expected \"segue.dmp/1\", got \"" + format +
-                                                         "\" (a model of another skill?)");
-         const std::string mg = model.has("geometry") ? model.string("geometry") : "euclidean";
-         if ((mg == "unit_quaternion") != quaternion)
-            throw segue::ConfigError("model.geometry",
-                                     "the model was learned for " + mg + ", but geometry is " +
-                                         (quaternion ? "unit_quaternion" : "euclidean"));
-         const long md = integer_in(model, "dim", 1, 1, 64);
-         if (dim != 0 && std::size_t(md) != dim)
-            throw segue::ConfigError("model.dim", "the model was learned for dim " +
-                                                      std::to_string(md) + ", but dim is " +
-                                                      std::to_string(dim));
-         dim = std::size_t(md);
-         kernels = std::size_t(integer_in(model, "kernels", 30, 2, 200));
-         alpha_z = positive(model, "alpha_z");
-         beta_z = positive(model, "beta_z");
-         alpha_x = positive(model, "alpha_x");
-         tau = positive(model, "duration");
-         centers = model.vector("centers", kernels);
-         widths = model.vector("widths", kernels);
-         for (std::size_t k = 0; k < kernels; ++k)
-            if (!std::isfinite(centers[k]) || !(widths[k] > 0.0) || !std::isfinite(widths[k]))
-               throw segue::ConfigError("model.widths[" + std::to_string(k) + "]",
-                                        "expected a finite width > 0 and a finite centre");
-         const std::size_t dof = quaternion ? 3 : dim;
-         const auto       &wj = model.at("weights");
-         if (!wj.is_array() || wj.size() != dof)
-            throw segue::ConfigError("model.weights", "expected " + std::to_string(dof) +
-                                                          " arrays of " + std::to_string(kernels) +
-                                                          " weights (one per dimension)");
-         for (std::size_t d = 0; d < dof; ++d) {
-            const std::string key = "model.weights[" + std::to_string(d) + "]";
-            const auto        row = segue::config::Object::to_vector(wj[d], key, kernels);
-            for (double w : row)
-               if (!std::isfinite(w))
-                  throw segue::ConfigError(key, "not finite (the fit diverged; raise 'ridge')");
-            weights.insert(weights.end(), row.begin(), row.end());
-         }
-         start = point(model, "start", dim, quaternion);
-         goal = point(model, "goal", dim, quaternion);
-         model.finish();
+         sys = read_model(config.object("model"), st);
       } else {
-         if (dim == 0)
-            throw segue::ConfigError("dim", "missing: give dim (or a learned model)");
-         kernels = std::size_t(integer_in(config, "kernels", 30, 2, 200));
-         alpha_z = config.has("alpha_z") ? positive(config, "alpha_z") : 25.0;
-         beta_z = config.has("beta_z") ? positive(config, "beta_z") : alpha_z / 4.0;
-         alpha_x = config.has("alpha_x") ? positive(config, "alpha_x") : alpha_z / 3.0;
-         // c_i = exp(-alpha_x (i - 1) / (N - 1)), h_i = 1 / (c_{i+1} - c_i)^2.
-         for (std::size_t k = 0; k < kernels; ++k)
-            centers.push_back(std::exp(-alpha_x * double(k) / double(kernels - 1)));
-         for (std::size_t k = 0; k + 1 < kernels; ++k)
-            widths.push_back(1.0 / ((centers[k + 1] - centers[k]) * (centers[k + 1] - centers[k])));
-         widths.push_back(widths.back());
-         weights.assign((quaternion ? 3 : dim) * kernels, 0.0);
-         start.assign(dim, 0.0);
-         goal.assign(dim, 0.0);
-         if (quaternion)
-            start[0] = goal[0] = 1.0;
+         sys = untrained_system(config, st);
       }
       if (config.has("duration"))
-         tau = positive(config, "duration");
+         sys.tau = support::positive(config, "duration");
       if (config.has("start"))
-         start = point(config, "start", dim, quaternion);
+         sys.start = support::point(config, "start", st.dim, st.quaternion);
       if (config.has("goal"))
-         goal = point(config, "goal", dim, quaternion);
+         sys.goal = support::point(config, "goal", st.dim, st.quaternion);
       config.ignore("model");
       config.finish();
+      commit(st, std::move(sys));
+   }
 
-      // Commit.
-      quaternion_ = quaternion;
-      dim_ = dim;
-      dof_ = quaternion ? 3 : dim;
-      kernels_ = kernels;
-      alpha_z_ = alpha_z;
-      beta_z_ = beta_z;
-      alpha_x_ = alpha_x;
-      tau_ = tau;
-      horizon_ = horizon;
-      h_ = substep;
-      ridge_ = ridge;
-      samples_ = samples;
-      smoothing_ = smoothing;
-      scaling_ = scaling;
-      centers_ = centers;
-      widths_ = widths;
-      weights_ = weights;
-      y0_ = start;
-      g_ = goal;
+   static Settings read_settings(segue::config::Object &config) {
+      Settings st;
+      st.quaternion = support::unit_quaternion_geometry(config);
+      st.dim = st.quaternion ? 4 : 0;
+      if (config.has("dim")) {
+         st.dim = std::size_t(support::integer_in(config, "dim", 1, 1, 64));
+         if (st.quaternion && st.dim != 4)
+            throw segue::ConfigError("dim",
+                                     "a unit quaternion has dim 4, got " + std::to_string(st.dim));
+      }
+      st.horizon = support::number_in(config, "horizon", 1.0, 1.0, 10.0);
+      st.substep = support::number_in(config, "substep", 0.002, 1e-4, 0.05);
+      st.ridge = support::number_in(config, "ridge", 1e-6, 0.0, 1e300);
+      st.samples = std::size_t(support::integer_in(config, "samples", 200, 10, 100000));
+      st.smoothing = std::size_t(support::integer_in(config, "smoothing", 3, 0, 50));
+      // Default hoffmann: g - y0 scaling is ill-posed where a dimension's g - y0 is near zero
+      // (docs/skills.md, "scaling").
+      if (config.has("scaling")) {
+         const std::string m = config.string("scaling");
+         if (m == "none")
+            st.scaling = Scaling::none;
+         else if (m == "goal_offset")
+            st.scaling = Scaling::goal_offset;
+         else if (m != "hoffmann")
+            throw segue::ConfigError("scaling", "expected \"goal_offset\", \"none\" or "
+                                                "\"hoffmann\", got \"" +
+                                                    m + "\"");
+      }
+      return st;
+   }
+
+   // A learned model: fixes dim (when the config has none), the gains and the kernels.
+   static System read_model(segue::config::Object model, Settings &st) {
+      support::check_model_tag(model, "segue.dmp/1", "format");
+      const std::string mg = model.has("geometry") ? model.string("geometry") : "euclidean";
+      if ((mg == "unit_quaternion") != st.quaternion)
+         throw segue::ConfigError("model.geometry",
+                                  "the model was learned for " + mg + ", but geometry is " +
+                                      (st.quaternion ? "unit_quaternion" : "euclidean"));
+      const long md = support::integer_in(model, "dim", 1, 1, 64);
+      if (st.dim != 0 && std::size_t(md) != st.dim)
+         throw segue::ConfigError("model.dim", "the model was learned for dim " +
+                                                   std::to_string(md) + ", but dim is " +
+                                                   std::to_string(st.dim));
+      st.dim = std::size_t(md);
+      System sys;
+      sys.kernels = std::size_t(support::integer_in(model, "kernels", 30, 2, 200));
+      sys.alpha_z = support::positive(model, "alpha_z");
+      sys.beta_z = support::positive(model, "beta_z");
+      sys.alpha_x = support::positive(model, "alpha_x");
+      sys.tau = support::positive(model, "duration");
+      sys.centers = model.vector("centers", sys.kernels);
+      sys.widths = model.vector("widths", sys.kernels);
+      for (std::size_t k = 0; k < sys.kernels; ++k)
+         if (!std::isfinite(sys.centers[k]) || !(sys.widths[k] > 0.0) ||
+             !std::isfinite(sys.widths[k]))
+            throw segue::ConfigError("model.widths[" + std::to_string(k) + "]",
+                                     "expected a finite width > 0 and a finite centre");
+      sys.weights = read_weights(model, st.quaternion ? 3 : st.dim, sys.kernels);
+      sys.start = support::point(model, "start", st.dim, st.quaternion);
+      sys.goal = support::point(model, "goal", st.dim, st.quaternion);
+      model.finish();
+      return sys;
+   }
+
+   // "weights": one array of K finite weights per dof, dof-major.
+   static std::vector<double>
+   read_weights(segue::config::Object &model, std::size_t dof, std::size_t kernels) {
+      const auto &wj = model.at("weights");
+      if (!wj.is_array() || wj.size() != dof)
+         throw segue::ConfigError("model.weights", "expected " + std::to_string(dof) +
+                                                       " arrays of " + std::to_string(kernels) +
+                                                       " weights (one per dimension)");
+      std::vector<double> weights;
+      for (std::size_t d = 0; d < dof; ++d) {
+         const std::string key = "model.weights[" + std::to_string(d) + "]";
+         const auto        row = segue::config::Object::to_vector(wj[d], key, kernels);
+         for (double w : row)
+            if (!std::isfinite(w))
+               throw segue::ConfigError(key, "not finite (the fit diverged; raise 'ridge')");
+         weights.insert(weights.end(), row.begin(), row.end());
+      }
+      return weights;
+   }
+
+   // No model: the config's gains and kernels (defaults alpha_z = 25, beta_z = alpha_z / 4,
+   // alpha_x = alpha_z / 3), zero weights, start and goal at the origin (identity quaternion).
+   static System untrained_system(segue::config::Object &config, const Settings &st) {
+      if (st.dim == 0)
+         throw segue::ConfigError("dim", "missing: give dim (or a learned model)");
+      System sys;
+      sys.kernels = std::size_t(support::integer_in(config, "kernels", 30, 2, 200));
+      sys.alpha_z = config.has("alpha_z") ? support::positive(config, "alpha_z") : 25.0;
+      sys.beta_z = config.has("beta_z") ? support::positive(config, "beta_z") : sys.alpha_z / 4.0;
+      sys.alpha_x =
+          config.has("alpha_x") ? support::positive(config, "alpha_x") : sys.alpha_z / 3.0;
+      sys.centers = segue::dmp::default_centers(sys.kernels, sys.alpha_x);
+      sys.widths = segue::dmp::default_widths(sys.centers);
+      sys.weights.assign((st.quaternion ? 3 : st.dim) * sys.kernels, 0.0);
+      sys.start.assign(st.dim, 0.0);
+      sys.goal.assign(st.dim, 0.0);
+      if (st.quaternion)
+         sys.start[0] = sys.goal[0] = 1.0;
+      return sys;
+   }
+
+   void commit(const Settings &st, System sys) {
+      quaternion_ = st.quaternion;
+      dim_ = st.dim;
+      dof_ = st.quaternion ? 3 : st.dim;
+      kernels_ = sys.kernels;
+      alpha_z_ = sys.alpha_z;
+      beta_z_ = sys.beta_z;
+      alpha_x_ = sys.alpha_x;
+      tau_ = sys.tau;
+      horizon_ = st.horizon;
+      h_ = st.substep;
+      ridge_ = st.ridge;
+      samples_ = st.samples;
+      smoothing_ = st.smoothing;
+      scaling_ = st.scaling;
+      centers_ = std::move(sys.centers);
+      widths_ = std::move(sys.widths);
+      weights_ = std::move(sys.weights);
+      y0_ = std::move(sys.start);
+      g_ = std::move(sys.goal);
       // Forcing amplitude per dof: g - y0 (quaternion: 2 log(g (x) q0^-1)), or 1.
       scale_.assign(dof_, 1.0);
       const std::array<double, 3> offset =
-          quaternion_ ? rotation_log(multiply(as_quaternion(goal), conjugate(as_quaternion(start))))
+          quaternion_ ? rotation_log(multiply(as_quaternion(g_), conjugate(as_quaternion(y0_))))
                       : std::array<double, 3>{};
       drift_.assign(dof_, 0.0);
       for (std::size_t i = 0; i < dof_; ++i) {
-         const double a = quaternion_ ? offset[i] : goal[i] - start[i];
+         const double a = quaternion_ ? offset[i] : g_[i] - y0_[i];
          if (scaling_ == Scaling::goal_offset)
             scale_[i] = a;
          else if (scaling_ == Scaling::hoffmann)
             drift_[i] = alpha_z_ * beta_z_ * a;
       }
-      y_.assign(dim, 0.0);
+      y_.assign(dim_, 0.0);
       z_.assign(dof_, 0.0);
       k_y_.assign(4 * dof_, 0.0);
       k_z_.assign(4 * dof_, 0.0);
-      y_mid_.assign(dim, 0.0);
+      y_mid_.assign(dim_, 0.0);
       z_mid_.assign(dof_, 0.0);
       forcing_.assign(dof_, 0.0);
       build_table();
@@ -443,14 +470,6 @@ class Dmp final : public segue::Skill, public segue::Fittable {
          advance(double(n) * h, h, y_, z_, y_, z_);
          if ((n + 1) % stride == 0)
             store(double(n + 1) * h);
-      }
-   }
-
-   // psi_i(x) into `psi`.
-   void basis(double x, std::vector<double> &psi) const noexcept {
-      for (std::size_t k = 0; k < kernels_; ++k) {
-         const double d = x - centers_[k];
-         psi[k] = std::exp(-widths_[k] * d * d);
       }
    }
 
@@ -544,31 +563,19 @@ class Dmp final : public segue::Skill, public segue::Fittable {
    // The demonstration on samples_ points uniform in time, smoothed (endpoints kept: the
    // demonstration must start and end at rest). Row-major into Y.
    void resample(const segue::Demonstration &demo, std::vector<double> &Y) const {
-      const std::size_t   n = samples_, D = dim_;
-      std::vector<double> raw(n * D);
-      const double        t0 = demo.time.front(), T = demo.duration();
-      std::size_t         seg = 0;
-      for (std::size_t j = 0; j < n; ++j) {
-         const double t = t0 + T * double(j) / double(n - 1);
-         while (seg + 2 < demo.size() && demo.time[seg + 1] < t)
-            ++seg;
-         const double a =
-             std::clamp((t - demo.time[seg]) / (demo.time[seg + 1] - demo.time[seg]), 0.0, 1.0);
-         // Quaternions: the second sample's sign made continuous with the first.
-         const double sign = quaternion_ && dot(as_quaternion(demo.sample(seg)),
-                                                as_quaternion(demo.sample(seg + 1))) < 0.0
-                                 ? -1.0
-                                 : 1.0;
-         for (std::size_t d = 0; d < D; ++d)
-            raw[j * D + d] = (1.0 - a) * demo.sample(seg)[d] + a * sign * demo.sample(seg + 1)[d];
-         if (quaternion_) {
+      const std::size_t n = samples_, D = dim_;
+      // Quaternions: each interpolated pair's second sample made sign-continuous with the first,
+      // then every row with the previous one, normalised.
+      std::vector<double> raw =
+          support::resample_uniform(demo, support::rows_of(demo, D), D, n, quaternion_);
+      if (quaternion_)
+         for (std::size_t j = 0; j < n; ++j) {
             if (j > 0 && dot(row(raw, j), row(raw, j - 1)) < 0.0)
                for (std::size_t d = 0; d < 4; ++d)
                   raw[j * 4 + d] = -raw[j * 4 + d];
             const Quaternion q = normalized(row(raw, j));
             std::copy(q.begin(), q.end(), raw.begin() + long(4 * j));
          }
-      }
       for (std::size_t j = 0; j < n; ++j) {
          const std::size_t w = std::min({smoothing_, j, n - 1 - j}); // symmetric, shrinks at ends
          for (std::size_t d = 0; d < D; ++d) {
@@ -617,70 +624,10 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
    }
 
-   void check_quaternions(const segue::Demonstration &demo) const {
-      if (!quaternion_)
-         return;
-      for (std::size_t i = 0; i < demo.size(); ++i) {
-         const auto   q = demo.sample(i);
-         const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-         if (std::abs(n - 1.0) > 1e-3)
-            throw segue::DemonstrationError::at(demo.index, i, "trajectory",
-                                                "not a unit quaternion (norm " + std::to_string(n) +
-                                                    ", expected 1 +- 1e-3)");
-      }
-   }
-
-   static std::vector<double>
-   point(segue::config::Object &o, const char *key, std::size_t dim, bool quaternion) {
-      std::vector<double> p = o.vector(key, dim);
-      if (quaternion) {
-         const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
-         if (std::abs(n - 1.0) > 1e-6)
-            throw segue::ConfigError(o.key(key), "expected a unit quaternion (w, x, y, z), norm " +
-                                                     std::to_string(n));
-         for (double &v : p)
-            v /= n;
-      }
-      return p;
-   }
-
-   static long
-   integer_in(segue::config::Object &o, const char *key, long fallback, long lo, long hi) {
-      if (!o.has(key)) {
-         o.ignore(key);
-         return fallback;
-      }
-      const long v = o.integer(key);
-      if (v < lo || v > hi)
-         throw segue::ConfigError(o.key(key), "expected an integer in [" + std::to_string(lo) +
-                                                  ", " + std::to_string(hi) + "], got " +
-                                                  std::to_string(v));
-      return v;
-   }
-   static double
-   number_in(segue::config::Object &o, const char *key, double fallback, double lo, double hi) {
-      if (!o.has(key)) {
-         o.ignore(key);
-         return fallback;
-      }
-      const double v = o.number(key);
-      if (!(v >= lo && v <= hi))
-         throw segue::ConfigError(o.key(key), "expected a number in [" + std::to_string(lo) + ", " +
-                                                  std::to_string(hi) + "]");
-      return v;
-   }
-   static double positive(segue::config::Object &o, const char *key) {
-      const double v = o.number(key);
-      if (!(v > 0.0) || !std::isfinite(v))
-         throw segue::ConfigError(o.key(key), "expected a finite number > 0");
-      return v;
-   }
-
-   std::string config_text_;
-   std::size_t dim_ = 0, kernels_ = 0, samples_ = 200, smoothing_ = 3;
-   double      alpha_z_ = 25.0, beta_z_ = 6.25, alpha_x_ = 25.0 / 3.0, tau_ = 1.0;
-   bool        quaternion_ = false;
-   enum class Scaling { goal_offset, none, hoffmann };
+   std::string         config_text_;
+   std::size_t         dim_ = 0, kernels_ = 0, samples_ = 200, smoothing_ = 3;
+   double              alpha_z_ = 25.0, beta_z_ = 6.25, alpha_x_ = 25.0 / 3.0, tau_ = 1.0;
+   bool                quaternion_ = false;
    Scaling             scaling_ = Scaling::hoffmann;
    std::size_t         dof_ = 0; // forcing dimensions: dim, or 3 (quaternion)
    std::vector<double> scale_;   // forcing amplitude per dof

@@ -11,6 +11,12 @@
 #include <segue/plugin/fit.hpp>
 #include <segue/plugin/quaternion.hpp>
 
+#include "ds_lpv/gmm.hpp"
+#include "ds_lpv/lyapunov.hpp"
+#include "support/config_readers.hpp"
+#include "support/demonstrations.hpp"
+#include "support/model_tag.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -70,8 +76,14 @@ struct Model {
    double              max_speed = 0.0;    // 0: none
 };
 
-using Matrix = Eigen::MatrixXd;
-using Vector = Eigen::VectorXd;
+using segue::ds_lpv::fit_dynamics;
+using segue::ds_lpv::fit_gmm;
+using segue::ds_lpv::fit_lyapunov;
+using segue::ds_lpv::Gmm;
+using segue::ds_lpv::Matrix;
+using segue::ds_lpv::posteriors;
+using segue::ds_lpv::Vector;
+namespace support = segue::plugin_support;
 
 Matrix as_matrix(const double *data, std::size_t d) {
    Matrix m(d, d);
@@ -149,251 +161,6 @@ struct Flow {
       return true;
    }
 };
-
-// ---- Learning (fit only; allocates) ----
-
-struct Gmm {
-   std::vector<double> priors;
-   std::vector<Vector> means;
-   std::vector<Matrix> covariances;
-};
-
-// Posteriors h_k(x_n) by log-sum-exp; rows = samples.
-Matrix posteriors(const Gmm &g, const Matrix &X) {
-   const std::size_t   K = g.priors.size();
-   Matrix              H(X.rows(), Eigen::Index(K));
-   std::vector<Matrix> inverse(K);
-   std::vector<double> log_norm(K);
-   for (std::size_t k = 0; k < K; ++k) {
-      Eigen::LLT<Matrix> llt(g.covariances[k]);
-      inverse[k] = llt.solve(Matrix::Identity(X.cols(), X.cols()));
-      const Matrix L = llt.matrixL();
-      log_norm[k] = std::log(g.priors[k]) - L.diagonal().array().log().sum();
-   }
-   for (Eigen::Index n = 0; n < X.rows(); ++n) {
-      double top = -std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < K; ++k) {
-         const Vector e = X.row(n).transpose() - g.means[k];
-         H(n, Eigen::Index(k)) = log_norm[k] - 0.5 * e.dot(inverse[k] * e);
-         top = std::max(top, H(n, Eigen::Index(k)));
-      }
-      double sum = 0.0;
-      for (std::size_t k = 0; k < K; ++k)
-         sum += (H(n, Eigen::Index(k)) = std::exp(H(n, Eigen::Index(k)) - top));
-      H.row(n) /= sum;
-   }
-   return H;
-}
-
-// EM on positions with a k-means++ start (seeded) and a covariance floor.
-Gmm fit_gmm(const Matrix &X, std::size_t K, unsigned seed) {
-   const Eigen::Index  N = X.rows(), d = X.cols();
-   std::mt19937        rng(seed);
-   const Vector        mu = X.colwise().mean();
-   const double        scale = (X.rowwise() - mu.transpose()).squaredNorm() / double(N * d);
-   const double        floor = 1e-4 * scale + 1e-12;
-   Gmm                 g;
-   std::vector<Vector> centres{X.row(std::uniform_int_distribution<Eigen::Index>(0, N - 1)(rng))};
-   while (centres.size() < K) {
-      std::vector<double> dist(N);
-      for (Eigen::Index n = 0; n < N; ++n) {
-         double best = std::numeric_limits<double>::infinity();
-         for (const auto &c : centres)
-            best = std::min(best, (X.row(n).transpose() - c).squaredNorm());
-         dist[std::size_t(n)] = best;
-      }
-      std::discrete_distribution<Eigen::Index> pick(dist.begin(), dist.end());
-      centres.push_back(X.row(pick(rng)).transpose());
-   }
-   // A few Lloyd iterations, then EM.
-   std::vector<Eigen::Index> label(N, 0);
-   for (int it = 0; it < 10; ++it) {
-      for (Eigen::Index n = 0; n < N; ++n) {
-         double best = std::numeric_limits<double>::infinity();
-         for (std::size_t k = 0; k < K; ++k) {
-            const double dd = (X.row(n).transpose() - centres[k]).squaredNorm();
-            if (dd < best) {
-               best = dd;
-               label[std::size_t(n)] = Eigen::Index(k);
-            }
-         }
-      }
-      for (std::size_t k = 0; k < K; ++k) {
-         Vector s = Vector::Zero(d);
-         int    count = 0;
-         for (Eigen::Index n = 0; n < N; ++n)
-            if (label[std::size_t(n)] == Eigen::Index(k)) {
-               s += X.row(n).transpose();
-               ++count;
-            }
-         if (count > 0)
-            centres[k] = s / count;
-      }
-   }
-   Matrix H = Matrix::Zero(N, Eigen::Index(K));
-   for (Eigen::Index n = 0; n < N; ++n)
-      H(n, label[std::size_t(n)]) = 1.0;
-   for (int it = 0; it < 60; ++it) {
-      g = Gmm{};
-      for (std::size_t k = 0; k < K; ++k) {
-         const double w = H.col(Eigen::Index(k)).sum() + 1e-10;
-         Vector       m = (X.transpose() * H.col(Eigen::Index(k))) / w;
-         Matrix       S = Matrix::Identity(d, d) * floor;
-         for (Eigen::Index n = 0; n < N; ++n) {
-            const Vector e = X.row(n).transpose() - m;
-            S += H(n, Eigen::Index(k)) * e * e.transpose() / w;
-         }
-         g.priors.push_back(std::max(w / double(N), 1e-6));
-         g.means.push_back(m);
-         g.covariances.push_back(S);
-      }
-      H = posteriors(g, X);
-   }
-   return g;
-}
-
-// P = 0.9 LL^T / tr(LL^T) + (0.1 / d) I (trace 1, eigenvalue floor 0.1 / d), L by Nelder-Mead on
-// variant 0: the CLF-DM cost (violations of grad V . xdot < 0 squared, alignment mildly
-// rewarded); variant 1: violations of the margin the fit needs, z^T zdot <= -eps |z|^2 in the
-// whitened z = P^1/2 x, squared (normalised by |z| (|zdot| + eps |z|)).
-Matrix fit_lyapunov(const Matrix &X, const Matrix &Xdot, double eps, int variant) {
-   const Eigen::Index d = X.cols();
-   const auto         to_P = [d](const Vector &theta) {
-      Matrix       L = Matrix::Zero(d, d);
-      Eigen::Index i = 0;
-      for (Eigen::Index r = 0; r < d; ++r)
-         for (Eigen::Index c = 0; c <= r; ++c)
-            L(r, c) = theta[i++];
-      const Matrix LLt = L * L.transpose();
-      const double tr = std::max(LLt.trace(), 1e-12);
-      return Matrix(0.9 * LLt / tr + (0.1 / double(d)) * Matrix::Identity(d, d));
-   };
-   const auto cost = [&](const Vector &theta) {
-      const Matrix P = to_P(theta);
-      double       J = 0.0;
-      for (Eigen::Index n = 0; n < X.rows(); ++n) {
-         if (variant == 0) {
-            const Vector grad = 2.0 * P * X.row(n).transpose();
-            const double c = grad.dot(Xdot.row(n)) / (grad.norm() * Xdot.row(n).norm() + 1e-9);
-            J += c > 0.0 ? c * c : -0.01 * c * c;
-         } else {
-            // Margin violation in the whitened metric: z^T zdot + eps |z|^2 > 0.
-            const Vector x = X.row(n).transpose(), v = Xdot.row(n).transpose();
-            const double zz = x.dot(P * x), zv = x.dot(P * v), vv = v.dot(P * v);
-            const double nz = std::sqrt(zz), nv = std::sqrt(vv);
-            const double c = (zv + eps * zz) / (nz * (nv + eps * nz) + 1e-12);
-            J += c > 0.0 ? c * c : 0.0;
-         }
-      }
-      return J;
-   };
-   const Eigen::Index  m = d * (d + 1) / 2;
-   std::vector<Vector> simplex;
-   Vector              start = Vector::Zero(m);
-   for (Eigen::Index r = 0, i = 0; r < d; ++r)
-      for (Eigen::Index c = 0; c <= r; ++c, ++i)
-         start[i] = r == c ? 1.0 : 0.0;
-   simplex.push_back(start);
-   for (Eigen::Index i = 0; i < m; ++i) {
-      Vector v = start;
-      v[i] += 0.5;
-      simplex.push_back(v);
-   }
-   std::vector<double> f;
-   for (const auto &v : simplex)
-      f.push_back(cost(v));
-   for (int it = 0; it < 600; ++it) {
-      std::vector<std::size_t> order(simplex.size());
-      for (std::size_t i = 0; i < order.size(); ++i)
-         order[i] = i;
-      std::sort(order.begin(), order.end(), [&](auto a, auto b) { return f[a] < f[b]; });
-      std::vector<Vector> s2;
-      std::vector<double> f2;
-      for (auto i : order) {
-         s2.push_back(simplex[i]);
-         f2.push_back(f[i]);
-      }
-      simplex = s2;
-      f = f2;
-      Vector centroid = Vector::Zero(m);
-      for (std::size_t i = 0; i + 1 < simplex.size(); ++i)
-         centroid += simplex[i] / double(simplex.size() - 1);
-      const Vector reflected = centroid + (centroid - simplex.back());
-      const double fr = cost(reflected);
-      if (fr < f.front()) {
-         const Vector expanded = centroid + 2.0 * (centroid - simplex.back());
-         const double fe = cost(expanded);
-         simplex.back() = fe < fr ? expanded : reflected;
-         f.back() = std::min(fe, fr);
-      } else if (fr < f[f.size() - 2]) {
-         simplex.back() = reflected;
-         f.back() = fr;
-      } else {
-         const Vector contracted = centroid + 0.5 * (simplex.back() - centroid);
-         const double fc = cost(contracted);
-         if (fc < f.back()) {
-            simplex.back() = contracted;
-            f.back() = fc;
-         } else {
-            for (std::size_t i = 1; i < simplex.size(); ++i) {
-               simplex[i] = simplex[0] + 0.5 * (simplex[i] - simplex[0]);
-               f[i] = cost(simplex[i]);
-            }
-         }
-      }
-   }
-   const auto best = std::min_element(f.begin(), f.end()) - f.begin();
-   return to_P(simplex[std::size_t(best)]);
-}
-
-// Frobenius projection onto {A : A + A^T <= -2 eps I}: clip the symmetric part's eigenvalues.
-Matrix project_stable(const Matrix &A, double eps) {
-   const Matrix                          S = 0.5 * (A + A.transpose());
-   const Matrix                          W = 0.5 * (A - A.transpose());
-   Eigen::SelfAdjointEigenSolver<Matrix> es(S);
-   const Vector                          lambda = es.eigenvalues().cwiseMin(-eps);
-   return es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose() + W;
-}
-
-// Whitened projected gradient (FISTA) on sum_n |P^-1/2 (sum_k h_kn A~_k z_n - zdot_n)|^2, i.e. the
-// velocity error in the original (Euclidean) metric: without the P^-1 weight, an anisotropic P
-// would let the fit neglect the directions P weighs little. The constraint set is unchanged.
-std::vector<Matrix> fit_dynamics(const Matrix &Z,
-                                 const Matrix &Zdot,
-                                 const Matrix &H,
-                                 const Matrix &P_inv,
-                                 double        eps,
-                                 int           iterations) {
-   const Eigen::Index N = Z.rows(), d = Z.cols(), K = H.cols();
-   Matrix             Phi(N, K * d);
-   for (Eigen::Index k = 0; k < K; ++k)
-      Phi.middleCols(k * d, d) = Z.array().colwise() * H.col(k).array();
-   // Theta (K d x d): A_k^T stacked, so that Phi * Theta = predicted zdot (rows).
-   const Matrix PtP = Phi.transpose() * Phi, PtY = Phi.transpose() * Zdot;
-   const double L = 2.0 * Eigen::SelfAdjointEigenSolver<Matrix>(PtP).eigenvalues().maxCoeff() *
-                        Eigen::SelfAdjointEigenSolver<Matrix>(P_inv).eigenvalues().maxCoeff() +
-                    1e-12;
-   Matrix Theta(K * d, d), Y, previous;
-   for (Eigen::Index k = 0; k < K; ++k)
-      Theta.middleRows(k * d, d) = -eps * Matrix::Identity(d, d);
-   Y = Theta;
-   double t = 1.0;
-   for (int it = 0; it < iterations; ++it) {
-      previous = Theta;
-      const Matrix G = 2.0 * (PtP * Y - PtY) * P_inv;
-      Theta = Y - G / L;
-      for (Eigen::Index k = 0; k < K; ++k)
-         Theta.middleRows(k * d, d) =
-             project_stable(Matrix(Theta.middleRows(k * d, d).transpose()), eps).transpose();
-      const double t_next = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * t * t));
-      Y = Theta + ((t - 1.0) / t_next) * (Theta - previous);
-      t = t_next;
-   }
-   std::vector<Matrix> A;
-   for (Eigen::Index k = 0; k < K; ++k)
-      A.push_back(Theta.middleRows(k * d, d).transpose());
-   return A;
-}
 
 // Validation of a candidate model on its own demonstrations (model frame): RK4 rollouts of the
 // runtime flow (speed-saturated) from every demo start for 5x the longest demo, scored by the
@@ -594,14 +361,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          total += demo.size();
          const auto last = demo.sample(demo.size() - 1);
          if (quaternion_) {
-            for (std::size_t i = 0; i < demo.size(); ++i) {
-               const auto   q = demo.sample(i);
-               const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-               if (std::abs(n - 1.0) > 1e-3)
-                  throw segue::DemonstrationError::at(
-                      demo.index, i, "state",
-                      "not a unit quaternion (norm " + std::to_string(n) + ", expected 1 +- 1e-3)");
-            }
+            support::check_unit_quaternions(demo, "state");
             if (demo.index == demos[0].index)
                goal = {last[0], last[1], last[2], last[3]};
          } else {
@@ -762,79 +522,25 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
    }
 
  private:
+   // Parses and checks the whole config first, then commits: a failed fit keeps the old model.
    void configure(std::string_view text) {
       const nlohmann::json  json = segue::config::Object::parse(text);
       segue::config::Object config(json, "");
-      bool                  quaternion = false;
-      if (config.has("geometry")) {
-         const std::string g = config.string("geometry");
-         if (g == "unit_quaternion")
-            quaternion = true;
-         else if (g != "euclidean")
-            throw segue::ConfigError(
-                "geometry", "expected \"euclidean\" or \"unit_quaternion\", got \"" + g + "\"");
-      }
-      std::size_t d = quaternion ? 3 : 0;
-      if (config.has("dim")) {
-         const long v = config.integer("dim");
-         if (quaternion ? v != 4 : (v != 2 && v != 3))
-            throw segue::ConfigError(
-                "dim", quaternion ? "a unit quaternion has dim 4, got " + std::to_string(v)
-                                  : "expected 2 or 3, got " + std::to_string(v));
-         if (!quaternion)
-            d = std::size_t(v);
-      }
-      const std::size_t components = std::size_t(integer_in(config, "components", 0, 1, 32));
-      const unsigned    seed = unsigned(integer_in(config, "seed", 1, 0, 1L << 31));
-      double            rate = 0.0;
+      const bool            quaternion = support::unit_quaternion_geometry(config);
+      std::size_t           d = read_dim(config, quaternion);
+      const std::size_t     components =
+          std::size_t(support::integer_in(config, "components", 0, 1, 32));
+      const unsigned seed = unsigned(support::integer_in(config, "seed", 1, 0, 1L << 31));
+      double         rate = 0.0;
       if (config.has("rate")) {
          rate = config.number("rate");
          if (!(rate > 0.0))
             throw segue::ConfigError("rate", "expected a number > 0 (1/s)");
       }
-
-      Model m;
-      if (config.has("model")) {
-         m = read_model(config.object("model"), quaternion, d);
-         d = m.dim;
-      } else {
-         if (d == 0)
-            throw segue::ConfigError("dim", "missing: give dim 2 or 3 (or a learned model)");
-         // Untrained: xdot = -(x - x*) (one component, P = I / d).
-         m.dim = d;
-         m.components = 1;
-         m.attractor.assign(quaternion ? 4 : d, 0.0);
-         if (quaternion)
-            m.attractor[0] = 1.0;
-         m.P = flatten(Matrix::Identity(d, d) / double(d));
-         m.priors = {1.0};
-         m.means.assign(d, 0.0);
-         m.covariances = flatten(Matrix::Identity(d, d));
-         m.A = flatten(-Matrix::Identity(d, d));
-      }
-      std::vector<double> attractor = m.attractor;
-      if (config.has("attractor")) {
-         attractor = config.vector("attractor", quaternion ? 4 : d);
-         if (quaternion)
-            normalize_unit(attractor, "attractor");
-      }
-      std::array<double, 9> R{1, 0, 0, 0, 1, 0, 0, 0, 1};
-      if (config.has("rotation")) {
-         std::vector<double> q = config.vector("rotation", 4);
-         normalize_unit(q, "rotation");
-         if (d == 2 && (std::abs(q[1]) > 1e-9 || std::abs(q[2]) > 1e-9))
-            throw segue::ConfigError("rotation", "a 2-D DS rotates about z only: x and y must be "
-                                                 "0");
-         R = rotation_matrix({q[0], q[1], q[2], q[3]});
-         if (d == 2) // keep the 2 x 2 block in the 3-stride layout
-            R = {R[0], R[1], 0, R[3], R[4], 0, 0, 0, 1};
-      }
-      double max_speed = m.max_speed;
-      if (config.has("max_speed")) {
-         max_speed = config.number("max_speed");
-         if (!(max_speed > 0.0))
-            throw segue::ConfigError("max_speed", "expected a number > 0");
-      }
+      const Model m = config.has("model") ? read_model(config.object("model"), quaternion, d)
+                                          : untrained_model(quaternion, d);
+      d = m.dim;
+      const Frame frame = read_frame(config, m, quaternion);
       config.ignore("model");
       config.finish();
 
@@ -845,22 +551,84 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
       components_ = components;
       seed_ = seed;
       rate_ = rate;
-      max_speed_ = max_speed;
-      R_ = R;
+      max_speed_ = frame.max_speed;
+      R_ = frame.R;
       attractor_.fill(0.0);
-      for (std::size_t i = 0; i < attractor.size() && i < 4; ++i)
-         attractor_[i] = attractor[i];
+      for (std::size_t i = 0; i < frame.attractor.size() && i < 4; ++i)
+         attractor_[i] = frame.attractor[i];
       target_conj_ = conjugate({attractor_[0], attractor_[1], attractor_[2], attractor_[3]});
       flow_ = Flow(m);
    }
 
+   // "dim": 2 or 3 (euclidean), 4 (unit quaternion); the model-frame dimension (0: not given).
+   static std::size_t read_dim(segue::config::Object &config, bool quaternion) {
+      std::size_t d = quaternion ? 3 : 0;
+      if (config.has("dim")) {
+         const long v = config.integer("dim");
+         if (quaternion ? v != 4 : (v != 2 && v != 3))
+            throw segue::ConfigError(
+                "dim", quaternion ? "a unit quaternion has dim 4, got " + std::to_string(v)
+                                  : "expected 2 or 3, got " + std::to_string(v));
+         if (!quaternion)
+            d = std::size_t(v);
+      }
+      return d;
+   }
+
+   // Untrained: xdot = -(x - x*) (one component, P = I / d).
+   static Model untrained_model(bool quaternion, std::size_t d) {
+      if (d == 0)
+         throw segue::ConfigError("dim", "missing: give dim 2 or 3 (or a learned model)");
+      Model m;
+      m.dim = d;
+      m.components = 1;
+      m.attractor.assign(quaternion ? 4 : d, 0.0);
+      if (quaternion)
+         m.attractor[0] = 1.0;
+      m.P = flatten(Matrix::Identity(d, d) / double(d));
+      m.priors = {1.0};
+      m.means.assign(d, 0.0);
+      m.covariances = flatten(Matrix::Identity(d, d));
+      m.A = flatten(-Matrix::Identity(d, d));
+      return m;
+   }
+
+   // Where the DS runs: the attractor, the frame's rotation (3-stride) and the speed limit, each
+   // the model's unless the config moves it.
+   struct Frame {
+      std::vector<double>   attractor;
+      std::array<double, 9> R{1, 0, 0, 0, 1, 0, 0, 0, 1};
+      double                max_speed = 0.0;
+   };
+   static Frame read_frame(segue::config::Object &config, const Model &m, bool quaternion) {
+      const std::size_t d = m.dim;
+      Frame             f{m.attractor, {1, 0, 0, 0, 1, 0, 0, 0, 1}, m.max_speed};
+      if (config.has("attractor")) {
+         f.attractor = config.vector("attractor", quaternion ? 4 : d);
+         if (quaternion)
+            support::normalize_unit(f.attractor, "attractor");
+      }
+      if (config.has("rotation")) {
+         std::vector<double> q = config.vector("rotation", 4);
+         support::normalize_unit(q, "rotation");
+         if (d == 2 && (std::abs(q[1]) > 1e-9 || std::abs(q[2]) > 1e-9))
+            throw segue::ConfigError("rotation", "a 2-D DS rotates about z only: x and y must be "
+                                                 "0");
+         f.R = rotation_matrix({q[0], q[1], q[2], q[3]});
+         if (d == 2) // keep the 2 x 2 block in the 3-stride layout
+            f.R = {f.R[0], f.R[1], 0, f.R[3], f.R[4], 0, 0, 0, 1};
+      }
+      if (config.has("max_speed")) {
+         f.max_speed = config.number("max_speed");
+         if (!(f.max_speed > 0.0))
+            throw segue::ConfigError("max_speed", "expected a number > 0");
+      }
+      return f;
+   }
+
    // Reads and checks a model: sizes, SPD covariances and P, and A_k^T P + P A_k < 0.
    static Model read_model(segue::config::Object model, bool quaternion, std::size_t dim) {
-      Model             m;
-      const std::string type = model.string("type");
-      if (type != "segue.ds_lpv/1")
-         throw segue::ConfigError("model.type", "expected \"segue.ds_lpv/1\", got \"" + type +
-                                                    "\" (a model of another skill?)");
+      support::check_model_tag(model, "segue.ds_lpv/1", "type");
       const std::string g = model.string("geometry");
       if ((g == "unit_quaternion") != quaternion)
          throw segue::ConfigError("model.geometry",
@@ -874,17 +642,26 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                                                    std::to_string(expected));
       if (quaternion ? md != 4 : (md != 2 && md != 3))
          throw segue::ConfigError("model.dim", "invalid dimension " + std::to_string(md));
-      const std::size_t d = quaternion ? 3 : std::size_t(md);
-      m.dim = d;
-      m.attractor = model.vector("attractor", quaternion ? 4 : d);
+      Model m;
+      m.dim = quaternion ? 3 : std::size_t(md);
+      m.attractor = model.vector("attractor", quaternion ? 4 : m.dim);
       if (quaternion)
-         normalize_unit(m.attractor, "model.attractor");
-      m.P = model.vector("P", d * d);
+         support::normalize_unit(m.attractor, "model.attractor");
+      m.P = model.vector("P", m.dim * m.dim);
       m.max_speed = model.number("max_speed", 0.0);
       if (m.max_speed < 0.0)
          throw segue::ConfigError("model.max_speed", "expected a number >= 0");
       model.ignore("rate");
       model.ignore("training_reproduction");
+      read_components(model, m);
+      model.finish();
+      check_stable(m);
+      return m;
+   }
+
+   // The mixture and the A_k: priors, then one array per component of means, covariances, A.
+   static void read_components(segue::config::Object &model, Model &m) {
+      const std::size_t d = m.dim;
       m.priors = model.vector("priors");
       m.components = m.priors.size();
       if (m.components < 1 || m.components > 64)
@@ -910,9 +687,12 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
       m.means = list("means", d);
       m.covariances = list("covariances", d * d);
       m.A = list("A", d * d);
-      model.finish();
+   }
 
-      const Matrix P = as_matrix(m.P.data(), d);
+   // SPD P and covariances, and A_k^T P + P A_k < 0 for every k (stable by construction).
+   static void check_stable(const Model &m) {
+      const std::size_t d = m.dim;
+      const Matrix      P = as_matrix(m.P.data(), d);
       if ((P - P.transpose()).norm() > 1e-9 * (1.0 + P.norm()) ||
           Eigen::SelfAdjointEigenSolver<Matrix>(P).eigenvalues().minCoeff() <= 0.0)
          throw segue::ConfigError("model.P", "expected a symmetric positive definite matrix");
@@ -933,30 +713,6 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                                      "A^T P + P A is " +
                                          std::to_string(top) + ", must be < 0)");
       }
-      return m;
-   }
-
-   static void normalize_unit(std::vector<double> &q, const std::string &key) {
-      const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-      if (std::abs(n - 1.0) > 1e-6)
-         throw segue::ConfigError(key, "expected a unit quaternion (w, x, y, z), norm " +
-                                           std::to_string(n));
-      for (double &v : q)
-         v /= n;
-   }
-
-   static long
-   integer_in(segue::config::Object &o, const char *key, long fallback, long lo, long hi) {
-      if (!o.has(key)) {
-         o.ignore(key);
-         return fallback;
-      }
-      const long v = o.integer(key);
-      if (v < lo || v > hi)
-         throw segue::ConfigError(o.key(key), "expected an integer in [" + std::to_string(lo) +
-                                                  ", " + std::to_string(hi) + "], got " +
-                                                  std::to_string(v));
-      return v;
    }
 
    std::string           config_text_;

@@ -12,6 +12,11 @@
 #include <segue/plugin/fit.hpp>
 #include <segue/plugin/quaternion.hpp>
 
+#include "support/config_readers.hpp"
+#include "support/demonstrations.hpp"
+#include "support/model_tag.hpp"
+#include "vmp/rbf.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -59,6 +64,7 @@ constexpr const char *vmp_schema = R"json({
 })json";
 
 using namespace segue::quaternion;
+namespace support = segue::plugin_support;
 
 // A virtual via-point of the elementary trajectory at canonical phase x.
 struct ViaPoint {
@@ -124,20 +130,11 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    }
 
    std::string fit(std::span<const segue::Demonstration> demos) override {
-      const std::size_t n_samples = samples_;
-      const std::size_t D = components();
-      Eigen::MatrixXd   Psi(n_samples, kernels_);
-      Eigen::VectorXd   xs(n_samples);
-      for (std::size_t j = 0; j < n_samples; ++j) {
-         xs[j] = 1.0 - double(j) / double(n_samples - 1);
-         for (std::size_t k = 0; k < kernels_; ++k) {
-            const double d = xs[j] - centers_[k];
-            Psi(j, k) = std::exp(-d * d * inv_two_sigma2_);
-         }
-      }
-      const Eigen::MatrixXd lhs =
-          Psi.transpose() * Psi + ridge_ * Eigen::MatrixXd::Identity(kernels_, kernels_);
-      const Eigen::LDLT<Eigen::MatrixXd> solver(lhs);
+      const std::size_t          n_samples = samples_;
+      const std::size_t          D = components();
+      const Eigen::VectorXd      xs = segue::vmp::canonical_grid(n_samples);
+      const segue::vmp::RidgeFit solver(segue::vmp::design_matrix(xs, centers_, inv_two_sigma2_),
+                                        ridge_);
 
       std::vector<Eigen::MatrixXd> weights; // per demo: K x D
       std::vector<double>          start_sum(D, 0.0), goal_sum(D, 0.0);
@@ -148,7 +145,8 @@ class Vmp final : public segue::Skill, public segue::Fittable {
             throw segue::DemonstrationError::at(
                 demo.index, std::to_string(demo.size()) + " samples, the model needs at least " +
                                 std::to_string(kernels_) + " (one per kernel; lower 'kernels')");
-         check_quaternions(demo);
+         if (quaternion_)
+            support::check_unit_quaternions(demo, "trajectory");
          const Eigen::MatrixXd Y = resample(demo, n_samples); // n_samples x D
          if (demos.size() > 0 && demo.index == demos[0].index && quaternion_)
             reference = row_quaternion(Y, 0);
@@ -169,7 +167,7 @@ class Vmp final : public segue::Skill, public segue::Fittable {
                F.row(j) << fq[0] - 1.0, fq[1], fq[2], fq[3];
             }
          }
-         weights.push_back(solver.solve(Psi.transpose() * F));
+         weights.push_back(solver.solve(F));
          for (std::size_t d = 0; d < D; ++d) {
             double s = Y(0, Eigen::Index(d)), e = Y(Eigen::Index(n_samples - 1), Eigen::Index(d));
             if (quaternion_) { // align signs with the first demonstration
@@ -236,156 +234,173 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    }
 
  private:
+   // The geometry and the fit's settings; a learned model fixes dim, kernels and width.
+   struct Settings {
+      bool        quaternion = false, minimum_jerk = true;
+      std::size_t dim = 0, kernels = 20, samples = 200;
+      double      sigma = 0.05, ridge = 1e-6;
+   };
+   // The learned shape (or the untrained one) and the defaults it gives duration, start and goal.
+   struct Shape {
+      std::vector<double> centers, mean, start, goal;
+      double              duration = 1.0;
+   };
+   using Vias = std::vector<std::pair<double, std::vector<double>>>; // (x, point)
+
    // Parses and checks the whole config first, then commits: a failed fit keeps the old model.
    void configure(std::string_view text) {
       const nlohmann::json  json = segue::config::Object::parse(text);
       segue::config::Object config(json, "");
-
-      bool quaternion = false;
-      if (config.has("geometry")) {
-         const std::string g = config.string("geometry");
-         if (g == "unit_quaternion")
-            quaternion = true;
-         else if (g != "euclidean")
-            throw segue::ConfigError(
-                "geometry", "expected \"euclidean\" or \"unit_quaternion\", got \"" + g + "\"");
+      Settings              st = read_settings(config);
+      Shape                 shape = config.has("model")
+                                        ? read_model(config.object("model"), config.has("elementary"), st)
+                                        : untrained_shape(st);
+      bool                  explicit_duration = false;
+      if (config.has("duration")) {
+         shape.duration = config.number("duration");
+         explicit_duration = true;
+         if (!(shape.duration > 0.0))
+            throw segue::ConfigError("duration", "expected a number > 0 (seconds)");
       }
-      std::size_t dim = quaternion ? 4 : 0;
+      if (config.has("start"))
+         shape.start = support::point(config, "start", st.dim, st.quaternion);
+      if (config.has("goal"))
+         shape.goal = support::point(config, "goal", st.dim, st.quaternion);
+      const Vias vias = read_via_points(config, st);
+      config.ignore("model");
+      config.finish();
+      commit(st, std::move(shape), explicit_duration, vias);
+   }
+
+   static Settings read_settings(segue::config::Object &config) {
+      Settings st;
+      st.quaternion = support::unit_quaternion_geometry(config);
+      st.dim = st.quaternion ? 4 : 0;
       if (config.has("dim")) {
          const long d = config.integer("dim");
          if (d < 1 || d > 64)
             throw segue::ConfigError("dim",
                                      "expected an integer in [1, 64], got " + std::to_string(d));
-         if (quaternion && d != 4)
+         if (st.quaternion && d != 4)
             throw segue::ConfigError("dim",
                                      "a unit quaternion has dim 4, got " + std::to_string(d));
-         dim = std::size_t(d);
+         st.dim = std::size_t(d);
       }
-      std::size_t kernels = std::size_t(integer_in(config, "kernels", 20, 2, 200));
-      double      sigma = config.number("width", 0.05);
-      if (!(sigma > 0.0))
+      st.kernels = std::size_t(support::integer_in(config, "kernels", 20, 2, 200));
+      st.sigma = config.number("width", 0.05);
+      if (!(st.sigma > 0.0))
          throw segue::ConfigError("width", "expected a number > 0");
-      const double ridge = config.number("ridge", 1e-6);
-      if (!(ridge >= 0.0))
+      st.ridge = config.number("ridge", 1e-6);
+      if (!(st.ridge >= 0.0))
          throw segue::ConfigError("ridge", "expected a number >= 0");
-      const std::size_t samples = std::size_t(integer_in(config, "samples", 200, 10, 100000));
-      bool              minimum_jerk = true;
+      st.samples = std::size_t(support::integer_in(config, "samples", 200, 10, 100000));
       if (config.has("elementary")) {
          const std::string e = config.string("elementary");
          if (e == "linear")
-            minimum_jerk = false;
+            st.minimum_jerk = false;
          else if (e != "minimum_jerk")
             throw segue::ConfigError("elementary",
                                      "expected \"minimum_jerk\" or \"linear\", got \"" + e + "\"");
       }
+      return st;
+   }
 
-      // Model (optional).
-      std::vector<double> centers, mean, model_start, model_goal;
-      double              duration = 1.0;
-      if (config.has("model")) {
-         segue::config::Object model = config.object("model");
-         const std::string     type = model.string("type");
-         if (type != "segue.vmp/1")
-            throw segue::ConfigError("model.type", "expected \"segue.vmp/1\", got \"" + type +
-                                                       "\" (a model of another skill?)");
-         const std::string g = model.string("geometry");
-         if ((g == "unit_quaternion") != quaternion)
-            throw segue::ConfigError("model.geometry",
-                                     "the model was learned for " + g + ", but geometry is " +
-                                         (quaternion ? "unit_quaternion" : "euclidean"));
-         const long md = model.integer("dim");
-         if (dim != 0 && md != long(dim))
-            throw segue::ConfigError("model.dim", "the model was learned for dim " +
-                                                      std::to_string(md) + ", but dim is " +
-                                                      std::to_string(dim));
-         if (md < 1 || md > 64 || (quaternion && md != 4))
-            throw segue::ConfigError("model.dim", "invalid dimension " + std::to_string(md));
-         dim = std::size_t(md);
-         kernels = std::size_t(integer_in(model, "kernels", 20, 2, 200));
-         sigma = model.number("width");
-         if (!(sigma > 0.0))
-            throw segue::ConfigError("model.width", "expected a number > 0");
-         centers = model.vector("centers", kernels);
-         const std::string e = model.string("elementary");
-         if (!config.has("elementary"))
-            minimum_jerk = e != "linear";
-         duration = model.number("duration");
-         if (!(duration > 0.0))
-            throw segue::ConfigError("model.duration", "expected a number > 0");
-         model_start = model.vector("start", dim);
-         model_goal = model.vector("goal", dim);
-         const std::size_t D = dim;
-         const auto       &mj = model.at("mean");
-         if (!mj.is_array() || mj.size() != D)
-            throw segue::ConfigError("model.mean", "expected " + std::to_string(D) + " arrays of " +
-                                                       std::to_string(kernels) +
-                                                       " weights (one per dimension)");
-         for (std::size_t d = 0; d < D; ++d) {
-            const auto row = segue::config::Object::to_vector(
-                mj[d], "model.mean[" + std::to_string(d) + "]", kernels);
-            mean.insert(mean.end(), row.begin(), row.end());
-         }
-         model.ignore("covariance");
-         model.finish();
-      } else {
-         if (dim == 0)
-            throw segue::ConfigError("dim", "missing: give dim (or a learned model)");
-         centers.resize(kernels);
-         for (std::size_t k = 0; k < kernels; ++k) // 20 % past both ends of [0, 1]
-            centers[k] = 1.2 - 1.4 * double(k) / double(kernels - 1);
-         mean.assign(dim * kernels, 0.0);
-         model_start.assign(dim, 0.0);
-         model_goal.assign(dim, 0.0);
-         if (quaternion)
-            model_start[0] = model_goal[0] = 1.0;
+   // A learned model: fixes dim, kernels and width (and the elementary trajectory unless the config
+   // gives one).
+   static Shape read_model(segue::config::Object model, bool explicit_elementary, Settings &st) {
+      support::check_model_tag(model, "segue.vmp/1", "type");
+      const std::string g = model.string("geometry");
+      if ((g == "unit_quaternion") != st.quaternion)
+         throw segue::ConfigError("model.geometry",
+                                  "the model was learned for " + g + ", but geometry is " +
+                                      (st.quaternion ? "unit_quaternion" : "euclidean"));
+      const long md = model.integer("dim");
+      if (st.dim != 0 && md != long(st.dim))
+         throw segue::ConfigError("model.dim", "the model was learned for dim " +
+                                                   std::to_string(md) + ", but dim is " +
+                                                   std::to_string(st.dim));
+      if (md < 1 || md > 64 || (st.quaternion && md != 4))
+         throw segue::ConfigError("model.dim", "invalid dimension " + std::to_string(md));
+      st.dim = std::size_t(md);
+      st.kernels = std::size_t(support::integer_in(model, "kernels", 20, 2, 200));
+      st.sigma = model.number("width");
+      if (!(st.sigma > 0.0))
+         throw segue::ConfigError("model.width", "expected a number > 0");
+      Shape shape;
+      shape.centers = model.vector("centers", st.kernels);
+      const std::string e = model.string("elementary");
+      if (!explicit_elementary)
+         st.minimum_jerk = e != "linear";
+      shape.duration = model.number("duration");
+      if (!(shape.duration > 0.0))
+         throw segue::ConfigError("model.duration", "expected a number > 0");
+      shape.start = model.vector("start", st.dim);
+      shape.goal = model.vector("goal", st.dim);
+      const auto &mj = model.at("mean");
+      if (!mj.is_array() || mj.size() != st.dim)
+         throw segue::ConfigError("model.mean", "expected " + std::to_string(st.dim) +
+                                                    " arrays of " + std::to_string(st.kernels) +
+                                                    " weights (one per dimension)");
+      for (std::size_t d = 0; d < st.dim; ++d) {
+         const auto row = segue::config::Object::to_vector(
+             mj[d], "model.mean[" + std::to_string(d) + "]", st.kernels);
+         shape.mean.insert(shape.mean.end(), row.begin(), row.end());
       }
-      bool explicit_duration = false;
-      if (config.has("duration")) {
-         duration = config.number("duration");
-         explicit_duration = true;
-         if (!(duration > 0.0))
-            throw segue::ConfigError("duration", "expected a number > 0 (seconds)");
-      }
-      std::vector<double> start =
-          config.has("start") ? point(config, "start", dim, quaternion) : model_start;
-      std::vector<double> goal =
-          config.has("goal") ? point(config, "goal", dim, quaternion) : model_goal;
+      model.ignore("covariance");
+      model.finish();
+      return shape;
+   }
 
-      std::vector<std::pair<double, std::vector<double>>> vias;
-      if (config.has("via_points")) {
-         const auto &v = config.at("via_points");
-         if (!v.is_array())
-            throw segue::ConfigError("via_points", "expected an array of {phase, point}, got " +
-                                                       segue::config::describe(v));
-         for (std::size_t i = 0; i < v.size(); ++i) {
-            segue::config::Object via(v[i], "via_points[" + std::to_string(i) + "]");
-            const double          s = via.number("phase");
-            if (s < 0.0 || s > 1.0)
-               throw segue::ConfigError(via.key("phase"), "expected a phase in [0, 1]");
-            vias.emplace_back(1.0 - s, point(via, "point", dim, quaternion));
-            via.finish();
-         }
-      }
-      config.ignore("model");
-      config.finish();
+   // No model: zero weights, start and goal at the origin (the identity quaternion).
+   static Shape untrained_shape(const Settings &st) {
+      if (st.dim == 0)
+         throw segue::ConfigError("dim", "missing: give dim (or a learned model)");
+      Shape shape;
+      shape.centers = segue::vmp::default_centers(st.kernels);
+      shape.mean.assign(st.dim * st.kernels, 0.0);
+      shape.start.assign(st.dim, 0.0);
+      shape.goal.assign(st.dim, 0.0);
+      if (st.quaternion)
+         shape.start[0] = shape.goal[0] = 1.0;
+      return shape;
+   }
 
-      // Commit.
-      quaternion_ = quaternion;
-      dim_ = dim;
-      kernels_ = kernels;
-      sigma_ = sigma;
-      inv_two_sigma2_ = 1.0 / (2.0 * sigma * sigma);
-      ridge_ = ridge;
-      samples_ = samples;
-      minimum_jerk_ = minimum_jerk;
-      centers_ = centers;
-      mean_ = mean;
-      duration_ = duration;
+   static Vias read_via_points(segue::config::Object &config, const Settings &st) {
+      Vias vias;
+      if (!config.has("via_points"))
+         return vias;
+      const auto &v = config.at("via_points");
+      if (!v.is_array())
+         throw segue::ConfigError("via_points", "expected an array of {phase, point}, got " +
+                                                    segue::config::describe(v));
+      for (std::size_t i = 0; i < v.size(); ++i) {
+         segue::config::Object via(v[i], "via_points[" + std::to_string(i) + "]");
+         const double          s = via.number("phase");
+         if (s < 0.0 || s > 1.0)
+            throw segue::ConfigError(via.key("phase"), "expected a phase in [0, 1]");
+         vias.emplace_back(1.0 - s, support::point(via, "point", st.dim, st.quaternion));
+         via.finish();
+      }
+      return vias;
+   }
+
+   void commit(const Settings &st, Shape shape, bool explicit_duration, const Vias &vias) {
+      quaternion_ = st.quaternion;
+      dim_ = st.dim;
+      kernels_ = st.kernels;
+      sigma_ = st.sigma;
+      inv_two_sigma2_ = 1.0 / (2.0 * st.sigma * st.sigma);
+      ridge_ = st.ridge;
+      samples_ = st.samples;
+      minimum_jerk_ = st.minimum_jerk;
+      centers_ = std::move(shape.centers);
+      mean_ = std::move(shape.mean);
+      duration_ = shape.duration;
       explicit_duration_ = explicit_duration;
       psi_.assign(kernels_, 0.0);
       // Virtual via-points: start at x = 1, goal at x = 0, via-points in between; a via-point at
       // the phase of another replaces it (the last one given wins).
-      std::vector<std::pair<double, std::vector<double>>> all{{1.0, start}, {0.0, goal}};
+      Vias all{{1.0, shape.start}, {0.0, shape.goal}};
       for (auto &v : vias) {
          auto same = std::find_if(all.begin(), all.end(), [&](const auto &p) {
             return std::abs(p.first - v.first) < 1e-12;
@@ -400,34 +415,6 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       virtual_.clear();
       for (const auto &[x, p] : all)
          virtual_.push_back({x, virtual_point(x, p)});
-   }
-
-   static long
-   integer_in(segue::config::Object &o, const char *key, long fallback, long lo, long hi) {
-      if (!o.has(key)) {
-         o.ignore(key);
-         return fallback;
-      }
-      const long v = o.integer(key);
-      if (v < lo || v > hi)
-         throw segue::ConfigError(o.key(key), "expected an integer in [" + std::to_string(lo) +
-                                                  ", " + std::to_string(hi) + "], got " +
-                                                  std::to_string(v));
-      return v;
-   }
-
-   static std::vector<double>
-   point(segue::config::Object &o, const char *key, std::size_t dim, bool quaternion) {
-      std::vector<double> p = o.vector(key, dim);
-      if (quaternion) {
-         const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
-         if (std::abs(n - 1.0) > 1e-6)
-            throw segue::ConfigError(o.key(key), "expected a unit quaternion (w, x, y, z), norm " +
-                                                     std::to_string(n));
-         for (double &v : p)
-            v /= n;
-      }
-      return p;
    }
 
    double blend(double alpha) const noexcept {
@@ -474,44 +461,30 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       return as_vector(multiply(to_quaternion(p), conjugate(to_quaternion(f))));
    }
 
-   void check_quaternions(const segue::Demonstration &demo) const {
-      if (!quaternion_)
-         return;
-      for (std::size_t i = 0; i < demo.size(); ++i) {
-         const auto   q = demo.sample(i);
-         const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-         if (std::abs(n - 1.0) > 1e-3)
-            throw segue::DemonstrationError::at(demo.index, i, "trajectory",
-                                                "not a unit quaternion (norm " + std::to_string(n) +
-                                                    ", expected 1 +- 1e-3)");
-      }
-   }
-
-   // The demonstration on n points uniform in normalised time (quaternions: sign-continuous,
-   // normalised linear interpolation).
+   // The demonstration on n points uniform in normalised time (quaternions: sign-continuous and
+   // normalised samples, normalised linear interpolation).
    Eigen::MatrixXd resample(const segue::Demonstration &demo, std::size_t n) const {
-      const std::size_t D = components();
-      Eigen::MatrixXd   raw(demo.size(), D);
-      for (std::size_t i = 0; i < demo.size(); ++i)
-         for (std::size_t d = 0; d < D; ++d)
-            raw(Eigen::Index(i), Eigen::Index(d)) = demo.sample(i)[d];
-      if (quaternion_)
+      const std::size_t   D = components();
+      std::vector<double> rows = support::rows_of(demo, D);
+      if (quaternion_) { // column-major, as the rows' dot products and norms always were computed
+         Eigen::MatrixXd raw(demo.size(), D);
+         for (std::size_t i = 0; i < demo.size(); ++i)
+            for (std::size_t d = 0; d < D; ++d)
+               raw(Eigen::Index(i), Eigen::Index(d)) = rows[i * D + d];
          for (Eigen::Index i = 0; i < raw.rows(); ++i) {
             if (i > 0 && raw.row(i).dot(raw.row(i - 1)) < 0.0)
                raw.row(i) *= -1.0;
             raw.row(i).normalize();
          }
-      Eigen::MatrixXd out(n, D);
-      const double    t0 = demo.time.front(), T = demo.duration();
-      std::size_t     seg = 0;
+         for (std::size_t i = 0; i < demo.size(); ++i)
+            for (std::size_t d = 0; d < D; ++d)
+               rows[i * D + d] = raw(Eigen::Index(i), Eigen::Index(d));
+      }
+      const std::vector<double> grid = support::resample_uniform(demo, rows, D, n, false);
+      Eigen::MatrixXd           out(n, D);
       for (std::size_t j = 0; j < n; ++j) {
-         const double t = t0 + T * double(j) / double(n - 1);
-         while (seg + 2 < demo.size() && demo.time[seg + 1] < t)
-            ++seg;
-         const double a =
-             std::clamp((t - demo.time[seg]) / (demo.time[seg + 1] - demo.time[seg]), 0.0, 1.0);
-         out.row(Eigen::Index(j)) =
-             (1.0 - a) * raw.row(Eigen::Index(seg)) + a * raw.row(Eigen::Index(seg + 1));
+         for (std::size_t d = 0; d < D; ++d)
+            out(Eigen::Index(j), Eigen::Index(d)) = grid[j * D + d];
          if (quaternion_)
             out.row(Eigen::Index(j)).normalize();
       }

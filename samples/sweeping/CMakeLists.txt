@@ -1,5 +1,6 @@
 # The bimanual sweeping sample (README.md of this folder): the demonstration generator, and the
-# tests that it reproduces the committed data and that run.sh meets the sample's targets.
+# tests that it reproduces the committed data, that `segue fit` reproduces the committed skills, and
+# that run.sh meets the sample's targets.
 add_executable(sweeping_generate_demos generate_demos.cpp)
 target_link_libraries(sweeping_generate_demos PRIVATE segue::robot Eigen3::Eigen fmt::fmt
                       nlohmann_json::nlohmann_json)
@@ -14,6 +15,12 @@ if(SEGUE_BUILD_TESTS AND Python3_Interpreter_FOUND)
                    -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -DOUT=${CMAKE_CURRENT_BINARY_DIR}/regenerated
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_generated.cmake)
   set_tests_properties("sample sweeping: generator reproduces data/" PROPERTIES LABELS "sample")
+  # skills/ is `segue fit` output: refitting it from data/ gives the committed files byte for byte.
+  add_test(NAME "sample sweeping: segue fit reproduces skills/"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/refit_skills.sh $<TARGET_FILE:segue>
+                   ${CMAKE_CURRENT_BINARY_DIR}/refitted)
+  set_tests_properties("sample sweeping: segue fit reproduces skills/"
+                       PROPERTIES LABELS "sample;regenerate")
   # run.sh trains and runs both arms' models (diagonal, full, baseline W) once; two tests check it.
   set(sweeping_run ${CMAKE_CURRENT_BINARY_DIR}/run)
   add_test(NAME "sample sweeping: full W reproduces subject 2 2x better than diagonal W"

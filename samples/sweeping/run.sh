@@ -37,27 +37,9 @@ else
   echo "run.sh: $generator not built, the demonstrations are not regenerated" >&2
 fi
 
-# 2. Skills: each VMP fitted on subject 1's three demonstrations (its own columns: its segment, its
-#    start held before and its goal after), compared with the committed skills/.
-mkdir -p "$out/skills"
-fit_config='{"dim": 3, "kernels": 30, "width": 0.035}'
-fit_config_q='{"geometry": "unit_quaternion", "kernels": 30, "width": 0.035}'
-for arm in left right; do
-  if [ "$arm" = left ]; then skills="approach hold place retreat"; else skills="approach sweep place retreat"; fi
-  for k in $skills; do
-    demos=(data/subject1_${arm}_1.csv data/subject1_${arm}_2.csv data/subject1_${arm}_3.csv)
-    "$segue" fit segue.vmp "${demos[@]}" --columns "${k}_x,${k}_y,${k}_z" --config "$fit_config" \
-      -o "$out/skills/${arm}_${k}.json" > /dev/null
-    "$segue" fit segue.vmp "${demos[@]}" --columns "${k}_qw,${k}_qx,${k}_qy,${k}_qz" \
-      --config "$fit_config_q" -o "$out/skills/${arm}_${k}_orientation.json" > /dev/null
-    for f in "${arm}_${k}.json" "${arm}_${k}_orientation.json"; do
-      if ! cmp -s "skills/$f" "$out/skills/$f"; then
-        echo "run.sh: the refitted skills/$f differs from the committed one" >&2
-        exit 1
-      fi
-    done
-  done
-done
+# 2. Skills: the 16 VMP skills refitted and compared with the committed skills/ (refit_skills.sh,
+#    also a ctest test of its own).
+bash "$here/refit_skills.sh" "$segue" "$out"
 # The manifests embed the committed skills' learned configs.
 python3 make_manifests.py --check
 

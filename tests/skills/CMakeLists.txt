@@ -1,5 +1,6 @@
 # Skill library tests (tests/skills): fit + quality targets of ds_lpv, vmp, dmp on generated
-# demonstration families, bad-input errors, and the demonstration generator.
+# demonstration families, bad-input errors, the demonstration generator, and the plugins' learning
+# algorithms and plugins/support as units.
 set(skill_plugins segue_ds_lpv segue_vmp)
 foreach(p segue_dmp)
   if(TARGET ${p})
@@ -28,6 +29,14 @@ target_compile_definitions(test_skills PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_B
 segue_strict_warnings(test_skills)
 add_dependencies(test_skills ${skill_plugins})
 catch_discover_tests(test_skills TEST_PREFIX "skills.")
+
+# The learning algorithms (GMM EM, Lyapunov fit, RBF fit, LWR) and plugins/support, linked directly.
+add_executable(test_skill_learning test_main.cpp test_learning.cpp)
+target_link_libraries(test_skill_learning PRIVATE segue_ds_lpv_learning segue_vmp_learning
+                                                  segue_dmp_learning segue_plugin_support
+                                                  Catch2::Catch2)
+segue_strict_warnings(test_skill_learning)
+catch_discover_tests(test_skill_learning TEST_PREFIX "skills.")
 
 add_executable(skills_report skills_report.cpp)
 target_link_libraries(skills_report PRIVATE segue::host nlohmann_json::nlohmann_json

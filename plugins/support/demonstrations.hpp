@@ -1,0 +1,30 @@
+// Demonstration helpers the bundled plugins share: the unit-quaternion check of every sample and
+// linear resampling on a grid uniform in time.
+#pragma once
+
+#include <segue/plugin/fit.hpp>
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace segue::plugin_support {
+
+// Throws segue::DemonstrationError naming the demo, the sample and `field` for the first sample
+// of `demo` whose norm is not 1 to 1e-3.
+void check_unit_quaternions(const segue::Demonstration &demo, const std::string &field);
+
+// The first `dim` columns of every sample of `demo`, row-major.
+std::vector<double> rows_of(const segue::Demonstration &demo, std::size_t dim);
+
+// `rows` (row-major, `dim` per sample of `demo`) linearly interpolated at n >= 2 times uniform
+// over the demonstration's time span, row-major n x dim. `align_pairs` (quaternions, dim 4): the
+// later of the two interpolated rows is sign-aligned with the earlier one first.
+std::vector<double> resample_uniform(const segue::Demonstration &demo,
+                                     std::span<const double>     rows,
+                                     std::size_t                 dim,
+                                     std::size_t                 n,
+                                     bool                        align_pairs);
+
+} // namespace segue::plugin_support
