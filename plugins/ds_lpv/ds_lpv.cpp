@@ -349,28 +349,89 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
    }
 
    std::string fit(std::span<const segue::Demonstration> demos) override {
-      const std::size_t d = d_;
-      // Samples in the model frame (attractor at the origin).
+      const Samples                  data = model_frame_samples(demos);
+      const std::vector<std::size_t> candidates = candidate_components(demos, data.total);
+      // Keep at most ~3000 samples (evenly strided) for speed.
+      const std::size_t stride = std::max<std::size_t>(1, data.total / 3000);
+      Matrix            Xs((data.total + stride - 1) / stride, d_), Xds(Xs.rows(), d_);
+      for (Eigen::Index i = 0; i < Xs.rows(); ++i) {
+         Xs.row(i) = data.X.row(i * Eigen::Index(stride));
+         Xds.row(i) = data.Xdot.row(i * Eigen::Index(stride));
+      }
+      const double   eps = 0.5 * (rate_ > 0.0 ? rate_ : 1.0 / data.duration);
+      double         best_error = 0.0;
+      const Model    best = best_model(data, Xs, Xds, candidates, eps, demos, best_error);
+      nlohmann::json config = nlohmann::json::parse(config_text_);
+      config["model"] = model_json(best, data, eps, best_error);
+      const std::string text = config.dump();
+      configure(text); // re-checks stability; throws ConfigError (-> NUMERICAL) otherwise
+      config_text_ = text;
+      return text;
+   }
+
+ private:
+   // The demonstrations in the model frame (attractor at the origin): per demo its path, and
+   // every sample with its velocity (central differences) as rows of X and Xdot.
+   struct Samples {
       std::vector<std::vector<std::array<double, 3>>> paths;
-      Quaternion                                      goal{1.0, 0.0, 0.0, 0.0};
-      std::array<double, 3>                           end{};
-      double                                          duration = 0.0;
-      std::size_t                                     total = 0;
+      Quaternion            goal{1.0, 0.0, 0.0, 0.0}; // orientation: the first demo's last sample
+      std::array<double, 3> end{};                    // position: the mean last sample
+      double                duration = 0.0;           // mean
+      std::size_t           total = 0;
+      Matrix                X, Xdot;
+      double                max_speed = 0.0;
+   };
+   Samples model_frame_samples(std::span<const segue::Demonstration> demos) const {
+      const std::size_t d = d_;
+      Samples           out;
       for (const auto &demo : demos) {
-         duration += demo.duration() / double(demos.size());
-         total += demo.size();
+         out.duration += demo.duration() / double(demos.size());
+         out.total += demo.size();
          const auto last = demo.sample(demo.size() - 1);
          if (quaternion_) {
             support::check_unit_quaternions(demo, "state");
             if (demo.index == demos[0].index)
-               goal = {last[0], last[1], last[2], last[3]};
+               out.goal = {last[0], last[1], last[2], last[3]};
          } else {
             for (std::size_t i = 0; i < d; ++i)
-               end[i] += last[i] / double(demos.size());
+               out.end[i] += last[i] / double(demos.size());
          }
       }
-      // Candidate numbers of components: the configured one, or 1..10 (as many as the samples
-      // allow), each judged by its rollout error on the demonstrations (validate()).
+      out.X.resize(Eigen::Index(out.total), Eigen::Index(d));
+      out.Xdot.resize(Eigen::Index(out.total), Eigen::Index(d));
+      Eigen::Index row = 0;
+      for (const auto &demo : demos) {
+         std::vector<std::array<double, 3>> xs(demo.size());
+         for (std::size_t i = 0; i < demo.size(); ++i) {
+            const auto s = demo.sample(i);
+            if (quaternion_)
+               xs[i] = rotation_log(multiply({s[0], s[1], s[2], s[3]}, conjugate(out.goal)));
+            else
+               for (std::size_t c = 0; c < d; ++c)
+                  xs[i][c] = s[c] - out.end[c];
+         }
+         out.paths.push_back(xs);
+         for (std::size_t i = 0; i < demo.size(); ++i) {
+            const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == demo.size() ? i : i + 1;
+            const double      dt = demo.time[b] - demo.time[a];
+            double            speed = 0.0;
+            for (std::size_t c = 0; c < d; ++c) {
+               out.X(row, Eigen::Index(c)) = xs[i][c];
+               out.Xdot(row, Eigen::Index(c)) = (xs[b][c] - xs[a][c]) / dt;
+               speed += out.Xdot(row, Eigen::Index(c)) * out.Xdot(row, Eigen::Index(c));
+            }
+            out.max_speed = std::max(out.max_speed, std::sqrt(speed));
+            ++row;
+         }
+      }
+      return out;
+   }
+
+   // Candidate numbers of components: the configured one, or 1..10 (as many as the samples
+   // allow), each judged by its rollout error on the demonstrations (validate()).
+   std::vector<std::size_t> candidate_components(std::span<const segue::Demonstration> demos,
+                                                 std::size_t total) const {
+      const std::size_t        d = d_;
       std::vector<std::size_t> candidates;
       for (std::size_t k = components_ > 0 ? components_ : 1;
            k <= (components_ > 0 ? components_ : 10); ++k)
@@ -383,57 +444,23 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                                  "needs at least " +
                                  std::to_string(2 * (components_ > 0 ? components_ : 1) * (d + 1)) +
                                  " (2 (dim + 1) per component)");
-      Matrix X(total, d), Xdot(total, d);
-      double max_speed = 0.0;
-      {
-         Eigen::Index row = 0;
-         for (const auto &demo : demos) {
-            std::vector<std::array<double, 3>> xs(demo.size());
-            for (std::size_t i = 0; i < demo.size(); ++i) {
-               const auto s = demo.sample(i);
-               if (quaternion_)
-                  xs[i] = rotation_log(multiply({s[0], s[1], s[2], s[3]}, conjugate(goal)));
-               else
-                  for (std::size_t c = 0; c < d; ++c)
-                     xs[i][c] = s[c] - end[c];
-            }
-            paths.push_back(xs);
-            for (std::size_t i = 0; i < demo.size(); ++i) {
-               const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == demo.size() ? i : i + 1;
-               const double      dt = demo.time[b] - demo.time[a];
-               double            speed = 0.0;
-               for (std::size_t c = 0; c < d; ++c) {
-                  X(row, Eigen::Index(c)) = xs[i][c];
-                  Xdot(row, Eigen::Index(c)) = (xs[b][c] - xs[a][c]) / dt;
-                  speed += Xdot(row, Eigen::Index(c)) * Xdot(row, Eigen::Index(c));
-               }
-               max_speed = std::max(max_speed, std::sqrt(speed));
-               ++row;
-            }
-         }
-      }
-      // Keep at most ~3000 samples (evenly strided) for speed.
-      const std::size_t stride = std::max<std::size_t>(1, total / 3000);
-      Matrix            Xs((total + stride - 1) / stride, d), Xds(Xs.rows(), d);
-      for (Eigen::Index i = 0; i < Xs.rows(); ++i) {
-         Xs.row(i) = X.row(i * Eigen::Index(stride));
-         Xds.row(i) = Xdot.row(i * Eigen::Index(stride));
-      }
-      const double eps = 0.5 * (rate_ > 0.0 ? rate_ : 1.0 / duration);
-      // Background component (far field): mean at the attractor, covariance (4 x size)^2 I,
-      // prior 1e-3, A = -kappa I (stable in any metric), kappa = 2 / duration. Where the data
-      // components have a weight it has almost none; far from the demonstrations it takes over
-      // and goes straight to the attractor (instead of the slow spiral a learned rotational A_k
-      // would extrapolate).
-      const double kappa = 2.0 / duration;
-      double       size = 0.0;
+      return candidates;
+   }
+
+   // One GMM per candidate K on the samples Xs, plus the background component (far field): mean
+   // at the attractor, covariance (4 x size)^2 I, prior 1e-3, A = -kappa I (stable in any
+   // metric). Where the data components have a weight it has almost none; far from the
+   // demonstrations it takes over and goes straight to the attractor (instead of the slow spiral
+   // a learned rotational A_k would extrapolate).
+   std::vector<Gmm> mixtures(const Matrix &Xs, const std::vector<std::size_t> &candidates) const {
+      const std::size_t d = d_;
+      double            size = 0.0;
       for (Eigen::Index c = 0; c < Eigen::Index(d); ++c) {
          const double r = Xs.col(c).maxCoeff() - Xs.col(c).minCoeff();
          size += r * r;
       }
       size = std::sqrt(size) + 1e-12;
-      std::vector<Gmm>    gmms;
-      std::vector<Matrix> Hs;
+      std::vector<Gmm> gmms;
       for (const std::size_t K : candidates) {
          Gmm g = fit_gmm(Xs, K, seed_);
          g.priors.push_back(1e-3);
@@ -441,12 +468,27 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          g.covariances.push_back(Matrix::Identity(Eigen::Index(d), Eigen::Index(d)) *
                                  (16.0 * size * size));
          gmms.push_back(g);
-         Hs.push_back(posteriors(g, Xs));
       }
-      Model  best;
-      double best_score = std::numeric_limits<double>::infinity(), best_error = 0.0;
-      // Candidates: P from the CLF-DM cost or from the margin cost (fit_lyapunov), the fit's
-      // error in the whitened (P) or the Euclidean metric, and K; the best validated one wins.
+      return gmms;
+   }
+
+   // Candidates: P from the CLF-DM cost or from the margin cost (fit_lyapunov), the fit's error
+   // in the whitened (P) or the Euclidean metric, and K; the best validated one wins.
+   Model best_model(const Samples                        &data,
+                    const Matrix                         &Xs,
+                    const Matrix                         &Xds,
+                    const std::vector<std::size_t>       &candidates,
+                    double                                eps,
+                    std::span<const segue::Demonstration> demos,
+                    double                               &best_error) const {
+      const std::size_t      d = d_;
+      const double           kappa = 2.0 / data.duration; // the background's rate
+      const std::vector<Gmm> gmms = mixtures(Xs, candidates);
+      std::vector<Matrix>    Hs;
+      for (const Gmm &g : gmms)
+         Hs.push_back(posteriors(g, Xs));
+      Model        best;
+      double       best_score = std::numeric_limits<double>::infinity();
       const Matrix I = Matrix::Identity(Eigen::Index(d), Eigen::Index(d));
       for (const int p_cost : {0, 1}) {
          const Matrix                          P = fit_lyapunov(Xs, Xds, eps, p_cost);
@@ -468,7 +510,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                m.dim = d;
                m.components = K + 1;
                m.P = flatten(P);
-               m.max_speed = 1.5 * max_speed;
+               m.max_speed = 1.5 * data.max_speed;
                for (std::size_t k = 0; k <= K; ++k) {
                   m.priors.push_back(gmm.priors[k]);
                   m.means.insert(m.means.end(), gmm.means[k].data(), gmm.means[k].data() + d);
@@ -478,7 +520,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                                        : flatten(-kappa * I);
                   m.A.insert(m.A.end(), A.begin(), A.end());
                }
-               const Validation v = validate(m, paths, demos, seed_);
+               const Validation v = validate(m, data.paths, demos, seed_);
                if (v.score < best_score) {
                   best_score = v.score;
                   best_error = v.reproduction;
@@ -487,13 +529,20 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
             }
          }
       }
+      return best;
+   }
 
-      nlohmann::json model;
+   // The model file's "model" object (the tag under "type", as it always was).
+   nlohmann::json
+   model_json(const Model &best, const Samples &data, double eps, double best_error) const {
+      const std::size_t d = d_;
+      nlohmann::json    model;
       model["type"] = "segue.ds_lpv/1";
       model["geometry"] = quaternion_ ? "unit_quaternion" : "euclidean";
       model["dim"] = quaternion_ ? 4 : d;
-      model["attractor"] = quaternion_ ? std::vector<double>(goal.begin(), goal.end())
-                                       : std::vector<double>(end.begin(), end.begin() + long(d));
+      model["attractor"] = quaternion_
+                               ? std::vector<double>(data.goal.begin(), data.goal.end())
+                               : std::vector<double>(data.end.begin(), data.end.begin() + long(d));
       model["P"] = best.P;
       model["max_speed"] = best.max_speed;
       model["rate"] = 2.0 * eps;
@@ -513,15 +562,9 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
       model["means"] = means;
       model["covariances"] = covs;
       model["A"] = A;
-      nlohmann::json config = nlohmann::json::parse(config_text_);
-      config["model"] = model;
-      const std::string text = config.dump();
-      configure(text); // re-checks stability; throws ConfigError (-> NUMERICAL) otherwise
-      config_text_ = text;
-      return text;
+      return model;
    }
 
- private:
    // Parses and checks the whole config first, then commits: a failed fit keeps the old model.
    void configure(std::string_view text) {
       const nlohmann::json  json = segue::config::Object::parse(text);

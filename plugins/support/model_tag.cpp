@@ -10,10 +10,8 @@ void check_model_tag(segue::config::Object &model,
                      std::string_view       written_key) {
    bool found = false;
    for (const std::string_view key : model_tag_keys) {
-      if (!model.has(key)) {
-         model.ignore(key);
-         continue;
-      }
+      if (!model.has(key))
+         continue; // not marked as read: "unknown key" lists only the keys a model has
       found = true;
       const std::string tag = model.string(key);
       if (tag != expected)

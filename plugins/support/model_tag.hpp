@@ -13,7 +13,7 @@ namespace segue::plugin_support {
 inline constexpr std::string_view model_tag_keys[] = {"type", "format"};
 
 // Checks that `model` is tagged `expected` under "type" or "format" (both given: both must be
-// `expected`) and marks both keys as read. Errors name the key that holds the wrong tag, or
+// `expected`) and marks the ones present as read. Errors name the key that holds the wrong tag, or
 // `written_key` (the key this plugin writes) when there is none.
 void check_model_tag(segue::config::Object &model,
                      std::string_view       expected,

@@ -1,6 +1,7 @@
 // segue.vmp's shape fit (rbf.hpp).
 #include "vmp/rbf.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace segue::vmp {
@@ -38,6 +39,24 @@ RidgeFit::RidgeFit(const Eigen::MatrixXd &Psi, double ridge)
 
 Eigen::MatrixXd RidgeFit::solve(const Eigen::MatrixXd &F) const {
    return solver_.solve(Psi_.transpose() * F);
+}
+
+WeightDistribution weight_distribution(const std::vector<Eigen::MatrixXd> &weights) {
+   const double       n = double(weights.size());
+   const Eigen::Index K = weights.front().rows(), D = weights.front().cols();
+   WeightDistribution out;
+   out.mean = Eigen::MatrixXd::Zero(K, D);
+   for (const auto &w : weights)
+      out.mean += w / n;
+   for (Eigen::Index d = 0; d < D; ++d) {
+      Eigen::MatrixXd cov = 1e-10 * Eigen::MatrixXd::Identity(K, K);
+      for (const auto &w : weights) {
+         const Eigen::VectorXd e = w.col(d) - out.mean.col(d);
+         cov += e * e.transpose() / std::max(1.0, n - 1.0);
+      }
+      out.covariances.push_back(cov);
+   }
+   return out;
 }
 
 } // namespace segue::vmp

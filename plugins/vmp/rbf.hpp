@@ -31,4 +31,12 @@ class RidgeFit {
    Eigen::LDLT<Eigen::MatrixXd> solver_;
 };
 
+// The Gaussian over the weights across demonstrations (one K x D weight matrix each): the mean,
+// and per component d the covariance of column d (unbiased, plus 1e-10 I so it stays SPD).
+struct WeightDistribution {
+   Eigen::MatrixXd              mean;        // K x D
+   std::vector<Eigen::MatrixXd> covariances; // D of K x K
+};
+WeightDistribution weight_distribution(const std::vector<Eigen::MatrixXd> &weights);
+
 } // namespace segue::vmp

@@ -182,20 +182,14 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          }
          duration_sum += demo.duration();
       }
-      const double    n = double(demos.size());
-      nlohmann::json  model;
-      Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(kernels_, D);
-      for (const auto &w : weights)
-         mean += w / n;
+      const double                         n = double(demos.size());
+      nlohmann::json                       model;
+      const segue::vmp::WeightDistribution wd = segue::vmp::weight_distribution(weights);
       nlohmann::json mean_json = nlohmann::json::array(), cov_json = nlohmann::json::array();
       for (std::size_t d = 0; d < D; ++d) {
-         Eigen::MatrixXd cov = 1e-10 * Eigen::MatrixXd::Identity(kernels_, kernels_);
-         for (const auto &w : weights) {
-            const Eigen::VectorXd e = w.col(Eigen::Index(d)) - mean.col(Eigen::Index(d));
-            cov += e * e.transpose() / std::max(1.0, n - 1.0);
-         }
-         mean_json.push_back(std::vector<double>(mean.col(Eigen::Index(d)).data(),
-                                                 mean.col(Eigen::Index(d)).data() + kernels_));
+         const Eigen::MatrixXd &cov = wd.covariances[d];
+         mean_json.push_back(std::vector<double>(wd.mean.col(Eigen::Index(d)).data(),
+                                                 wd.mean.col(Eigen::Index(d)).data() + kernels_));
          std::vector<double> flat(kernels_ * kernels_);
          for (std::size_t r = 0; r < kernels_; ++r)
             for (std::size_t c = 0; c < kernels_; ++c)

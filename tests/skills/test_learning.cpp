@@ -281,7 +281,7 @@ TEST_CASE("support: the model tag is read under either key, by one rule", "[supp
       const nlohmann::json j = nlohmann::json::parse(text);
       Object               model(j, "model");
       check_model_tag(model, "segue.x/1", written);
-      model.finish(); // both keys count as read
+      model.finish(); // the tag keys present count as read
    };
    CHECK_NOTHROW(check(R"({"type": "segue.x/1"})", "type"));
    CHECK_NOTHROW(check(R"({"format": "segue.x/1"})", "type"));

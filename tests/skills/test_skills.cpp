@@ -181,3 +181,29 @@ TEST_CASE("fit extension contract: get_model before fit, size query", "[abi]") {
    CHECK(ext->get_model(s->raw(), nullptr, 0, &size, &err) == SEGUE_ERR_INVALID_ARGUMENT);
    CHECK(size > 10);
 }
+
+TEST_CASE("model tags: each plugin writes its key and reads the tag under either", "[abi][tags]") {
+   const auto demos = make_family("sshape", FamilyOptions{});
+   struct Case {
+      const char *id, *config, *written, *other;
+   };
+   for (const Case &c : {Case{"segue.ds_lpv", R"({"dim": 2})", "type", "format"},
+                         Case{"segue.vmp", R"({"dim": 2})", "type", "format"},
+                         Case{"segue.dmp", R"({"dim": 2})", "format", "type"}}) {
+      INFO(c.id);
+      const Fitted f = fit_skill(c.id, c.config, demos);
+      REQUIRE(f.config["model"].contains(c.written)); // writers are unchanged
+      CHECK_FALSE(f.config["model"].contains(c.other));
+      auto moved = f.config;
+      moved["model"][c.other] = moved["model"][c.written];
+      moved["model"].erase(c.written);
+      auto s = registry().create(c.id, moved.dump());
+      for (const double phase : {0.0, 0.4, 1.0})
+         CHECK(eval(*s, {0.1, -0.2}, phase) == eval(*f.skill, {0.1, -0.2}, phase));
+      auto both = f.config;
+      both["model"][c.other] = "segue.other/1";
+      CHECK_THROWS_WITH(registry().create(c.id, both.dump()),
+                        Catch::Contains(std::string("model.") + c.other) &&
+                            Catch::Contains("a model of another skill?"));
+   }
+}
