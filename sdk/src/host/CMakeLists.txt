@@ -3,8 +3,13 @@
 segue_add_library(host
   SOURCES plugin_library.cpp plugin_registry.cpp skill_info.cpp skill_instance.cpp fit.cpp
   DEPENDS Boost::headers fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# The bundled plugins' install folder relative to the programs' (bin/ → ../lib/segue/plugins): an
+# installed `segue` finds its plugins wherever its prefix is moved.
+file(RELATIVE_PATH segue_plugin_dir_from_bindir ${CMAKE_INSTALL_FULL_BINDIR} ${SEGUE_INSTALL_PLUGIN_DIR})
 target_compile_definitions(segue_host
   PUBLIC BOOST_DLL_USE_STD_FS
   PRIVATE SEGUE_INSTALL_PLUGIN_DIR="${SEGUE_INSTALL_PLUGIN_DIR}"
+          SEGUE_PLUGIN_DIR_FROM_BINDIR="${segue_plugin_dir_from_bindir}"
+          SEGUE_BUILD_DIR="${CMAKE_BINARY_DIR}"
           SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}"
           SEGUE_VERSION_STRING="${PROJECT_VERSION}")

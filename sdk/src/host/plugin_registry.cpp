@@ -22,6 +22,12 @@ namespace {
 #ifndef SEGUE_VERSION_STRING
 #define SEGUE_VERSION_STRING "0.0.0"
 #endif
+// Set by sdk/src/host/CMakeLists.txt: the install folder of the bundled plugins, the same folder
+// relative to the install folder of programs, the build tree and its plugin folder.
+#if !defined(SEGUE_INSTALL_PLUGIN_DIR) || !defined(SEGUE_PLUGIN_DIR_FROM_BINDIR) ||                \
+    !defined(SEGUE_BUILD_DIR) || !defined(SEGUE_BUILD_PLUGIN_DIR)
+#error "the plugin folders are set by the build (sdk/src/host/CMakeLists.txt)"
+#endif
 
 const void *SEGUE_ABI host_get_extension(const segue_host_t *, const char *) {
    return nullptr;
@@ -89,20 +95,52 @@ PluginRegistry::PluginRegistry(PluginRegistry &&) noexcept = default;
 PluginRegistry &PluginRegistry::operator=(PluginRegistry &&) noexcept = default;
 PluginRegistry::~PluginRegistry() = default;
 
+namespace {
+
+// The running program, canonical ("" when /proc is not mounted).
+fs::path running_program() {
+   std::error_code ec;
+   const fs::path  exe = fs::canonical("/proc/self/exe", ec);
+   return ec ? fs::path() : exe;
+}
+
+bool is_inside(const fs::path &file, const fs::path &folder) {
+   std::error_code ec;
+   const fs::path  root = fs::weakly_canonical(folder, ec);
+   if (ec || root.empty())
+      return false;
+   const auto [end, _] = std::mismatch(root.begin(), root.end(), file.begin(), file.end());
+   return end == root.end();
+}
+
+} // namespace
+
 std::vector<std::string> PluginRegistry::search_path(const DiscoverOptions &options) {
    std::vector<std::string> out = options.paths;
    if (options.use_env)
       for (auto &p : split_path_list(std::getenv("SEGUE_PLUGIN_PATH")))
          out.push_back(p);
-#ifdef SEGUE_INSTALL_PLUGIN_DIR
-   if (options.use_install_dir)
+   const fs::path program = running_program();
+   const bool     in_build_tree = !program.empty() && is_inside(program, SEGUE_BUILD_DIR);
+   if (options.use_install_dir) {
+      // An installed program finds the plugins of its own prefix wherever the prefix was moved
+      // (<prefix>/bin/segue → <prefix>/lib/segue/plugins); then the configured install folder,
+      // for programs of users linked against the SDK installed there.
+      if (!program.empty() && !in_build_tree)
+         out.push_back(
+             (program.parent_path() / SEGUE_PLUGIN_DIR_FROM_BINDIR).lexically_normal().string());
       out.emplace_back(SEGUE_INSTALL_PLUGIN_DIR);
-#endif
-#ifdef SEGUE_BUILD_PLUGIN_DIR
-   if (options.use_build_dir)
+   }
+   // The build tree's plugins only for programs of that build tree: an installed copy must work
+   // (and must not load stale plugins) when the build tree is gone or rebuilt.
+   if (options.use_build_dir && in_build_tree)
       out.emplace_back(SEGUE_BUILD_PLUGIN_DIR);
-#endif
-   return out;
+   // Each folder once, first place kept (the install folder may be the configured one).
+   std::vector<std::string> unique;
+   for (auto &p : out)
+      if (std::find(unique.begin(), unique.end(), p) == unique.end())
+         unique.push_back(std::move(p));
+   return unique;
 }
 
 PluginRegistry PluginRegistry::discover(const std::vector<std::string> &extra_paths) {

@@ -22,10 +22,15 @@ struct Rejection {
 
 // Where discover() looks, in this order (first found wins for a skill id).
 struct DiscoverOptions {
-   std::vector<std::string> paths;                  // explicit files or directories, searched first
-   bool                     use_env = true;         // SEGUE_PLUGIN_PATH (colon-separated)
-   bool                     use_install_dir = true; // SEGUE_INSTALL_PLUGIN_DIR
-   bool                     use_build_dir = true;   // SEGUE_BUILD_PLUGIN_DIR
+   std::vector<std::string> paths;          // explicit files or directories, searched first
+   bool                     use_env = true; // SEGUE_PLUGIN_PATH (colon-separated)
+   // The install folder of the bundled plugins: for an installed program, <its prefix>/lib/segue/
+   // plugins found from the program's own path (/proc/self/exe), so a moved prefix still works;
+   // then the folder configured at build time (CMAKE_INSTALL_PREFIX/lib/segue/plugins).
+   bool use_install_dir = true;
+   // The build tree's plugins folder, only for programs inside that build tree (tests, the
+   // build's own `segue`): an installed copy never reads the build tree.
+   bool use_build_dir = true;
    // Libraries (or folders above them) that others could have written — world-writable without the
    // sticky bit, or owned by a user other than root and the current one — are refused, as ssh and
    // sudo refuse unsafe paths, unless this is true or SEGUE_ALLOW_UNSAFE_PLUGINS=1.
@@ -35,7 +40,7 @@ struct DiscoverOptions {
 class PluginRegistry {
  public:
    // Searches `extra_paths` (files or directories), then SEGUE_PLUGIN_PATH, then the install
-   // directory, then the build tree.
+   // folders, then (for a build-tree program) the build tree; see DiscoverOptions.
    static PluginRegistry discover(const std::vector<std::string> &extra_paths = {});
    static PluginRegistry discover(const DiscoverOptions &options);
 

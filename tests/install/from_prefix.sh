@@ -1,0 +1,55 @@
+#!/bin/sh
+# Second half of relocated_install.sh, run where the source and build trees are hidden.
+# usage: from_prefix.sh WORK BUILD_DIR SOURCE_DIR
+set -eu
+work=$1
+build_dir=$2
+source_dir=$3
+segue=$work/prefix/bin/segue
+step() { printf '\n== %s\n' "$*"; }
+unset SEGUE_PLUGIN_PATH SEGUE_CHECK_CHILD SEGUE_ALLOC_COUNTER
+
+step "segue plugins from $work/prefix"
+"$segue" plugins > "$work/plugins.txt" || { cat "$work/plugins.txt"; exit 1; }
+cat "$work/plugins.txt"
+for id in segue.ds_mlp segue.ds_linear segue.ds_lpv segue.vmp segue.dmp segue.gripper; do
+   grep -q "$id" "$work/plugins.txt" || { echo "FAIL: $id not found"; exit 1; }
+done
+searched=$(grep '^Searched:' "$work/plugins.txt")
+case "$searched" in
+   *"$work/prefix/lib/segue/plugins"*) ;;
+   *) echo "FAIL: the prefix's plugin folder is not searched: $searched"; exit 1 ;;
+esac
+case "$searched" in
+   *"$build_dir"* | *"$source_dir"*) echo "FAIL: an installed segue searches a tree: $searched"; exit 1 ;;
+esac
+
+step "train and run a copy of the pick-and-place task"
+cd "$work/task"
+"$segue" train teacher_diagonal.json -o "$work/model.json" --quiet
+status=0 # 1: a check of the sample failed (docs/results.md), not a failure of the install
+"$segue" run teacher_diagonal.json --model "$work/model.json" -o "$work/run" --quiet || status=$?
+[ "$status" -le 1 ] && test -f "$work/run/metrics.json" || { echo "FAIL: segue run: exit $status"; exit 1; }
+
+step "segue check-plugin (children from $work/prefix/libexec)"
+"$segue" check-plugin "$work/prefix/lib/segue/plugins/libsegue_gripper.so" --only-failed
+
+step "an out-of-tree program built against $work/prefix"
+cmake -S "$work/embed" -B "$work/embed-build" -DCMAKE_PREFIX_PATH="$work/prefix" \
+   -DCMAKE_BUILD_TYPE=Release > "$work/embed-configure.log" ||
+   { cat "$work/embed-configure.log"; exit 1; }
+cmake --build "$work/embed-build" -j2 > "$work/embed-build.log" ||
+   { cat "$work/embed-build.log"; exit 1; }
+"$work/embed-build/embed_run" teacher_diagonal.json "$work/model.json" > "$work/embed.txt"
+cat "$work/embed.txt"
+python3 - "$work/run/trajectory.csv" "$work/embed.txt" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+q_cli = [float(v) for k, v in rows[-1].items() if k.startswith("q_")]
+lines = dict(line.split(" ", 1) for line in open(sys.argv[2]).read().splitlines())
+q_embed = [float(v) for v in lines["q"].split()]
+assert int(lines["steps"]) == len(rows), (lines["steps"], len(rows))
+assert q_cli == q_embed, f"segue run ends at {q_cli}, the embedding program at {q_embed}"
+print(f"the embedding program ends where segue run does ({len(rows)} steps, {len(q_cli)} joints)")
+PY
+step "relocated install OK"
