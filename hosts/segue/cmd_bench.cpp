@@ -1,23 +1,72 @@
 // `segue bench MANIFEST --model MODEL [--steps N] [--json]`: control-step time and allocations.
-#include "allocation_counter.hpp"
 #include "commands.hpp"
 #include "task_cli.hpp"
 
+#include <segue/conformance/alloc_counter.hpp>
+#include <segue/conformance/runner.hpp>
 #include <segue/task/pipeline.hpp>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <string>
+#include <vector>
 
 namespace segue::cli {
+namespace {
+
+// Set in the re-executed process, so that it runs the benchmark instead of re-executing again.
+constexpr const char *preloaded_variable = "SEGUE_BENCH_ALLOC_COUNTER";
+
+// The heap calls of the control step are counted by the conformance suite's LD_PRELOAD shim
+// (libsegue_alloc_counter.so, next to segue-check-child): bench re-executes itself with the shim
+// preloaded, so that no other command runs on a replaced malloc. Returns only if there is no shim
+// (a sanitizer build, or SEGUE_ALLOC_COUNTER="") or the exec failed: bench then counts nothing.
+void reexecute_with_counter(int argc, char **argv) {
+   if (std::getenv(preloaded_variable) != nullptr)
+      return;
+   const std::string shim = conformance::find_alloc_counter(conformance::find_check_child());
+   if (shim.empty())
+      return;
+   std::string preload = shim;
+   if (const char *other = std::getenv("LD_PRELOAD"); other != nullptr && *other != '\0')
+      preload += std::string(":") + other;
+   ::setenv("LD_PRELOAD", preload.c_str(), 1);
+   ::setenv(preloaded_variable, shim.c_str(), 1);
+   // main() took --verbose out (and turned --allow-unsafe-plugins into the environment).
+   std::string         segue = "segue";
+   std::vector<char *> args{segue.data()};
+   args.insert(args.end(), argv, argv + argc);
+   std::string verbose_flag = "--verbose";
+   if (verbose())
+      args.push_back(verbose_flag.data());
+   args.push_back(nullptr);
+   ::execv("/proc/self/exe", args.data());
+   ::unsetenv("LD_PRELOAD"); // the exec failed: go on without the shim
+   ::unsetenv(preloaded_variable);
+}
+
+// Heap calls so far while the counter is enabled; 0 without the shim.
+unsigned long allocation_count(const conformance::AllocCounter *counter) {
+   return counter != nullptr ? counter->allocations() : 0;
+}
+
+} // namespace
 
 int cmd_bench(int argc, char **argv) {
    const auto args = parse_task_arguments(
        argc, argv, {"--model", "--steps", "--json", "--plugin-path", "--variables"});
    if (!args)
       return 2;
+   reexecute_with_counter(argc, argv);
+   const conformance::AllocCounter *counter = conformance::alloc_counter();
+   if (counter != nullptr)
+      counter->enable(1);
    return guarded("bench", [&] {
       auto        task = load_task(*args);
       const auto  model = task::load_model_file(args->model, task);
@@ -43,12 +92,12 @@ int cmd_bench(int argc, char **argv) {
                instance->reset();
          }
          const double        phase = double(t) / double(per_run - 1);
-         const std::uint64_t before = allocation_count();
+         const std::uint64_t before = allocation_count(counter);
          const auto          start = std::chrono::steady_clock::now();
          const auto          status = executor.step(q, phase, double(t) * m.execution.dt, qdot);
          q += m.execution.dt * qdot; // integration is part of the control step
          const auto end = std::chrono::steady_clock::now();
-         allocations += allocation_count() - before;
+         allocations += allocation_count(counter) - before;
          if (!status.ok())
             ++faults;
          micros[std::size_t(i)] = std::chrono::duration<double, std::micro>(end - start).count();

@@ -1,6 +1,7 @@
 // `segue check-plugin LIB [--json] [--only-failed] [--skill ID] [--timeout S] [--budget-us X]
 // [--seed N]`: the conformance suite (docs/conformance.md). Exit 0 if conformant, 1 if a check
 // FAILED, CRASHED or TIMED OUT, 2 on bad input.
+#include "arguments.hpp"
 #include "commands.hpp"
 
 #include <segue/conformance/runner.hpp>
@@ -10,62 +11,53 @@
 #include <cstdlib>
 #include <exception>
 #include <string>
-#include <string_view>
+#include <type_traits>
 
 namespace segue::cli {
 
 int cmd_check_plugin(int argc, char **argv) {
    conformance::SuiteOptions options;
    bool                      json = false, only_failed = false;
-   for (int i = 1; i < argc; ++i) {
-      const std::string_view a = argv[i];
-      auto                   next = [&](const char *what) -> const char                   *{
-         if (i + 1 >= argc) {
-            fmt::print(stderr, "segue check-plugin: {} needs {}\n", a, what);
-            std::exit(2);
-         }
-         return argv[++i];
-      };
-      auto number = [&](const char *what) {
-         const char  *text = next(what);
+   // A positive number (seconds, microseconds, a seed) into `target`.
+   const auto number = [](const char *option, auto &target) {
+      return [option, &target](const char *text) {
          char        *end = nullptr;
          const double v = std::strtod(text, &end);
-         if (end == text || *end != '\0' || !(v > 0)) {
-            fmt::print(stderr, "segue check-plugin: {} expects a positive number, got '{}'\n", a,
-                       text);
-            std::exit(2);
-         }
-         return v;
+         if (end == text || *end != '\0' || !(v > 0))
+            return fmt::format("{} expects a positive number, got '{}'", option, text);
+         target = static_cast<std::remove_reference_t<decltype(target)>>(v);
+         return std::string();
       };
-      if (a == "--json")
-         json = true;
-      else if (a == "--only-failed")
-         only_failed = true;
-      else if (a == "--skill")
-         options.skill = next("a skill id");
-      else if (a == "--config")
-         options.config = next("a JSON object");
-      else if (a == "--timeout")
-         options.timeout_seconds = number("seconds");
-      else if (a == "--budget-us")
-         options.evaluate_budget_us = number("microseconds");
-      else if (a == "--seed")
-         options.seed = static_cast<unsigned>(number("a seed"));
-      else if (!a.empty() && a[0] == '-') {
-         fmt::print(stderr,
-                    "segue check-plugin: unknown option '{}'; see 'segue help check-plugin'\n", a);
-         return 2;
-      } else if (options.library.empty())
-         options.library = std::string(a);
-      else {
-         fmt::print(stderr, "segue check-plugin: one library at a time (got '{}' and '{}')\n",
-                    options.library, a);
-         return 2;
-      }
-   }
+   };
+   CommandLine line;
+   line.options = {
+       flag_option({"--json"}, json),
+       flag_option({"--only-failed"}, only_failed),
+       value_option({"--skill"}, "--skill needs a skill id", options.skill),
+       value_option({"--config"}, "--config needs a JSON object", options.config),
+       {{"--timeout"}, "--timeout needs seconds", number("--timeout", options.timeout_seconds)},
+       {{"--budget-us"},
+        "--budget-us needs microseconds",
+        number("--budget-us", options.evaluate_budget_us)},
+       {{"--seed"}, "--seed needs a seed", number("--seed", options.seed)},
+   };
+   line.positional = [&](const std::string &arg) {
+      if (!options.library.empty())
+         return fmt::format("one library at a time (got '{}' and '{}')", options.library, arg);
+      options.library = arg;
+      return std::string();
+   };
+   line.unknown = [](const std::string &arg) {
+      return fmt::format("unknown option '{}'; see 'segue help check-plugin'", arg);
+   };
+   line.error = [](const std::string &text) {
+      fmt::print(stderr, "segue check-plugin: {}\n", text);
+   };
+   if (!parse_command_line(line, argc, argv))
+      return 2;
    if (options.library.empty()) {
-      fmt::print(stderr, "segue check-plugin: missing LIB; usage: segue check-plugin LIB [--json] "
-                         "[--only-failed] [--skill ID]\n");
+      line.error(
+          "missing LIB; usage: segue check-plugin LIB [--json] [--only-failed] [--skill ID]");
       return 2;
    }
    try {

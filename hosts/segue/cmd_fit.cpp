@@ -1,6 +1,8 @@
 // `segue fit PLUGIN_ID DEMO.csv... -o SKILL.json [--config JSON|FILE] [--columns A,B,..]
 //  [--time-column T] [--plugin-path P]... [--json]`
+#include "arguments.hpp"
 #include "commands.hpp"
+#include "exit_codes.hpp"
 
 #include <segue/host/fit.hpp>
 #include <segue/host/plugin_registry.hpp>
@@ -85,41 +87,36 @@ host::Demonstration read_demo(const std::string &path, const FitArguments &args,
 
 int cmd_fit(int argc, char **argv) {
    FitArguments args;
-   for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      const auto        value = [&]() -> const char        *{
-         if (i + 1 >= argc)
-            return nullptr;
-         return argv[++i];
-      };
-      if (a == "--json") {
-         args.json = true;
-      } else if (a == "-o" || a == "--output" || a == "--config" || a == "--columns" ||
-                 a == "--time-column" || a == "--plugin-path") {
-         const char *v = value();
-         if (v == nullptr) {
-            fmt::print(stderr, "segue fit: error: {} needs a value\n", a);
-            return 2;
-         }
-         if (a == "-o" || a == "--output")
-            args.output = v;
-         else if (a == "--config")
-            args.config = v;
-         else if (a == "--columns")
-            args.columns = split(v);
-         else if (a == "--time-column")
-            args.time_column = v;
-         else
-            args.plugin_paths.push_back(v);
-      } else if (!a.empty() && a[0] == '-') {
-         fmt::print(stderr, "segue fit: error: unknown option '{}' (see segue help fit)\n", a);
-         return 2;
-      } else if (args.skill_id.empty()) {
-         args.skill_id = a;
-      } else {
-         args.demos.push_back(a);
-      }
-   }
+   CommandLine  line;
+   line.options = {
+       flag_option({"--json"}, args.json),
+       value_option({"-o"}, "-o needs a value", args.output),
+       value_option({"--output"}, "--output needs a value", args.output),
+       value_option({"--config"}, "--config needs a value", args.config),
+       {{"--columns"},
+        "--columns needs a value",
+        [&](const char *v) {
+           args.columns = split(v);
+           return std::string();
+        }},
+       value_option({"--time-column"}, "--time-column needs a value", args.time_column),
+       {{"--plugin-path"},
+        "--plugin-path needs a value",
+        [&](const char *v) {
+           args.plugin_paths.push_back(v);
+           return std::string();
+        }},
+   };
+   line.positional = [&](const std::string &arg) {
+      (args.skill_id.empty() ? args.skill_id : args.demos.emplace_back()) = arg;
+      return std::string();
+   };
+   line.unknown = [](const std::string &arg) {
+      return fmt::format("unknown option '{}' (see segue help fit)", arg);
+   };
+   line.error = [](const std::string &text) { fmt::print(stderr, "segue fit: error: {}\n", text); };
+   if (!parse_command_line(line, argc, argv))
+      return 2;
    if (args.skill_id.empty() || args.demos.empty() || args.output.empty()) {
       fmt::print(stderr, "segue fit: error: usage: segue fit PLUGIN_ID DEMO.csv... -o SKILL.json "
                          "[--config JSON|FILE]\n");
@@ -159,24 +156,8 @@ int cmd_fit(int argc, char **argv) {
                     demos.size(), samples, args.output);
       }
       return 0;
-   } catch (const task::InputError &e) {
-      fmt::print(stderr, "segue fit: error: {}\n", e.what());
-      return 2;
-   } catch (const host::DemonstrationError &e) {
-      fmt::print(stderr, "segue fit: error: {}\n", e.what());
-      return 2;
-   } catch (const host::ConfigError &e) {
-      fmt::print(stderr, "segue fit: error: {}\n", e.what());
-      return 2;
-   } catch (const host::SkillNotFoundError &e) {
-      fmt::print(stderr, "segue fit: error: {}\n", e.what());
-      return 2;
-   } catch (const host::PluginError &e) {
-      fmt::print(stderr, "segue fit: plugin error: {}\n", e.what());
-      return 3;
-   } catch (const std::exception &e) {
-      fmt::print(stderr, "segue fit: internal error: {}\n", e.what());
-      return 1;
+   } catch (const std::exception &) {
+      return report_error("fit");
    }
 }
 

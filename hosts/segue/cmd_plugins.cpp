@@ -1,4 +1,5 @@
 // `segue plugins [--json] [--path P]...`: every skill found and every library rejected.
+#include "arguments.hpp"
 #include "commands.hpp"
 
 #include <segue/host/plugin_registry.hpp>
@@ -6,7 +7,6 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
@@ -62,17 +62,24 @@ void print_text(const host::PluginRegistry &registry) {
 int cmd_plugins(int argc, char **argv) {
    bool                     json = false;
    std::vector<std::string> paths;
-   for (int i = 1; i < argc; ++i) {
-      if (std::strcmp(argv[i], "--json") == 0) {
-         json = true;
-      } else if (std::strcmp(argv[i], "--path") == 0 && i + 1 < argc) {
-         paths.emplace_back(argv[++i]);
-      } else {
-         fmt::print(stderr, "segue plugins: unexpected argument '{}' (see 'segue help plugins')\n",
-                    argv[i]);
-         return 2;
-      }
-   }
+   const auto               unexpected = [](const std::string &arg) {
+      return fmt::format("unexpected argument '{}' (see 'segue help plugins')", arg);
+   };
+   CommandLine line;
+   line.options = {
+       flag_option({"--json"}, json),
+       {{"--path"},
+        unexpected("--path"),
+        [&](const char *v) {
+           paths.emplace_back(v);
+           return std::string();
+        }},
+   };
+   line.positional = unexpected;
+   line.unknown = unexpected;
+   line.error = [](const std::string &text) { fmt::print(stderr, "segue plugins: {}\n", text); };
+   if (!parse_command_line(line, argc, argv))
+      return 2;
    try {
       const auto registry = host::PluginRegistry::discover(paths);
       if (json)

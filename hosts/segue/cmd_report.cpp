@@ -1,4 +1,5 @@
 // `segue report DIR [--manifest MANIFEST] [--model MODEL] [--quiet]`
+#include "arguments.hpp"
 #include "commands.hpp"
 #include "task_cli.hpp"
 
@@ -14,32 +15,26 @@ int cmd_report(int argc, char **argv) {
    std::string           dir;
    report::ReportOptions options;
    bool                  quiet = false;
-   for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      const auto value = [&]() -> const char * { return i + 1 < argc ? argv[++i] : nullptr; };
-      if (arg == "--manifest" || arg == "--model") {
-         const char *v = value();
-         if (!v) {
-            fmt::print(stderr, "segue report: {} needs a file; see 'segue help report'\n", arg);
-            return 2;
-         }
-         (arg == "--manifest" ? options.manifest : options.model) = v;
-      } else if (arg == "--quiet") {
-         quiet = true;
-      } else if (!arg.empty() && arg[0] == '-') {
-         fmt::print(stderr, "segue report: unknown option '{}'; see 'segue help report'\n", arg);
-         return 2;
-      } else if (dir.empty()) {
-         dir = arg;
-      } else {
-         fmt::print(stderr, "segue report: unexpected argument '{}'; see 'segue help report'\n",
-                    arg);
-         return 2;
-      }
-   }
+   CommandLine           line;
+   line.options = {
+       value_option({"--manifest"}, "--manifest needs a file", options.manifest),
+       value_option({"--model"}, "--model needs a file", options.model),
+       flag_option({"--quiet"}, quiet),
+   };
+   line.positional = [&](const std::string &arg) {
+      if (!dir.empty())
+         return fmt::format("unexpected argument '{}'", arg);
+      dir = arg;
+      return std::string();
+   };
+   line.unknown = [](const std::string &arg) { return fmt::format("unknown option '{}'", arg); };
+   line.error = [](const std::string &text) {
+      fmt::print(stderr, "segue report: {}; see 'segue help report'\n", text);
+   };
+   if (!parse_command_line(line, argc, argv))
+      return 2;
    if (dir.empty()) {
-      fmt::print(stderr, "segue report: missing DIR (the output folder of 'segue run'); see 'segue "
-                         "help report'\n");
+      line.error("missing DIR (the output folder of 'segue run')");
       return 2;
    }
    return guarded("report", [&] {

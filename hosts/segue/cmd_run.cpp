@@ -1,6 +1,7 @@
 // `segue run MANIFEST (--model MODEL | --manual) -o DIR [--variables FILE] [--report] [--json]
 // [--quiet]`
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "task_cli.hpp"
 
 #include <segue/report/report.hpp>
@@ -61,9 +62,7 @@ int cmd_run(int argc, char **argv) {
          all_pass = all_pass && c.pass;
       // A misbehaving plugin is exit 3 even when the others took over and the checks pass.
       const bool excluded = !outcome.trajectory.exclusions.empty();
-      const int  code = !status.ok() ? exec::exit_code(status.fault)
-                        : excluded   ? 3
-                                     : (all_pass ? 0 : 1);
+      const int  code = !status.ok() ? exit_code(status.fault) : excluded ? 3 : (all_pass ? 0 : 1);
       if (args->json) {
          fmt::print("{}\n", task::metrics_json(task, outcome).dump());
       } else if (!args->quiet) {

@@ -1,7 +1,10 @@
 #include "task_cli.hpp"
 
+#include "arguments.hpp"
+#include "exit_codes.hpp"
+
 #include <segue/host/plugin_registry.hpp>
-#include <segue/task/errors.hpp>
+#include <segue/task/config_files.hpp>
 
 #include <fmt/format.h>
 
@@ -13,97 +16,96 @@
 
 namespace segue::cli {
 
+namespace {
+
+// "--seed N", "--steps N", "--checkpoint-every N": the whole text a number, and at least `min`.
+template <typename Integer> bool read_integer(const char *text, Integer min, Integer &out) {
+   const char *end = text + std::strlen(text);
+   Integer     value = 0;
+   const auto  parsed = std::from_chars(text, end, value);
+   if (parsed.ec != std::errc() || parsed.ptr != end || value < min)
+      return false;
+   out = value;
+   return true;
+}
+
+} // namespace
+
 std::optional<TaskArguments>
 parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allowed) {
-   TaskArguments args;
-   const auto    allows = [&](const char *flag) {
+   TaskArguments     args;
+   const std::string command = argv[0];
+   const auto        bad = [&](const std::string &what) {
+      fmt::print(stderr, "segue {}: {}; see 'segue help {}'\n", command, what, command);
+   };
+   const auto integer = [](auto min, auto &target, const char *error) {
+      return [min, &target, error](const char *v) {
+         return read_integer(v, min, target) ? std::string() : std::string(error);
+      };
+   };
+   std::uint64_t seed = 0;
+   // Every option of the task commands, each named by its first spelling in `allowed`.
+   const std::vector<Option> options = {
+       value_option({"-o", "--output"}, "-o needs a path", args.output),
+       value_option({"--model"}, "--model needs a model file", args.model),
+       {{"--seed"},
+        "--seed needs a non-negative integer",
+        [&](const char *v) {
+           if (!read_integer<std::uint64_t>(v, 0, seed))
+              return std::string("--seed needs a non-negative integer");
+           args.seed = seed;
+           return std::string();
+        }},
+       {{"--steps"},
+        "--steps needs a positive integer",
+        integer(1, args.steps, "--steps needs a positive integer")},
+       {{"--plugin-path"},
+        "--plugin-path needs a file or folder",
+        [&](const char *v) {
+           args.plugin_paths.emplace_back(v);
+           return std::string();
+        }},
+       value_option({"--profile"}, "--profile needs a CSV file", args.profile),
+       value_option({"--checkpoint"}, "--checkpoint needs a path", args.checkpoint),
+       {{"--checkpoint-every"},
+        "--checkpoint-every needs a positive integer (epochs)",
+        integer(1, args.checkpoint_every, "--checkpoint-every needs a positive integer (epochs)")},
+       value_option({"--resume"}, "--resume needs a checkpoint file", args.resume),
+       value_option({"--variables"},
+                    "--variables needs a JSON file (an object: variable name -> value)",
+                    args.variables),
+       flag_option({"--json"}, args.json),
+       flag_option({"--quiet"}, args.quiet),
+   };
+   const auto allows = [&](const std::string &flag) {
       return std::find(allowed.begin(), allowed.end(), flag) != allowed.end();
    };
-   const auto bad = [&](const std::string &what) -> std::optional<TaskArguments> {
-      fmt::print(stderr, "segue {}: {}; see 'segue help {}'\n", argv[0], what, argv[0]);
+   CommandLine line;
+   for (const auto &option : options)
+      if (allows(option.names.front()))
+         line.options.push_back(option);
+   line.positional = [&](const std::string &arg) {
+      if (!args.manifest.empty())
+         return fmt::format("unexpected argument '{}'", arg);
+      args.manifest = arg;
+      return std::string();
+   };
+   line.unknown = [](const std::string &arg) { return fmt::format("unknown option '{}'", arg); };
+   line.error = bad;
+   if (!parse_command_line(line, argc, argv))
+      return std::nullopt;
+   const auto missing = [&](const char *what) {
+      bad(what);
       return std::nullopt;
    };
-   for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      const auto value = [&]() -> const char * { return i + 1 < argc ? argv[++i] : nullptr; };
-      if ((arg == "-o" || arg == "--output") && allows("-o")) {
-         const char *v = value();
-         if (!v)
-            return bad("-o needs a path");
-         args.output = v;
-      } else if (arg == "--model" && allows("--model")) {
-         const char *v = value();
-         if (!v)
-            return bad("--model needs a model file");
-         args.model = v;
-      } else if (arg == "--seed" && allows("--seed")) {
-         const char   *v = value();
-         std::uint64_t seed = 0;
-         if (!v || std::from_chars(v, v + std::strlen(v), seed).ec != std::errc() ||
-             std::from_chars(v, v + std::strlen(v), seed).ptr != v + std::strlen(v))
-            return bad("--seed needs a non-negative integer");
-         args.seed = seed;
-      } else if (arg == "--steps" && allows("--steps")) {
-         const char *v = value();
-         int         steps = 0;
-         const auto  parsed =
-             v ? std::from_chars(v, v + std::strlen(v), steps) : std::from_chars_result{};
-         if (!v || parsed.ec != std::errc() || parsed.ptr != v + std::strlen(v) || steps < 1)
-            return bad("--steps needs a positive integer");
-         args.steps = steps;
-      } else if (arg == "--plugin-path" && allows("--plugin-path")) {
-         const char *v = value();
-         if (!v)
-            return bad("--plugin-path needs a file or folder");
-         args.plugin_paths.emplace_back(v);
-      } else if (arg == "--profile" && allows("--profile")) {
-         const char *v = value();
-         if (!v)
-            return bad("--profile needs a CSV file");
-         args.profile = v;
-      } else if (arg == "--checkpoint" && allows("--checkpoint")) {
-         const char *v = value();
-         if (!v)
-            return bad("--checkpoint needs a path");
-         args.checkpoint = v;
-      } else if (arg == "--checkpoint-every" && allows("--checkpoint-every")) {
-         const char *v = value();
-         int         every = 0;
-         const auto  parsed =
-             v ? std::from_chars(v, v + std::strlen(v), every) : std::from_chars_result{};
-         if (!v || parsed.ec != std::errc() || parsed.ptr != v + std::strlen(v) || every < 1)
-            return bad("--checkpoint-every needs a positive integer (epochs)");
-         args.checkpoint_every = every;
-      } else if (arg == "--resume" && allows("--resume")) {
-         const char *v = value();
-         if (!v)
-            return bad("--resume needs a checkpoint file");
-         args.resume = v;
-      } else if (arg == "--variables" && allows("--variables")) {
-         const char *v = value();
-         if (!v)
-            return bad("--variables needs a JSON file (an object: variable name -> value)");
-         args.variables = v;
-      } else if (arg == "--json" && allows("--json")) {
-         args.json = true;
-      } else if (arg == "--quiet" && allows("--quiet")) {
-         args.quiet = true;
-      } else if (!arg.empty() && arg[0] == '-') {
-         return bad(fmt::format("unknown option '{}'", arg));
-      } else if (args.manifest.empty()) {
-         args.manifest = arg;
-      } else {
-         return bad(fmt::format("unexpected argument '{}'", arg));
-      }
-   }
    if (args.manifest.empty())
-      return bad("missing MANIFEST");
+      return missing("missing MANIFEST");
    if (allows("--model") && args.model.empty())
-      return bad("missing --model MODEL");
+      return missing("missing --model MODEL");
    if (allows("-o") && args.output.empty())
-      return bad("missing -o OUTPUT");
+      return missing("missing -o OUTPUT");
    if (allows("--profile") && args.profile.empty())
-      return bad("missing --profile PROFILE.csv");
+      return missing("missing --profile PROFILE.csv");
    return args;
 }
 
@@ -114,20 +116,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) {
    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-// The files a plugin config names (keys ending in "_file", resolved by the manifest reader).
-void config_files(const nlohmann::json &config, std::vector<std::string> &out) {
-   if (config.is_object()) {
-      for (auto it = config.begin(); it != config.end(); ++it)
-         if (it->is_string() && it.key().size() > 5 && it.key().ends_with("_file"))
-            out.push_back(it->get<std::string>());
-         else
-            config_files(*it, out);
-   } else if (config.is_array()) {
-      for (const auto &v : config)
-         config_files(v, out);
-   }
 }
 
 } // namespace
@@ -164,7 +152,9 @@ task::Task load_task(const TaskArguments &args) {
          verbose_line("read robot {}", m.robot_file);
       std::vector<std::string> files;
       for (const auto &skill : m.skills)
-         config_files(skill.config, files);
+         task::for_each_file_value(skill.config, [&](const nlohmann::json &path) {
+            files.push_back(path.get<std::string>());
+         });
       for (const auto &f : files)
          verbose_line("skill config names {}", f);
       if (m.training)
@@ -185,15 +175,8 @@ int guarded(const char *command, const std::function<int()> &body) {
       const int code = body();
       verbose_line("{} finished in {:.3f} s, exit {}", command, seconds_since(start), code);
       return code;
-   } catch (const task::InputError &e) {
-      fmt::print(stderr, "segue {}: error: {}\n", command, e.what());
-      return 2;
-   } catch (const task::PluginFailure &e) {
-      fmt::print(stderr, "segue {}: plugin error: {}\n", command, e.what());
-      return 3;
-   } catch (const std::exception &e) {
-      fmt::print(stderr, "segue {}: internal error: {}\n", command, e.what());
-      return 1;
+   } catch (const std::exception &) {
+      return report_error(command);
    }
 }
 

@@ -1,5 +1,5 @@
-// Shared by the task commands (train, run, bench, validate): argument parsing, and the mapping of
-// errors to exit codes (0 success, 1 task failed, 2 bad input, 3 plugin misbehaved).
+// Shared by the task commands (train, run, bench, validate, generate): their options (on the one
+// parser, arguments.hpp), loading the task, --verbose, and guarded() (exit codes: exit_codes.hpp).
 #pragma once
 
 #include <segue/task/task.hpp>
@@ -52,7 +52,7 @@ template <typename... Args> void verbose_line(fmt::format_string<Args...> format
 }
 
 // Runs `body`, turning the task layer's exceptions into one-line errors on stderr and exit codes
-// (with --verbose, also its duration).
+// (report_error, exit_codes.hpp; with --verbose, also its duration).
 int guarded(const char *command, const std::function<int()> &body);
 
 } // namespace segue::cli

@@ -16,6 +16,7 @@ catch_discover_tests(test_executor TEST_PREFIX "exec: ")
 
 # Separate executable: it interposes malloc/free and operator new/delete for the whole process.
 add_executable(test_exec_allocations test_allocations.cpp $<TARGET_OBJECTS:segue_exec_test_main>)
-target_link_libraries(test_exec_allocations PRIVATE segue_test_allocator segue::exec Catch2::Catch2)
+target_link_libraries(test_exec_allocations PRIVATE segue::exec Catch2::Catch2)
+segue_realtime_test(test_exec_allocations)
 segue_strict_warnings(test_exec_allocations)
 catch_discover_tests(test_exec_allocations TEST_PREFIX "exec alloc: ")

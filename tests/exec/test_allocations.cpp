@@ -1,14 +1,15 @@
-// Counts every heap allocation of the process while control steps run: expected zero (STYLE.md §4).
+// Counts every heap call of the process while control steps run: expected zero
+// (tests/support/realtime.hpp).
 #include "skills.hpp"
 
 #include "segue/exec/executor.hpp"
 
 #include <catch2/catch.hpp>
 
-#include "counting_allocator.hpp"
+#include "realtime.hpp"
 
-using segue::test::allocations;
-using segue::test::counting;
+using segue::test::CountingScope;
+using segue::test::RealtimeScope;
 
 using namespace segue;
 
@@ -23,27 +24,24 @@ long allocations_over_steps(std::shared_ptr<robot::PlanarTree> robot, const Eige
                                 weights);
    executor.prepare();
    Eigen::VectorXd q = q0, qdot(q0.size());
-   allocations = 0;
-   counting = true;
-   bool ok = true;
+   RealtimeScope   realtime;
+   bool            ok = true;
    for (int t = 0; t < 200; ++t) {
       ok = executor.step(q, t / 199.0, t * 0.01, qdot).ok() && ok;
       q += 0.01 * qdot;
    }
-   counting = false;
+   const long seen = realtime.count();
    REQUIRE(ok);
-   return allocations.load();
+   return seen;
 }
 
 } // namespace
 
 TEST_CASE("the interposer sees allocations") {
-   counting = true;
-   allocations = 0;
-   auto *p = new std::vector<int>(100);
+   CountingScope counter;
+   auto         *p = new std::vector<int>(100);
    delete p;
-   counting = false;
-   CHECK(allocations.load() >= 2);
+   CHECK(counter.count() >= 2);
 }
 
 TEST_CASE("a control step of the teacher allocates nothing") {
@@ -65,16 +63,15 @@ TEST_CASE("a faulted step allocates nothing either") {
       exec::Executor executor(task.layout, robot::paper_teacher(), task.bindings,
                               {&pick, &place, &close, &open}, weights, options);
       executor.prepare();
-      Eigen::VectorXd q = test::teacher_q0(), qdot(10);
-      allocations = 0;
-      counting = true;
+      Eigen::VectorXd        q = test::teacher_q0(), qdot(10);
+      RealtimeScope          realtime;
       const exec::StepStatus s = executor.step(q, 0, 0, qdot);
       executor.step(q, 0, 0, qdot);
-      counting = false;
+      const long seen = realtime.count();
       if (exclude)
          CHECK(executor.exclusions().size() == 1);
       else
          CHECK(s.fault == exec::Fault::skill_error);
-      CHECK(allocations.load() == 0);
+      CHECK(seen == 0);
    }
 }

@@ -141,7 +141,6 @@ TEST_CASE("a NaN-producing skill yields a zero command naming the skill, and the
    CHECK(s.fault == Fault::skill_non_finite);
    CHECK(s.skill == 1);
    CHECK(s.step == 0);
-   CHECK(exit_code(s.fault) == 3);
    CHECK_THAT(std::string(s.message), Catch::Contains("skill 'place'"));
    CHECK(qdot.isZero());
    CHECK(executor.record().qdot.isZero());
@@ -175,7 +174,6 @@ TEST_CASE("a skill error stops the run at its step with the skill's code and mes
    CHECK(out.status.code == 7);
    CHECK(out.status.step == out.completed);
    CHECK(out.completed > 5);
-   CHECK(exit_code(out.status.fault) == 3);
    CHECK_THAT(out.message, Catch::Contains("skill 'open' failed with code 7") &&
                                Catch::Contains("too far from the target"));
    CHECK(out.q.rows() == out.completed + 1);
@@ -226,7 +224,6 @@ TEST_CASE("non-finite q, a joint beyond its limit and an undamped redundant QP a
    StepStatus s = rig.executor.step(q, 0, 0, qdot);
    CHECK(s.fault == Fault::bad_input);
    CHECK(s.constraint == 2);
-   CHECK(exit_code(s.fault) == 1);
    rig.executor.reset();
    q = test::teacher_q0();
    q[6] = -7.0;

@@ -1,12 +1,13 @@
 // org.segue.test.faulty: a linear attractor on a euclidean quantity that misbehaves on purpose
-// after a number of evaluate() calls — returns an error, writes NaN, or overruns a time budget by
-// busy-waiting. Used by tests/faults to check that the executor excludes it and the rest of its
-// group takes over.
+// after a number of evaluate() calls — returns an error, writes NaN, overruns a time budget by
+// busy-waiting, or allocates on the heap (for `segue bench`'s allocation count). Used by
+// tests/faults to check that the executor excludes it and the rest of its group takes over.
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
@@ -18,7 +19,7 @@ constexpr const char *schema = R"json({
   "properties": {
     "attractor": {"type": "array", "items": {"type": "number"}, "minItems": 1},
     "gain": {"type": "number", "minimum": 0, "maximum": 1},
-    "fault": {"enum": ["none", "error", "nan", "slow"]},
+    "fault": {"enum": ["none", "error", "nan", "slow", "allocate"]},
     "after": {"type": "integer", "minimum": 0, "description": "good evaluate() calls before the fault"},
     "busy_us": {"type": "number", "minimum": 0, "description": "slow: microseconds spent per call"}
   },
@@ -45,8 +46,9 @@ class Faulty final : public segue::Skill {
       attractor_ = config.vector("attractor");
       gain_ = config.number("gain", 1.0);
       fault_ = config.has("fault") ? config.string("fault") : "none";
-      if (fault_ != "none" && fault_ != "error" && fault_ != "nan" && fault_ != "slow")
-         throw segue::ConfigError("fault", "expected none, error, nan or slow");
+      if (fault_ != "none" && fault_ != "error" && fault_ != "nan" && fault_ != "slow" &&
+          fault_ != "allocate")
+         throw segue::ConfigError("fault", "expected none, error, nan, slow or allocate");
       after_ = config.has("after") ? config.integer("after") : 0;
       busy_us_ = config.number("busy_us", 2000.0);
       config.finish();
@@ -67,6 +69,15 @@ class Faulty final : public segue::Skill {
          return SEGUE_OK;
       if (fault_ == "error")
          return err.fail(SEGUE_ERR_INTERNAL, "injected failure");
+      if (fault_ == "allocate") {
+         // One heap allocation per call, through malloc (as Eigen allocates), that the optimizer
+         // may not remove: the result feeds the output.
+         auto *scratch = static_cast<volatile double *>(std::malloc(sizeof(double)));
+         *scratch = p[0];
+         p[0] = *scratch;
+         std::free(const_cast<double *>(scratch));
+         return SEGUE_OK;
+      }
       if (fault_ == "nan") {
          p[0] = std::numeric_limits<double>::quiet_NaN();
          return SEGUE_OK;

@@ -103,6 +103,24 @@ for fault, budget, expected in (("error", 0, "skill_error"), ("nan", 0, "skill_e
     check(place < clean_place, f"{fault}: without the faulty attractor the wrist ends nearer the place goal "
                                f"({place} vs {clean_place})")
 
+# `segue bench` counts heap allocations in the control step, the plugins' included (it re-executes
+# itself with the allocation counter shim preloaded): none for the clean task, about one per step
+# once the faulty skill allocates in every evaluate() (after 50 of each replay's 400 steps).
+def bench_allocations(path):
+    code, out, err = run("bench", path, "--model", os.path.join(work, "model.json"), "--steps", "800",
+                         "--json")
+    check(code == 0, f"bench {path}: exit {code}: {err}")
+    return json.loads(out)["allocations_per_step"] if code == 0 else None
+
+
+check(bench_allocations(clean) == 0, "bench: the clean task's control step allocates nothing")
+allocating = bench_allocations(write("allocate.json", manifest("allocate")))
+if os.environ.get("SEGUE_SANITIZE") == "1":  # no counter under ASan: bench counts nothing
+    check(allocating == 0, f"bench under ASan counts nothing, got {allocating}")
+else:
+    check(allocating is not None and 0.8 <= allocating <= 1.0,
+          f"bench: an allocating skill is counted, about 7/8 allocation per step, got {allocating}")
+
 # No skill left for a quantity: zero command from then on, no jump, exit 3.
 lonely = manifest("nan", after=30, only_faulty_on_fingers=True)
 lonely["training"]["demonstrations"] = [os.path.join(work, "demo_lonely.csv")]

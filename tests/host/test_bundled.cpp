@@ -220,8 +220,8 @@ TEST_CASE("ds_mlp: an inline network equals the same network from a file") {
 }
 
 TEST_CASE("bundled plugins do not allocate in evaluate") {
-   const long before_create = segue::test::allocation_count.load();
-   auto       gripper =
+   segue::test::CountingScope creating;
+   auto                       gripper =
        registry().create("segue.gripper", R"({"targets": {"a": [1, 2, 3]}, "max_velocity": 1})");
    auto linear = registry().create("segue.ds_linear",
                                    R"({"attractor": [1, 2], "orientation": [1, 0, 0, 0]})");
@@ -229,18 +229,18 @@ TEST_CASE("bundled plugins do not allocate in evaluate") {
                                 R"({"network_file": ")" + skills_file("place_ds_mlp.json") +
                                     R"(", "goal": [0, -9.5], "orientation": [0, -1]})");
    // The counter sees allocations made inside the plugins (they parse JSON in create).
-   REQUIRE(segue::test::allocation_count.load() > before_create + 10);
+   REQUIRE(creating.count() > 10);
 
-   std::array<double, 8> out{};
-   const double          g_state[3] = {0.0, 0.0, 0.0};
-   const double          l_state[6] = {0.0, 0.0, 0.0, 0.0, 1.0, 0.0};
-   const double          m_state[4] = {1.0, 2.0, 0.0, 1.0};
-   const long            before = segue::test::allocation_count.load();
+   std::array<double, 8>      out{};
+   const double               g_state[3] = {0.0, 0.0, 0.0};
+   const double               l_state[6] = {0.0, 0.0, 0.0, 0.0, 1.0, 0.0};
+   const double               m_state[4] = {1.0, 2.0, 0.0, 1.0};
+   segue::test::CountingScope evaluating;
    for (int i = 0; i < 100; ++i) {
       const double phase = i / 99.0;
       REQUIRE(gripper->evaluate(g_state, 3, phase, i * 0.01, 0.01, out.data(), 3) == SEGUE_OK);
       REQUIRE(linear->evaluate(l_state, 6, phase, i * 0.01, 0.01, out.data(), 6) == SEGUE_OK);
       REQUIRE(mlp->evaluate(m_state, 4, phase, i * 0.01, 0.01, out.data(), 4) == SEGUE_OK);
    }
-   CHECK(segue::test::allocation_count.load() == before);
+   CHECK(evaluating.count() == 0);
 }

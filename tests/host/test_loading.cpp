@@ -233,6 +233,77 @@ TEST_CASE("descriptor checks name the problem") {
    CHECK(problem([](auto &, auto &ch) { ch.dim = 0; }).find("no concrete") != std::string::npos);
 }
 
+// The rules where loading and `segue check-plugin` used to disagree (one validator now).
+TEST_CASE("descriptor rules: a schema is an object, versions are semver, dims at most 4096") {
+   segue_channel_t        channel{sizeof(segue_channel_t), "x", SEGUE_GEOMETRY_EUCLIDEAN, 2,
+                           SEGUE_LEVEL_TARGET};
+   const segue_channel_t *channels[] = {&channel};
+   segue_descriptor_t     d{sizeof(segue_descriptor_t),
+                        "org.example.ok",
+                        "Ok",
+                        "1.2.3",
+                        "",
+                        "",
+                        "",
+                        1,
+                        channels,
+                        nullptr,
+                        nullptr};
+   auto                   problems = [&](auto mutate) {
+      segue_descriptor_t     copy = d;
+      segue_channel_t        ch = channel;
+      const segue_channel_t *ptrs[] = {&ch};
+      copy.channels = ptrs;
+      mutate(copy, ch);
+      return host::descriptor_problems(&copy, false);
+   };
+   auto version_ok = [&](const char *v) {
+      return problems([&](auto &c, auto &) { c.version = v; }).empty();
+   };
+   for (const char *v : {"0.0.0", "1.2.3", "10.20.30", "1.0.0-rc.1", "1.0.0-alpha-1.0",
+                         "1.0.0+build.007", "1.0.0-0.3.7+20130313144700"})
+      CHECK(version_ok(v));
+   for (const char *v : {"01.0.0", "1.02.0", "1.0.00", "1.0", "1.0.0.0", "v1.0.0", "1.0.0-",
+                         "1.0.0+", "1.0.0-01", "1.0.0-rc..1", "1.0.0 "})
+      CHECK_FALSE(version_ok(v));
+   const auto leading_zero = problems([](auto &c, auto &) { c.version = "01.0.0"; });
+   REQUIRE(leading_zero.size() == 1);
+   CHECK_THAT(leading_zero[0], Catch::Contains("'01.0.0' is not MAJOR.MINOR.PATCH"));
+
+   CHECK(problems([](auto &c, auto &) { c.config_schema_json = "{}"; }).empty());
+   for (const char *schema : {"true", "false", "[]", "3"}) {
+      const auto p = problems([&](auto &c, auto &) { c.config_schema_json = schema; });
+      REQUIRE(p.size() == 1);
+      CHECK_THAT(p[0], Catch::Contains("is not a JSON Schema (object)"));
+   }
+   CHECK(problems([](auto &c, auto &) { c.config_schema_json = R"({"examples": [1]})"; }).size() ==
+         1);
+
+   CHECK(problems([](auto &, auto &ch) { ch.dim = 4096; }).empty());
+   const auto big = problems([](auto &, auto &ch) { ch.dim = 4097; });
+   REQUIRE(big.size() == 1);
+   CHECK_THAT(big[0], Catch::Contains("dim 4097 is implausible"));
+   CHECK_THAT(host::check_descriptor(&d, false), Catch::Equals(""));
+
+   // Every problem, in field order; loading reports the first, named by the id.
+   const auto many = problems([](auto &c, auto &ch) {
+      c.name = "";
+      c.version = "1.0";
+      ch.level = 9;
+   });
+   REQUIRE(many.size() == 3);
+   CHECK(many[0] == "name is empty");
+   CHECK_THAT(many[1], Catch::StartsWith("version '1.0'"));
+   CHECK(many[2] == "channel 'x' has unknown level 9");
+   segue_descriptor_t nameless = d;
+   nameless.name = "";
+   CHECK(host::check_descriptor(&nameless, false) == "'org.example.ok': name is empty");
+   // A string of the plugin's is escaped in messages (they end up in JSON reports).
+   segue_descriptor_t bad_id = d;
+   bad_id.id = "org.\xff";
+   CHECK_THAT(host::check_descriptor(&bad_id, false), Catch::StartsWith("id 'org.\\xff' is not"));
+}
+
 TEST_CASE("channel output sizes follow the level and geometry rules") {
    CHECK(segue_channel_output_size(SEGUE_GEOMETRY_EUCLIDEAN, 7, SEGUE_LEVEL_TARGET) == 7);
    CHECK(segue_channel_output_size(SEGUE_GEOMETRY_EUCLIDEAN, 7, SEGUE_LEVEL_VELOCITY) == 7);

@@ -1,16 +1,14 @@
-// Shared by the host tests: the allocation counter (defined in test_main.cpp) and a registry
-// that searches only the build tree and the test library directories.
+// Shared by the host tests: the heap counter (tests/support) and a registry that searches only the
+// build tree and the test library directories.
 #pragma once
 
 #include <segue/host/host.hpp>
 
-#include <atomic>
+#include "counting_allocator.hpp"
+
 #include <string>
 
 namespace segue::test {
-
-// Number of operator new calls so far (all threads, including dlopen'ed plugins).
-extern std::atomic<long> allocation_count;
 
 inline host::DiscoverOptions isolated(std::vector<std::string> paths) {
    host::DiscoverOptions options;

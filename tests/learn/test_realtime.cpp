@@ -1,31 +1,15 @@
-// evaluate() and skill_weights() are [realtime]: no heap allocation once the workspace exists.
+// evaluate() and skill_weights() are [realtime]: no heap call once the workspace exists (the
+// tests' heap counter sees Eigen's malloc too; tests/support/realtime.hpp).
 #include "fixtures.hpp"
 
 #include "segue/weights/weights.hpp"
 
 #include <catch2/catch.hpp>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "realtime.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void *operator new(std::size_t size) {
-   g_allocations.fetch_add(1, std::memory_order_relaxed);
-   if (void *p = std::malloc(size == 0 ? 1 : size))
-      return p;
-   throw std::bad_alloc();
-}
-void operator delete(void *p) noexcept {
-   std::free(p);
-}
-void operator delete(void *p, std::size_t) noexcept {
-   std::free(p);
-}
-
+using segue::test::CountingScope;
+using segue::test::RealtimeScope;
 using namespace segue;
 using namespace segue::weights;
 
@@ -38,11 +22,18 @@ TEST_CASE("evaluate and skill_weights do not allocate", "[learn][realtime]") {
       auto            ws = model->make_workspace();
       Eigen::MatrixXd W(18, 18);
       Eigen::VectorXd w(4);
-      const long      before = g_allocations.load();
+      RealtimeScope   realtime;
       for (int t = 0; t < 100; ++t) {
          model->evaluate(t / 99.0, W, *ws);
          model->skill_weights(t / 99.0, w, *ws);
       }
-      CHECK(g_allocations.load() - before == 0);
+      CHECK(realtime.count() == 0);
    }
+}
+
+TEST_CASE("the counter sees an Eigen allocation", "[learn][realtime]") {
+   CountingScope         counter;
+   const Eigen::MatrixXd m = Eigen::MatrixXd::Identity(18, 18); // malloc, not operator new
+   CHECK(counter.count() >= 1);
+   CHECK(m.trace() == 18);
 }

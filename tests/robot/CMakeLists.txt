@@ -12,7 +12,8 @@ catch_discover_tests(test_urdf_chain TEST_PREFIX "urdf: ")
 
 # Separate executable: it interposes malloc/free and operator new/delete for the whole process.
 add_executable(test_urdf_allocations test_urdf_allocations.cpp $<TARGET_OBJECTS:segue_robot_test_main>)
-target_link_libraries(test_urdf_allocations PRIVATE segue_test_allocator segue::robot Catch2::Catch2)
+target_link_libraries(test_urdf_allocations PRIVATE segue::robot Catch2::Catch2)
+segue_realtime_test(test_urdf_allocations)
 target_compile_definitions(test_urdf_allocations PRIVATE
   SEGUE_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/samples/robots")
 segue_strict_warnings(test_urdf_allocations)

@@ -1,13 +1,13 @@
-// Counts every heap allocation of the process while URDF kinematics run after make_cache():
-// expected zero (STYLE.md §4), KDL's solvers included.
+// Counts every heap call of the process while URDF kinematics run after make_cache(): expected
+// zero, KDL's solvers included (tests/support/realtime.hpp).
 #include "segue/robot/urdf_chain.hpp"
 
 #include <catch2/catch.hpp>
 
-#include "counting_allocator.hpp"
+#include "realtime.hpp"
 
-using segue::test::allocations;
-using segue::test::counting;
+using segue::test::CountingScope;
+using segue::test::RealtimeScope;
 
 using namespace segue::robot;
 
@@ -19,8 +19,7 @@ long allocations_over_steps(const UrdfChain &model) {
    auto            cache = model.make_cache();
    Eigen::VectorXd q(n), p(3), x(4);
    Eigen::MatrixXd Jp(3, n), Jr(3, n);
-   allocations = 0;
-   counting = true;
+   RealtimeScope   realtime;
    for (int t = 0; t < 100; ++t) {
       for (int i = 0; i < n; ++i) {
          const JointLimits &l = model.limits()[std::size_t(i)];
@@ -34,19 +33,16 @@ long allocations_over_steps(const UrdfChain &model) {
          model.orientation_jacobian(*cache, f, Jr);
       }
    }
-   counting = false;
-   return allocations.load();
+   return realtime.count();
 }
 
 } // namespace
 
 TEST_CASE("the interposer sees allocations") {
-   counting = true;
-   allocations = 0;
-   auto *p = new std::vector<int>(100);
+   CountingScope counter;
+   auto         *p = new std::vector<int>(100);
    delete p;
-   counting = false;
-   CHECK(allocations.load() >= 2);
+   CHECK(counter.count() >= 2);
 }
 
 TEST_CASE("WAM kinematics after make_cache allocate nothing") {

@@ -1,6 +1,12 @@
-// Counting replacements of malloc & co. and operator new/delete for test executables that assert
-// "no heap allocation" (STYLE.md §4); glibc 2.36 has no malloc hooks. Link the OBJECT library
-// segue_test_allocator into the test executable.
+// The tests' heap counter (counting_allocator.hpp), for the test executables that assert "no heap
+// allocation" on a real-time path (segue_realtime_test in tests/CMakeLists.txt). Eigen allocates
+// with malloc (aligned_malloc), so counting malloc, not only operator new, is what sees Eigen.
+// Two implementations of the same count:
+// - normally, counting replacements of malloc & co. and operator new/delete (glibc 2.36 has no
+//   malloc hooks), each forwarding to glibc's own allocator (__libc_*), so the operator new family
+//   and the malloc family stay one allocator, as with glibc's defaults;
+// - under AddressSanitizer, which owns malloc and operator new, the sanitizer's own allocation
+//   hooks: nothing is replaced, so ASan still checks every heap access of the test.
 #include "counting_allocator.hpp"
 
 #include <cerrno>
@@ -18,6 +24,25 @@ void note() noexcept {
 }
 
 } // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*)(const volatile void *,
+                                                                  std::size_t),
+                                                         void (*)(const volatile void *));
+
+namespace {
+void on_malloc(const volatile void *, std::size_t) {
+   note();
+}
+void on_free(const volatile void *) {
+   note();
+}
+[[maybe_unused]] const int hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(&on_malloc, &on_free);
+} // namespace
+
+#else
 
 // malloc/free interposed through the next definitions in link order (glibc's).
 extern "C" {
@@ -59,26 +84,71 @@ void free(void *p) {
 }
 }
 
-void *operator new(std::size_t size) {
+namespace {
+
+void *counted_new(std::size_t size) {
    note();
    if (void *p = __libc_malloc(size ? size : 1))
       return p;
    throw std::bad_alloc();
 }
-void *operator new[](std::size_t size) {
-   return operator new(size);
+void *counted_new(std::size_t size, std::align_val_t alignment) {
+   note();
+   if (void *p = __libc_memalign(static_cast<std::size_t>(alignment), size ? size : 1))
+      return p;
+   throw std::bad_alloc();
 }
-void operator delete(void *p) noexcept {
+void counted_delete(void *p) noexcept {
    if (p)
       note();
    __libc_free(p);
 }
+
+} // namespace
+
+void *operator new(std::size_t size) {
+   return counted_new(size);
+}
+void *operator new[](std::size_t size) {
+   return counted_new(size);
+}
+void *operator new(std::size_t size, const std::nothrow_t &) noexcept {
+   note();
+   return __libc_malloc(size ? size : 1);
+}
+void *operator new[](std::size_t size, const std::nothrow_t &) noexcept {
+   note();
+   return __libc_malloc(size ? size : 1);
+}
+void *operator new(std::size_t size, std::align_val_t alignment) {
+   return counted_new(size, alignment);
+}
+void *operator new[](std::size_t size, std::align_val_t alignment) {
+   return counted_new(size, alignment);
+}
+void operator delete(void *p) noexcept {
+   counted_delete(p);
+}
 void operator delete[](void *p) noexcept {
-   operator delete(p);
+   counted_delete(p);
 }
 void operator delete(void *p, std::size_t) noexcept {
-   operator delete(p);
+   counted_delete(p);
 }
 void operator delete[](void *p, std::size_t) noexcept {
-   operator delete(p);
+   counted_delete(p);
 }
+void operator delete(void *p, std::align_val_t) noexcept {
+   counted_delete(p);
+}
+void operator delete[](void *p, std::align_val_t) noexcept {
+   counted_delete(p);
+}
+void operator delete(void *p, std::size_t, std::align_val_t) noexcept {
+   counted_delete(p);
+}
+void operator delete[](void *p, std::size_t, std::align_val_t) noexcept {
+   counted_delete(p);
+}
+
+#endif // __SANITIZE_ADDRESS__

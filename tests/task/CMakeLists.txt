@@ -5,7 +5,8 @@
 # pick-and-place sample, one ctest test per case. Tests labelled "bug" document a known defect and fail
 # until it is fixed; "slow" ones train the sample's full models (still run by default).
 add_executable(test_task test_main.cpp test_compose.cpp test_json_csv.cpp test_checks.cpp
-                         test_checks_motion.cpp test_variables.cpp test_config_file.cpp)
+                         test_checks_motion.cpp test_variables.cpp test_config_file.cpp
+                         test_config_files.cpp)
 target_link_libraries(test_task PRIVATE segue::task Catch2::Catch2)
 # test_variables.cpp creates bundled skills (segue.gripper) from the build tree's plugin folder.
 add_dependencies(test_task segue_gripper)

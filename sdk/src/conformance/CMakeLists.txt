@@ -1,9 +1,10 @@
 # The conformance suite behind `segue check-plugin` (docs/conformance.md). It loads plugins with
-# dlopen directly (not through segue::host) so that it can observe every ABI call.
+# dlopen directly (not through segue::host's loader) so that it can observe every ABI call; the
+# descriptor rules are segue::host's (host::descriptor_problems), the same as loading applies.
 segue_add_library(conformance
   SOURCES checks.cpp elf_exports.cpp plugin_session.cpp library_checks.cpp skill_checks.cpp
           check_one.cpp runner.cpp report.cpp
-  DEPENDS nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+  DEPENDS segue::host nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 
 # The child that runs one check (and the plugin code) in a disposable process.
 add_executable(segue-check-child child_main.cpp)

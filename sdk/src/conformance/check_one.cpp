@@ -4,6 +4,7 @@
 #include "check_bodies.hpp"
 
 #include <segue/conformance/checks.hpp>
+#include <segue/host/skill_info.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -96,7 +97,7 @@ int check_one_main(int argc, const char *const *argv) {
          detail::Session s(context.library);
          out["skills"] = nlohmann::json::array();
          const uint32_t n = s.count();
-         for (uint32_t i = 0; i < n && i < 4096; ++i) {
+         for (uint32_t i = 0; i < n && i < host::max_skills; ++i) {
             const segue_descriptor_t *d = s.descriptor(i);
             if (d != nullptr && d->struct_size >= SEGUE_DESCRIPTOR_SIZE_MIN && d->id != nullptr)
                out["skills"].push_back(d->id);

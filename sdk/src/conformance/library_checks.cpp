@@ -1,6 +1,7 @@
 #include "check_bodies.hpp"
 
 #include <segue/conformance/elf_exports.hpp>
+#include <segue/host/skill_info.hpp>
 
 #include <dlfcn.h>
 
@@ -174,7 +175,7 @@ Verdict descriptor_fields(Context &c) {
    const uint32_t n = s.count();
    if (n == 0)
       fail("get_skill_count() is 0: a plugin must provide at least one skill");
-   if (n > 4096)
+   if (n > host::max_skills)
       fail(format("get_skill_count() is %u, implausibly large", n));
    std::vector<std::string> problems;
    std::set<std::string>    ids;
@@ -184,7 +185,7 @@ Verdict descriptor_fields(Context &c) {
           d != nullptr && d->struct_size >= SEGUE_DESCRIPTOR_SIZE_MIN && d->id != nullptr
                       ? format("skill %u (", i) + quote(d->id) + ")"
                       : format("skill %u", i);
-      for (const auto &p : descriptor_problems(d, false))
+      for (const auto &p : host::descriptor_problems(d, false))
          problems.push_back(where + ": " + p);
       if (d != nullptr && d->struct_size >= SEGUE_DESCRIPTOR_SIZE_MIN && d->id != nullptr &&
           !ids.insert(d->id).second)
@@ -205,7 +206,7 @@ Verdict create_unknown_id(Context &c) {
    Session               s(c.library);
    std::set<std::string> real;
    const uint32_t        n = s.count();
-   for (uint32_t i = 0; i < n && i < 4096; ++i)
+   for (uint32_t i = 0; i < n && i < host::max_skills; ++i)
       if (const auto *d = s.descriptor(i);
           d && d->struct_size >= SEGUE_DESCRIPTOR_SIZE_MIN && d->id)
          real.insert(d->id);
@@ -240,7 +241,7 @@ Verdict scan_time(Context &c) {
       {
          Session        s(c.library);
          const uint32_t n = s.count();
-         for (uint32_t i = 0; i < n && i < 4096; ++i)
+         for (uint32_t i = 0; i < n && i < host::max_skills; ++i)
             (void)s.descriptor(i);
       }
       best = std::min(

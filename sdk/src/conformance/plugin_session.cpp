@@ -1,5 +1,7 @@
 #include "plugin_session.hpp"
 
+#include <segue/host/skill_info.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <dlfcn.h>
@@ -8,8 +10,6 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
-#include <regex>
-#include <set>
 
 namespace segue::conformance::detail {
 
@@ -147,7 +147,7 @@ const segue_descriptor_t *Session::descriptor(uint32_t index) const {
 
 const segue_descriptor_t *Session::find(const std::string &id) const {
    const uint32_t n = count();
-   for (uint32_t i = 0; i < n && i < 4096; ++i) {
+   for (uint32_t i = 0; i < n && i < host::max_skills; ++i) {
       const segue_descriptor_t *d = descriptor(i);
       if (d != nullptr && d->struct_size >= SEGUE_DESCRIPTOR_SIZE_MIN && d->id != nullptr &&
           id == d->id)
@@ -230,7 +230,7 @@ Instance create_example(const Session &session, const segue_descriptor_t &d) {
 Layout layout_of(const segue_skill_t &instance) {
    const segue_descriptor_t *d = instance.descriptor;
    if (d == nullptr || d->struct_size < SEGUE_DESCRIPTOR_SIZE_MIN || d->channels == nullptr ||
-       d->channel_count == 0 || d->channel_count > 256)
+       d->channel_count == 0 || d->channel_count > host::max_channels)
       fail("the instance descriptor is not usable (see descriptor-consistency)");
    Layout l;
    for (uint32_t i = 0; i < d->channel_count; ++i) {
@@ -238,7 +238,7 @@ Layout layout_of(const segue_skill_t &instance) {
       if (c == nullptr)
          fail(format("instance channel %u is NULL", i));
       const uint32_t n = segue_channel_output_size(c->geometry, c->dim, c->level);
-      if (n == 0 || c->dim > 65536)
+      if (n == 0 || c->dim > host::max_channel_dim)
          fail(format("instance channel %u has no valid geometry/dim/level (%d/%u/%d)", i,
                      c->geometry, c->dim, c->level));
       l.channels.push_back(*c);
@@ -347,6 +347,10 @@ std::string first_difference(const std::vector<double> &expected,
    return "";
 }
 
+} // namespace segue::conformance::detail
+
+namespace segue::conformance {
+
 const AllocCounter *alloc_counter() {
    static const AllocCounter counter = [] {
       AllocCounter c{};
@@ -362,143 +366,4 @@ const AllocCounter *alloc_counter() {
    return &counter;
 }
 
-// ---- descriptor validation -----------------------------------------------------------------
-
-namespace {
-
-bool valid_utf8(const char *s) {
-   const auto *p = reinterpret_cast<const unsigned char *>(s);
-   while (*p != 0) {
-      int n = 0;
-      if (*p < 0x80)
-         n = 0;
-      else if ((*p & 0xE0) == 0xC0 && *p >= 0xC2)
-         n = 1;
-      else if ((*p & 0xF0) == 0xE0)
-         n = 2;
-      else if ((*p & 0xF8) == 0xF0 && *p <= 0xF4)
-         n = 3;
-      else
-         return false;
-      ++p;
-      for (int i = 0; i < n; ++i, ++p)
-         if ((*p & 0xC0) != 0x80)
-            return false;
-   }
-   return true;
-}
-
-void check_text(std::vector<std::string> &problems,
-                const char               *field,
-                const char               *value,
-                bool                      mandatory) {
-   if (value == nullptr || value[0] == '\0') {
-      if (mandatory)
-         problems.push_back(std::string(field) + " is " + (value ? "empty" : "NULL"));
-      return;
-   }
-   if (std::strlen(value) > 4096)
-      problems.push_back(std::string(field) + " is longer than 4096 bytes");
-   else if (!valid_utf8(value))
-      problems.push_back(std::string(field) + " is not valid UTF-8");
-}
-
-} // namespace
-
-std::vector<std::string> descriptor_problems(const segue_descriptor_t *d, bool instance) {
-   std::vector<std::string> p;
-   if (d == nullptr)
-      return {"descriptor is NULL"};
-   if (d->struct_size < SEGUE_DESCRIPTOR_SIZE_MIN)
-      return {format("struct_size %u is smaller than the 1.0 minimum %u", d->struct_size,
-                     SEGUE_DESCRIPTOR_SIZE_MIN)};
-   check_text(p, "id", d->id, true);
-   static const std::regex reverse_dns("[a-z0-9_-]+(\\.[a-z0-9_-]+)+");
-   if (d->id != nullptr && d->id[0] != '\0' && !std::regex_match(d->id, reverse_dns))
-      p.push_back("id " + quote(d->id) + " is not reverse-DNS ([a-z0-9_-] labels joined by '.')");
-   check_text(p, "name", d->name, true);
-   check_text(p, "version", d->version, true);
-   static const std::regex semver("(0|[1-9][0-9]*)\\.(0|[1-9][0-9]*)\\.(0|[1-9][0-9]*)"
-                                  "(-[0-9A-Za-z.-]+)?(\\+[0-9A-Za-z.-]+)?");
-   if (d->version != nullptr && d->version[0] != '\0' && !std::regex_match(d->version, semver))
-      p.push_back("version " + quote(d->version) + " is not MAJOR.MINOR.PATCH");
-   check_text(p, "vendor", d->vendor, false);
-   check_text(p, "description", d->description, false);
-   check_text(p, "config_schema_json", d->config_schema_json, false);
-   if (d->config_schema_json != nullptr && d->config_schema_json[0] != '\0') {
-      const auto schema = nlohmann::json::parse(d->config_schema_json, nullptr, false);
-      if (schema.is_discarded())
-         p.push_back("config_schema_json does not parse as JSON");
-      else if (!schema.is_object())
-         p.push_back("config_schema_json is not a JSON object");
-      else if (schema.contains("examples") &&
-               (!schema["examples"].is_array() || schema["examples"].empty()))
-         p.push_back("config_schema_json: \"examples\" is not a non-empty array");
-      else if (schema.contains("examples"))
-         for (const auto &e : schema["examples"])
-            if (!e.is_object()) {
-               p.push_back("config_schema_json: an entry of \"examples\" is not an object");
-               break;
-            }
-   }
-   if (d->channel_count == 0)
-      p.push_back("channel_count is 0");
-   else if (d->channel_count > 256)
-      p.push_back(format("channel_count %u is implausible (> 256)", d->channel_count));
-   else if (d->channels == nullptr)
-      p.push_back("channels is NULL");
-   else {
-      std::set<std::string> names;
-      for (uint32_t i = 0; i < d->channel_count; ++i) {
-         const segue_channel_t *c = d->channels[i];
-         if (c == nullptr) {
-            p.push_back(format("channel %u is NULL", i));
-            continue;
-         }
-         if (c->struct_size < SEGUE_CHANNEL_SIZE_1_0) {
-            p.push_back(format("channel %u: struct_size %u < %u", i, c->struct_size,
-                               SEGUE_CHANNEL_SIZE_1_0));
-            continue;
-         }
-         std::vector<std::string> name_problems;
-         check_text(name_problems, "name", c->name, true);
-         for (auto &np : name_problems)
-            p.push_back(format("channel %u: ", i) + np);
-         if (c->name != nullptr && c->name[0] != '\0' && !names.insert(c->name).second)
-            p.push_back(format("channel %u: duplicate name ", i) + quote(c->name));
-         const bool known_geometry =
-             c->geometry >= SEGUE_GEOMETRY_EUCLIDEAN && c->geometry <= SEGUE_GEOMETRY_UNIT_VECTOR;
-         if (!known_geometry && !(c->geometry == SEGUE_GEOMETRY_CONFIGURED && !instance))
-            p.push_back(format("channel %u: geometry %d is not valid%s", i, c->geometry,
-                               instance ? " in an instance (must be resolved)" : ""));
-         if (c->level != SEGUE_LEVEL_TARGET && c->level != SEGUE_LEVEL_VELOCITY)
-            p.push_back(format("channel %u: level %d is not valid", i, c->level));
-         if (c->dim > 65536)
-            p.push_back(format("channel %u: dim %u is implausible", i, c->dim));
-         else if (c->dim == SEGUE_DIM_CONFIGURED && instance)
-            p.push_back(format("channel %u: dim is unresolved (0) in an instance", i));
-         else if (known_geometry && c->dim != SEGUE_DIM_CONFIGURED &&
-                  segue_channel_output_size(c->geometry, c->dim, c->level) == 0 &&
-                  (c->level == SEGUE_LEVEL_TARGET || c->level == SEGUE_LEVEL_VELOCITY))
-            p.push_back(
-                format("channel %u: dim %u does not fit geometry %d", i, c->dim, c->geometry));
-      }
-   }
-   if (SEGUE_DESCRIPTOR_HAS(d, url))
-      check_text(p, "url", d->url, false);
-   if (SEGUE_DESCRIPTOR_HAS(d, keywords) && d->keywords != nullptr) {
-      std::set<std::string> seen;
-      std::size_t           k = 0;
-      for (; k < 256 && d->keywords[k] != nullptr; ++k) {
-         if (d->keywords[k][0] == '\0')
-            p.push_back(format("keyword %zu is empty", k));
-         else if (!seen.insert(d->keywords[k]).second)
-            p.push_back("duplicate keyword " + quote(d->keywords[k]));
-      }
-      if (k == 256)
-         p.push_back("keywords: no NULL terminator within 256 entries");
-   }
-   return p;
-}
-
-} // namespace segue::conformance::detail
+} // namespace segue::conformance

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <segue/abi/segue.h>
+#include <segue/conformance/alloc_counter.hpp>
 #include <segue/conformance/checks.hpp>
 
 #include <cstdint>
@@ -151,15 +152,5 @@ std::string first_difference(const std::vector<double> &expected,
                              const Layout              &layout,
                              const Sequence            &sequence);
 
-// The allocation counter shim's controls, if it is preloaded (nullptr otherwise).
-struct AllocCounter {
-   void (*enable)(int on);
-   unsigned long (*allocations)();
-   unsigned long (*frees)();
-};
-const AllocCounter *alloc_counter();
-
-// Problems with a descriptor ("" each) — shared by descriptor-fields / -consistency.
-std::vector<std::string> descriptor_problems(const segue_descriptor_t *d, bool instance);
 
 } // namespace segue::conformance::detail

@@ -1,5 +1,7 @@
 #include "check_bodies.hpp"
 
+#include <segue/host/skill_info.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -101,7 +103,7 @@ Verdict descriptor_consistency(Context &c) {
    Subject                   s(c);
    const Instance            inst = create_example(s.session, *s.factory);
    const segue_descriptor_t *d = inst->descriptor;
-   auto                      problems = descriptor_problems(d, true);
+   auto                      problems = host::descriptor_problems(d, true);
    if (problems.empty()) {
       const segue_descriptor_t *f = s.factory;
       if (std::strcmp(d->id, f->id) != 0)

@@ -42,20 +42,6 @@ const char *to_string(Fault fault) noexcept {
    return "unknown";
 }
 
-int exit_code(Fault fault) noexcept {
-   switch (fault) {
-   case Fault::none:
-      return 0;
-   case Fault::skill_error:
-   case Fault::skill_non_finite:
-   case Fault::skill_overrun:
-   case Fault::no_skill_left:
-      return 3;
-   default:
-      return 1;
-   }
-}
-
 namespace {
 
 std::vector<robot::TaskQuantity>

@@ -172,7 +172,7 @@ PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
          std::string            problem;
          if (count == 0)
             problem = "invalid descriptor: the library contains no skills";
-         else if (count > 1024)
+         else if (count > max_skills)
             problem = fmt::format("invalid descriptor: implausible skill count {}", count);
          std::set<std::string> ids;
          for (uint32_t i = 0; problem.empty() && i < count; ++i) {

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cstring>
 #include <set>
+#include <string_view>
 
 namespace segue::host {
 
@@ -89,11 +90,22 @@ segue_channel_t read_channel(const segue_channel_t *c) {
    return copy;
 }
 
-bool non_empty(const char *s) {
-   return s != nullptr && s[0] != '\0';
-}
 std::string str(const char *s) {
    return s == nullptr ? std::string() : std::string(s);
+}
+
+// A string of the plugin's for a one-line message: in single quotes, what is not printable ASCII
+// as \xNN (messages end up in JSON reports, which must be valid UTF-8).
+std::string quoted(std::string_view text) {
+   std::string out = "'";
+   for (const char ch : text.substr(0, 200)) {
+      const auto c = static_cast<unsigned char>(ch);
+      if (c < 0x20 || c >= 0x7f || c == '\\')
+         out += fmt::format("\\x{:02x}", c);
+      else
+         out += ch;
+   }
+   return out + (text.size() > 200 ? "...'" : "'");
 }
 
 // Lowercase segments of [a-z0-9_-], separated by single dots, at least two segments.
@@ -116,88 +128,221 @@ bool is_reverse_dns(std::string_view id) {
    return dot;
 }
 
-// "MAJOR.MINOR.PATCH", optionally followed by a pre-release/build suffix ("-rc1", "+abc").
-bool is_semver(std::string_view v) {
-   int         parts = 0;
-   std::size_t i = 0;
-   while (parts < 3) {
-      const std::size_t start = i;
-      while (i < v.size() && std::isdigit(static_cast<unsigned char>(v[i])))
-         ++i;
-      if (i == start)
+bool is_alnum_or_hyphen(char c) {
+   return std::isalnum(static_cast<unsigned char>(c)) || c == '-';
+}
+
+bool all_digits(std::string_view s) {
+   return std::all_of(s.begin(), s.end(),
+                      [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+}
+
+// Dot-separated non-empty identifiers of [0-9A-Za-z-]; numeric ones without leading zeros if
+// `numeric_no_leading_zero` (semver's pre-release rule; build metadata allows them).
+bool is_identifiers(std::string_view s, bool numeric_no_leading_zero) {
+   std::size_t start = 0;
+   while (true) {
+      const std::size_t      dot = s.find('.', start);
+      const std::string_view id =
+          s.substr(start, dot == std::string_view::npos ? dot : dot - start);
+      if (id.empty() || !std::all_of(id.begin(), id.end(), is_alnum_or_hyphen))
          return false;
-      ++parts;
-      if (parts < 3) {
-         if (i >= v.size() || v[i] != '.')
-            return false;
-         ++i;
-      }
+      if (numeric_no_leading_zero && all_digits(id) && id.size() > 1 && id[0] == '0')
+         return false;
+      if (dot == std::string_view::npos)
+         return true;
+      start = dot + 1;
    }
-   return i == v.size() || v[i] == '-' || v[i] == '+';
+}
+
+// Semantic Versioning 2.0.0: MAJOR.MINOR.PATCH, each a number without leading zeros, then an
+// optional "-pre.release" and an optional "+build.metadata".
+bool is_semver(std::string_view v) {
+   const std::size_t plus = v.find('+');
+   if (plus != std::string_view::npos && !is_identifiers(v.substr(plus + 1), false))
+      return false;
+   v = v.substr(0, plus);
+   const std::size_t minus = v.find('-');
+   if (minus != std::string_view::npos && !is_identifiers(v.substr(minus + 1), true))
+      return false;
+   v = v.substr(0, minus);
+   for (int part = 0; part < 3; ++part) {
+      const std::size_t      dot = v.find('.');
+      const std::string_view number = v.substr(0, dot);
+      if (number.empty() || !all_digits(number) || (number.size() > 1 && number[0] == '0'))
+         return false;
+      if ((part < 2) != (dot != std::string_view::npos))
+         return false;
+      v = part < 2 ? v.substr(dot + 1) : std::string_view();
+   }
+   return true;
+}
+
+bool valid_utf8(std::string_view s) {
+   for (std::size_t i = 0; i < s.size();) {
+      const auto c = static_cast<unsigned char>(s[i]);
+      int        n = 0;
+      if (c < 0x80)
+         n = 0;
+      else if ((c & 0xE0) == 0xC0 && c >= 0xC2)
+         n = 1;
+      else if ((c & 0xF0) == 0xE0)
+         n = 2;
+      else if ((c & 0xF8) == 0xF0 && c <= 0xF4)
+         n = 3;
+      else
+         return false;
+      ++i;
+      for (int k = 0; k < n; ++k, ++i)
+         if (i >= s.size() || (static_cast<unsigned char>(s[i]) & 0xC0) != 0x80)
+            return false;
+   }
+   return true;
+}
+
+// A text field: mandatory ones non-empty; all at most max_text_bytes of UTF-8.
+void check_text(std::vector<std::string> &problems,
+                const char               *field,
+                const char               *value,
+                bool                      mandatory) {
+   if (value == nullptr || value[0] == '\0') {
+      if (mandatory)
+         problems.push_back(fmt::format("{} is empty", field));
+      return;
+   }
+   const std::string_view text(value);
+   if (text.size() > max_text_bytes)
+      problems.push_back(fmt::format("{} is longer than {} bytes", field, max_text_bytes));
+   else if (!valid_utf8(text))
+      problems.push_back(fmt::format("{} is not valid UTF-8", field));
+}
+
+void check_schema(std::vector<std::string> &problems, const char *text) {
+   if (text == nullptr || text[0] == '\0')
+      return;
+   const auto schema = nlohmann::json::parse(text, nullptr, false);
+   if (schema.is_discarded()) {
+      problems.emplace_back("config_schema_json is not valid JSON");
+   } else if (!schema.is_object()) {
+      problems.emplace_back("config_schema_json is not a JSON Schema (object)");
+   } else if (schema.contains("examples")) {
+      const auto &examples = schema["examples"];
+      if (!examples.is_array() || examples.empty())
+         problems.emplace_back("config_schema_json: \"examples\" is not a non-empty array");
+      else if (!std::all_of(examples.begin(), examples.end(),
+                            [](const auto &e) { return e.is_object(); }))
+         problems.emplace_back("config_schema_json: an entry of \"examples\" is not an object");
+   }
+}
+
+void check_channel(std::vector<std::string> &problems,
+                   std::set<std::string>    &names,
+                   const segue_channel_t    *channel,
+                   uint32_t                  i,
+                   bool                      instance) {
+   if (channel == nullptr) {
+      problems.push_back(fmt::format("channel {} is NULL", i));
+      return;
+   }
+   if (channel->struct_size < SEGUE_CHANNEL_SIZE_1_0) {
+      problems.push_back(
+          fmt::format("channel {} struct_size {} is smaller than the ABI 1.0 minimum {}", i,
+                      channel->struct_size, SEGUE_CHANNEL_SIZE_1_0));
+      return;
+   }
+   const segue_channel_t c = read_channel(channel);
+   if (c.name == nullptr || c.name[0] == '\0') {
+      problems.push_back(fmt::format("channel {} has an empty name", i));
+      return;
+   }
+   std::vector<std::string> name_problems;
+   check_text(name_problems, "name", c.name, true);
+   for (const auto &p : name_problems)
+      problems.push_back(fmt::format("channel {}: {}", i, p));
+   const std::string name = quoted(c.name);
+   if (!names.insert(c.name).second)
+      problems.push_back(fmt::format("duplicate channel name {}", name));
+   if (c.level != SEGUE_LEVEL_TARGET && c.level != SEGUE_LEVEL_VELOCITY)
+      problems.push_back(fmt::format("channel {} has unknown level {}", name, c.level));
+   else if (c.geometry < SEGUE_GEOMETRY_CONFIGURED || c.geometry > SEGUE_GEOMETRY_UNIT_VECTOR)
+      problems.push_back(fmt::format("channel {} has unknown geometry {}", name, c.geometry));
+   else if (const bool resolved = c.geometry != SEGUE_GEOMETRY_CONFIGURED && c.dim != 0;
+            instance && !resolved)
+      problems.push_back(fmt::format("instance channel {} has no concrete geometry and dim", name));
+   else if (resolved && segue_channel_output_size(c.geometry, c.dim, c.level) == 0)
+      problems.push_back(fmt::format("channel {}: dim {} is invalid for geometry {}", name, c.dim,
+                                     geometry_name(c.geometry)));
+   else if (c.dim > max_channel_dim)
+      problems.push_back(fmt::format("channel {}: dim {} is implausible", name, c.dim));
+}
+
+void check_keywords(std::vector<std::string> &problems, const char *const *keywords) {
+   if (keywords == nullptr)
+      return;
+   std::set<std::string> seen;
+   std::size_t           k = 0;
+   for (; k < max_keywords && keywords[k] != nullptr; ++k) {
+      if (keywords[k][0] == '\0')
+         problems.push_back(fmt::format("keyword {} is empty", k));
+      else if (!seen.insert(keywords[k]).second)
+         problems.push_back(fmt::format("duplicate keyword {}", quoted(keywords[k])));
+   }
+   if (k == max_keywords)
+      problems.push_back(
+          fmt::format("keywords: no NULL terminator within {} entries", max_keywords));
 }
 
 } // namespace
 
-std::string check_descriptor(const segue_descriptor_t *descriptor, bool instance) {
+std::vector<std::string> descriptor_problems(const segue_descriptor_t *descriptor, bool instance) {
    if (descriptor == nullptr)
-      return "descriptor is NULL";
+      return {"descriptor is NULL"};
    if (descriptor->struct_size < SEGUE_DESCRIPTOR_SIZE_MIN)
-      return fmt::format("descriptor struct_size {} is smaller than the ABI 1.0 minimum {}",
-                         descriptor->struct_size, SEGUE_DESCRIPTOR_SIZE_MIN);
+      return {fmt::format("descriptor struct_size {} is smaller than the ABI 1.0 minimum {}",
+                          descriptor->struct_size, SEGUE_DESCRIPTOR_SIZE_MIN)};
    const segue_descriptor_t d = read_descriptor(descriptor);
-   if (!non_empty(d.id))
-      return "descriptor id is empty";
-   if (!is_reverse_dns(d.id))
-      return fmt::format("id '{}' is not reverse-DNS (lowercase [a-z0-9_-] segments separated by "
-                         "dots, e.g. 'org.example.reach')",
-                         d.id);
-   if (!non_empty(d.name))
-      return fmt::format("'{}': name is empty", d.id);
-   if (!non_empty(d.version))
-      return fmt::format("'{}': version is empty", d.id);
-   if (!is_semver(d.version))
-      return fmt::format("'{}': version '{}' is not MAJOR.MINOR.PATCH", d.id, d.version);
-   if (non_empty(d.config_schema_json)) {
-      const auto schema = nlohmann::json::parse(d.config_schema_json, nullptr, false);
-      if (schema.is_discarded())
-         return fmt::format("'{}': config_schema_json is not valid JSON", d.id);
-      if (!schema.is_object() && !schema.is_boolean())
-         return fmt::format("'{}': config_schema_json is not a JSON Schema (object)", d.id);
-   }
+   std::vector<std::string> p;
+   if (d.id == nullptr || d.id[0] == '\0')
+      p.emplace_back("descriptor id is empty");
+   else if (!is_reverse_dns(d.id))
+      p.push_back(fmt::format("id {} is not reverse-DNS (lowercase [a-z0-9_-] segments separated "
+                              "by dots, e.g. 'org.example.reach')",
+                              quoted(d.id)));
+   check_text(p, "name", d.name, true);
+   check_text(p, "version", d.version, true);
+   if (d.version != nullptr && d.version[0] != '\0' && !is_semver(d.version))
+      p.push_back(fmt::format("version {} is not MAJOR.MINOR.PATCH (semantic versioning: numbers "
+                              "without leading zeros, optional -pre-release and +build)",
+                              quoted(d.version)));
+   check_text(p, "vendor", d.vendor, false);
+   check_text(p, "description", d.description, false);
+   check_text(p, "config_schema_json", d.config_schema_json, false);
+   check_schema(p, d.config_schema_json);
    if (d.channel_count < 1)
-      return fmt::format("'{}': has no channels (channel_count is 0)", d.id);
-   if (d.channel_count > 256)
-      return fmt::format("'{}': channel_count {} is implausible", d.id, d.channel_count);
-   if (d.channels == nullptr)
-      return fmt::format("'{}': channels is NULL", d.id);
-   std::set<std::string> names;
-   for (uint32_t i = 0; i < d.channel_count; ++i) {
-      if (d.channels[i] == nullptr)
-         return fmt::format("'{}': channel {} is NULL", d.id, i);
-      if (d.channels[i]->struct_size < SEGUE_CHANNEL_SIZE_1_0)
-         return fmt::format(
-             "'{}': channel {} struct_size {} is smaller than the ABI 1.0 minimum {}", d.id, i,
-             d.channels[i]->struct_size, SEGUE_CHANNEL_SIZE_1_0);
-      const segue_channel_t c = read_channel(d.channels[i]);
-      if (!non_empty(c.name))
-         return fmt::format("'{}': channel {} has an empty name", d.id, i);
-      if (!names.insert(c.name).second)
-         return fmt::format("'{}': duplicate channel name '{}'", d.id, c.name);
-      if (c.level != SEGUE_LEVEL_TARGET && c.level != SEGUE_LEVEL_VELOCITY)
-         return fmt::format("'{}': channel '{}' has unknown level {}", d.id, c.name, c.level);
-      if (c.geometry < SEGUE_GEOMETRY_CONFIGURED || c.geometry > SEGUE_GEOMETRY_UNIT_VECTOR)
-         return fmt::format("'{}': channel '{}' has unknown geometry {}", d.id, c.name, c.geometry);
-      const bool resolved = c.geometry != SEGUE_GEOMETRY_CONFIGURED && c.dim != 0;
-      if (instance && !resolved)
-         return fmt::format("'{}': instance channel '{}' has no concrete geometry and dim", d.id,
-                            c.name);
-      if (resolved && segue_channel_output_size(c.geometry, c.dim, c.level) == 0)
-         return fmt::format("'{}': channel '{}': dim {} is invalid for geometry {}", d.id, c.name,
-                            c.dim, geometry_name(c.geometry));
-      if (c.dim > 4096)
-         return fmt::format("'{}': channel '{}': dim {} is implausible", d.id, c.name, c.dim);
+      p.emplace_back("has no channels (channel_count is 0)");
+   else if (d.channel_count > max_channels)
+      p.push_back(fmt::format("channel_count {} is implausible", d.channel_count));
+   else if (d.channels == nullptr)
+      p.emplace_back("channels is NULL");
+   else {
+      std::set<std::string> names;
+      for (uint32_t i = 0; i < d.channel_count; ++i)
+         check_channel(p, names, d.channels[i], i, instance);
    }
-   return {};
+   check_text(p, "url", d.url, false); // NULL when the plugin's descriptor ends before it
+   check_keywords(p, d.keywords);
+   return p;
+}
+
+std::string check_descriptor(const segue_descriptor_t *descriptor, bool instance) {
+   const std::vector<std::string> problems = descriptor_problems(descriptor, instance);
+   if (problems.empty())
+      return {};
+   // Once the id is readable, the message says whose descriptor it is.
+   const segue_descriptor_t d = read_descriptor(descriptor);
+   if (d.id != nullptr && is_reverse_dns(d.id))
+      return fmt::format("'{}': {}", d.id, problems.front());
+   return problems.front();
 }
 
 SkillInfo to_skill_info(const segue_descriptor_t *descriptor, const std::string &library_path) {

@@ -1,5 +1,6 @@
 #include "segue/task/manifest.hpp"
 
+#include "segue/task/config_files.hpp"
 #include "segue/task/json_reader.hpp"
 #include "segue/weights/full_weights.hpp"
 
@@ -20,22 +21,11 @@ std::string resolve(const std::string &folder, const std::string &path) {
    return (fs::path(folder) / path).lexically_normal().string();
 }
 
-// Plugin configs are opaque to the host, with one convention: string values of keys ending in
-// "_file" are paths relative to the manifest, resolved here so plugins only ever see absolute
-// paths.
+// Plugin configs are opaque to the host, except for their "_file" keys (config_files.hpp):
+// resolved here so plugins only ever see absolute paths.
 void resolve_file_keys(nlohmann::json &config, const std::string &folder) {
-   if (config.is_object()) {
-      for (auto it = config.begin(); it != config.end(); ++it) {
-         const std::string &key = it.key();
-         if (it->is_string() && key.size() > 5 && key.ends_with("_file"))
-            *it = resolve(folder, it->get<std::string>());
-         else
-            resolve_file_keys(*it, folder);
-      }
-   } else if (config.is_array()) {
-      for (auto &v : config)
-         resolve_file_keys(v, folder);
-   }
+   for_each_file_value(
+       config, [&](nlohmann::json &path) { path = resolve(folder, path.get<std::string>()); });
 }
 
 std::vector<std::string> names_of(const Variables &variables) {

@@ -54,8 +54,6 @@ enum class Fault : int {
    no_skill_left, // every skill driving a quantity has been excluded (constraint = the quantity)
 };
 const char *to_string(Fault fault) noexcept;
-// The CLI's exit code for a fault: 0 none, 3 a skill's fault (or no skill left), 1 anything else.
-int exit_code(Fault fault) noexcept;
 
 // The outcome of one step. When faulted, `step` is the step where the fault first happened and
 // every later step returns the same status.

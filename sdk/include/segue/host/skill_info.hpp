@@ -3,6 +3,8 @@
 
 #include <segue/abi/segue.h>
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,9 +42,25 @@ std::string geometry_name(segue_geometry_t geometry);
 // "target", "velocity"; "unknown(<n>)" otherwise.
 std::string level_name(segue_level_t level);
 
-// Checks a descriptor against docs/abi.md (mandatory fields, reverse-DNS id, version, schema
-// JSON, channels). `instance` requires every channel to be resolved. Reads only the fields both
-// sides know (struct_size). Returns "" if valid, else the first problem found.
+// The limits of a plausible plugin (docs/abi.md, section 2): beyond them a descriptor is taken to
+// be garbage rather than a skill.
+inline constexpr uint32_t    max_skills = 1024;      // skills per library
+inline constexpr uint32_t    max_channels = 256;     // channels per skill
+inline constexpr uint32_t    max_channel_dim = 4096; // a channel's dim
+inline constexpr std::size_t max_text_bytes = 4096;  // each string field
+inline constexpr std::size_t max_keywords = 256;     // keywords before the NULL terminator
+
+// The descriptor rules of docs/abi.md, the one implementation used by loading (check_descriptor)
+// and by `segue check-plugin` (descriptor-fields, descriptor-consistency): struct_size; a
+// reverse-DNS id; a name; a semantic version; UTF-8 strings of at most max_text_bytes; a config
+// schema that is a JSON object, its "examples" objects; 1..max_channels channels with unique
+// names, a known level and geometry, a dim that fits the geometry; unique, non-empty keywords.
+// `instance` requires every channel to be resolved (a concrete geometry and dim). Reads only the
+// fields both sides know (struct_size). Every problem found, one line each, in field order; empty
+// if valid.
+std::vector<std::string> descriptor_problems(const segue_descriptor_t *descriptor, bool instance);
+
+// The first of descriptor_problems(), prefixed with "'<id>': " once the id is valid; "" if valid.
 std::string check_descriptor(const segue_descriptor_t *descriptor, bool instance);
 
 // Copies a descriptor (already checked) into a SkillInfo.

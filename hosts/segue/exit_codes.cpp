@@ -1,0 +1,57 @@
+// The exit codes of the `segue` command (exit_codes.hpp): faults and exceptions to codes.
+#include "exit_codes.hpp"
+
+#include <segue/host/errors.hpp>
+#include <segue/host/fit.hpp>
+#include <segue/task/errors.hpp>
+
+#include <fmt/format.h>
+
+#include <exception>
+
+namespace segue::cli {
+
+int exit_code(exec::Fault fault) noexcept {
+   switch (fault) {
+   case exec::Fault::none:
+      return exit_ok;
+   case exec::Fault::skill_error:
+   case exec::Fault::skill_non_finite:
+   case exec::Fault::skill_overrun:
+   case exec::Fault::no_skill_left:
+      return exit_plugin_failed;
+   default:
+      return exit_task_failed;
+   }
+}
+
+int report_error(const char *command) {
+   // The host's errors reach here only from `segue fit`: the task layer turns them into InputError
+   // or PluginFailure (task::create_skill).
+   try {
+      throw;
+   } catch (const task::InputError &e) {
+      fmt::print(stderr, "segue {}: error: {}\n", command, e.what());
+      return exit_bad_input;
+   } catch (const host::DemonstrationError &e) {
+      fmt::print(stderr, "segue {}: error: {}\n", command, e.what());
+      return exit_bad_input;
+   } catch (const host::ConfigError &e) {
+      fmt::print(stderr, "segue {}: error: {}\n", command, e.what());
+      return exit_bad_input;
+   } catch (const host::SkillNotFoundError &e) {
+      fmt::print(stderr, "segue {}: error: {}\n", command, e.what());
+      return exit_bad_input;
+   } catch (const task::PluginFailure &e) {
+      fmt::print(stderr, "segue {}: plugin error: {}\n", command, e.what());
+      return exit_plugin_failed;
+   } catch (const host::PluginError &e) {
+      fmt::print(stderr, "segue {}: plugin error: {}\n", command, e.what());
+      return exit_plugin_failed;
+   } catch (const std::exception &e) {
+      fmt::print(stderr, "segue {}: internal error: {}\n", command, e.what());
+      return exit_task_failed;
+   }
+}
+
+} // namespace segue::cli
