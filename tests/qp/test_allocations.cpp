@@ -17,9 +17,10 @@ using segue::test::RealtimeScope;
 
 TEST_CASE("the allocation counter sees new, malloc and Eigen", "[qp][alloc]") {
    CountingScope c;
-   auto         *p = new std::vector<double>(100);
-   void         *m = std::malloc(64);
-   const long    seen = c.count();
+   // volatile: the compiler may otherwise drop an allocation whose memory is never used.
+   std::vector<double> *volatile p = new std::vector<double>(100);
+   void *volatile m = std::malloc(64);
+   const long seen = c.count();
    std::free(m);
    delete p;
    CHECK(seen >= 3);
