@@ -304,6 +304,36 @@ TEST_CASE("descriptor rules: a schema is an object, versions are semver, dims at
    CHECK_THAT(host::check_descriptor(&bad_id, false), Catch::StartsWith("id 'org.\\xff' is not"));
 }
 
+TEST_CASE("an instance descriptor must match its factory's where the factory is concrete") {
+   host::SkillInfo factory;
+   factory.id = "org.example.ok";
+   factory.name = "Ok";
+   factory.version = "1.0.0";
+   factory.channels = {{"x", SEGUE_GEOMETRY_CONFIGURED, 0, SEGUE_LEVEL_TARGET},
+                       {"q", SEGUE_GEOMETRY_UNIT_QUATERNION, 4, SEGUE_LEVEL_VELOCITY}};
+   host::SkillInfo instance = factory;
+   instance.channels[0] = {"x", SEGUE_GEOMETRY_EUCLIDEAN, 3, SEGUE_LEVEL_TARGET}; // resolved
+   CHECK(host::instance_problems(instance, factory).empty());
+   auto first = [&](auto mutate) {
+      host::SkillInfo copy = instance;
+      mutate(copy);
+      const auto p = host::instance_problems(copy, factory);
+      return p.empty() ? std::string() : p.front();
+   };
+   CHECK(first([](auto &i) { i.id = "org.example.other"; }) ==
+         "instance descriptor id is 'org.example.other'");
+   CHECK(first([](auto &i) { i.version = "1.0.1"; }) ==
+         "instance name/version differ from the factory descriptor");
+   CHECK(first([](auto &i) { i.channels.pop_back(); }) ==
+         "instance descriptor has a different number of channels");
+   CHECK(first([](auto &i) { i.channels[1].level = SEGUE_LEVEL_TARGET; }) ==
+         "instance channel 1 ('q') contradicts the factory descriptor: level target, the factory "
+         "declared velocity");
+   CHECK(first([](auto &i) { i.channels[1].geometry = SEGUE_GEOMETRY_UNIT_VECTOR; }) ==
+         "instance channel 1 ('q') contradicts the factory descriptor: geometry unit_vector, the "
+         "factory declared unit_quaternion");
+}
+
 TEST_CASE("channel output sizes follow the level and geometry rules") {
    CHECK(segue_channel_output_size(SEGUE_GEOMETRY_EUCLIDEAN, 7, SEGUE_LEVEL_TARGET) == 7);
    CHECK(segue_channel_output_size(SEGUE_GEOMETRY_EUCLIDEAN, 7, SEGUE_LEVEL_VELOCITY) == 7);

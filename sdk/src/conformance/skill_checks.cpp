@@ -104,30 +104,10 @@ Verdict descriptor_consistency(Context &c) {
    const Instance            inst = create_example(s.session, *s.factory);
    const segue_descriptor_t *d = inst->descriptor;
    auto                      problems = host::descriptor_problems(d, true);
-   if (problems.empty()) {
-      const segue_descriptor_t *f = s.factory;
-      if (std::strcmp(d->id, f->id) != 0)
-         problems.push_back("instance id " + quote(d->id) + " differs from the factory id");
-      if (std::strcmp(d->name, f->name) != 0 || std::strcmp(d->version, f->version) != 0)
-         problems.push_back("instance name/version differ from the factory descriptor");
-      if (d->channel_count != f->channel_count)
-         problems.push_back(format("instance has %u channels, the factory descriptor %u",
-                                   d->channel_count, f->channel_count));
-      else
-         for (uint32_t i = 0; i < d->channel_count; ++i) {
-            const segue_channel_t *a = f->channels[i], *b = d->channels[i];
-            if (a == nullptr)
-               continue;
-            if (std::strcmp(a->name, b->name) != 0 || a->level != b->level)
-               problems.push_back(format("channel %u: name/level differ from the factory's", i));
-            if (a->geometry != SEGUE_GEOMETRY_CONFIGURED && a->geometry != b->geometry)
-               problems.push_back(format("channel %u: geometry %d, the factory declared %d", i,
-                                         b->geometry, a->geometry));
-            if (a->dim != SEGUE_DIM_CONFIGURED && a->dim != b->dim)
-               problems.push_back(
-                   format("channel %u: dim %u, the factory declared %u", i, b->dim, a->dim));
-         }
-   }
+   // Compared only with a valid factory descriptor (descriptor-fields reports an invalid one).
+   if (problems.empty() && host::descriptor_problems(s.factory, false).empty())
+      problems =
+          host::instance_problems(host::to_skill_info(d, ""), host::to_skill_info(s.factory, ""));
    if (!problems.empty())
       fail("instance descriptor: " + problems.front() +
            (problems.size() > 1 ? format(" (+%zu more)", problems.size() - 1) : ""));

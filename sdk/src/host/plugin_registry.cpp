@@ -268,19 +268,8 @@ std::unique_ptr<SkillInstance> PluginRegistry::create(std::string_view   id,
    if (std::string why = check_descriptor(raw->descriptor, true); !why.empty())
       throw broken(why);
    SkillInfo info = to_skill_info(raw->descriptor, library->path());
-   if (info.id != factory_info.id)
-      throw broken(fmt::format("instance descriptor id is '{}'", info.id));
-   if (info.channels.size() != factory_info.channels.size())
-      throw broken("instance descriptor has a different number of channels");
-   for (std::size_t i = 0; i < info.channels.size(); ++i) {
-      const auto &a = factory_info.channels[i];
-      const auto &b = info.channels[i];
-      if (a.name != b.name || a.level != b.level ||
-          (a.geometry != SEGUE_GEOMETRY_CONFIGURED && a.geometry != b.geometry) ||
-          (a.dim != 0 && a.dim != b.dim))
-         throw broken(fmt::format("instance channel {} ('{}') contradicts the factory descriptor",
-                                  i, b.name));
-   }
+   if (const auto problems = instance_problems(info, factory_info); !problems.empty())
+      throw broken(problems.front());
    return std::unique_ptr<SkillInstance>(new SkillInstance(library, raw, std::move(info)));
 }
 

@@ -96,7 +96,7 @@ std::string str(const char *s) {
 
 // A string of the plugin's for a one-line message: in single quotes, what is not printable ASCII
 // as \xNN (messages end up in JSON reports, which must be valid UTF-8).
-std::string quoted(std::string_view text) {
+std::string printable(std::string_view text) {
    std::string out = "'";
    for (const char ch : text.substr(0, 200)) {
       const auto c = static_cast<unsigned char>(ch);
@@ -259,7 +259,7 @@ void check_channel(std::vector<std::string> &problems,
    check_text(name_problems, "name", c.name, true);
    for (const auto &p : name_problems)
       problems.push_back(fmt::format("channel {}: {}", i, p));
-   const std::string name = quoted(c.name);
+   const std::string name = printable(c.name);
    if (!names.insert(c.name).second)
       problems.push_back(fmt::format("duplicate channel name {}", name));
    if (c.level != SEGUE_LEVEL_TARGET && c.level != SEGUE_LEVEL_VELOCITY)
@@ -285,7 +285,7 @@ void check_keywords(std::vector<std::string> &problems, const char *const *keywo
       if (keywords[k][0] == '\0')
          problems.push_back(fmt::format("keyword {} is empty", k));
       else if (!seen.insert(keywords[k]).second)
-         problems.push_back(fmt::format("duplicate keyword {}", quoted(keywords[k])));
+         problems.push_back(fmt::format("duplicate keyword {}", printable(keywords[k])));
    }
    if (k == max_keywords)
       problems.push_back(
@@ -307,13 +307,13 @@ std::vector<std::string> descriptor_problems(const segue_descriptor_t *descripto
    else if (!is_reverse_dns(d.id))
       p.push_back(fmt::format("id {} is not reverse-DNS (lowercase [a-z0-9_-] segments separated "
                               "by dots, e.g. 'org.example.reach')",
-                              quoted(d.id)));
+                              printable(d.id)));
    check_text(p, "name", d.name, true);
    check_text(p, "version", d.version, true);
    if (d.version != nullptr && d.version[0] != '\0' && !is_semver(d.version))
       p.push_back(fmt::format("version {} is not MAJOR.MINOR.PATCH (semantic versioning: numbers "
                               "without leading zeros, optional -pre-release and +build)",
-                              quoted(d.version)));
+                              printable(d.version)));
    check_text(p, "vendor", d.vendor, false);
    check_text(p, "description", d.description, false);
    check_text(p, "config_schema_json", d.config_schema_json, false);
@@ -343,6 +343,36 @@ std::string check_descriptor(const segue_descriptor_t *descriptor, bool instance
    if (d.id != nullptr && is_reverse_dns(d.id))
       return fmt::format("'{}': {}", d.id, problems.front());
    return problems.front();
+}
+
+std::vector<std::string> instance_problems(const SkillInfo &instance, const SkillInfo &factory) {
+   std::vector<std::string> p;
+   if (instance.id != factory.id)
+      p.push_back(fmt::format("instance descriptor id is {}", printable(instance.id)));
+   if (instance.name != factory.name || instance.version != factory.version)
+      p.emplace_back("instance name/version differ from the factory descriptor");
+   if (instance.channels.size() != factory.channels.size()) {
+      p.emplace_back("instance descriptor has a different number of channels");
+      return p;
+   }
+   for (std::size_t i = 0; i < instance.channels.size(); ++i) {
+      const ChannelInfo &a = factory.channels[i], &b = instance.channels[i];
+      std::string        why;
+      if (a.name != b.name)
+         why = fmt::format("the factory's is named {}", printable(a.name));
+      else if (a.level != b.level)
+         why = fmt::format("level {}, the factory declared {}", level_name(b.level),
+                           level_name(a.level));
+      else if (a.geometry != SEGUE_GEOMETRY_CONFIGURED && a.geometry != b.geometry)
+         why = fmt::format("geometry {}, the factory declared {}", geometry_name(b.geometry),
+                           geometry_name(a.geometry));
+      else if (a.dim != 0 && a.dim != b.dim)
+         why = fmt::format("dim {}, the factory declared {}", b.dim, a.dim);
+      if (!why.empty())
+         p.push_back(fmt::format("instance channel {} ({}) contradicts the factory descriptor: {}",
+                                 i, printable(b.name), why));
+   }
+   return p;
 }
 
 SkillInfo to_skill_info(const segue_descriptor_t *descriptor, const std::string &library_path) {

@@ -63,6 +63,12 @@ std::vector<std::string> descriptor_problems(const segue_descriptor_t *descripto
 // The first of descriptor_problems(), prefixed with "'<id>': " once the id is valid; "" if valid.
 std::string check_descriptor(const segue_descriptor_t *descriptor, bool instance);
 
+// How an instance's descriptor (already checked, with resolved channels) breaks the factory's
+// (docs/abi.md, configured channels): id, name, version, channel count, channel names and levels
+// equal; geometry and dim equal wherever the factory gave them. Used by PluginRegistry::create and
+// by the descriptor-consistency check. Empty if consistent.
+std::vector<std::string> instance_problems(const SkillInfo &instance, const SkillInfo &factory);
+
 // Copies a descriptor (already checked) into a SkillInfo.
 SkillInfo to_skill_info(const segue_descriptor_t *descriptor, const std::string &library_path);
 
