@@ -6,13 +6,9 @@ segue_strict_warnings(test_learn)
 catch_discover_tests(test_learn)
 
 # Separate binary: the tests' heap counter interposes malloc and operator new for the whole
-# process (segue_realtime_test). Not in a sanitized build (SEGUE_SANITIZE): ASan reported this
-# binary's former, operator-new-only counter as alloc-dealloc-mismatch already when the tests were
-# listed (the other real-time tests, on the same counter as now, run under ASan).
-if(NOT SEGUE_SANITIZE)
-  add_executable(test_learn_realtime test_main.cpp test_realtime.cpp)
-  target_link_libraries(test_learn_realtime PRIVATE segue::weights Catch2::Catch2)
-  segue_realtime_test(test_learn_realtime)
-  segue_strict_warnings(test_learn_realtime)
-  catch_discover_tests(test_learn_realtime)
-endif()
+# process (segue_realtime_test); under ASan it counts through the sanitizer's hooks instead.
+add_executable(test_learn_realtime test_main.cpp test_realtime.cpp)
+target_link_libraries(test_learn_realtime PRIVATE segue::weights Catch2::Catch2)
+segue_realtime_test(test_learn_realtime)
+segue_strict_warnings(test_learn_realtime)
+catch_discover_tests(test_learn_realtime)
