@@ -27,6 +27,11 @@ find_package(Boost 1.74 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
+# Eigen's switch for "no heap allocation here" (Eigen::internal::set_is_malloc_allowed), used by the
+# real-time tests. Defined for every target of the build, and exported with the SDK libraries
+# (SegueTargets.cmake), so that every translation unit sees the same Eigen; without assertions
+# (NDEBUG) it costs nothing.
+add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC)
 
 # Where the host looks for plugins after SEGUE_PLUGIN_PATH: the install directory, then the build tree.
 set(SEGUE_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/segue/plugins)

@@ -34,6 +34,8 @@ function(segue_add_library module)
   if(ARG_SOURCES)
     add_library(${target} STATIC ${ARG_SOURCES})
     target_link_libraries(${target} PUBLIC segue::abi ${ARG_DEPENDS})
+    # The build's Eigen setting (CMakeLists.txt), for the programs linking an installed SDK.
+    target_compile_definitions(${target} INTERFACE EIGEN_RUNTIME_NO_MALLOC)
     segue_strict_warnings(${target})
   else()
     add_library(${target} INTERFACE)

@@ -6,15 +6,12 @@ add_library(segue_test_allocator OBJECT support/counting_allocator.cpp)
 target_include_directories(segue_test_allocator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 segue_strict_warnings(segue_test_allocator)
 
-# A test of a real-time path: the heap counter, plus Eigen's own check (EIGEN_RUNTIME_NO_MALLOC,
-# kept on in Release by the force-included eigen_no_malloc.hpp) for support/realtime.hpp's
-# RealtimeScope. Only these targets define EIGEN_RUNTIME_NO_MALLOC; the libraries are built as
-# shipped.
+# A test of a real-time path: the heap counter (malloc & co. and operator new, so Eigen's
+# allocations too) for support/realtime.hpp's RealtimeScope. RealtimeScope also turns Eigen's own
+# check off-limits (EIGEN_RUNTIME_NO_MALLOC, defined for the whole build: CMakeLists.txt): where
+# assertions are compiled in (the ASan job's build), an Eigen allocation aborts at its line.
 function(segue_realtime_test target)
   target_link_libraries(${target} PRIVATE segue_test_allocator Eigen3::Eigen)
-  target_compile_definitions(${target} PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-  target_compile_options(${target} PRIVATE
-    "SHELL:-include ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/eigen_no_malloc.hpp")
 endfunction()
 foreach(area qp host conformance learn exec robot cli task report faults skills checkpoint catalogue fuzz install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

@@ -65,7 +65,8 @@ int cmd_train(int argc, char **argv) {
          j["epochs"] = outcome.epochs;
          j["final_loss"] = outcome.final_loss;
          j["samples"] = data.phase.size();
-         j["weights"] = weights::to_string(task.manifest.weights.type);
+         // Machine-readable: the weight type as model files name it ("baseline" for phase_table).
+         j["weights"] = outcome.model_file["fingerprint"]["weights"]["type"];
          j["loss"] = train::to_string(task.manifest.training->loss);
          fmt::print("{}\n", j.dump());
       } else if (!args->quiet) {
