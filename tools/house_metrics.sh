@@ -32,7 +32,7 @@ git grep -l 'velocity_dips' -- . ':!tests' ':!docs' ':!samples' | sed 's/^/     
 echo "        $(git grep -l 'velocity_dips' -- . ':!tests' ':!docs' ':!samples' | wc -l) files"
 
 echo
-echo "## Repeated code (duplicates --most 200, sdk plugins hosts)"
+echo "## Repeated code (the pair count of duplicates, per folder)"
 for d in sdk plugins hosts; do
   printf '%s: %s\n' "$d" "$(duplicates --repo "$d" --most 1 --seconds 120 | head -1)"
 done

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The pouring sample end to end (docs/results.md, "Pouring"): regenerate the 7 demonstrations from
-# the set-ups and weight profiles make_setups.py wrote, train diagonal, full and baseline W, run each
-# on the 7 demonstrated set-ups, the swapped one and 5 new ones, run the manually sequenced baseline
+# the set-ups and weight profiles make_setups.py wrote, train diagonal, full and phase-table W, run each
+# on the 7 demonstrated set-ups, the swapped one and 5 new ones, run the manual sequence (no blending)
 # on the same set-ups, and print a table. Usage: run.sh [OUTPUT_DIR]; SEGUE=path/to/segue overrides
 # the binary, SEED=N trains with that seed.
 set -euo pipefail

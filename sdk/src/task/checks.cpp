@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace segue::task {
 namespace {
@@ -50,6 +51,10 @@ evaluate_checks(const Manifest                     &manifest,
    const CheckInputs         in{manifest, run, demonstrations, learned_weights_at_demo};
    std::vector<CheckOutcome> outcomes;
    for (const auto &check : manifest.checks) {
+      if (!check.parameters)
+         throw std::invalid_argument(
+             fmt::format("{}: {}: check '{}' has no parameters (make checks with parse_check)",
+                         manifest.file, check.pointer, check.name));
       CheckOutcome out{check.name, 0.0, check.max, true};
       if (run.steps() == 0) // the run stopped before its first step
          out.value = std::numeric_limits<double>::quiet_NaN();

@@ -413,6 +413,11 @@ int Manifest::skill_index(const std::string &name) const noexcept {
    return -1;
 }
 
+int Manifest::quantity_index(const std::string &name) const noexcept {
+   const QuantityEntry *q = find_quantity(quantities, name);
+   return q ? int(q - quantities.data()) : -1;
+}
+
 std::vector<QuantitySpec> Manifest::quantity_specs() const {
    std::vector<QuantitySpec> specs;
    for (const auto &q : quantities)

@@ -4,7 +4,6 @@
 // with it. Counts every malloc-family call (operator new included) on every thread while enabled.
 #pragma once
 
-
 namespace segue::conformance {
 
 struct AllocCounter {

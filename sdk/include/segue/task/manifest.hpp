@@ -87,11 +87,13 @@ class CheckType; // a check type's own parameters and evaluation (segue/task/che
 // One task check (docs/manifest.md, "checks"): the fields every type has; the rest is its type's,
 // parsed and evaluated by the type's unit (sdk/src/task/checks/<type>.cpp).
 struct Check {
-   std::string                      name;
-   std::string                      type;    // a name of the table check_types()
-   std::string                      pointer; // /checks/N
-   std::optional<double>            max;     // bound (value <= max passes); none: reported only
-   std::optional<double>            min; // lower bound (value >= min passes); none: no lower bound
+   std::string           name;
+   std::string           type;    // a name of the table check_types()
+   std::string           pointer; // /checks/N
+   std::optional<double> max;     // bound (value <= max passes); none: reported only
+   std::optional<double> min;     // lower bound (value >= min passes); none: no lower bound
+   // The type's own parameters, parse and evaluation; never null in a Check made by parse_check()
+   // (load_manifest's checks), which is how Checks are made.
    std::shared_ptr<const CheckType> parameters;
 };
 
@@ -112,6 +114,8 @@ struct Manifest {
    std::vector<QuantitySpec> quantity_specs() const;
    // Index of the skill with this name in `skills` (and in the task's layout), −1 when absent.
    int skill_index(const std::string &name) const noexcept;
+   // Index of the quantity with this name in `quantities` (and in a run's record), −1 when absent.
+   int quantity_index(const std::string &name) const noexcept;
 };
 
 // Reads and checks a manifest's structure (types, unknown keys, cross-references between its own

@@ -21,7 +21,7 @@ class FinalDistance final : public CheckType {
          out.value = std::numeric_limits<double>::quiet_NaN();
          return;
       }
-      out.value = distance_at(in.manifest, in.run, quantity_index(in.manifest, quantity_name), at,
+      out.value = distance_at(in.manifest, in.run, in.manifest.quantity_index(quantity_name), at,
                               as_vector(point));
       if (degrees)
          out.value *= 180.0 / std::numbers::pi;

@@ -21,7 +21,7 @@ class FinalWithin final : public CheckType {
          return;
       }
       out.value =
-          max_deviation(in.run, quantity_index(in.manifest, quantity_name), at, as_vector(target));
+          max_deviation(in.run, in.manifest.quantity_index(quantity_name), at, as_vector(target));
       if (!out.bound)
          out.bound = tolerance;
    }

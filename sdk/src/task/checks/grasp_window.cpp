@@ -35,8 +35,8 @@ class GraspWindow final : public CheckType {
    // from that arrival while the near quantity stays within the radius. NaN when it never
    // arrives.
    double value(const Manifest &m, const RunRecord &run) const {
-      const int             qi = quantity_index(m, quantity_name);
-      const int             near = quantity_index(m, near_quantity);
+      const int             qi = m.quantity_index(quantity_name);
+      const int             near = m.quantity_index(near_quantity);
       const Eigen::VectorXd p = as_vector(near_point);
       const int             steps = run.steps();
       std::vector<double>   d(static_cast<std::size_t>(steps));

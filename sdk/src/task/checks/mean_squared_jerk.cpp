@@ -17,7 +17,7 @@ class MeanSquaredJerk final : public CheckType {
 
    void evaluate(const CheckInputs &in, CheckOutcome &out) const override {
       const Eigen::MatrixXd &x =
-          in.run.quantities[std::size_t(quantity_index(in.manifest, quantity_name))];
+          in.run.quantities[std::size_t(in.manifest.quantity_index(quantity_name))];
       const double dt = in.run.dt;
       const long   n = x.rows() - 3;
       if (n < 1) {

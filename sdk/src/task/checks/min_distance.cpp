@@ -16,7 +16,7 @@ class MinDistance final : public CheckType {
    bool                degrees = false;
 
    void evaluate(const CheckInputs &in, CheckOutcome &out) const override {
-      const int             qi = quantity_index(in.manifest, quantity_name);
+      const int             qi = in.manifest.quantity_index(quantity_name);
       const Eigen::VectorXd p = as_vector(point);
       out.value = std::numeric_limits<double>::infinity();
       for (int t = 0; t < in.run.steps(); ++t)

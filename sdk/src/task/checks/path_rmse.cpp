@@ -15,7 +15,7 @@ class PathRmse final : public CheckType {
 
    void evaluate(const CheckInputs &in, CheckOutcome &out) const override {
       const auto &m = in.manifest;
-      const int   qi = quantity_index(m, quantity_name);
+      const int   qi = m.quantity_index(quantity_name);
       const auto &demo = in.demonstrations.at(std::size_t(demonstration));
       const auto &columns =
           m.training->demonstrations[std::size_t(demonstration)].columns.at(quantity_name);

@@ -55,13 +55,6 @@ void expect_demonstration(const JsonNode &node, const Manifest &m, int demonstra
                             demonstration, n));
 }
 
-int quantity_index(const Manifest &m, const std::string &name) {
-   for (std::size_t i = 0; i < m.quantities.size(); ++i)
-      if (m.quantities[i].spec.name == name)
-         return int(i);
-   return -1;
-}
-
 std::vector<int> skill_indices(const Manifest &m, const std::vector<std::string> &names) {
    std::vector<int> k;
    for (const auto &name : names)

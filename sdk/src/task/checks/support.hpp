@@ -14,6 +14,11 @@ namespace segue::task::checks {
 // The signature of every type's parser (checks/<type>.cpp), as registry.cpp's table holds it.
 using Parser = std::unique_ptr<CheckType>(const JsonNode &node, const Manifest &manifest);
 
+// Every type's parser, declared here so that each unit's definition is checked against Parser.
+Parser parse_min_distance, parse_final_distance, parse_final_within, parse_grasp_window,
+    parse_weight_rmse, parse_path_rmse, parse_tilt_duration, parse_mean_squared_jerk,
+    parse_velocity_dips, parse_transitions;
+
 // ---- reading -----------------------------------------------------------------------------------
 
 // The member `key`: the name of a declared quantity.
@@ -36,9 +41,6 @@ void expect_step(const JsonNode &node, int step);
 void expect_demonstration(const JsonNode &node, const Manifest &m, int demonstration);
 
 // ---- evaluating --------------------------------------------------------------------------------
-
-// Index of the quantity in the manifest (and in RunRecord::quantities); the parser checked it.
-int quantity_index(const Manifest &m, const std::string &name);
 
 // Indices of the named skills (the parser checked that they exist).
 std::vector<int> skill_indices(const Manifest &m, const std::vector<std::string> &names);

@@ -22,7 +22,7 @@ class TiltDuration final : public CheckType {
 
    void evaluate(const CheckInputs &in, CheckOutcome &out) const override {
       const auto           &run = in.run;
-      const int             qi = quantity_index(in.manifest, quantity_name);
+      const int             qi = in.manifest.quantity_index(quantity_name);
       const Eigen::Vector3d a = Eigen::Vector3d(axis.data()).normalized();
       const Eigen::Vector3d r = Eigen::Vector3d(reference.data()).normalized();
       const double          limit = threshold * std::numbers::pi / 180.0;

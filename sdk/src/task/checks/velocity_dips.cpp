@@ -24,7 +24,7 @@ class VelocityDips final : public CheckType {
 
  private:
    double dips(const Manifest &m, const RunRecord &run) const {
-      const Eigen::MatrixXd &x = run.quantities[std::size_t(quantity_index(m, quantity_name))];
+      const Eigen::MatrixXd &x = run.quantities[std::size_t(m.quantity_index(quantity_name))];
       const long             n = x.rows() - 1;
       if (n < 1)
          return 0.0;
