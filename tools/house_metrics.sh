@@ -3,8 +3,8 @@
 #   - lines of C/C++ per module (sdk/src/<library>, sdk/include, plugins/<plugin>, hosts/<host>, tests),
 #     counted by `wc -l` over *.c, *.cpp, *.h, *.hpp (comments and blank lines included);
 #   - functions (and lambdas) longer than 100 lines, from Universal Ctags' start and end lines;
-#   - how many non-test, non-doc files a new check type touches today, estimated as the files outside
-#     tests/, docs/ and samples/ that spell an existing check type's name ("velocity_dips");
+#   - how many source files a new check type must be added to besides its own unit: the files under
+#     sdk/, hosts/, plugins/ and cmake/ that spell 8 or more of the 10 check types' names;
 #   - the pairs of repeated code that the `duplicates` command finds in sdk/, plugins/ and hosts/.
 # Usage: tools/house_metrics.sh [REPO_DIR]   (default: this checkout)
 set -euo pipefail
@@ -27,9 +27,16 @@ sources sdk plugins hosts tests samples |
   sort -rn || true
 
 echo
-echo "## Files (outside tests/, docs/, samples/) that name a check type (velocity_dips)"
-git grep -l 'velocity_dips' -- . ':!tests' ':!docs' ':!samples' | sed 's/^/        /'
-echo "        $(git grep -l 'velocity_dips' -- . ':!tests' ':!docs' ':!samples' | wc -l) files"
+echo "## Files a new check type must be added to (outside tests/, docs/, samples/, tools/)"
+echo "   (files that spell 8 or more of the 10 check types' names, the unit of a new type not counted)"
+types="min_distance final_distance grasp_window final_within weight_rmse path_rmse tilt_duration mean_squared_jerk velocity_dips transitions"
+listing=0
+for f in $(git ls-files -- sdk hosts plugins cmake CMakeLists.txt); do
+  n=0
+  for t in $types; do grep -q "$t" "$f" && n=$((n + 1)); done
+  if [ "$n" -ge 8 ]; then printf '        %s (%d names)\n' "$f" "$n"; listing=$((listing + 1)); fi
+done
+echo "        $listing files"
 
 echo
 echo "## Repeated code (the pair count of duplicates, per folder)"

@@ -1,11 +1,21 @@
 // The table of check types: the one list of the types a manifest's "checks" may name. Each type is
 // one unit, checks/<type>.cpp, defining its parser; its row here makes it known (a new type: the
-// unit, its declaration in support.hpp and its row here, its test, its row in docs/manifest.md and
+// unit, its declaration and row here, its test, its row in docs/manifest.md and
 // its branch in docs/manifest.schema.json; tests/task/test_check_table.cpp checks that they agree).
 // The rows are in the order the unknown-type error lists them.
 #include "support.hpp"
 
 namespace segue::task {
+namespace checks {
+
+// Each type's parser, defined in its unit (a definition that does not match Parser is an undefined
+// reference to it at link time).
+Parser parse_min_distance, parse_final_distance, parse_final_within, parse_grasp_window,
+    parse_weight_rmse, parse_path_rmse, parse_tilt_duration, parse_mean_squared_jerk,
+    parse_velocity_dips, parse_transitions;
+
+} // namespace checks
+
 namespace {
 
 const CheckTypeEntry table[] = {

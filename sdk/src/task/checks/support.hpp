@@ -14,11 +14,6 @@ namespace segue::task::checks {
 // The signature of every type's parser (checks/<type>.cpp), as registry.cpp's table holds it.
 using Parser = std::unique_ptr<CheckType>(const JsonNode &node, const Manifest &manifest);
 
-// Every type's parser, declared here so that each unit's definition is checked against Parser.
-Parser parse_min_distance, parse_final_distance, parse_final_within, parse_grasp_window,
-    parse_weight_rmse, parse_path_rmse, parse_tilt_duration, parse_mean_squared_jerk,
-    parse_velocity_dips, parse_transitions;
-
 // ---- reading -----------------------------------------------------------------------------------
 
 // The member `key`: the name of a declared quantity.
