@@ -56,6 +56,49 @@ unsigned long allocation_count(const conformance::AllocCounter *counter) {
    return counter != nullptr ? counter->allocations() : 0;
 }
 
+// What the timed control steps measured.
+struct StepTimes {
+   std::vector<double> micros; // per step
+   std::uint64_t       allocations = 0;
+   int                 faults = 0; // steps whose status was not ok
+};
+
+// Runs `steps` control steps (each one executor step and its integration) and times each, replaying
+// the task from its start every execution.steps steps.
+StepTimes time_control_steps(task::Task                      &task,
+                             exec::Executor                  &executor,
+                             int                              steps,
+                             const conformance::AllocCounter *counter) {
+   const auto     &m = task.manifest;
+   const int       per_run = m.execution.steps;
+   Eigen::VectorXd q =
+       Eigen::Map<const Eigen::VectorXd>(m.execution.q0.data(), long(m.execution.q0.size()));
+   const Eigen::VectorXd q0 = q;
+   Eigen::VectorXd       qdot(q.size());
+   StepTimes             times;
+   times.micros.resize(static_cast<std::size_t>(steps));
+   for (int i = 0; i < steps; ++i) {
+      const int t = i % per_run;
+      if (t == 0) { // replay the task from the start, outside the timed region
+         q = q0;
+         executor.reset();
+         for (auto &instance : task.skills)
+            instance->reset();
+      }
+      const double        phase = double(t) / double(per_run - 1);
+      const std::uint64_t before = allocation_count(counter);
+      const auto          start = std::chrono::steady_clock::now();
+      const auto          status = executor.step(q, phase, double(t) * m.execution.dt, qdot);
+      q += m.execution.dt * qdot; // integration is part of the control step
+      const auto end = std::chrono::steady_clock::now();
+      times.allocations += allocation_count(counter) - before;
+      if (!status.ok())
+         ++times.faults;
+      times.micros[std::size_t(i)] = std::chrono::duration<double, std::micro>(end - start).count();
+   }
+   return times;
+}
+
 } // namespace
 
 int cmd_bench(int argc, char **argv) {
@@ -68,41 +111,15 @@ int cmd_bench(int argc, char **argv) {
    if (counter != nullptr)
       counter->enable(1);
    return guarded("bench", [&] {
-      auto        task = load_task(*args);
-      const auto  model = task::load_model_file(args->model, task);
-      auto        execution = task::make_execution(task, *model);
-      auto       &executor = *execution->executor;
-      const auto &m = task.manifest;
-      const int   steps = args->steps > 0 ? args->steps : 20000;
-      const int   per_run = m.execution.steps;
-
-      Eigen::VectorXd q =
-          Eigen::Map<const Eigen::VectorXd>(m.execution.q0.data(), long(m.execution.q0.size()));
-      const Eigen::VectorXd q0 = q;
-      Eigen::VectorXd       qdot(q.size());
-      std::vector<double>   micros(static_cast<std::size_t>(steps));
-      std::uint64_t         allocations = 0;
-      int                   faults = 0;
-      for (int i = 0; i < steps; ++i) {
-         const int t = i % per_run;
-         if (t == 0) { // replay the task from the start, outside the timed region
-            q = q0;
-            executor.reset();
-            for (auto &instance : task.skills)
-               instance->reset();
-         }
-         const double        phase = double(t) / double(per_run - 1);
-         const std::uint64_t before = allocation_count(counter);
-         const auto          start = std::chrono::steady_clock::now();
-         const auto          status = executor.step(q, phase, double(t) * m.execution.dt, qdot);
-         q += m.execution.dt * qdot; // integration is part of the control step
-         const auto end = std::chrono::steady_clock::now();
-         allocations += allocation_count(counter) - before;
-         if (!status.ok())
-            ++faults;
-         micros[std::size_t(i)] = std::chrono::duration<double, std::micro>(end - start).count();
-      }
-      std::vector<double> sorted = micros;
+      auto                task = load_task(*args);
+      const auto          model = task::load_model_file(args->model, task);
+      auto                execution = task::make_execution(task, *model);
+      const auto         &m = task.manifest;
+      const int           steps = args->steps > 0 ? args->steps : 20000;
+      const auto          times = time_control_steps(task, *execution->executor, steps, counter);
+      const std::uint64_t allocations = times.allocations;
+      const int           faults = times.faults;
+      std::vector<double> sorted = times.micros;
       std::sort(sorted.begin(), sorted.end());
       const auto at = [&](double f) {
          return sorted[std::min(sorted.size() - 1, std::size_t(f * double(sorted.size())))];

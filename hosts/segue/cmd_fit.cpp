@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -83,9 +84,8 @@ host::Demonstration read_demo(const std::string &path, const FitArguments &args,
    return demo;
 }
 
-} // namespace
-
-int cmd_fit(int argc, char **argv) {
+// The command line of fit; prints the error (and returns nullopt) on a bad one.
+std::optional<FitArguments> parse_fit_arguments(int argc, char **argv) {
    FitArguments args;
    CommandLine  line;
    line.options = {
@@ -116,46 +116,66 @@ int cmd_fit(int argc, char **argv) {
    };
    line.error = [](const std::string &text) { fmt::print(stderr, "segue fit: error: {}\n", text); };
    if (!parse_command_line(line, argc, argv))
-      return 2;
+      return std::nullopt;
    if (args.skill_id.empty() || args.demos.empty() || args.output.empty()) {
       fmt::print(stderr, "segue fit: error: usage: segue fit PLUGIN_ID DEMO.csv... -o SKILL.json "
                          "[--config JSON|FILE]\n");
+      return std::nullopt;
+   }
+   return args;
+}
+
+// What fit wrote: a line for people, or one JSON object with --json.
+void print_fitted(const FitArguments &args, std::size_t demos, std::size_t samples) {
+   if (args.json) {
+      nlohmann::ordered_json j;
+      j["skill"] = args.skill_id;
+      j["output"] = args.output;
+      j["demonstrations"] = demos;
+      j["samples"] = samples;
+      fmt::print("{}\n", j.dump());
+   } else {
+      fmt::print("fitted {} on {} demonstration(s), {} samples -> {}\n", args.skill_id, demos,
+                 samples, args.output);
+   }
+}
+
+// Fits the skill to the demonstrations and writes its learned config; throws the task layer's
+// errors (reported by cmd_fit).
+int fit_skill(const FitArguments &args) {
+   const auto registry = host::PluginRegistry::discover(args.plugin_paths);
+   const auto config = config_text(args.config);
+   auto       skill = registry.create(args.skill_id, config);
+   if (!host::supports_fit(*skill)) {
+      fmt::print(stderr,
+                 "segue fit: error: skill '{}' cannot learn from demonstrations (no "
+                 "\"segue.fit/1\" extension)\n",
+                 args.skill_id);
       return 2;
    }
+   std::vector<host::Demonstration> demos;
+   std::size_t                      samples = 0;
+   for (const auto &path : args.demos) {
+      demos.push_back(read_demo(path, args, skill->info().state_size()));
+      samples += demos.back().time.size();
+   }
+   const std::string learned = host::fit(*skill, demos);
+   // The learned config must create the same skill again (round trip).
+   (void)registry.create(args.skill_id, learned);
+   task::write_file_atomically(args.output,
+                               nlohmann::json::parse(learned).dump(2) + std::string("\n"));
+   print_fitted(args, demos.size(), samples);
+   return 0;
+}
+
+} // namespace
+
+int cmd_fit(int argc, char **argv) {
+   const auto args = parse_fit_arguments(argc, argv);
+   if (!args)
+      return 2;
    try {
-      const auto registry = host::PluginRegistry::discover(args.plugin_paths);
-      const auto config = config_text(args.config);
-      auto       skill = registry.create(args.skill_id, config);
-      if (!host::supports_fit(*skill)) {
-         fmt::print(stderr,
-                    "segue fit: error: skill '{}' cannot learn from demonstrations (no "
-                    "\"segue.fit/1\" extension)\n",
-                    args.skill_id);
-         return 2;
-      }
-      std::vector<host::Demonstration> demos;
-      std::size_t                      samples = 0;
-      for (const auto &path : args.demos) {
-         demos.push_back(read_demo(path, args, skill->info().state_size()));
-         samples += demos.back().time.size();
-      }
-      const std::string learned = host::fit(*skill, demos);
-      // The learned config must create the same skill again (round trip).
-      (void)registry.create(args.skill_id, learned);
-      task::write_file_atomically(args.output,
-                                  nlohmann::json::parse(learned).dump(2) + std::string("\n"));
-      if (args.json) {
-         nlohmann::ordered_json j;
-         j["skill"] = args.skill_id;
-         j["output"] = args.output;
-         j["demonstrations"] = demos.size();
-         j["samples"] = samples;
-         fmt::print("{}\n", j.dump());
-      } else {
-         fmt::print("fitted {} on {} demonstration(s), {} samples -> {}\n", args.skill_id,
-                    demos.size(), samples, args.output);
-      }
-      return 0;
+      return fit_skill(*args);
    } catch (const std::exception &) {
       return report_error("fit");
    }

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstring>
 #include <exception>
+#include <utility>
 
 namespace segue::cli {
 
@@ -29,28 +30,21 @@ template <typename Integer> bool read_integer(const char *text, Integer min, Int
    return true;
 }
 
-} // namespace
-
-std::optional<TaskArguments>
-parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allowed) {
-   TaskArguments     args;
-   const std::string command = argv[0];
-   const auto        bad = [&](const std::string &what) {
-      fmt::print(stderr, "segue {}: {}; see 'segue help {}'\n", command, what, command);
-   };
+// Every option of the task commands, each named by its first spelling in the caller's `allowed`;
+// each stores its value in `args`.
+std::vector<Option> task_options(TaskArguments &args) {
    const auto integer = [](auto min, auto &target, const char *error) {
       return [min, &target, error](const char *v) {
          return read_integer(v, min, target) ? std::string() : std::string(error);
       };
    };
-   std::uint64_t seed = 0;
-   // Every option of the task commands, each named by its first spelling in `allowed`.
-   const std::vector<Option> options = {
+   return {
        value_option({"-o", "--output"}, "-o needs a path", args.output),
        value_option({"--model"}, "--model needs a model file", args.model),
        {{"--seed"},
         "--seed needs a non-negative integer",
-        [&](const char *v) {
+        [&args](const char *v) {
+           std::uint64_t seed = 0;
            if (!read_integer<std::uint64_t>(v, 0, seed))
               return std::string("--seed needs a non-negative integer");
            args.seed = seed;
@@ -61,7 +55,7 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
         integer(1, args.steps, "--steps needs a positive integer")},
        {{"--plugin-path"},
         "--plugin-path needs a file or folder",
-        [&](const char *v) {
+        [&args](const char *v) {
            args.plugin_paths.emplace_back(v);
            return std::string();
         }},
@@ -77,13 +71,38 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
        flag_option({"--json"}, args.json),
        flag_option({"--quiet"}, args.quiet),
    };
+}
+
+// The first argument the command requires and the command line lacks ("missing ..."), or "".
+template <typename Allows>
+std::string missing_argument(const TaskArguments &args, const Allows &allows) {
+   if (args.manifest.empty())
+      return "missing MANIFEST";
+   if (allows("--model") && args.model.empty())
+      return "missing --model MODEL";
+   if (allows("-o") && args.output.empty())
+      return "missing -o OUTPUT";
+   if (allows("--profile") && args.profile.empty())
+      return "missing --profile PROFILE.csv";
+   return "";
+}
+
+} // namespace
+
+std::optional<TaskArguments>
+parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allowed) {
+   TaskArguments     args;
+   const std::string command = argv[0];
+   const auto        bad = [&](const std::string &what) {
+      fmt::print(stderr, "segue {}: {}; see 'segue help {}'\n", command, what, command);
+   };
    const auto allows = [&](const std::string &flag) {
       return std::find(allowed.begin(), allowed.end(), flag) != allowed.end();
    };
    CommandLine line;
-   for (const auto &option : options)
+   for (auto &option : task_options(args))
       if (allows(option.names.front()))
-         line.options.push_back(option);
+         line.options.push_back(std::move(option));
    line.positional = [&](const std::string &arg) {
       if (!args.manifest.empty())
          return fmt::format("unexpected argument '{}'", arg);
@@ -94,18 +113,10 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
    line.error = bad;
    if (!parse_command_line(line, argc, argv))
       return std::nullopt;
-   const auto missing = [&](const char *what) {
+   if (const std::string what = missing_argument(args, allows); !what.empty()) {
       bad(what);
       return std::nullopt;
-   };
-   if (args.manifest.empty())
-      return missing("missing MANIFEST");
-   if (allows("--model") && args.model.empty())
-      return missing("missing --model MODEL");
-   if (allows("-o") && args.output.empty())
-      return missing("missing -o OUTPUT");
-   if (allows("--profile") && args.profile.empty())
-      return missing("missing --profile PROFILE.csv");
+   }
    return args;
 }
 

@@ -149,12 +149,15 @@ PluginRegistry PluginRegistry::discover(const std::vector<std::string> &extra_pa
    return discover(options);
 }
 
-PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
-   PluginRegistry registry;
-   registry.searched_ = search_path(options);
+namespace {
 
-   // 1. Collect candidate files in search order; every path made absolute and canonical so the
-   //    same file reached twice (symlink, repeated entry) is loaded once.
+// The library files of the search path in search order; every path made absolute and canonical
+// so the same file reached twice (symlink, repeated entry) is loaded once. A missing path among
+// the first `explicit_count` (given by the caller) is a rejection; missing folders from
+// SEGUE_PLUGIN_PATH and the defaults are skipped silently.
+std::vector<Candidate> collect_candidates(const std::vector<std::string> &searched,
+                                          std::size_t                     explicit_count,
+                                          std::vector<Rejection>         &rejected) {
    std::vector<Candidate> candidates;
    std::set<std::string>  seen;
    auto                   add = [&](const fs::path &p, bool explicit_file) {
@@ -164,9 +167,8 @@ PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
       if (seen.insert(key).second)
          candidates.push_back({key, explicit_file});
    };
-   const std::size_t explicit_count = options.paths.size();
-   for (std::size_t i = 0; i < registry.searched_.size(); ++i) {
-      const fs::path  entry(registry.searched_[i]);
+   for (std::size_t i = 0; i < searched.size(); ++i) {
+      const fs::path  entry(searched[i]);
       std::error_code ec;
       if (fs::is_directory(entry, ec)) {
          std::vector<fs::path> files;
@@ -181,17 +183,59 @@ PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
       } else if (fs::exists(entry, ec)) {
          add(entry, true);
       } else if (i < explicit_count) {
-         registry.rejected_.push_back(
+         rejected.push_back(
              {fs::absolute(entry).lexically_normal().string(), "no such file or directory"});
       }
-      // Missing directories from SEGUE_PLUGIN_PATH and the defaults are skipped silently.
    }
+   return candidates;
+}
 
-   // 2. Load and check each candidate; first library to provide an id wins.
+// The skills of the library at `path` into `found`; returns why the whole library is refused
+// ("" when it is not): a bad skill count or descriptor, or an id it repeats or that an earlier
+// library (`provider`: skill id -> library path) already provides.
+std::string read_skills(const PluginLibrary                      &library,
+                        const std::string                        &path,
+                        const std::map<std::string, std::string> &provider,
+                        std::vector<SkillInfo>                   &found) {
+   const auto    &factory = library.factory();
+   const uint32_t count = factory.get_skill_count(&factory);
+   if (count == 0)
+      return "invalid descriptor: the library contains no skills";
+   if (count > max_skills)
+      return fmt::format("invalid descriptor: implausible skill count {}", count);
+   std::set<std::string> ids;
+   for (uint32_t i = 0; i < count; ++i) {
+      const segue_descriptor_t *d = factory.get_skill_descriptor(&factory, i);
+      if (std::string why = check_descriptor(d, false); !why.empty())
+         return fmt::format("invalid descriptor (skill {}): {}", i, why);
+      SkillInfo info = to_skill_info(d, path);
+      if (!ids.insert(info.id).second)
+         return fmt::format("duplicate skill id '{}' within the library", info.id);
+      if (auto it = provider.find(info.id); it != provider.end())
+         return fmt::format("duplicate skill id '{}': already provided by {} (this "
+                            "library, {}, is ignored)",
+                            info.id, it->second, path);
+      found.push_back(std::move(info));
+   }
+   return {};
+}
+
+bool unsafe_plugins_allowed(const DiscoverOptions &options) {
+   const char *allow_env = std::getenv("SEGUE_ALLOW_UNSAFE_PLUGINS");
+   return options.allow_unsafe || (allow_env && std::string_view(allow_env) == "1");
+}
+
+} // namespace
+
+PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
+   PluginRegistry registry;
+   registry.searched_ = search_path(options);
+   const std::vector<Candidate> candidates =
+       collect_candidates(registry.searched_, options.paths.size(), registry.rejected_);
+
+   // Load and check each candidate; first library to provide an id wins.
    std::map<std::string, std::string> provider; // skill id -> library path
-   const char                        *allow_env = std::getenv("SEGUE_ALLOW_UNSAFE_PLUGINS");
-   const bool                         allow_unsafe =
-       options.allow_unsafe || (allow_env && std::string_view(allow_env) == "1");
+   const bool                         allow_unsafe = unsafe_plugins_allowed(options);
    for (const auto &candidate : candidates) {
       const std::string &path = candidate.path;
       if (!allow_unsafe) {
@@ -204,35 +248,8 @@ PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
       }
       try {
          auto                   library = std::make_shared<const PluginLibrary>(path);
-         const auto            &factory = library->factory();
-         const uint32_t         count = factory.get_skill_count(&factory);
          std::vector<SkillInfo> found;
-         std::string            problem;
-         if (count == 0)
-            problem = "invalid descriptor: the library contains no skills";
-         else if (count > max_skills)
-            problem = fmt::format("invalid descriptor: implausible skill count {}", count);
-         std::set<std::string> ids;
-         for (uint32_t i = 0; problem.empty() && i < count; ++i) {
-            const segue_descriptor_t *d = factory.get_skill_descriptor(&factory, i);
-            if (std::string why = check_descriptor(d, false); !why.empty()) {
-               problem = fmt::format("invalid descriptor (skill {}): {}", i, why);
-               break;
-            }
-            SkillInfo info = to_skill_info(d, path);
-            if (!ids.insert(info.id).second) {
-               problem = fmt::format("duplicate skill id '{}' within the library", info.id);
-               break;
-            }
-            if (auto it = provider.find(info.id); it != provider.end()) {
-               problem = fmt::format("duplicate skill id '{}': already provided by {} (this "
-                                     "library, {}, is ignored)",
-                                     info.id, it->second, path);
-               break;
-            }
-            found.push_back(std::move(info));
-         }
-         if (!problem.empty()) {
+         if (std::string problem = read_skills(*library, path, provider, found); !problem.empty()) {
             registry.rejected_.push_back({path, problem});
             continue; // `library` is released: deinit + unload
          }

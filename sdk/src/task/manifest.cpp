@@ -435,11 +435,12 @@ Variables read_variables_file(const std::string &path) {
    return variables;
 }
 
-Manifest load_manifest(const std::string &path, const Variables &overrides) {
-   nlohmann::json document = read_json_file(path);
-   Manifest       m;
-   m.file = path;
-   m.folder = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
+namespace {
+
+// The manifest's /variables, with the values of `overrides` (each must name one of them).
+Variables
+declared_variables(nlohmann::json &document, const std::string &path, const Variables &overrides) {
+   Variables variables;
    if (document.is_object() && document.contains("variables")) {
       const JsonNode declared(document["variables"], path, "/variables");
       declared.expect_object();
@@ -448,28 +449,23 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
              it.key().find_first_of(" $/") != std::string::npos)
             declared.find(it.key())->fail(
                 "a variable name is not empty and has no ' ', '$' or '/'");
-         m.variables[it.key()] = it.value();
+         variables[it.key()] = it.value();
       }
    }
    for (const auto &[name, value] : overrides) {
-      if (!m.variables.contains(name)) {
-         const std::string hint = closest_match(name, names_of(m.variables));
+      if (!variables.contains(name)) {
+         const std::string hint = closest_match(name, names_of(variables));
          throw InputError(
              fmt::format("{}: /variables: no variable '{}' to set{}", path, name,
                          hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
       }
-      m.variables[name] = value;
+      variables[name] = value;
    }
-   substitute(document, m.variables, path, "");
-   const JsonNode root(document, path);
-   root.allow_only({"format", "version", "name", "description", "variables", "robot", "quantities",
-                    "skills", "weights", "training", "execution", "checks"});
-   if (root.get_string("format", std::string("segue.task")) != "segue.task")
-      root.at("format").fail("expected \"segue.task\"");
-   if (root.get_int("version", 1) != 1)
-      root.at("version").fail("this segue reads task manifests of version 1");
-   m.name = root.get_string("name", fs::path(path).stem().string());
+   return variables;
+}
 
+// /robot: a file (relative to the manifest's folder) or the robot's object inline.
+void parse_robot(const JsonNode &root, Manifest &m) {
    const auto robot = root.at("robot");
    if (robot.value().is_string()) {
       m.robot_file = resolve(m.folder, robot.as_string());
@@ -477,16 +473,21 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
    } else {
       robot.expect_object();
       m.robot = robot.value();
-      m.robot_file = path;
+      m.robot_file = m.file;
    }
+}
 
+void parse_quantities(const JsonNode &root, Manifest &m) {
    auto quantities = root.at("quantities");
    quantities.expect_object();
    if (quantities.size() == 0)
       quantities.fail("at least one quantity is needed");
    for (auto it = quantities.value().begin(); it != quantities.value().end(); ++it)
       m.quantities.push_back(parse_quantity(*quantities.find(it.key()), it.key()));
+}
 
+// /skills, each with its own name; then every quantity must be bound to one of them.
+void parse_skills(const JsonNode &root, Manifest &m) {
    auto skills = root.at("skills");
    skills.expect_array();
    if (skills.size() == 0)
@@ -498,6 +499,7 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
          skills[i].at("name").fail(
              fmt::format("skill name '{}' is used twice", m.skills.back().name));
    }
+   const auto quantities = root.at("quantities");
    for (const auto &q : m.quantities) {
       const bool driven = std::any_of(m.skills.begin(), m.skills.end(), [&](const SkillEntry &s) {
          return std::any_of(s.bind.begin(), s.bind.end(),
@@ -506,21 +508,45 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
       if (!driven)
          quantities.find(q.spec.name)->fail("no skill is bound to this quantity");
    }
+}
 
+void parse_checks(const JsonNode &checks, Manifest &m) {
+   checks.expect_array();
+   std::set<std::string> check_names;
+   for (std::size_t i = 0; i < checks.size(); ++i) {
+      m.checks.push_back(parse_check(checks[i], m));
+      if (!check_names.insert(m.checks.back().name).second)
+         checks[i].at("name").fail("check name used twice");
+   }
+}
+
+} // namespace
+
+Manifest load_manifest(const std::string &path, const Variables &overrides) {
+   nlohmann::json document = read_json_file(path);
+   Manifest       m;
+   m.file = path;
+   m.folder = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
+   m.variables = declared_variables(document, path, overrides);
+   substitute(document, m.variables, path, "");
+   const JsonNode root(document, path);
+   root.allow_only({"format", "version", "name", "description", "variables", "robot", "quantities",
+                    "skills", "weights", "training", "execution", "checks"});
+   if (root.get_string("format", std::string("segue.task")) != "segue.task")
+      root.at("format").fail("expected \"segue.task\"");
+   if (root.get_int("version", 1) != 1)
+      root.at("version").fail("this segue reads task manifests of version 1");
+   m.name = root.get_string("name", fs::path(path).stem().string());
+   parse_robot(root, m);
+   parse_quantities(root, m);
+   parse_skills(root, m);
    if (auto weights = root.find("weights"))
       m.weights = parse_weights(*weights);
    if (auto training = root.find("training"))
       m.training = parse_training(*training, m);
    m.execution = parse_execution(root.at("execution"), m);
-   if (auto checks = root.find("checks")) {
-      checks->expect_array();
-      std::set<std::string> check_names;
-      for (std::size_t i = 0; i < checks->size(); ++i) {
-         m.checks.push_back(parse_check((*checks)[i], m));
-         if (!check_names.insert(m.checks.back().name).second)
-            (*checks)[i].at("name").fail("check name used twice");
-      }
-   }
+   if (auto checks = root.find("checks"))
+      parse_checks(*checks, m);
    return m;
 }
 
