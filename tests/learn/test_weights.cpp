@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <string>
+
 #include <Eigen/Dense>
 
 using namespace segue;
@@ -199,6 +201,23 @@ TEST_CASE("Weight models round-trip through JSON and check the layout", "[learn]
       versioned["version"] = 2;
       CHECK_THROWS_WITH(weight_model_from_json(versioned, layout), Catch::Contains("/version"));
    }
+}
+
+TEST_CASE("A model file names its weight type as written; the manifest's 'baseline' is refused",
+          "[learn][weights]") {
+   const auto      layout = learn_test::pickplace_layout();
+   DiagonalWeights diagonal(layout, {}, 6);
+   auto            json = diagonal.to_json();
+   for (const char *type : {"baseline", "Diagonal", ""}) {
+      json["type"] = type;
+      CHECK_THROWS_WITH(weight_model_from_json(json, layout),
+                        std::string("/type: unknown weight model '") + type +
+                            "'; expected \"diagonal\", \"full\" or \"phase_table\"");
+   }
+   json.erase("type");
+   CHECK_THROWS_WITH(weight_model_from_json(json, layout),
+                     "/type: unknown weight model ''; expected \"diagonal\", \"full\" or "
+                     "\"phase_table\"");
 }
 
 TEST_CASE("The full model's coupling is kept in its file; older files couple every skill",

@@ -150,6 +150,25 @@ diagonal_from(const nlohmann::json &json, const SkillBlocks &blocks, const std::
                           json.value("logit_floor", -30.0));
 }
 
+// A full model: both networks, and the coupling its file names (absent in files older than the
+// option: every skill pair coupled).
+std::unique_ptr<WeightModel> full_from(const nlohmann::json &json, const SkillBlocks &blocks) {
+   if (!json.contains("diagonal") || !json.contains("offdiag"))
+      throw std::invalid_argument("/diagonal, /offdiag: a full model needs both networks");
+   const auto        field = json.find("coupling");
+   const std::string coupling = field == json.end()  ? to_string(Coupling::all)
+                                : field->is_string() ? field->get<std::string>()
+                                                     : field->dump();
+   const auto        parsed = coupling_from_string(coupling);
+   if (!parsed)
+      throw std::invalid_argument(fmt::format("/coupling: '{}'; expected \"{}\" or \"{}\"",
+                                              coupling, to_string(Coupling::all),
+                                              to_string(Coupling::groups)));
+   return std::make_unique<FullWeights>(Mlp::from_json(json["offdiag"], "/offdiag"),
+                                        diagonal_from(json["diagonal"], blocks, "/diagonal"),
+                                        json.value("v_max", 0.9), *parsed);
+}
+
 } // namespace
 
 std::unique_ptr<WeightModel> weight_model_from_json(const nlohmann::json &json,
@@ -157,29 +176,22 @@ std::unique_ptr<WeightModel> weight_model_from_json(const nlohmann::json &json,
    const SkillBlocks blocks = SkillBlocks::from_layout(layout);
    check_header(json, blocks);
    const std::string type = json.value("type", "");
-   if (type == "diagonal")
-      return std::make_unique<DiagonalWeights>(diagonal_from(json, blocks, ""));
-   if (type == "full") {
-      if (!json.contains("diagonal") || !json.contains("offdiag"))
-         throw std::invalid_argument("/diagonal, /offdiag: a full model needs both networks");
-      // Absent in files older than the option: every skill pair coupled.
-      const auto        field = json.find("coupling");
-      const std::string coupling = field == json.end()  ? "all"
-                                   : field->is_string() ? field->get<std::string>()
-                                                        : field->dump();
-      const auto        parsed = coupling_from_string(coupling);
-      if (!parsed)
-         throw std::invalid_argument(
-             fmt::format("/coupling: '{}'; expected \"all\" or \"groups\"", coupling));
-      return std::make_unique<FullWeights>(Mlp::from_json(json["offdiag"], "/offdiag"),
-                                           diagonal_from(json["diagonal"], blocks, "/diagonal"),
-                                           json.value("v_max", 0.9), *parsed);
+   // A model file names its type as the writers do (WeightModel::type(), to_string): the older
+   // manifest spelling "baseline" was never written to a model file, so it is refused here.
+   if (const auto parsed = weight_type_from_string(type); parsed && type == to_string(*parsed)) {
+      switch (*parsed) {
+      case WeightType::diagonal:
+         return std::make_unique<DiagonalWeights>(diagonal_from(json, blocks, ""));
+      case WeightType::full:
+         return full_from(json, blocks);
+      case WeightType::phase_table:
+         return std::make_unique<PhaseTableWeights>(PhaseTableWeights::from_json(json, blocks));
+      }
    }
-   if (type == "phase_table")
-      return std::make_unique<PhaseTableWeights>(PhaseTableWeights::from_json(json, blocks));
-   throw std::invalid_argument(fmt::format(
-       "/type: unknown weight model '{}'; expected \"diagonal\", \"full\" or \"phase_table\"",
-       type));
+   throw std::invalid_argument(
+       fmt::format("/type: unknown weight model '{}'; expected \"{}\", \"{}\" or \"{}\"", type,
+                   to_string(WeightType::diagonal), to_string(WeightType::full),
+                   to_string(WeightType::phase_table)));
 }
 
 } // namespace segue::weights
