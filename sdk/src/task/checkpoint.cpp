@@ -1,6 +1,7 @@
 // Checkpoints of a training: the "segue.checkpoint" file written after every `every` epochs of a
 // stage, read back by `segue train --resume`, and the training settings it shares with model files.
 #include "checkpoint.hpp"
+#include "json_difference.hpp"
 
 #include "segue/task/csv_table.hpp"
 #include "segue/task/errors.hpp"

@@ -2,6 +2,8 @@
 // side, and the file's content.
 #include "segue/task/model_file.hpp"
 
+#include "json_difference.hpp"
+
 #include "segue/task/csv_table.hpp"
 #include "segue/task/errors.hpp"
 #include "segue/task/json_reader.hpp"

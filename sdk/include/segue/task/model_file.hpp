@@ -28,12 +28,4 @@ void write_model_file(const std::string &path, const nlohmann::json &model_file)
 // and the first difference.
 std::unique_ptr<weights::WeightModel> load_model_file(const std::string &path, const Task &task);
 
-// The first difference between a file's JSON value `a` (held by `holder`, "the model" or "the
-// checkpoint") and this task's `b`, as "pointer: what"; empty when they are equal. Numbers of any
-// JSON number type compare by value.
-std::string first_difference(const nlohmann::json &a,
-                             const nlohmann::json &b,
-                             const std::string    &at,
-                             const char           *holder = "the model");
-
 } // namespace segue::task
