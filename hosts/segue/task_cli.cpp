@@ -1,3 +1,5 @@
+// What the task commands share (task_cli.hpp): their options on the one parser, loading the task
+// with the exit code of each error, and --verbose.
 #include "task_cli.hpp"
 
 #include "arguments.hpp"
