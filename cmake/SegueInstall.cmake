@@ -1,8 +1,10 @@
 # Install rules (included last by the top-level CMakeLists.txt, when every target exists):
 #   include/segue/...                     the C ABI and C++ headers
 #   lib/libsegue_*.a                      the SDK libraries, exported as segue::<module>
-#   lib/cmake/segue/                      segueConfig.cmake, version file, targets, SeguePlugin.cmake
-#   lib/pkgconfig/segue.pc                pkg-config (relocatable: paths relative to the .pc file)
+#   lib/cmake/segue/                      segueConfig.cmake, version file, targets, SeguePlugin.cmake:
+#                                         segueAbiTargets.cmake (component abi: segue::abi, no
+#                                         dependency), segueTargets.cmake (component sdk: the rest)
+#   lib/pkgconfig/segue.pc, segue-abi.pc  pkg-config (relocatable: paths relative to the .pc file)
 #   bin/segue                             the command line tool
 #   libexec/segue/                        segue-check-child + libsegue_alloc_counter.so (check-plugin)
 #   lib/segue/plugins/                    the bundled skill plugins
@@ -12,9 +14,14 @@ set(SEGUE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/segue)
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sdk/include/segue DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-# ---- SDK libraries: exported as segue::abi, segue::qp, ..., segue::sdk ----
+# ---- the ABI (header-only, no dependency): its own export file, for find_package(segue COMPONENTS abi)
+set_target_properties(segue_abi PROPERTIES EXPORT_NAME abi)
+install(TARGETS segue_abi EXPORT segueAbiTargets INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT segueAbiTargets NAMESPACE segue:: DESTINATION ${SEGUE_INSTALL_CMAKEDIR})
+
+# ---- SDK libraries: exported as segue::qp, ..., segue::sdk (they link segue::abi of the file above)
 set(segue_modules qp geometry compose robot host conformance weights train exec task report)
-set(segue_export_targets segue_abi segue_sdk)
+set(segue_export_targets segue_sdk)
 set(segue_pc_libs "")
 foreach(module ${segue_modules})
   if(TARGET segue_${module})
@@ -64,7 +71,15 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/segueConfig.cmake
               ${PROJECT_SOURCE_DIR}/sdk/cmake/segue_plugin.map
         DESTINATION ${SEGUE_INSTALL_CMAKEDIR})
 
-# ---- pkg-config ----
+# ---- pkg-config: segue.pc (the SDK) and segue-abi.pc (the ABI headers only, no Requires) ----
+# The flags for a plugin built without CMake, in both files: plugin_cflags are valid for C and C++,
+# plugin_cxxflags add what the C++ helper (segue/plugin.hpp) needs.
+set(SEGUE_PC_PLUGIN_CFLAGS "-fPIC -fvisibility=hidden")
+set(SEGUE_PC_PLUGIN_CXXFLAGS "-std=c++20 ${SEGUE_PC_PLUGIN_CFLAGS} -fvisibility-inlines-hidden")
+set(SEGUE_PC_PLUGIN_LDFLAGS
+    "-Wl,--no-undefined -Wl,--version-script=\${libdir}/cmake/segue/segue_plugin.map")
 list(JOIN segue_pc_libs " " SEGUE_PC_LIBS)
-configure_file(${PROJECT_SOURCE_DIR}/cmake/segue.pc.in ${CMAKE_CURRENT_BINARY_DIR}/segue.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/segue.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+foreach(pc segue segue-abi)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/${pc}.pc.in ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()

@@ -37,7 +37,7 @@ step "build the template with pkg-config only"
 export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
 pkg-config --exists segue
 # shellcheck disable=SC2046  # word splitting of the flags is intended
-c++ $(pkg-config --cflags segue) $(pkg-config --variable=plugin_cflags segue) -shared \
+c++ $(pkg-config --cflags segue) $(pkg-config --variable=plugin_cxxflags segue) -shared \
    -o "$work/libreach_pc.so" "$template_dir/src/reach_skill.cpp" \
    $(pkg-config --variable=plugin_ldflags segue)
 
