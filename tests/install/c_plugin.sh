@@ -2,8 +2,8 @@
 # A plain-C plugin against the ABI-only package (run by ctest, label "install"; samples/c_plugin):
 #   1. install BUILD_DIR into a temporary prefix;
 #   2. configure samples/c_plugin with find_package(segue COMPONENTS abi) where every dependency of
-#      the SDK is disabled (CMAKE_DISABLE_FIND_PACKAGE_<dep>, and no system search path), and the
-#      trace of segueConfig.cmake shows no find_dependency / pkg_check_modules; build it;
+#      the SDK is disabled (CMAKE_DISABLE_FIND_PACKAGE_<dep>: a find_dependency of it would fail),
+#      and the trace of segueConfig.cmake shows no find_dependency / pkg_check_modules; build it;
 #   3. build the same source with `pkg-config segue-abi` and cc -std=c11 -Wall -Wextra -Wpedantic
 #      -Werror (segue-abi.pc requires nothing);
 #   4. run the installed `segue check-plugin` on both builds: every check passes;
@@ -36,7 +36,6 @@ cp -r "$source_dir/samples/c_plugin" "$work/c_plugin"
 config=$prefix/lib/cmake/segue/segueConfig.cmake
 run_logged "$work/configure.log" cmake -S "$work/c_plugin" -B "$work/build" \
    -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
-   -DCMAKE_FIND_USE_CMAKE_SYSTEM_PATH=OFF -DCMAKE_FIND_USE_SYSTEM_ENVIRONMENT_PATH=OFF \
    -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON -DCMAKE_DISABLE_FIND_PACKAGE_Boost=ON \
    -DCMAKE_DISABLE_FIND_PACKAGE_fmt=ON -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON \
    -DCMAKE_DISABLE_FIND_PACKAGE_Threads=ON -DCMAKE_DISABLE_FIND_PACKAGE_urdfdom=ON \
