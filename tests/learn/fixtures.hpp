@@ -1,5 +1,5 @@
-// Shared test fixtures: a layout shaped like the planar pick-and-place task (docs/method.md §5 A) and
-// synthetic samples made by blending random skill outputs with known weights.
+// Shared test fixtures: a layout shaped like the planar pick-and-place task (docs/method.md §5 A)
+// and synthetic samples made by blending random skill outputs with known weights.
 #pragma once
 
 #include "segue/compose/blend_layout.hpp"

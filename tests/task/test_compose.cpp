@@ -1,5 +1,5 @@
-// compose(): the blend problem's structure from the bindings (docs/method.md §1–3, eq. 3–4, 6). Checked
-// against properties any correct layout must have, not against a copy of the algorithm.
+// compose(): the blend problem's structure from the bindings (docs/method.md §1–3, eq. 3–4, 6).
+// Checked against properties any correct layout must have, not against a copy of the algorithm.
 #include <segue/compose/blend_layout.hpp>
 
 #include <Eigen/Dense>

@@ -152,5 +152,4 @@ std::string first_difference(const std::vector<double> &expected,
                              const Layout              &layout,
                              const Sequence            &sequence);
 
-
 } // namespace segue::conformance::detail

@@ -1,5 +1,6 @@
 // The blend problem's structure, composed automatically from what the skills declare and what the
-// task binds them to (docs/method.md §1–2, eq. 3–4). Nothing here is ever written by hand in a manifest.
+// task binds them to (docs/method.md §1–2, eq. 3–4). Nothing here is ever written by hand in a
+// manifest.
 //
 //   z  stacks every skill's channels in skill order, each channel in tangent coordinates;
 //   y  has one decision variable block per quantity (the shared-variable merge, eq. 4): z = E y;
@@ -94,9 +95,9 @@ struct BlendLayout {
 int output_size(Geometry geometry, int dim, Level level) noexcept;
 
 // Builds the layout. Default groups: connected components of skills linked by shared quantities
-// (docs/method.md §3); skills with an explicit group are grouped by it instead. Throws CompositionError
-// on an unknown quantity, a geometry or dimension mismatch, a quantity bound twice by one skill, a
-// skill with no channel, or a quantity no skill drives.
+// (docs/method.md §3); skills with an explicit group are grouped by it instead. Throws
+// CompositionError on an unknown quantity, a geometry or dimension mismatch, a quantity bound twice
+// by one skill, a skill with no channel, or a quantity no skill drives.
 BlendLayout compose(const std::vector<QuantitySpec> &quantities,
                     const std::vector<SkillSpec>    &skills);
 

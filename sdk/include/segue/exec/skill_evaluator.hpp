@@ -1,7 +1,7 @@
-// How the executor reaches a skill: one real-time call per control step (docs/method.md §1: skills are
-// black boxes that map the current value of their quantities, the time and the phase to a desired
-// value). The host adapts a plugin's SkillInstance to it; tests and embedders may implement it in
-// process.
+// How the executor reaches a skill: one real-time call per control step (docs/method.md §1: skills
+// are black boxes that map the current value of their quantities, the time and the phase to a
+// desired value). The host adapts a plugin's SkillInstance to it; tests and embedders may implement
+// it in process.
 #pragma once
 
 namespace segue::exec {

@@ -1,5 +1,6 @@
 // The robot as the executor sees it: joints with limits, named frames, forward kinematics and the
-// frame Jacobians that linearise a task quantity at the current joint angles (docs/method.md §2, eq. 5).
+// frame Jacobians that linearise a task quantity at the current joint angles (docs/method.md §2,
+// eq. 5).
 //
 // A model is immutable after construction and may be shared between threads; every per-step result
 // lives in a KinematicsCache the caller owns (one per control loop), made by the model that fills

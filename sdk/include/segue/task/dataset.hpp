@@ -1,6 +1,6 @@
-// Training samples from demonstrations (docs/method.md §4): at every demonstrated step t ≥ 1 the skills
-// are evaluated at the state of step t − 1, and the demonstrated displacement ξ_t ⊖ ξ_{t−1} of
-// every quantity is the control value z̃ the blend should have produced at phase s_t.
+// Training samples from demonstrations (docs/method.md §4): at every demonstrated step t ≥ 1 the
+// skills are evaluated at the state of step t − 1, and the demonstrated displacement ξ_t ⊖ ξ_{t−1}
+// of every quantity is the control value z̃ the blend should have produced at phase s_t.
 #pragma once
 
 #include "segue/task/csv_table.hpp"

@@ -1,6 +1,6 @@
 // Demonstrations with a known answer: the task's own skills executed with a given weight profile
-// w_k(s) (docs/method.md §6: "demonstrations made by the skills themselves are the clean test of the
-// learning pipeline"). Used by `segue generate`; documented in docs/manifest.md.
+// w_k(s) (docs/method.md §6: "demonstrations made by the skills themselves are the clean test of
+// the learning pipeline"). Used by `segue generate`; documented in docs/manifest.md.
 #pragma once
 
 #include "segue/task/csv_table.hpp"

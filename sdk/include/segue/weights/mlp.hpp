@@ -1,5 +1,5 @@
-// A small fully connected network with hand-written forward and backward passes (docs/method.md §3: the
-// reference maps the phase s through 1→20→20→out, SiLU, no output activation).
+// A small fully connected network with hand-written forward and backward passes (docs/method.md §3:
+// the reference maps the phase s through 1→20→20→out, SiLU, no output activation).
 //
 // Parameters live in one flat vector, layer by layer: the weight (out × in, row-major, as in the
 // JSON and in PyTorch) then the bias. Gradients use the same layout. Forward and backward work on a
