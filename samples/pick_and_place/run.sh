@@ -16,12 +16,13 @@ if ! cmp -s "$out/generated_demo.csv" data/generated_demo.csv; then
   exit 1
 fi
 
-for model in teacher_diagonal teacher_full teacher_baseline generated_diagonal; do
+for model in teacher_diagonal teacher_diagonal_paper teacher_full teacher_baseline generated_diagonal; do
   "$segue" train "$model.json" -o "$out/$model.model.json" "${seed_args[@]}" --json > "$out/$model.train.json"
 done
 
 # manifest → model it runs with (the students reuse the teachers' models)
-runs=(teacher_diagonal:teacher_diagonal teacher_full:teacher_full teacher_baseline:teacher_baseline
+runs=(teacher_diagonal:teacher_diagonal teacher_diagonal_paper:teacher_diagonal_paper
+      teacher_full:teacher_full teacher_baseline:teacher_baseline
       student_diagonal:teacher_diagonal generated_diagonal:generated_diagonal
       generated_student:generated_diagonal)
 for pair in "${runs[@]}"; do

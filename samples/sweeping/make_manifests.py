@@ -15,7 +15,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 SKILLS = {"left": ["approach", "hold", "place", "retreat"],
           "right": ["approach", "sweep", "place", "retreat"]}
 # The training schedule of every model (docs/results.md reports its time).
-TRAINING = {"gain": 1.0, "loss": "paper", "epochs": 1000, "full_epochs": 300, "batch": 100,
+TRAINING = {"gain": 1.0, "epochs": 1000, "full_epochs": 300, "batch": 100,
             "learning_rate": 0.03, "schedule": "cosine", "seed": 0}
 
 

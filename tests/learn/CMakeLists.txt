@@ -12,3 +12,18 @@ target_link_libraries(test_learn_realtime PRIVATE segue::weights Catch2::Catch2)
 segue_realtime_test(test_learn_realtime)
 segue_strict_warnings(test_learn_realtime)
 catch_discover_tests(test_learn_realtime)
+
+# A distractor that drives part of its group's quantities (org.segue.test.orbit, plain C against the
+# ABI only), and the end-to-end check that it does not capture the weight. In its own folder so the
+# host's plugin search never sees it unless a test asks.
+add_library(segue_test_orbit MODULE plugins/orbit.c)
+target_link_libraries(segue_test_orbit PRIVATE segue::abi)
+target_compile_options(segue_test_orbit PRIVATE -Wall -Wextra -Wpedantic -Werror)
+set_target_properties(segue_test_orbit PROPERTIES PREFIX "lib" C_STANDARD 11 C_EXTENSIONS OFF
+                      C_VISIBILITY_PRESET hidden
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/orbit_plugin)
+target_link_options(segue_test_orbit PRIVATE -Wl,--no-undefined)
+add_test(NAME learn.partial_skill_does_not_capture_weight
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/partial_skill.sh $<TARGET_FILE:segue>
+                 ${PROJECT_SOURCE_DIR}/samples/pick_and_place ${CMAKE_CURRENT_BINARY_DIR}/orbit_plugin)
+set_tests_properties(learn.partial_skill_does_not_capture_weight PROPERTIES LABELS "learn;cli")

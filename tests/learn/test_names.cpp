@@ -51,7 +51,7 @@ TEST_CASE("couplings round-trip through their names") {
 }
 
 TEST_CASE("losses, schedules and solver paths round-trip through their names") {
-   for (const auto loss : {train::Loss::paper, train::Loss::reference})
+   for (const auto loss : {train::Loss::solution, train::Loss::paper, train::Loss::reference})
       CHECK(train::loss_from_string(train::to_string(loss)) == loss);
    CHECK_FALSE(train::loss_from_string("mse"));
    for (const auto decay : {train::Decay::constant, train::Decay::cosine, train::Decay::step})

@@ -66,21 +66,27 @@ TEST_CASE("End-to-end loss gradients match finite differences", "[learn][train]"
    const auto      samples = noisy_samples(layout, 12, 3);
    DiagonalWeights diagonal(layout, {}, 5);
    FullWeights     full(diagonal, {.v_max = 0.9, .output_scale = 1.0, .norm_bias = 0.0}, 6);
-   for (Loss loss : {Loss::paper, Loss::reference}) {
+   for (Loss loss : {Loss::solution, Loss::paper, Loss::reference}) {
       CAPTURE(to_string(loss));
       CHECK(loss_gradient_error(diagonal, layout, samples, loss, SolverPath::closed_form) < 1e-5);
       CHECK(loss_gradient_error(diagonal, layout, samples, loss, SolverPath::qp) < 1e-5);
       CHECK(loss_gradient_error(full, layout, samples, loss, SolverPath::qp) < 1e-5);
    }
-   CHECK(loss_gradient_error(full, layout, samples, Loss::paper, SolverPath::closed_form) < 1e-5);
+   for (Loss loss : {Loss::solution, Loss::paper}) {
+      CAPTURE(to_string(loss));
+      CHECK(loss_gradient_error(full, layout, samples, loss, SolverPath::closed_form) < 1e-5);
+   }
    const auto  split = learn_test::interleaved_layout();
    const auto  split_samples = noisy_samples(split, 12, 5);
    const auto  split_diagonal = DiagonalWeights(split, {}, 5);
    FullWeights grouped(
        split_diagonal,
        {.v_max = 0.9, .coupling = Coupling::groups, .output_scale = 1.0, .norm_bias = 0.0}, 6);
-   for (SolverPath path : {SolverPath::closed_form, SolverPath::qp})
-      CHECK(loss_gradient_error(grouped, split, split_samples, Loss::paper, path) < 1e-5);
+   for (Loss loss : {Loss::solution, Loss::paper})
+      for (SolverPath path : {SolverPath::closed_form, SolverPath::qp}) {
+         CAPTURE(to_string(loss), to_string(path));
+         CHECK(loss_gradient_error(grouped, split, split_samples, loss, path) < 1e-5);
+      }
 }
 
 TEST_CASE("Closed form and QP give the same loss history", "[learn][train]") {
@@ -108,6 +114,17 @@ TEST_CASE("Closed form and QP give the same loss history", "[learn][train]") {
       CHECK(worst < 1e-9);
       CHECK(closed.loss_history.back() < closed.loss_history.front());
    };
+   SECTION("diagonal, solution loss") {
+      compare(diagonal, Loss::solution);
+   }
+   SECTION("full, solution loss") {
+      compare(full, Loss::solution);
+   }
+   SECTION("full with coupling 'groups', solution loss") {
+      compare(FullWeights(diagonal,
+                          {.coupling = Coupling::groups, .output_scale = 1.0, .norm_bias = 0.0}, 8),
+              Loss::solution);
+   }
    SECTION("diagonal, paper loss") {
       compare(diagonal, Loss::paper);
    }
@@ -172,7 +189,7 @@ TEST_CASE("Known weights are recovered from their own blends", "[learn][train]")
    // find the teacher's profile (the loss optimum is exactly the teacher).
    const auto layout = learn_test::pickplace_layout();
    const auto samples = learn_test::synthetic_samples(layout, 399, 11);
-   for (Loss loss : {Loss::paper, Loss::reference}) {
+   for (Loss loss : {Loss::solution, Loss::paper, Loss::reference}) {
       CAPTURE(to_string(loss));
       DiagonalWeights model(layout, {}, 3);
       TrainOptions    options;
@@ -185,4 +202,96 @@ TEST_CASE("Known weights are recovered from their own blends", "[learn][train]")
       CHECK(after < 0.03);
       CHECK(report.final_loss < 0.01 * report.loss_history.front());
    }
+}
+
+TEST_CASE("A skill that outputs part of its group's quantities does not capture the weight",
+          "[learn][train]") {
+   // pick and place drive the wrist's position and orientation; `drift` (same group) drives the
+   // position only and follows the demonstrated position closely, but it is not in the
+   // demonstration (true weight 0). The demonstrated orientation is not an exact blend (noise): the
+   // paper's loss then prefers putting the group's weight on drift, which removes the orientation
+   // residual with it (it scales with the orientation's total weight). The solution loss depends
+   // on W only through y*, where drift can only make the position worse.
+   const std::vector<QuantitySpec> quantities{{"wrist.position", Geometry::euclidean, 2},
+                                              {"wrist.orientation", Geometry::unit_vector, 2},
+                                              {"fingers", Geometry::euclidean, 6}};
+   const auto                      arm = [](const std::string &name) {
+      return SkillSpec{
+          name,
+          {{"position", Geometry::euclidean, 2, Level::target, "wrist.position"},
+           {"orientation", Geometry::unit_vector, 2, Level::target, "wrist.orientation"}},
+          0};
+   };
+   const SkillSpec drift{
+       "drift", {{"position", Geometry::euclidean, 2, Level::target, "wrist.position"}}, 0};
+   const auto hand = [](const std::string &name) {
+      return SkillSpec{name, {{"joints", Geometry::euclidean, 6, Level::target, "fingers"}}, 1};
+   };
+   const auto layout =
+       compose(quantities, {arm("pick"), arm("place"), drift, hand("close"), hand("open")});
+   REQUIRE(layout.skills[2].z_dim == 2);
+
+   const int           N = 300;
+   const double        scale = 0.05;
+   Random              random(21);
+   std::vector<Sample> samples;
+   const auto          true_weights = [](double s) {
+      const auto t = learn_test::teacher_weights(s);
+      return std::vector<double>{t[0], t[1], 0.0, t[2], t[3]};
+   };
+   for (int t = 0; t < N; ++t) {
+      Sample sample;
+      sample.phase = double(t) / (N - 1);
+      sample.z_hat.resize(layout.n_z);
+      for (int i = 0; i < layout.n_z; ++i)
+         sample.z_hat[i] = scale * random.normal();
+      const auto      w = true_weights(sample.phase);
+      Eigen::VectorXd num = Eigen::VectorXd::Zero(layout.n_y), den = num;
+      for (const auto &ch : layout.channels) {
+         const auto &q = layout.quantities[ch.quantity];
+         num.segment(q.y_offset, q.tangent_dim) +=
+             w[ch.skill] * sample.z_hat.segment(ch.z_offset, ch.tangent_dim);
+         den.segment(q.y_offset, q.tangent_dim).array() += w[ch.skill];
+      }
+      Eigen::VectorXd y = num.cwiseQuotient(den);
+      const auto     &orientation = layout.quantities[1];
+      y[orientation.y_offset] += scale * random.normal();
+      const auto &drift_block = layout.skills[2];
+      for (int i = 0; i < 2; ++i)
+         sample.z_hat[drift_block.z_offset + i] = y[i] + 0.3 * scale * random.normal();
+      sample.z_tilde = layout.E * y;
+      samples.push_back(std::move(sample));
+   }
+
+   const auto trained = [&](Loss loss) {
+      auto         model = std::make_unique<DiagonalWeights>(layout, DiagonalOptions{}, 3);
+      TrainOptions options;
+      options.loss = loss;
+      options.epochs = 600;
+      segue::train::train(*model, layout, samples, options);
+      return model;
+   };
+   // Largest weight of drift over the phase, and the RMSE of the other skills' weights.
+   const auto measure = [&](const WeightModel &model) {
+      auto            ws = model.make_workspace();
+      Eigen::VectorXd w(model.n_skills());
+      double          drift_max = 0.0, sum = 0.0;
+      const int       M = 200;
+      for (int t = 0; t < M; ++t) {
+         const double s = double(t) / (M - 1);
+         model.skill_weights(s, w, *ws);
+         const auto truth = true_weights(s);
+         drift_max = std::max(drift_max, w[2]);
+         for (int k : {0, 1, 3, 4})
+            sum += (w[k] - truth[k]) * (w[k] - truth[k]);
+      }
+      return std::pair{drift_max, std::sqrt(sum / (4.0 * M))};
+   };
+   const auto [paper_drift, paper_rmse] = measure(*trained(Loss::paper));
+   const auto [drift_max, rmse] = measure(*trained(Loss::solution));
+   INFO("paper loss: drift weight up to " << paper_drift << ", RMSE " << paper_rmse
+                                          << "; solution loss: " << drift_max << ", " << rmse);
+   CHECK(paper_drift > 0.5); // the degeneracy the solution loss removes
+   CHECK(drift_max <= 0.05);
+   CHECK(rmse <= 0.05);
 }

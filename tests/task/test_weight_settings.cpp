@@ -73,7 +73,7 @@ TEST_CASE("manifest: the learning settings are read into the libraries' enums") 
    CHECK(defaults.weights.type == weights::WeightType::diagonal);
    CHECK(defaults.weights.activation == weights::Activation::silu);
    CHECK(defaults.weights.coupling == weights::Coupling::all);
-   CHECK(defaults.training->loss == train::Loss::paper);
+   CHECK(defaults.training->loss == train::Loss::solution);
    CHECK(defaults.training->schedule == train::Decay::cosine);
    CHECK(defaults.training->solver == train::SolverPath::automatic);
 }
@@ -96,7 +96,7 @@ TEST_CASE("manifest: unknown setting names are refused at their pointer") {
    CHECK(error_of({{"activation", "relu"}}) == "/weights/activation: expected 'silu' or 'tanh'");
    CHECK(error_of({{"coupling", "none"}}) == "/weights/coupling: expected 'all' or 'groups'");
    CHECK(error_of(json::object(), {{"loss", "mse"}}) ==
-         "/training/loss: expected 'paper' or 'reference'");
+         "/training/loss: expected 'solution', 'paper' or 'reference'");
    CHECK(error_of(json::object(), {{"schedule", "linear"}}) ==
          "/training/schedule: expected 'constant', 'cosine' or 'step'");
    CHECK(error_of(json::object(), {{"solver", "automatic"}}) ==

@@ -86,6 +86,8 @@ Executor::Executor(const BlendLayout                         &layout,
       throw std::invalid_argument("Executor: the gain K must be finite and ≥ 0");
    if (!(options_.damping >= 0.0) || !std::isfinite(options_.damping))
       throw std::invalid_argument("Executor: the damping λ must be finite and ≥ 0");
+   if (!(options_.quantity_weight_floor >= 0.0) || !std::isfinite(options_.quantity_weight_floor))
+      throw std::invalid_argument("Executor: the quantity weight floor must be finite and ≥ 0");
    if (!(options_.limit_tolerance >= 0.0))
       throw std::invalid_argument("Executor: limit_tolerance must be ≥ 0");
    if (!(options_.skill_time_budget >= 0.0))
@@ -122,6 +124,7 @@ void Executor::prepare() {
    excluded_.assign(layout_.skills.size(), 0);
    exclusions_.assign(layout_.skills.size(), Exclusion{});
    scale_ = Eigen::VectorXd::Ones(n_z);
+   floor_scale_ = Eigen::VectorXd::Ones(n_z);
    group_sum_ = Eigen::VectorXd::Zero(Eigen::Index(layout_.groups.size()));
    prepared_ = true;
    reset();
@@ -164,6 +167,29 @@ void Executor::renormalise_weights() noexcept {
    }
    W_.array().colwise() *= scale_.array();
    W_.array().rowwise() *= scale_.transpose().array();
+}
+
+void Executor::floor_quantity_weights() noexcept {
+   bool floored = false;
+   for (const auto &quantity : layout_.quantities) {
+      double total = 0.0;
+      for (const int c : quantity.channels)
+         total += W_(layout_.channels[std::size_t(c)].z_offset,
+                     layout_.channels[std::size_t(c)].z_offset);
+      const double factor =
+          total < options_.quantity_weight_floor
+              ? std::sqrt(options_.quantity_weight_floor / std::max(total, 1e-300))
+              : 1.0;
+      for (const int c : quantity.channels) {
+         const auto &channel = layout_.channels[std::size_t(c)];
+         floor_scale_.segment(channel.z_offset, channel.tangent_dim).setConstant(factor);
+      }
+      floored = floored || factor != 1.0;
+   }
+   if (!floored)
+      return; // bit for bit eq. (5) whenever no quantity is below the floor
+   W_.array().colwise() *= floor_scale_.array();
+   W_.array().rowwise() *= floor_scale_.transpose().array();
 }
 
 StepStatus
@@ -337,6 +363,8 @@ StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
    }
    if (exclusion_count_ > 0)
       renormalise_weights();
+   if (options_.quantity_weight_floor > 0.0)
+      floor_quantity_weights();
 
    // 5. eq. (5): Q = JᵀWJ + λI, c = −JᵀW d, bounds from the position and velocity limits.
    WJ_.noalias() = W_ * J_;

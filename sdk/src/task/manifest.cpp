@@ -321,8 +321,8 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
    t.gain = node.get_number("gain", t.gain);
    if (t.gain <= 0.0)
       node.at("gain").fail("the gain must be positive");
-   t.loss =
-       parsed(node, "loss", train::loss_from_string, t.loss, "expected 'paper' or 'reference'");
+   t.loss = parsed(node, "loss", train::loss_from_string, t.loss,
+                   "expected 'solution', 'paper' or 'reference'");
    t.epochs = node.get_int("epochs", t.epochs);
    if (t.epochs < 0)
       node.at("epochs").fail("expected a non-negative integer");
@@ -354,8 +354,8 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
 }
 
 ExecutionEntry parse_execution(const JsonNode &node, const Manifest &m) {
-   node.allow_only({"steps", "extra_steps", "dt", "gain", "damping", "q0", "skill_time_budget_us",
-                    "exclude_faulty_skills", "manual"});
+   node.allow_only({"steps", "extra_steps", "dt", "gain", "damping", "quantity_weight_floor", "q0",
+                    "skill_time_budget_us", "exclude_faulty_skills", "manual"});
    ExecutionEntry e;
    e.steps = node.get_int("steps", e.steps);
    if (e.steps < 2)
@@ -372,6 +372,9 @@ ExecutionEntry parse_execution(const JsonNode &node, const Manifest &m) {
    e.damping = node.get_number("damping", e.damping);
    if (e.damping < 0.0)
       node.at("damping").fail("expected a non-negative number");
+   e.quantity_weight_floor = node.get_number("quantity_weight_floor", e.quantity_weight_floor);
+   if (e.quantity_weight_floor < 0.0 || e.quantity_weight_floor > 1.0)
+      node.at("quantity_weight_floor").fail("expected a number in [0, 1] (0: no floor)");
    e.skill_time_budget_us = node.get_number("skill_time_budget_us", e.skill_time_budget_us);
    if (e.skill_time_budget_us < 0.0)
       node.at("skill_time_budget_us").fail("expected a non-negative number (0: no budget)");

@@ -49,6 +49,7 @@ std::unique_ptr<Execution> make_execution(Task &task, std::unique_ptr<exec::Weig
    options.dt = task.manifest.execution.dt;
    options.gain = task.manifest.execution.gain;
    options.damping = task.manifest.execution.damping;
+   options.quantity_weight_floor = task.manifest.execution.quantity_weight_floor;
    options.skill_time_budget = task.manifest.execution.skill_time_budget_us * 1e-6;
    options.exclude_faulty_skills = task.manifest.execution.exclude_faulty_skills;
    run->executor = std::make_unique<exec::Executor>(task.layout, task.robot, task.bindings, skills,

@@ -192,7 +192,7 @@ std::unique_ptr<weights::PhaseTableWeights> fit_phase_table(Training &run, const
       throw InputError(fmt::format("{}: /training: {}", run.m.file, e.what()));
    }
    run.outcome.final_loss =
-       train::mean_loss(*model, run.task.layout, run.samples, train::Loss::paper);
+       train::mean_loss(*model, run.task.layout, run.samples, run.t.loss);
    return model;
 }
 

@@ -14,7 +14,7 @@ KktLoss::KktLoss(const BlendLayout      &layout,
                  bool                    diagonal_model,
                  int                     capacity)
     : Loss_(loss), path_(path), diagonal_(diagonal_model), n_z_(layout.n_z), n_y_(layout.n_y),
-      Pi_(layout.projector), P_(layout.P) {
+      Pi_(layout.projector), P_(layout.P), E_(layout.E), ldlt_(layout.n_y) {
    const int N = int(samples.size());
    z_hat_.resize(n_z_, N);
    z_tilde_.resize(n_z_, N);
@@ -39,6 +39,23 @@ KktLoss::KktLoss(const BlendLayout      &layout,
       for (int j = 0; j < n_y_; ++j)
          if (layout.E(i, j) != 0.0)
             y_of_z_[i] = j;
+   y_tilde_.resize(n_y_, N);
+   channels_of_y_ = Eigen::VectorXd::Zero(n_y_);
+   for (int a = n_z_ - 1; a >= 0; --a) {
+      y_tilde_.row(y_of_z_[a]) = z_tilde_.row(a);
+      channels_of_y_[y_of_z_[a]] += 1.0;
+   }
+   inv_sigma2_.resize(n_y_);
+   const auto sigma = quantity_scales(layout, samples);
+   for (std::size_t q = 0; q < layout.quantities.size(); ++q) {
+      const auto &quantity = layout.quantities[q];
+      inv_sigma2_.segment(quantity.y_offset, quantity.tangent_dim)
+          .setConstant(1.0 / (sigma[q] * sigma[q]));
+   }
+   gy_.resize(n_y_);
+   by_.resize(n_y_);
+   WE_.resize(n_z_, n_y_);
+   M_.resize(n_y_, n_y_);
    u_.resize(n_z_);
    r_.resize(n_z_);
    e_.resize(n_z_);
@@ -66,8 +83,8 @@ double KktLoss::evaluate(const weights::WeightModel      &model,
    for (int b = 0; b < B; ++b)
       batch_phases_[b] = phases_[indices[b]];
    // The closed-form paper loss has a rank-one dL/dW: full models that can then skip W do.
-   ws.factored =
-       path_ != SolverPath::qp && Loss_ == Loss::paper && !diagonal_ && model.factored_gradients();
+   ws.factored = path_ != SolverPath::qp && Loss_ != Loss::reference && !diagonal_ &&
+                 model.factored_gradients();
    model.forward_batch(std::span<const double>(batch_phases_.data(), B), ws);
    double sum = 0.0;
    for (int b = 0; b < B; ++b) {
@@ -80,6 +97,11 @@ double KktLoss::evaluate(const weights::WeightModel      &model,
          } else {
             sum += sample_qp(ws.W[b], i, ws.dW[b], b);
          }
+      } else if (Loss_ == Loss::solution) {
+         if (diagonal_)
+            sum += sample_closed_solution_diag(ws.w_diag.col(b), i, ws.dw_diag.col(b));
+         else
+            sum += sample_closed_solution_full(model, ws, b, i);
       } else if (Loss_ == Loss::paper) {
          if (diagonal_)
             sum += sample_closed_paper_diag(ws.w_diag.col(b), i, ws.dw_diag.col(b));
@@ -90,6 +112,63 @@ double KktLoss::evaluate(const weights::WeightModel      &model,
       }
    }
    return sum;
+}
+
+double KktLoss::solution_residual(int i) {
+   double L = 0.0;
+   for (int j = 0; j < n_y_; ++j) {
+      const double e = y_tilde_(j, i) - ystar_[j];
+      L += inv_sigma2_[j] * e * e;
+      gy_[j] = -2.0 * inv_sigma2_[j] * e;
+   }
+   return L;
+}
+
+// Solution loss, diagonal W: y*_j = Σ w_a ẑ_a / S_j over the z entries a of component j (S_j = Σ
+// w_a), dy*_j/dw_a = (ẑ_a − y*_j) / S_j.
+double KktLoss::sample_closed_solution_diag(const Eigen::Ref<const Eigen::VectorXd> &w,
+                                            int                                      i,
+                                            Eigen::Ref<Eigen::VectorXd>              dw) {
+   const auto z_hat = z_hat_.col(i);
+   ysum_.setZero();
+   ynum_.setZero();
+   for (int a = 0; a < n_z_; ++a) {
+      ysum_[y_of_z_[a]] += w[a];
+      ynum_[y_of_z_[a]] += w[a] * z_hat[a];
+   }
+   ystar_ = ynum_.cwiseQuotient(ysum_);
+   const double L = solution_residual(i);
+   for (int a = 0; a < n_z_; ++a) {
+      const int j = y_of_z_[a];
+      dw[a] = gy_[j] * (z_hat[a] - ystar_[j]) / ysum_[j];
+   }
+   return L;
+}
+
+// Solution loss, full W: M y* = EᵀWẑ with M = EᵀWE; with λ = M⁻¹ dL/dy*, dL/dW = (Eλ)(ẑ − E y*)ᵀ,
+// rank one. W is read only through products W x (factored models never form it).
+double KktLoss::sample_closed_solution_full(const weights::WeightModel      &model,
+                                            weights::WeightModel::Workspace &ws,
+                                            int                              b,
+                                            int                              i) {
+   for (int j = 0; j < n_y_; ++j)
+      model.batch_multiply(ws, b, E_.col(j), WE_.col(j));
+   M_.noalias() = E_.transpose() * WE_;
+   model.batch_multiply(ws, b, z_hat_.col(i), u_);
+   by_.noalias() = E_.transpose() * u_;
+   ldlt_.compute(M_);
+   ystar_ = ldlt_.solve(by_);
+   const double L = solution_residual(i);
+   ybar_ = ldlt_.solve(gy_); // λ
+   r_.noalias() = E_ * ybar_;
+   e_.noalias() = z_hat_.col(i) - E_ * ystar_;
+   if (ws.factored) {
+      ws.dW_left.col(b) = r_;
+      ws.dW_right.col(b) = e_;
+   } else {
+      ws.dW[b].noalias() = r_ * e_.transpose();
+   }
+   return L;
 }
 
 // eq. (6) by stationarity: r = Π W (z̃ − ẑ), L = ‖r‖², dL/dW = 2 r (z̃ − ẑ)ᵀ (Π r = r).
@@ -167,7 +246,21 @@ double KktLoss::sample_qp(const Eigen::MatrixXd &W, int i, Eigen::MatrixXd &dW, 
    const auto &z_star = solver_.result().z;
    e_ = z_tilde_.col(i) - z_star;
    double L = 0.0;
-   if (Loss_ == Loss::paper) {
+   if (Loss_ == Loss::solution) {
+      // y* = the mean of z* over each component's entries (equal, by the equalities); dL/dz*
+      // spreads dL/dy* evenly over them (any split gives the same dL/dW: the difference is in
+      // range(Pᵀ)).
+      ystar_.noalias() = E_.transpose() * z_star;
+      ystar_ = ystar_.cwiseQuotient(channels_of_y_);
+      L = solution_residual(i);
+      gy_ = gy_.cwiseQuotient(channels_of_y_);
+      g_.noalias() = E_ * gy_;
+      solver_.backward_blend(g_, W, z_hat_.col(i), blend_grad_);
+      if (diagonal_)
+         g_ = blend_grad_.dW.diagonal();
+      else
+         dW = blend_grad_.dW;
+   } else if (Loss_ == Loss::paper) {
       u_.noalias() = W * e_;
       r_.noalias() = Pi_ * u_;
       L = r_.squaredNorm();

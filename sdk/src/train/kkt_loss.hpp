@@ -1,9 +1,11 @@
-// The per-batch KKT loss (eq. 6 and the reference variant) and its gradient dL/dW, by closed form
-// or through the differentiable QP. Internal to segue::train.
+// The per-batch training loss (the solution loss, eq. 6 and the reference variant) and its gradient
+// dL/dW, by closed form or through the differentiable QP. Internal to segue::train.
 #pragma once
 
 #include "segue/qp/solver.hpp"
 #include "segue/train/trainer.hpp"
+
+#include <Eigen/Cholesky>
 
 #include <vector>
 
@@ -26,6 +28,15 @@ class KktLoss {
                    weights::WeightModel::Workspace &ws);
 
  private:
+   double sample_closed_solution_diag(const Eigen::Ref<const Eigen::VectorXd> &w,
+                                      int                                      i,
+                                      Eigen::Ref<Eigen::VectorXd>              dw);
+   double sample_closed_solution_full(const weights::WeightModel      &model,
+                                      weights::WeightModel::Workspace &ws,
+                                      int                              b,
+                                      int                              i);
+   // Solution loss of y* against ỹ of sample i; leaves dL/dy* in gy_.
+   double solution_residual(int i);
    double sample_closed_paper_diag(const Eigen::Ref<const Eigen::VectorXd> &w,
                                    int                                      i,
                                    Eigen::Ref<Eigen::VectorXd>              dw);
@@ -45,13 +56,17 @@ class KktLoss {
    Eigen::MatrixXd     Pi_, P_;
    Eigen::MatrixXd     z_hat_, z_tilde_, d_; // n_z × N; d = z̃ − ẑ
    std::vector<double> phases_, batch_phases_;
-   std::vector<int>    y_of_z_; // the y entry (quantity component) of every z entry
+   std::vector<int>    y_of_z_;      // the y entry (quantity component) of every z entry
+   Eigen::MatrixXd     E_, y_tilde_; // n_z × n_y; n_y × N (ỹ: z̃'s first entry per component)
+   Eigen::VectorXd     inv_sigma2_;  // n_y: 1/σ² of the component's quantity (solution loss)
+   Eigen::VectorXd     channels_of_y_; // n_y: how many z entries share each y entry
    // scratch
-   Eigen::VectorXd   u_, r_, e_, g_, ysum_, ynum_, ystar_, ybar_;
-   Eigen::MatrixXd   Wd_, dW_scratch_;
-   qp::Solver        solver_;
-   qp::Problem       problem_;
-   qp::BlendGradient blend_grad_;
+   Eigen::VectorXd              u_, r_, e_, g_, ysum_, ynum_, ystar_, ybar_, gy_, by_;
+   Eigen::MatrixXd              Wd_, dW_scratch_, WE_, M_;
+   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+   qp::Solver                   solver_;
+   qp::Problem                  problem_;
+   qp::BlendGradient            blend_grad_;
 };
 
 } // namespace segue::train

@@ -8,13 +8,22 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 
 namespace segue::train {
 
 const char *to_string(Loss loss) noexcept {
-   return loss == Loss::paper ? "paper" : "reference";
+   switch (loss) {
+   case Loss::solution:
+      return "solution";
+   case Loss::paper:
+      return "paper";
+   case Loss::reference:
+      return "reference";
+   }
+   return "solution";
 }
 
 const char *to_string(SolverPath path) noexcept {
@@ -30,7 +39,7 @@ const char *to_string(SolverPath path) noexcept {
 }
 
 std::optional<Loss> loss_from_string(std::string_view name) noexcept {
-   for (const auto loss : {Loss::paper, Loss::reference})
+   for (const auto loss : {Loss::solution, Loss::paper, Loss::reference})
       if (name == to_string(loss))
          return loss;
    return std::nullopt;
@@ -44,7 +53,7 @@ std::optional<SolverPath> solver_path_from_string(std::string_view name) noexcep
 }
 
 SolverPath resolve_solver(SolverPath requested, Loss loss, const weights::WeightModel &model) {
-   const bool closed_exists = loss == Loss::paper || model.is_diagonal();
+   const bool closed_exists = loss != Loss::reference || model.is_diagonal();
    if (requested == SolverPath::closed_form && !closed_exists)
       throw std::invalid_argument("solver closed_form: the reference loss with a full W has no "
                                   "closed form; use auto or qp");
@@ -66,6 +75,26 @@ void check(const weights::WeightModel &model,
 }
 
 } // namespace
+
+std::vector<double> quantity_scales(const BlendLayout &layout, std::span<const Sample> samples) {
+   std::vector<double> sigma(layout.quantities.size(), 0.0);
+   double              largest = 0.0;
+   for (std::size_t q = 0; q < sigma.size(); ++q) {
+      const auto &quantity = layout.quantities[q];
+      // ỹ_q is any channel's block of z̃ (z̃ = E ỹ): the first one's.
+      const int offset = layout.channels[quantity.channels.front()].z_offset;
+      double    sum = 0.0;
+      for (const auto &sample : samples)
+         if (sample.z_tilde.size() == layout.n_z)
+            sum += sample.z_tilde.segment(offset, quantity.tangent_dim).squaredNorm();
+      const double count = double(std::max<std::size_t>(samples.size(), 1)) * quantity.tangent_dim;
+      sigma[q] = std::sqrt(sum / count);
+      largest = std::max(largest, sigma[q]);
+   }
+   for (auto &s : sigma)
+      s = largest > 0.0 ? std::max(s, 1e-3 * largest) : 1.0;
+   return sigma;
+}
 
 namespace {
 

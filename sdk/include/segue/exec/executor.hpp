@@ -72,6 +72,12 @@ struct ExecutorOptions {
    double dt = 0.01;   // [s] control period: velocity-level skills, velocity limits, q̇ = Δq/dt
    double gain = 0.05; // K: fraction of a target-level error removed per step (data: gain_K)
    double damping = 1e-6; // λ of eq. (5); needed for redundant robots (JᵀWJ singular)
+   // Smallest total weight a quantity keeps in eq. (5): the sum of W's diagonal over the entries
+   // of one of its components (1 when its group's skills all drive it). Below it, W's rows and
+   // columns of that quantity's entries are scaled up to it — a departure from eq. (5) that leaves
+   // the quantity's blend target (y*, for diagonal W) unchanged, so that a quantity whose weight
+   // went to skills that do not drive it is not lost to the damping (docs/learning.md). 0: eq. (5).
+   double quantity_weight_floor = 0.1;
    bool   position_limits = true;
    bool   velocity_limits = true;
    // A measured q may overshoot a position limit by this much (sensor noise); the step is then
@@ -162,6 +168,7 @@ class Executor {
    // W ← D W D, D scaling each remaining skill by 1/Σ(remaining weights of its group), 0 if
    // excluded.
    void renormalise_weights() noexcept;
+   void floor_quantity_weights() noexcept;
 
    BlendLayout                   layout_;
    robot::TaskMap                task_;
@@ -190,6 +197,7 @@ class Executor {
    int                        exclusion_count_ = 0;
    Eigen::VectorXd            scale_; // n_z: per-entry √factor of renormalise_weights()
    Eigen::VectorXd            group_sum_;
+   Eigen::VectorXd            floor_scale_; // n_z: per-entry √factor of floor_quantity_weights()
 };
 
 } // namespace segue::exec

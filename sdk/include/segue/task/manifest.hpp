@@ -56,7 +56,7 @@ struct DemonstrationEntry {
 struct TrainingEntry {
    std::vector<DemonstrationEntry> demonstrations;
    double            gain = 0.05; // the demonstrator's fraction of the error removed per step
-   train::Loss       loss = train::Loss::paper;
+   train::Loss       loss = train::Loss::solution;
    int               epochs = 2000;
    int               full_epochs = 2000; // second stage for full W
    int               batch = 100;
@@ -74,7 +74,8 @@ struct ExecutionEntry {
    double                   dt = 0.01;
    double                   gain = 0.05;
    double                   damping = 1e-6;
-   double                   skill_time_budget_us = 0.0; // 0: no budget
+   double                   quantity_weight_floor = 0.1; // exec::ExecutorOptions'
+   double                   skill_time_budget_us = 0.0;  // 0: no budget
    bool                     exclude_faulty_skills = true;
    std::vector<std::string> manual_order; // /execution/manual/order (skill names); empty: skills
    double                   manual_speed_fraction = 0.01; // /execution/manual/speed_fraction

@@ -1,12 +1,20 @@
 // Training a WeightModel on demonstrations with the KKT loss of eq. (6) (docs/method.md §4).
 //
 // One Sample per demonstrated control step (several demonstrations: concatenate their samples). The
-// loss of one sample, with W = W(s; θ) and z* the blend QP's solution (Q = W, c = −W ẑ, P z = 0):
+// loss of one sample, with W = W(s; θ), z* = E y* the blend QP's solution (Q = W, c = −W ẑ, P z =
+// 0) and ỹ the demonstrated displacement (z̃ = E ỹ):
+//   Loss::solution   Σ_q ‖ỹ_q − y*_q‖² / σ_q²   (the default: depends on W only through y*)
 //   Loss::paper      ‖Π W (z̃ − z*)‖²   (eq. 6, squared, with the projector Π of the layout)
 //   Loss::reference  ‖W (z̃ − z*)‖₂      (the reference code's variant: not squared, no projector)
+// σ_q, one scale per quantity so that metres and radians are comparable: the RMS of the
+// demonstrated displacement's components of q over the samples given, floored at 1e-3 of the
+// largest σ (1 when nothing moves); see quantity_scales(). paper and reference are small whenever W
+// puts its weight on skills that do not output a quantity (their residual scales with that
+// quantity's total weight): the solution loss has no such degenerate minimum (docs/learning.md).
 // Batch loss = mean over the batch; epoch loss = mean over the epoch's samples.
 //
 // Solver paths: closed forms where they exist, the differentiable QP otherwise.
+//   solution loss: y* = (EᵀWE)⁻¹ EᵀWẑ, per quantity component Σ w ẑ / Σ w for diagonal W;
 //   paper loss: Π W (z̃ − z*) = Π W (z̃ − ẑ) by stationarity, for any W: no QP at all;
 //   reference loss, diagonal W: z* per quantity = Σ_k w_k ẑ_k / Σ_k w_k (only shared-variable
 //   equalities exist in this problem);
@@ -34,10 +42,10 @@ struct Sample {
    Eigen::VectorXd z_tilde; // n_z: the demonstrated displacement, E·ỹ (replicated per skill block)
 };
 
-enum class Loss { paper, reference };
+enum class Loss { solution, paper, reference };
 enum class SolverPath { automatic, closed_form, qp };
 
-// "paper", "reference" (a manifest's /training/loss) and back; nullopt for any other.
+// "solution", "paper", "reference" (a manifest's /training/loss) and back; nullopt for any other.
 const char         *to_string(Loss loss) noexcept;
 std::optional<Loss> loss_from_string(std::string_view name) noexcept;
 // "auto", "closed_form", "qp" (a manifest's /training/solver) and back; nullopt for any other.
@@ -62,7 +70,7 @@ struct TrainState {
 using CheckpointCallback = std::function<void(int epoch, const TrainState &state)>;
 
 struct TrainOptions {
-   Loss             loss = Loss::paper;
+   Loss             loss = Loss::solution;
    int              epochs = 2000;
    int              batch_size = 100;
    std::uint64_t    seed = 1; // mini-batch shuffling (the model's initialisation has its own seed)
@@ -95,6 +103,9 @@ TrainReport train(weights::WeightModel   &model,
                   const BlendLayout      &layout,
                   std::span<const Sample> samples,
                   const TrainOptions     &options);
+
+// σ_q of the solution loss for these samples: one entry per layout quantity.
+std::vector<double> quantity_scales(const BlendLayout &layout, std::span<const Sample> samples);
 
 // Mean loss over `samples` for the current parameters.
 double mean_loss(const weights::WeightModel &model,
