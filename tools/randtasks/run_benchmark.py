@@ -5,8 +5,9 @@ settings), replays every demonstrated set-up with `segue run`, and measures the 
 generating profile. Writes OUT/seed_<N>/result.json, OUT/results.json and OUT/results.md; one training
 at a time. Metrics and targets: tools/README.md ("Random tasks").
 
-usage: run_benchmark.py FIRST LAST OUT [--segue PATH] [--check]
+usage: run_benchmark.py FIRST LAST OUT [--segue PATH] [--check] [--reuse]
   --check   exit 1 unless every seed meets the per-seed targets (the ctest `randtasks`)
+  --reuse   measure again from what OUT holds (tasks, models, runs) without training
 """
 import argparse
 import bisect
@@ -26,6 +27,7 @@ REPLAY_MAX_PCT = 2.0
 BLEND_MAX_PCT = 5.0
 DISTRACTOR_MAX = 0.05
 GAIN = 0.05  # the execution gain K the generated manifests use (the default)
+START_STEPS = 10
 
 
 def read_csv(path):
@@ -73,21 +75,32 @@ def true_target(truth, profile, s):
    return None if den < 1e-6 else (num_x / den, num_y / den)
 
 
-def blend_error_pct(cols, phase, truth, profile, q0_position, demo):
-   """RMSE of the realised blended wrist target y + Δy / K (the executor moves the fraction K of the
-   way to the blend's target each step) against the generating one, % of the reach."""
+def realised_targets(cols, q0_position, demo):
+   """The realised blended wrist target of each step, y_{t-1} + (y_t - y_{t-1}) / K: the executor
+   moves the fraction K of the way to the blend's target per step (up to the linearisation of the
+   kinematics and the joint limits, which the demonstration and the replay share)."""
    x, y = position_columns(cols, demo)
-   se, n = 0.0, 0
-   prev = q0_position
+   prev, out = q0_position, []
    for t in range(len(x)):
-      target = true_target(truth, profile, phase[t])
-      if target is not None:
-         tx = prev[0] + (x[t] - prev[0]) / GAIN
-         ty = prev[1] + (y[t] - prev[1]) / GAIN
-         se += (tx - target[0]) ** 2 + (ty - target[1]) ** 2
-         n += 1
+      out.append((prev[0] + (x[t] - prev[0]) / GAIN, prev[1] + (y[t] - prev[1]) / GAIN))
       prev = (x[t], y[t])
-   return 100.0 * math.sqrt(se / max(n, 1)) / truth["reach"]
+   return out
+
+
+def rms_distance_pct(a, b, reach, skip=0):
+   n = min(len(a), len(b))
+   se = sum((a[t][0] - b[t][0]) ** 2 + (a[t][1] - b[t][1]) ** 2 for t in range(skip, n))
+   return 100.0 * math.sqrt(se / max(n - skip, 1)) / reach
+
+
+def demo_blend_pct(demo, truth, profile, q0_position):
+   """The generator's consistency: the demonstration's realised target against the profile's
+   Σ w_k g_k / Σ w_k, after the first START_STEPS steps (whose large steps the linearised
+   kinematics follow least well), % of the reach."""
+   real = realised_targets(demo, q0_position, True)
+   want = [true_target(truth, profile, s) for s in demo["s"]]
+   pairs = [(r, w) for r, w in zip(real[START_STEPS:], want[START_STEPS:]) if w is not None]
+   return rms_distance_pct([p[0] for p in pairs], [p[1] for p in pairs], truth["reach"])
 
 
 def weight_stats(cols, truth, profile):
@@ -102,6 +115,32 @@ def weight_stats(cols, truth, profile):
    return math.sqrt(se / n), distractor
 
 
+def failure_class(cols, truth, profile):
+   """A heuristic label of where a diagonal model's weight went wrong: the skill holding the most
+   weight it should not (mean over the run of max(0, w - w_true)) against the one missing the most
+   (mean of max(0, w_true - w)); their channel sets name the class."""
+   excess, deficit = {}, {}
+   for sk in truth["skills"]:
+      w, name = cols["w_" + sk["name"]], sk["name"]
+      true = [interp(profile["s"], profile["w_" + name], s) for s in cols["phase"]]
+      excess[name] = sum(max(0.0, a - b) for a, b in zip(w, true)) / len(w)
+      deficit[name] = sum(max(0.0, b - a) for a, b in zip(w, true)) / len(w)
+   captor = max(excess, key=excess.get)
+   loser = max(deficit, key=deficit.get)
+   kinds = {sk["name"]: sk["kind"] for sk in truth["skills"]}
+   channels = {"both": "position+orientation", "position": "position", "elbow": "elbow position",
+               "fingers": "fingers"}
+   if captor in truth["distractors"]:
+      label = f"distractor ({channels[kinds[captor]]}) takes weight from {loser} ({channels[kinds[loser]]})"
+   elif kinds[captor] != kinds[loser]:
+      label = (f"{channels[kinds[captor]]} skill {captor} takes the weight of {channels[kinds[loser]]} "
+               f"skill {loser}")
+   else:
+      label = f"{captor} keeps the weight of {loser} (same channels: a local minimum)"
+   return {"label": label, "captor": captor, "captor_excess": excess[captor], "loser": loser,
+           "loser_deficit": deficit[loser]}
+
+
 def forward(robot, q):
    lengths = robot["joints"][0]["lengths"]
    x = y = th = 0.0
@@ -112,10 +151,14 @@ def forward(robot, q):
    return x, y
 
 
-def measure_seed(seed, out, segue):
+def measure_seed(seed, out, segue, reuse=False):
    d = os.path.join(out, f"seed_{seed}")
    res = {"seed": seed}
-   code, _, err = run([sys.executable, os.path.join(HERE, "generate_task.py"), str(seed), d, "--segue", segue])
+   if reuse and os.path.exists(os.path.join(d, "truth.json")):
+      code = 0
+   else:
+      code, _, err = run([sys.executable, os.path.join(HERE, "generate_task.py"), str(seed), d, "--segue",
+                          segue])
    if code:
       res["error"] = err
       return res
@@ -132,12 +175,19 @@ def measure_seed(seed, out, segue):
    demos = [read_csv(os.path.join(d, f"demo_{k}.csv")) for k in range(truth["demonstrations"])]
    q0s = [json.load(open(p))["q0"] for p in setups]
    # The generator's own consistency: the demonstration's realised target is the generating one.
-   res["demo_blend_pct"] = blend_error_pct(demos[0], demos[0]["s"], truth, profile,
-                                           forward(robot, q0s[0]), True)
+   res["demo_blend_pct"] = demo_blend_pct(demos[0], truth, profile, forward(robot, q0s[0]))
+   demo_targets = realised_targets(demos[0], forward(robot, q0s[0]), True)
    for wt in ("diagonal", "full"):
       manifest = os.path.join(d, f"task_{wt}.json")
       model = os.path.join(d, f"{wt}.model.json")
-      code, stdout, err = run([segue, "train", manifest, "-o", model, "--json", "--quiet"])
+      train_json = os.path.join(d, f"{wt}.train.json")
+      if reuse and os.path.exists(train_json):
+         code, stdout, err = 0, open(train_json).read(), ""
+      else:
+         code, stdout, err = run([segue, "train", manifest, "-o", model, "--json", "--quiet"])
+         if not code:
+            with open(train_json, "w") as fh:
+               fh.write(stdout)
       if code:
          res[wt] = {"error": f"train exit {code}: {err}"}
          continue
@@ -146,8 +196,11 @@ def measure_seed(seed, out, segue):
            "replay_pct": 0.0, "run_status": []}
       for k, setup in enumerate(setups):
          rdir = os.path.join(d, f"run_{wt}_{k}")
-         code, _, err = run([segue, "run", manifest, "--model", model, "-o", rdir, "--variables", setup,
-                             "--quiet"])
+         if reuse and os.path.exists(os.path.join(rdir, "metrics.json")):
+            code, err = json.load(open(os.path.join(d, f"{wt}.status.json")))[k], ""
+         else:
+            code, _, err = run([segue, "run", manifest, "--model", model, "-o", rdir, "--variables",
+                                setup, "--quiet"])
          r["run_status"].append(code)
          if not os.path.exists(os.path.join(rdir, "trajectory.csv")):
             r["error"] = f"run exit {code}: {err}"
@@ -156,7 +209,12 @@ def measure_seed(seed, out, segue):
          r["replay_pct"] = max(r["replay_pct"], path_error_pct(cols, demos[k], reach))
          if k == 0:
             r["weight_rmse"], r["distractor_max"] = weight_stats(cols, truth, profile)
-            r["blend_pct"] = blend_error_pct(cols, cols["phase"], truth, profile, forward(robot, q0s[0]), False)
+            if wt == "diagonal":
+               r["failure_class"] = failure_class(cols, truth, profile)
+            r["blend_pct"] = rms_distance_pct(realised_targets(cols, forward(robot, q0s[0]), False),
+                                              demo_targets, reach)
+      with open(os.path.join(d, f"{wt}.status.json"), "w") as fh:
+         json.dump(r["run_status"], fh)
       res[wt] = r
    return res
 
@@ -204,7 +262,8 @@ def table(results):
           f"{fmt(dg.get('blend_pct'), '.2f')} | {fmt(dg.get('distractor_max'), '.3f')} | "
           f"{fmt(dg.get('train_seconds'), '.1f')} | {fmt(fu.get('blend_pct'), '.2f')} | "
           f"{fmt(fu.get('replay_pct'), '.2f')} | {fmt(fu.get('train_seconds'), '.1f')} | "
-          f"{'ok' if not fails else '; '.join(fails)} |")
+          f"{'ok' if not fails else '; '.join(fails)} | "
+          f"{dg['failure_class']['label'] if dg.get('weight_rmse', 0) > WEIGHT_RMSE_MAX else ''} |")
    return "\n".join(lines) + "\n"
 
 
@@ -230,11 +289,13 @@ def main():
    ap.add_argument("out")
    ap.add_argument("--segue", default=os.environ.get("SEGUE", "segue"))
    ap.add_argument("--check", action="store_true")
+   ap.add_argument("--reuse", action="store_true",
+                   help="measure again from the tasks, models and runs already in OUT (no training)")
    a = ap.parse_args()
    os.makedirs(a.out, exist_ok=True)
    results = []
    for seed in range(a.first, a.last + 1):
-      res = measure_seed(seed, a.out, a.segue)
+      res = measure_seed(seed, a.out, a.segue, a.reuse)
       res["verdict"] = verdict(res)
       with open(os.path.join(a.out, f"seed_{seed}", "result.json") if "arm_joints" in res
                 else os.path.join(a.out, f"seed_{seed}.error.json"), "w") as fh:
