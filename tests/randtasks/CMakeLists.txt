@@ -1,6 +1,7 @@
 # The random-task benchmark of issue 14 (tools/randtasks): the generator's own checks on seeds 0-19,
 # and the benchmark's per-seed targets on seeds 0-19 (seeds 1000-1199 are the decisive run's, never
-# run while developing). The benchmark trains 40 models one after the other: label `slow` too.
+# run while developing). The benchmark trains 40 models one after the other (7 min 48 s on the shared
+# 2-core VM): label `slow` too. It fails on the code it was first measured on (docs/results.md).
 find_package(Python3 COMPONENTS Interpreter)
 if(NOT Python3_Interpreter_FOUND)
   message(STATUS "tests/randtasks: no python3, the random-task tests are skipped")
@@ -14,4 +15,4 @@ add_test(NAME "randtasks: seeds 0-19 meet the recovery targets"
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/randtasks/run_benchmark.py 0 19
                  ${CMAKE_CURRENT_BINARY_DIR}/benchmark --segue $<TARGET_FILE:segue> --check)
 set_tests_properties("randtasks: seeds 0-19 meet the recovery targets"
-                     PROPERTIES LABELS "randtasks;benchmark" TIMEOUT 1800)
+                     PROPERTIES LABELS "randtasks;slow" TIMEOUT 1800)

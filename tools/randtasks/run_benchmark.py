@@ -62,6 +62,25 @@ def path_error_pct(run_cols, demo_cols, reach):
    return 100.0 * math.sqrt(se) / reach
 
 
+def other_errors(run_cols, demo_cols, fingers):
+   """Reported, not gated: the RMSE of the wrist angle [deg] (when the task has one) and of the
+   finger joints [rad] (when it has fingers) between the replay and the demonstration."""
+   out = {}
+   if "ori_x" in demo_cols:
+      n = min(len(run_cols["wrist.orientation[0]"]), len(demo_cols["ori_x"]))
+      se = 0.0
+      for t in range(n):
+         a = math.atan2(run_cols["wrist.orientation[1]"][t], run_cols["wrist.orientation[0]"][t])
+         b = math.atan2(demo_cols["ori_y"][t], demo_cols["ori_x"][t])
+         se += (math.remainder(a - b, 2 * math.pi)) ** 2
+      out["orientation_deg"] = math.degrees(math.sqrt(se / n))
+   if fingers:
+      n = min(len(run_cols["q_f0"]), len(demo_cols["q_f0"]))
+      se = sum((run_cols[f"q_f{j}"][t] - demo_cols[f"q_f{j}"][t]) ** 2 for t in range(n) for j in range(fingers))
+      out["fingers_rad"] = math.sqrt(se / (n * fingers))
+   return out
+
+
 def true_target(truth, profile, s):
    """The generating profile's blended wrist target at phase s: Σ w_k g_k / Σ w_k over the skills
    that bind wrist.position (each skill's desired point is its goal: gain 1), None when Σ w_k ≈ 0."""
@@ -207,6 +226,8 @@ def measure_seed(seed, out, segue, reuse=False):
             break
          cols = read_csv(os.path.join(rdir, "trajectory.csv"))
          r["replay_pct"] = max(r["replay_pct"], path_error_pct(cols, demos[k], reach))
+         for key, v in other_errors(cols, demos[k], truth["fingers"]).items():
+            r["replay_" + key] = max(r.get("replay_" + key, 0.0), v)
          if k == 0:
             r["weight_rmse"], r["distractor_max"] = weight_stats(cols, truth, profile)
             if wt == "diagonal":
@@ -260,6 +281,7 @@ def table(results):
           f"{', '.join(str(p) for p in res.get('handovers', []))} | "
           f"{fmt(dg.get('weight_rmse'), '.3f')} | {fmt(dg.get('replay_pct'), '.2f')} | "
           f"{fmt(dg.get('blend_pct'), '.2f')} | {fmt(dg.get('distractor_max'), '.3f')} | "
+          f"{fmt(dg.get('replay_orientation_deg'), '.2f')} | {fmt(dg.get('replay_fingers_rad'), '.3f')} | "
           f"{fmt(dg.get('train_seconds'), '.1f')} | {fmt(fu.get('blend_pct'), '.2f')} | "
           f"{fmt(fu.get('replay_pct'), '.2f')} | {fmt(fu.get('train_seconds'), '.1f')} | "
           f"{'ok' if not fails else '; '.join(fails)} | "
