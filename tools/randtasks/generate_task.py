@@ -125,7 +125,7 @@ def make_task(seed):
    for k in range(h_wrist + 1):
       goal, a = position_goal()
       kind = "both" if rng.random() < P_BOTH else "position"
-      skill = {"name": f"reach{k}", "kind": kind, "goal": goal, "group": "wrist", "segment": k}
+      skill = {"name": f"reach{k}", "kind": kind, "goal": goal, "group": "wrist"}
       if kind == "both":
          o = a + math.radians(rng.uniform(-GOAL_ORIENTATION, GOAL_ORIENTATION))
          skill["orientation"] = [round(math.cos(o), 6), round(math.sin(o), 6)]
