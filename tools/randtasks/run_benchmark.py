@@ -213,6 +213,8 @@ def measure_seed(seed, out, segue, reuse=False):
       train = json.loads(stdout)
       r = {"train_seconds": train["train_seconds"], "final_loss": train["final_loss"], "loss": train["loss"],
            "replay_pct": 0.0, "run_status": []}
+      if "diagnostics" in train:  # what `segue train --json` says of the fit, once it says something
+         r["diagnostics"] = train["diagnostics"]
       for k, setup in enumerate(setups):
          rdir = os.path.join(d, f"run_{wt}_{k}")
          if reuse and os.path.exists(os.path.join(rdir, "metrics.json")):
