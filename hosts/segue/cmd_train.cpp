@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "task_cli.hpp"
 
+#include <segue/task/diagnostics.hpp>
 #include <segue/task/pipeline.hpp>
 
 #include <fmt/format.h>
@@ -58,6 +59,10 @@ int cmd_train(int argc, char **argv) {
       };
       const auto outcome = task::train_task(task, data, args->seed, progress, checkpoints);
       task::write_model_file(args->output, outcome.model_file);
+      const auto diagnostics = task::diagnose(task, data, *outcome.model);
+      if (!args->json)
+         for (const auto &warning : diagnostics.warnings)
+            fmt::print(stderr, "segue train: warning: {}\n", warning);
       if (args->json) {
          nlohmann::ordered_json j;
          j["model"] = args->output;
@@ -68,6 +73,7 @@ int cmd_train(int argc, char **argv) {
          // Machine-readable: the weight type as model files name it ("baseline" for phase_table).
          j["weights"] = outcome.model_file["fingerprint"]["weights"]["type"];
          j["loss"] = train::to_string(task.manifest.training->loss);
+         j["diagnostics"] = diagnostics.to_json();
          fmt::print("{}\n", j.dump());
       } else if (!args->quiet) {
          fmt::print("trained {} W on {} samples: {} epochs in {:.2f} s, final loss {:.6g} -> {}\n",

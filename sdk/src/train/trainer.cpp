@@ -147,6 +147,54 @@ double mean_loss_gradient(const weights::WeightModel &model,
    return value;
 }
 
+double imitate(weights::WeightModel                    &model,
+               std::span<const double>                  phases,
+               const Eigen::Ref<const Eigen::MatrixXd> &targets,
+               const TrainOptions                      &options) {
+   const int N = int(phases.size());
+   if (!model.is_diagonal() || targets.rows() != model.n_skills() || targets.cols() != N || N == 0)
+      throw std::invalid_argument(fmt::format(
+          "imitate: a diagonal model and {} × {} targets expected, got a {} model and {} × {}",
+          model.n_skills(), N, model.type(), targets.rows(), targets.cols()));
+   const int       B = std::min(std::max(options.batch_size, 1), N), batches = (N + B - 1) / B;
+   auto            ws = model.make_workspace(B);
+   const auto     &blocks = model.blocks();
+   const int       n_theta = model.n_parameters();
+   Eigen::VectorXd theta(n_theta), grad(n_theta);
+   model.get_parameters(theta);
+   Adam                adam(n_theta, options.adam, std::max(options.epochs, 1) * batches);
+   weights::Random     shuffle_random(options.seed);
+   std::vector<int>    order(N);
+   std::vector<double> batch_phases(B);
+   std::iota(order.begin(), order.end(), 0);
+   double last = 0.0;
+   for (int epoch = 0; epoch < options.epochs; ++epoch) {
+      shuffle_random.shuffle(order);
+      double sum = 0.0;
+      for (int first = 0; first < N; first += B) {
+         const int n = std::min(B, N - first);
+         for (int b = 0; b < n; ++b)
+            batch_phases[b] = phases[order[first + b]];
+         model.forward_batch(std::span<const double>(batch_phases.data(), n), *ws);
+         for (int b = 0; b < n; ++b)
+            for (int k = 0; k < model.n_skills(); ++k) {
+               const int    offset = blocks.z_offset[k], width = blocks.z_dim[k];
+               const double e = ws->w_diag(offset, b) - targets(k, order[first + b]);
+               sum += e * e;
+               // W's diagonal repeats w_k over the block: dL/dw_k is the sum over its entries.
+               ws->dw_diag.col(b).segment(offset, width).setConstant(2.0 * e / width);
+            }
+         grad.setZero();
+         model.backward_batch(*ws, grad);
+         grad /= double(n);
+         adam.step(theta, grad);
+         model.set_parameters(theta);
+      }
+      last = sum / N;
+   }
+   return last;
+}
+
 TrainReport train(weights::WeightModel   &model,
                   const BlendLayout      &layout,
                   std::span<const Sample> samples,

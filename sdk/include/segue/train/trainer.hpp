@@ -107,6 +107,15 @@ TrainReport train(weights::WeightModel   &model,
 // σ_q of the solution loss for these samples: one entry per layout quantity.
 std::vector<double> quantity_scales(const BlendLayout &layout, std::span<const Sample> samples);
 
+// Fits a diagonal model's skill weights to `targets` (skills × N, at `phases`) by least squares,
+// Σ_k (w_k(s) − t_k)² averaged over the samples, with Adam (options.epochs, batch_size, seed, adam;
+// not the loss): the initialisation from a per-phase fit (docs/learning.md). Returns the last
+// epoch's mean error. Throws std::invalid_argument for a full model or mismatched sizes.
+double imitate(weights::WeightModel                    &model,
+               std::span<const double>                  phases,
+               const Eigen::Ref<const Eigen::MatrixXd> &targets,
+               const TrainOptions                      &options);
+
 // Mean loss over `samples` for the current parameters.
 double mean_loss(const weights::WeightModel &model,
                  const BlendLayout          &layout,
