@@ -7,14 +7,26 @@
 # sample's full models (still run by default).
 add_executable(test_task test_main.cpp test_compose.cpp test_json_csv.cpp test_checks.cpp
                          test_checks_motion.cpp test_check_table.cpp test_variables.cpp
-                         test_config_file.cpp test_config_files.cpp test_weight_settings.cpp)
+                         test_config_file.cpp test_config_files.cpp test_weight_settings.cpp
+                         test_controller.cpp)
 target_link_libraries(test_task PRIVATE segue::task Catch2::Catch2)
 # test_check_table.cpp reads docs/ and the sources of the source tree.
 target_compile_definitions(test_task PRIVATE SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # test_variables.cpp creates bundled skills (segue.gripper) from the build tree's plugin folder.
-add_dependencies(test_task segue_gripper)
+# test_controller.cpp runs the pick-and-place sample (segue.ds_mlp and segue.gripper).
+add_dependencies(test_task segue_gripper segue_ds_mlp)
 segue_strict_warnings(test_task)
 catch_discover_tests(test_task TEST_PREFIX "task: " TEST_SPEC "~[bug]" PROPERTIES LABELS "task")
+# segue::Controller's real-time path: a binary of its own, the tests' heap counter interposes
+# malloc and operator new for the whole process (segue_realtime_test).
+add_executable(test_controller_realtime test_main.cpp test_controller_realtime.cpp)
+target_link_libraries(test_controller_realtime PRIVATE segue::task Catch2::Catch2)
+target_compile_definitions(test_controller_realtime PRIVATE SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_controller_realtime segue_gripper segue_ds_mlp)
+segue_realtime_test(test_controller_realtime)
+segue_strict_warnings(test_controller_realtime)
+catch_discover_tests(test_controller_realtime TEST_PREFIX "task realtime: "
+                     PROPERTIES LABELS "task;realtime")
 # The unit tests tagged [bug] document known defects and fail until they are fixed.
 add_test(NAME "task: known bugs (unit tests tagged [bug])" COMMAND test_task "[bug]")
 set_tests_properties("task: known bugs (unit tests tagged [bug])" PROPERTIES LABELS "task;bug")
