@@ -52,4 +52,31 @@ assert int(lines["steps"]) == len(rows), (lines["steps"], len(rows))
 assert q_cli == q_embed, f"segue run ends at {q_cli}, the embedding program at {q_embed}"
 print(f"the embedding program ends where segue run does ({len(rows)} steps, {len(q_cli)} joints)")
 PY
+step "samples/embedding (segue::Controller) built against $work/prefix"
+cmake -S "$work/control_loop" -B "$work/control_loop-build" -DCMAKE_PREFIX_PATH="$work/prefix" \
+   -DCMAKE_BUILD_TYPE=Release > "$work/control_loop-configure.log" ||
+   { cat "$work/control_loop-configure.log"; exit 1; }
+cmake --build "$work/control_loop-build" -j2 > "$work/control_loop-build.log" ||
+   { cat "$work/control_loop-build.log"; exit 1; }
+loop=$work/control_loop-build/control_loop
+"$loop" teacher_diagonal.json "$work/model.json" > "$work/loop.txt" ||
+   { cat "$work/loop.txt"; echo "FAIL: control_loop at 1 kHz"; exit 1; }
+cat "$work/loop.txt"
+grep -q '^step() .*median .*p99 .*max' "$work/loop.txt" || { echo "FAIL: no step timing"; exit 1; }
+# At the task's own rate and without sleeping it is `segue run` again: its final quantities (by
+# name, at the last step's measured q) are trajectory.csv's second-to-last row.
+"$loop" teacher_diagonal.json "$work/model.json" --rate 100 --no-sleep > "$work/loop100.txt"
+python3 - "$work/run/trajectory.csv" "$work/loop100.txt" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+final = next(l for l in open(sys.argv[2]) if l.startswith("final:"))
+parts = final[len("final:"):].split("=")
+names = [parts[0].strip()] + [p.split()[-1] for p in parts[1:-1]]
+values = [p.split()[:-1] for p in parts[1:-1]] + [parts[-1].split()]
+for name, vals in zip(names, values):
+    cli = [float(rows[-2][f"{name}[{i}]"]) for i in range(len(vals))]
+    assert all(abs(float(v) - c) <= 1e-4 for v, c in zip(vals, cli)), (name, vals, cli)
+print(f"control_loop at 100 Hz ends where segue run does ({', '.join(names)})")
+PY
+
 step "relocated install OK"

@@ -6,7 +6,8 @@
 #   3. from P alone: `segue plugins` finds every bundled skill in P/lib/segue/plugins and searches
 #      neither tree; a copy of the pick-and-place task trains and runs; `segue check-plugin` runs
 #      its children from P/libexec; an out-of-tree program built with find_package(segue) from P
-#      loads the same task and model and ends on the same joint values as `segue run`.
+#      loads the same task and model and ends on the same joint values as `segue run`;
+#   4. samples/embedding (segue::Controller in a 1 kHz loop) builds against P and runs the task.
 # usage: relocated_install.sh BUILD_DIR SOURCE_DIR
 set -eu
 build_dir=$(cd "$1" && pwd)
@@ -23,6 +24,7 @@ cmake --install "$build_dir" --prefix "$work/prefix" > "$work/install.log" ||
    { cat "$work/install.log"; exit 1; }
 cp -r "$source_dir/samples/pick_and_place" "$work/task"
 cp -r "$source_dir/tests/install/embed" "$work/embed"
+cp -r "$source_dir/samples/embedding" "$work/control_loop"
 cp "$source_dir/tests/install/from_prefix.sh" "$work/"
 
 # The trees may be nested (build/ inside the source tree): hide the build tree first.

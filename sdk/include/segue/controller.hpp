@@ -124,7 +124,9 @@ class Controller {
    double                          dt() const noexcept;            // /execution/dt [s]
    int                             planned_steps() const noexcept; // N + extra steps
    Eigen::VectorXd                 q0() const;                     // /execution/q0
-   const task::Task               &task() const noexcept;
+   const std::string              &name() const noexcept;          // the manifest's /name
+   // The task it runs (segue/task/task.hpp): its manifest, layout, robot.
+   const task::Task &task() const noexcept;
 
  private:
    struct Impl;

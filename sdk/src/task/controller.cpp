@@ -253,6 +253,10 @@ Eigen::VectorXd Controller::q0() const {
    return Eigen::Map<const Eigen::VectorXd>(q0.data(), long(q0.size()));
 }
 
+const std::string &Controller::name() const noexcept {
+   return impl_->task->manifest.name;
+}
+
 const task::Task &Controller::task() const noexcept {
    return *impl_->task;
 }
