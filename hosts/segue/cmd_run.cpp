@@ -72,7 +72,9 @@ int cmd_run(int argc, char **argv) {
          fmt::print("\n");
          for (const auto &c : outcome.checks)
             fmt::print("  {:<30} {:>12.6g}  {:<14} {}\n", c.name, c.value, bounds_text(c),
-                       c.bound || c.min_bound ? (c.pass ? "pass" : "FAIL") : "");
+                       !c.skipped.empty()       ? "skipped: " + c.skipped
+                       : c.bound || c.min_bound ? (c.pass ? "pass" : "FAIL")
+                                                : "");
          fmt::print("wrote {}/trajectory.csv and {}/metrics.json\n", args->output, args->output);
          if (with_report)
             fmt::print("wrote {}\n", report_path);

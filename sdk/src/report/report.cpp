@@ -227,14 +227,18 @@ std::string checks_section(const Inputs &in) {
                  : max.is_null() ? "≥ " + number(min)
                                  : "[" + number(min) + ", " + number(max) + "]";
          const bool pass = (*it)["pass"].get<bool>();
-         result = reported ? "reported" : (pass ? "pass" : "FAIL");
-         css = reported ? "reported" : (pass ? "pass" : "fail");
+         const auto skipped = it->value("skipped", std::string()); // another set-up's check
+         result = !skipped.empty() ? "skipped: " + skipped
+                  : reported       ? "reported"
+                                   : (pass ? "pass" : "FAIL");
+         css = reported || !skipped.empty() ? "reported" : (pass ? "pass" : "fail");
       }
       out += fmt::format(
           R"(<tr><td>{}</td><td>{}</td><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="{}">{}</td></tr>)"
           "\n",
           escape_html(c.name), escape_html(c.type),
-          escape_html(quantity.empty() ? "weights" : quantity), value, bound, css, result);
+          escape_html(quantity.empty() ? "weights" : quantity), value, bound, css,
+          escape_html(result));
    }
    return out + "</table>\n";
 }

@@ -22,6 +22,26 @@ std::string type_names() {
    return list;
 }
 
+// Why a check compared with demonstration `d` does not apply to a run of `m` (empty: it does):
+// the first variable whose value in the run differs from the demonstration's set-up, i.e. the
+// declared values overridden by the demonstration's own variables.
+std::string other_setup(const Manifest &m, int d) {
+   if (!m.training || d < 0 || d >= int(m.training->demonstrations.size()))
+      return {};
+   Variables setup = m.declared_variables;
+   for (const auto &[name, value] : m.training->demonstrations[std::size_t(d)].variables)
+      setup[name] = value;
+   for (const auto &[name, value] : m.variables) {
+      const auto there = setup.find(name);
+      if (there == setup.end() || there->second != value)
+         return fmt::format("the run's set-up is not demonstration {}'s (variable '{}' is {} here, "
+                            "{} there)",
+                            d, name, value.dump(),
+                            there == setup.end() ? "undefined" : there->second.dump());
+   }
+   return {};
+}
+
 } // namespace
 
 Check parse_check(const JsonNode &node, const Manifest &manifest) {
@@ -61,8 +81,10 @@ evaluate_checks(const Manifest                     &manifest,
       else
          check.parameters->evaluate(in, out);
       out.min_bound = check.min;
-      out.pass = std::isfinite(out.value) && (!out.bound || out.value <= *out.bound) &&
-                 (!out.min_bound || out.value >= *out.min_bound);
+      out.skipped = other_setup(manifest, check.parameters->compared_demonstration());
+      out.pass = !out.skipped.empty() ||
+                 (std::isfinite(out.value) && (!out.bound || out.value <= *out.bound) &&
+                  (!out.min_bound || out.value >= *out.min_bound));
       outcomes.push_back(out);
    }
    return outcomes;

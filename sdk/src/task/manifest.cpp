@@ -527,6 +527,7 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
    Manifest       m;
    m.file = path;
    m.folder = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
+   m.declared_variables = declared_variables(document, path, {});
    m.variables = declared_variables(document, path, overrides);
    substitute(document, m.variables, path, "");
    const JsonNode root(document, path);

@@ -49,6 +49,8 @@ nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome)
           {"pass", c.pass}};
       if (c.min_bound) // a lower bound too (tilt_duration, ...): only then, so older readers
          checks[c.name]["min"] = *c.min_bound; // of metrics.json see what they know
+      if (!c.skipped.empty()) // the same: only for a check that does not apply to this run
+         checks[c.name]["skipped"] = c.skipped;
    }
    j["checks"] = checks;
    return j;

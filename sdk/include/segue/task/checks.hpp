@@ -35,6 +35,9 @@ struct CheckOutcome {
    std::optional<double> bound;     // value ≤ bound passes; none: reported only
    std::optional<double> min_bound; // value >= min_bound passes; none: no lower bound
    bool                  pass = true;
+   // Non-empty: the check does not apply to this run, and why (a path_rmse whose demonstration was
+   // made in another set-up); it passes, its value is still reported.
+   std::string skipped = {};
 };
 
 // What a check is evaluated on: the run, and (weight_rmse, path_rmse) the training demonstrations'
@@ -72,6 +75,9 @@ class CheckType {
    virtual std::string             quantity() const { return {}; }
    virtual std::vector<CheckPoint> points() const { return {}; }
    virtual const TeacherWeights   *teacher_weights() const { return nullptr; }
+   // The training demonstration the run is compared with (−1: none). Such a check applies only
+   // to a run in the demonstration's set-up (its variables); evaluate_checks() skips it elsewhere.
+   virtual int compared_demonstration() const { return -1; }
 };
 
 // A row of the table: a check type's name and its parser, which reads the type's keys of /checks/N
@@ -90,10 +96,12 @@ std::span<const CheckTypeEntry> check_types();
 // `manifest` holds everything read before /checks. Throws InputError.
 Check parse_check(const JsonNode &node, const Manifest &manifest);
 
-// Evaluates every check of the manifest. `demonstrations` are the training demonstrations' tables
-// in manifest order (needed by weight_rmse and path_rmse; may be empty when no check needs them).
-// `learned_weights(phase)` gives the model's per-skill weights (weight_rmse evaluates the model at
-// the demonstration's phases).
+// Evaluates every check of the manifest. A check compared with a demonstration made in another
+// set-up than the run's (the manifest's variables differ from the declared values overridden by
+// the demonstration's variables) is skipped: it passes, CheckOutcome::skipped says why.
+// `demonstrations` are the training demonstrations' tables in manifest order (needed by weight_rmse
+// and path_rmse; may be empty when no check needs them). `learned_weights(phase)` gives the model's
+// per-skill weights (weight_rmse evaluates the model at the demonstration's phases).
 std::vector<CheckOutcome>
 evaluate_checks(const Manifest                     &manifest,
                 const RunRecord                    &run,

@@ -100,7 +100,8 @@ struct Check {
 struct Manifest {
    std::string    file;      // as given
    Variables      variables; // every declared variable with the value this manifest was read with
-   std::string    folder;    // absolute folder of the manifest: relative paths are resolved here
+   Variables      declared_variables; // every declared variable with its value in /variables
+   std::string    folder; // absolute folder of the manifest: relative paths are resolved here
    std::string    name;
    nlohmann::json robot;      // the robot description (inline, or loaded from a file)
    std::string    robot_file; // file the robot came from (the manifest itself when inline)

@@ -34,6 +34,7 @@ class PathRmse final : public CheckType {
       out.value = rows ? std::sqrt(sum / double(rows)) : 0.0;
    }
    std::string quantity() const override { return quantity_name; }
+   int         compared_demonstration() const override { return demonstration; }
 };
 
 } // namespace

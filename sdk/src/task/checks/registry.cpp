@@ -12,7 +12,7 @@ namespace checks {
 // reference to it at link time).
 Parser parse_min_distance, parse_final_distance, parse_final_within, parse_grasp_window,
     parse_weight_rmse, parse_path_rmse, parse_tilt_duration, parse_mean_squared_jerk,
-    parse_velocity_dips, parse_transitions;
+    parse_velocity_dips, parse_transitions, parse_joint_limit_margin;
 
 } // namespace checks
 
@@ -29,6 +29,7 @@ const CheckTypeEntry table[] = {
     {"mean_squared_jerk", checks::parse_mean_squared_jerk},
     {"velocity_dips", checks::parse_velocity_dips},
     {"transitions", checks::parse_transitions},
+    {"joint_limit_margin", checks::parse_joint_limit_margin},
 };
 
 } // namespace
