@@ -44,6 +44,7 @@ set(task_cli_cases
   unknown_channel malformed_json unknown_manifest_key wrong_typed_field missing_required_field
   robot_file_error q0_size relative_paths_resolve_against_manifest_folder
   plugin_nan_at_run_time train_is_deterministic model_portable_to_student json_outputs
+  checks_in_another_setup
   generate_reproduces_sample)
 # Known defects: each case fails until its bug is fixed (see the docstring of the case).
 set(task_cli_bug_cases

@@ -495,6 +495,36 @@ def case_train_is_deterministic():
            f"stray files after training: {sorted(os.listdir(WORK))}")
 
 
+def case_checks_in_another_setup():
+    """With --variables making another set-up than the demonstration's, path_rmse is skipped with its
+    reason (metrics.json "skipped", the printed line), not failed; joint_limit_margin applies."""
+    m = sample("teacher_diagonal")
+    m["variables"] = {"q0": m["execution"]["q0"]}
+    m["execution"]["q0"] = "$q0"
+    m["checks"].append({"name": "limit_margin", "type": "joint_limit_margin", "min": 0.01})
+    manifest = write_json("setups.json", m)
+    model = teacher_model()
+    q0 = list(m["variables"]["q0"])
+    q0[0] += 0.4
+    other = write_json("other_setup.json", {"q0": q0})
+    for variables, skipped in ((None, False), (other, True)):
+        out = os.path.join(WORK, "run_other" if skipped else "run_same")
+        extra = ["--variables", variables] if variables else []
+        run = segue("run", manifest, "--model", model, "-o", out, *extra)
+        expect(run.code in (0, 1), f"run failed\n{run}")
+        with open(os.path.join(out, "metrics.json")) as f:
+            checks = json.load(f)["checks"]
+        path = checks["path_rmse_vs_demo"]
+        expect(("skipped" in path) == skipped, f"path_rmse skipped: {path}")
+        expect(checks["limit_margin"]["value"] > 0.01 and checks["limit_margin"]["pass"]
+               and "skipped" not in checks["limit_margin"], f"joint_limit_margin: {checks['limit_margin']}")
+        if skipped:
+            expect(path["pass"] and "'q0'" in path["skipped"] and "demonstration 0" in path["skipped"],
+                   f"path_rmse in another set-up: {path}")
+            line = next((l for l in run.stdout.splitlines() if "path_rmse_vs_demo" in l), "")
+            expect("skipped: the run's set-up is not demonstration 0's" in line, f"printed line\n{run}")
+
+
 def case_model_portable_to_student():
     model = teacher_model()
     student = write_json("student.json", sample("student_diagonal"))

@@ -14,8 +14,9 @@
 // with the mutex or queue that hands it over). Distinct Controllers are independent, also when
 // built from the same files. Construction reads files and loads plugins: any thread, not real-time.
 //
-// Real time. step() and the readers are [realtime]: after construction they allocate nothing,
-// never throw and take no lock (tests/task/test_controller_realtime.cpp counts every heap call of
+// Real time. step() and the readers are [realtime]: after construction they allocate nothing and
+// take no lock; step() and the readers by index never throw, those by name only on a name the task
+// does not have (tests/task/test_controller_realtime.cpp counts every heap call of
 // the process, plugins included). A fault (a non-finite q, a joint beyond its limit, a failing
 // skill, a QP not solved) never throws either: the command is zero joint velocity, status() names
 // it, and the controller keeps commanding zero until reset() (exec::Executor, docs/execution.md).
