@@ -497,11 +497,13 @@ def case_train_is_deterministic():
 
 def case_checks_in_another_setup():
     """With --variables making another set-up than the demonstration's, path_rmse is skipped with its
-    reason (metrics.json "skipped", the printed line), not failed; joint_limit_margin applies."""
+    reason (metrics.json "skipped", the printed line), not failed; joint_limit_margin and
+    self_distance apply."""
     m = sample("teacher_diagonal")
     m["variables"] = {"q0": m["execution"]["q0"]}
     m["execution"]["q0"] = "$q0"
     m["checks"].append({"name": "limit_margin", "type": "joint_limit_margin", "min": 0.01})
+    m["checks"].append({"name": "self", "type": "self_distance"})
     manifest = write_json("setups.json", m)
     model = teacher_model()
     q0 = list(m["variables"]["q0"])
@@ -518,6 +520,7 @@ def case_checks_in_another_setup():
         expect(("skipped" in path) == skipped, f"path_rmse skipped: {path}")
         expect(checks["limit_margin"]["value"] > 0.01 and checks["limit_margin"]["pass"]
                and "skipped" not in checks["limit_margin"], f"joint_limit_margin: {checks['limit_margin']}")
+        expect(checks["self"]["value"] is not None and checks["self"]["value"] > 0, f"self_distance: {checks['self']}")
         if skipped:
             expect(path["pass"] and "'q0'" in path["skipped"] and "demonstration 0" in path["skipped"],
                    f"path_rmse in another set-up: {path}")

@@ -75,7 +75,7 @@ std::vector<std::string> manifest_md_names() {
 
 TEST_CASE("check table: the schema and docs/manifest.md list the table's types, in its order") {
    const auto names = table_names();
-   REQUIRE(names.size() == 11);
+   REQUIRE(names.size() == 12);
    const auto [listed, branches] = schema_names();
    CHECK(listed == names);
    CHECK(branches == std::set<std::string>(names.begin(), names.end()));
@@ -111,7 +111,7 @@ TEST_CASE("check table: an unknown type is rejected with the table's names") {
        segue::task::parse_check(segue::task::JsonNode(check, "task.json", "/checks/0"), m),
        "task.json: /checks/0/type: unknown check type 'max_distance' (expected min_distance, "
        "final_distance, final_within, grasp_window, weight_rmse, path_rmse, tilt_duration, "
-       "mean_squared_jerk, velocity_dips, transitions or joint_limit_margin)");
+       "mean_squared_jerk, velocity_dips, transitions, joint_limit_margin or self_distance)");
 }
 
 TEST_CASE("check table: every type rejects a key it does not know") {

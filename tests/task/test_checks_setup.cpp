@@ -1,4 +1,5 @@
-// joint_limit_margin (the closest any joint comes to a limit during the run) and checks in another
+// joint_limit_margin (the closest any joint comes to a limit during the run), self_distance (the
+// closest two links of a planar robot come) and checks in another
 // set-up than their demonstration's: a path_rmse against a demonstration made with other variables
 // is skipped, with the reason reported, instead of failing.
 #include "temp_dir.hpp"
@@ -138,4 +139,30 @@ TEST_CASE("path_rmse in another set-up than its demonstration's is skipped, with
    CHECK_FALSE(own[0].pass); // it applies, and this run does not follow it
    const auto defaults = evaluate(load_manifest(path));
    CHECK_THAT(defaults[0].skipped, Contains("[0.5,0.5]"));
+}
+
+TEST_CASE("self_distance: the closest two links that share no joint come", "[checks]") {
+   test::TempDir dir;
+   const json    checks = {{{"name", "folds"}, {"type", "self_distance"}, {"min", 0.3}}};
+   // A chain a → b → c of unit links: a and c are the only pair. A folded square (a–c: 1), then
+   // c turned a further π/4 toward the base: its end at (1 − √½, 1 − √½), 1 − √½ from a.
+   json m = manifest(checks);
+   m["robot"]["joints"][1]["parent"] = "a";
+   m["robot"]["joints"][2]["parent"] = "b";
+   write_task(dir, checks);
+   std::ofstream((dir.path() / "task.json").string()) << m.dump(2);
+   const auto   manifest_read = load_manifest((dir.path() / "task.json").string());
+   RunRecord    r;
+   const double pi = std::numbers::pi;
+   r.phase = Eigen::Vector2d(0.0, 1.0);
+   r.q.resize(2, 3);
+   r.q << 0.0, pi / 2, pi / 2, 0.0, pi / 2, 3 * pi / 4;
+   r.quantities = {r.q};
+   r.skill_weights = Eigen::MatrixXd::Ones(2, 1);
+   const std::vector<CsvTable> demos{read_csv(manifest_read.training->demonstrations[0].file)};
+   const auto                  out = evaluate_checks(manifest_read, r, demos, {});
+   CHECK(out[0].value == Approx(1.0 - std::sqrt(0.5)));
+   CHECK_FALSE(out[0].pass); // 0.29 < 0.3
+   r.q.row(1) << 0.0, pi / 2, pi / 2;
+   CHECK(evaluate_checks(manifest_read, r, demos, {})[0].value == Approx(1.0));
 }

@@ -12,7 +12,7 @@ namespace checks {
 // reference to it at link time).
 Parser parse_min_distance, parse_final_distance, parse_final_within, parse_grasp_window,
     parse_weight_rmse, parse_path_rmse, parse_tilt_duration, parse_mean_squared_jerk,
-    parse_velocity_dips, parse_transitions, parse_joint_limit_margin;
+    parse_velocity_dips, parse_transitions, parse_joint_limit_margin, parse_self_distance;
 
 } // namespace checks
 
@@ -30,6 +30,7 @@ const CheckTypeEntry table[] = {
     {"velocity_dips", checks::parse_velocity_dips},
     {"transitions", checks::parse_transitions},
     {"joint_limit_margin", checks::parse_joint_limit_margin},
+    {"self_distance", checks::parse_self_distance},
 };
 
 } // namespace
