@@ -520,7 +520,8 @@ def case_checks_in_another_setup():
         expect(("skipped" in path) == skipped, f"path_rmse skipped: {path}")
         expect(checks["limit_margin"]["value"] > 0.01 and checks["limit_margin"]["pass"]
                and "skipped" not in checks["limit_margin"], f"joint_limit_margin: {checks['limit_margin']}")
-        expect(checks["self"]["value"] is not None and checks["self"]["value"] > 0, f"self_distance: {checks['self']}")
+        # (0 for the sample: its planar arm, like the paper's, passes through itself, arm0 across arm3)
+        expect(checks["self"]["value"] is not None and checks["self"]["value"] >= 0, f"self_distance: {checks['self']}")
         if skipped:
             expect(path["pass"] and "'q0'" in path["skipped"] and "demonstration 0" in path["skipped"],
                    f"path_rmse in another set-up: {path}")
