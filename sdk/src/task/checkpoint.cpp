@@ -130,6 +130,8 @@ training_settings(const Manifest &m, std::uint64_t seed, std::size_t samples, Se
              {"samples", samples}};
    if (where == SettingsFor::checkpoint)
       settings["solver"] = train::to_string(t.solver);
+   if (t.init_from_phase_table && type != weights::WeightType::phase_table)
+      settings["init"] = {{"from", "phase_table"}, {"epochs", t.init_epochs}};
    if (t.restarts > 1) // only then: the files of a single initialisation stay as they were
       settings["restarts"] = {{"count", t.restarts}, {"epochs", t.restart_epochs}};
    return settings;

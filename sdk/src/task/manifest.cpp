@@ -309,7 +309,8 @@ parse_demonstration(const JsonNode &node, const Manifest &m, const JsonNode *sha
 
 TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
    node.allow_only({"demonstrations", "columns", "gain", "loss", "epochs", "full_epochs", "batch",
-                    "learning_rate", "schedule", "seed", "solver", "restarts", "restart_epochs"});
+                    "learning_rate", "schedule", "seed", "solver", "restarts", "restart_epochs",
+                    "init", "init_epochs"});
    TrainingEntry t;
    const auto    shared = node.find("columns");
    auto          demos = node.at("demonstrations");
@@ -342,6 +343,15 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
          seed->fail("expected a non-negative integer");
       t.seed = seed->value().get<std::uint64_t>();
    }
+   if (auto init = node.find("init")) {
+      const std::string name = init->value().is_string() ? init->value().get<std::string>() : "";
+      if (name != "phase_table" && name != "random")
+         init->fail("expected 'phase_table' or 'random'");
+      t.init_from_phase_table = name == "phase_table";
+   }
+   t.init_epochs = node.get_int("init_epochs", t.init_epochs);
+   if (t.init_epochs < 1)
+      node.at("init_epochs").fail("expected a positive number of epochs");
    t.restarts = node.get_int("restarts", t.restarts);
    if (t.restarts < 1)
       node.at("restarts").fail("expected a positive number of initialisations");

@@ -146,6 +146,37 @@ std::uint64_t best_initialisation(const Training &run, const weights::DiagonalOp
    return best_seed;
 }
 
+// The per-phase fit as a starting point: the network's skill weights are fitted to it (mixed with
+// 20 % of the uniform split of each group, so that no softmax starts saturated) before the loss
+// takes over. A network trained from a random start can hold a skill's weight at 1 past its
+// hand-over (the softmax's gradient vanishes there); the per-phase fit has no such memory.
+void initialise_from_phase_table(Training &run, weights::DiagonalWeights &model) {
+   const auto         &layout = run.task.layout;
+   const long          N = long(run.samples.size());
+   Eigen::MatrixXd     z_hat(layout.n_z, N), z_tilde(layout.n_z, N);
+   std::vector<double> phases(static_cast<std::size_t>(N));
+   for (long i = 0; i < N; ++i) {
+      phases[std::size_t(i)] = run.samples[std::size_t(i)].phase;
+      z_hat.col(i) = run.samples[std::size_t(i)].z_hat;
+      z_tilde.col(i) = run.samples[std::size_t(i)].z_tilde;
+   }
+   const auto       table = weights::PhaseTableWeights::fit(layout, phases, z_hat, z_tilde);
+   auto             ws = table.make_workspace();
+   Eigen::VectorXd  w(table.n_skills());
+   Eigen::MatrixXd  targets(table.n_skills(), N);
+   constexpr double uniform = 0.2;
+   for (long i = 0; i < N; ++i) {
+      table.skill_weights(phases[std::size_t(i)], w, *ws);
+      for (int k = 0; k < table.n_skills(); ++k) {
+         const auto group_size =
+             double(layout.groups[std::size_t(layout.skills[std::size_t(k)].group)].size());
+         targets(k, i) = (1.0 - uniform) * w[k] + uniform / group_size;
+      }
+   }
+   train::imitate(model, phases, targets,
+                  train_options(run.t, derive_seed(run.seed, 300), run.t.init_epochs));
+}
+
 std::unique_ptr<weights::DiagonalWeights> train_diagonal(Training &run) {
    weights::DiagonalOptions options;
    options.hidden = run.m.weights.hidden;
@@ -153,6 +184,8 @@ std::unique_ptr<weights::DiagonalWeights> train_diagonal(Training &run) {
    const std::uint64_t init = run.t.restarts > 1 && !run.resume ? best_initialisation(run, options)
                                                                 : derive_seed(run.seed, 0);
    auto diagonal = std::make_unique<weights::DiagonalWeights>(run.task.layout, options, init);
+   if (run.t.init_from_phase_table && !run.resume)
+      initialise_from_phase_table(run, *diagonal);
    train_stage(run, *diagonal, "diagonal", run.t.epochs, 1);
    return diagonal;
 }
@@ -191,8 +224,7 @@ std::unique_ptr<weights::PhaseTableWeights> fit_phase_table(Training &run, const
    } catch (const std::invalid_argument &e) {
       throw InputError(fmt::format("{}: /training: {}", run.m.file, e.what()));
    }
-   run.outcome.final_loss =
-       train::mean_loss(*model, run.task.layout, run.samples, run.t.loss);
+   run.outcome.final_loss = train::mean_loss(*model, run.task.layout, run.samples, run.t.loss);
    return model;
 }
 

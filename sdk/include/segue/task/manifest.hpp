@@ -66,6 +66,10 @@ struct TrainingEntry {
    train::SolverPath solver = train::SolverPath::automatic;
    int restarts = 1;       // initialisations of the diagonal model tried; the best one is trained
    int restart_epochs = 0; // epochs each is tried for (0: a tenth of epochs, at least 1)
+   // /training/init: "phase_table" fits the diagonal model's skill weights to the per-phase fit
+   // (train::imitate, init_epochs epochs) before training; "random": from the seeded init only.
+   bool init_from_phase_table = true;
+   int  init_epochs = 300;
 };
 
 struct ExecutionEntry {
