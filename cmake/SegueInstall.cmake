@@ -20,7 +20,7 @@ install(TARGETS segue_abi EXPORT segueAbiTargets INCLUDES DESTINATION ${CMAKE_IN
 install(EXPORT segueAbiTargets NAMESPACE segue:: DESTINATION ${SEGUE_INSTALL_CMAKEDIR})
 
 # ---- SDK libraries: exported as segue::qp, ..., segue::sdk (they link segue::abi of the file above)
-set(segue_modules qp geometry compose robot host conformance weights train exec task report)
+set(segue_modules files qp geometry compose robot host conformance weights train exec task report)
 set(segue_export_targets segue_sdk)
 set(segue_pc_libs "")
 foreach(module ${segue_modules})

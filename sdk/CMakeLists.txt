@@ -6,12 +6,12 @@ target_include_directories(segue_abi INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
-foreach(module qp geometry compose robot host conformance weights train exec task report)
+foreach(module files qp geometry compose robot host conformance weights train exec task report)
   add_subdirectory(src/${module})
 endforeach()
 
 add_library(segue_sdk INTERFACE)
 add_library(segue::sdk ALIAS segue_sdk)
-target_link_libraries(segue_sdk INTERFACE segue::qp segue::geometry segue::compose segue::robot segue::host
+target_link_libraries(segue_sdk INTERFACE segue::files segue::qp segue::geometry segue::compose segue::robot segue::host
                       segue::conformance
                       segue::weights segue::train segue::exec segue::task segue::report)

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 namespace segue::cli {
 
 namespace {
@@ -42,14 +44,12 @@ std::string config_text(const std::string &value) {
    const auto first = value.find_first_not_of(" \t\r\n");
    if (first != std::string::npos && value[first] == '{')
       return value;
-   std::ifstream in(value);
-   if (!in)
+   struct stat st {};
+   if (::stat(value.c_str(), &st) != 0)
       throw task::InputError(fmt::format("--config: '{}' is neither a JSON object nor a readable "
                                          "file",
                                          value));
-   std::stringstream text;
-   text << in.rdbuf();
-   return text.str();
+   return task::read_input_file(value, "a JSON file"); // a FIFO or device is refused
 }
 
 // The time column and the value columns (in the skill's channel order) of one demonstration.

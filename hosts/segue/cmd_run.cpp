@@ -4,6 +4,7 @@
 #include "exit_codes.hpp"
 #include "task_cli.hpp"
 
+#include <segue/files/files.hpp>
 #include <segue/report/report.hpp>
 #include <segue/task/pipeline.hpp>
 
@@ -48,7 +49,10 @@ int cmd_run(int argc, char **argv) {
    if (!args)
       return 2;
    return guarded("run", [&] {
-      auto       task = load_task(*args);
+      auto task = load_task(*args);
+      // A bad -o or a disk that cannot hold the trajectory is refused before the run, not after.
+      files::check_output_folder(args->output, task::run_folder_files);
+      files::check_free_space(args->output, task::predicted_run_bytes(task));
       const auto outcome = manual ? task::run_task_manual(task)
                                   : task::run_task(task, *task::load_model_file(args->model, task));
       task::write_run(args->output, task, outcome);

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "task_cli.hpp"
 
+#include <segue/files/files.hpp>
 #include <segue/task/pipeline.hpp>
 
 #include <fmt/format.h>
@@ -11,11 +12,19 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include <unistd.h>
 
 namespace segue::cli {
+namespace {
+
+// The space a model file (or a checkpoint) is assumed to need: its size is known only once the
+// weight model is trained; the sample's largest (full W, MLP) is below 200 KiB.
+constexpr std::uint64_t model_file_floor_bytes = std::uint64_t(1) << 20;
+
+} // namespace
 
 int cmd_train(int argc, char **argv) {
    const auto args =
@@ -29,7 +38,15 @@ int cmd_train(int argc, char **argv) {
    checkpoints.every = args->checkpoint_every;
    checkpoints.resume = args->resume;
    return guarded("train", [&] {
-      auto        task = load_task(*args);
+      auto task = load_task(*args);
+      // Before training, not after: a bad -o or --checkpoint, or too little space for the model
+      // file (and the checkpoint, written beside it, plus its temporary).
+      files::check_output_file(args->output);
+      if (!args->checkpoint.empty())
+         files::check_output_file(args->checkpoint);
+      files::check_free_space(args->output, model_file_floor_bytes);
+      if (!args->checkpoint.empty())
+         files::check_free_space(args->checkpoint, 2 * model_file_floor_bytes);
       const auto  data = task::build_dataset(task);
       const bool  bar = !args->quiet && !args->json && ::isatty(STDERR_FILENO);
       int         last_drawn = -1;

@@ -1,6 +1,7 @@
 // The exit codes of the `segue` command (exit_codes.hpp): faults and exceptions to codes.
 #include "exit_codes.hpp"
 
+#include <segue/files/files.hpp>
 #include <segue/host/errors.hpp>
 #include <segue/host/fit.hpp>
 #include <segue/task/errors.hpp>
@@ -31,6 +32,9 @@ int report_error(const char *command) {
    try {
       throw;
    } catch (const task::InputError &e) {
+      fmt::print(stderr, "segue {}: error: {}\n", command, e.what());
+      return exit_bad_input;
+   } catch (const files::FileError &e) { // a bad -o, a full disk: the SDK's file checks
       fmt::print(stderr, "segue {}: error: {}\n", command, e.what());
       return exit_bad_input;
    } catch (const host::DemonstrationError &e) {

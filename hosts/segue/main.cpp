@@ -2,17 +2,21 @@
 #include "commands.hpp"
 #include "task_cli.hpp"
 
+#include <segue/files/files.hpp>
 #include <segue/host/skill_info.hpp>
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <signal.h>
 
 namespace {
 
@@ -75,6 +79,30 @@ int unknown_command(std::string_view name) {
    return 2;
 }
 
+// SIGINT/SIGTERM/SIGHUP: the temporaries of an output being written are removed, then the signal
+// kills the process as it would have (exit status 128+N). Async-signal-safe: the SDK's cleanup only
+// unlinks over a fixed table. A signal ignored at start (nohup, a background job) stays ignored.
+extern "C" void remove_temporaries_and_die(int signal_number) {
+   segue::files::remove_live_temporaries();
+   ::raise(signal_number); // SA_RESETHAND restored the default action
+}
+
+void install_output_cleanup() {
+   for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction previous {};
+      if (::sigaction(signal_number, nullptr, &previous) == 0 && previous.sa_handler == SIG_IGN)
+         continue;
+      struct sigaction action {};
+      action.sa_handler = remove_temporaries_and_die;
+      action.sa_flags = SA_RESETHAND;
+      sigemptyset(&action.sa_mask);
+      ::sigaction(signal_number, &action, nullptr);
+   }
+   // A file-size limit (ulimit -f) fails the write with EFBIG, reported as exit 2 with the
+   // temporary removed, instead of killing the process mid-write.
+   ::signal(SIGXFSZ, SIG_IGN);
+}
+
 bool is_help_flag(const char *arg) {
    return std::strcmp(arg, "--help") == 0 || std::strcmp(arg, "-h") == 0;
 }
@@ -82,6 +110,7 @@ bool is_help_flag(const char *arg) {
 } // namespace
 
 int main(int argc, char **argv) {
+   install_output_cleanup();
    if (argc < 2) {
       print_usage(stderr);
       return 2;

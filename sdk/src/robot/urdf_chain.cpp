@@ -1,5 +1,7 @@
 #include "segue/robot/urdf_chain.hpp"
 
+#include "segue/files/files.hpp"
+
 #include <Eigen/Geometry>
 #include <console_bridge/console.h>
 #include <fmt/format.h>
@@ -15,6 +17,8 @@
 #include <fstream>
 #include <mutex>
 #include <sstream>
+
+#include <sys/stat.h>
 
 namespace segue::robot {
 
@@ -300,13 +304,18 @@ UrdfChain::~UrdfChain() = default;
 
 std::shared_ptr<UrdfChain> UrdfChain::load(const std::filesystem::path &file,
                                            const UrdfOptions           &options) {
-   std::ifstream in(file, std::ios::binary);
-   if (!in)
-      throw UrdfError(
-          "file", fmt::format("cannot read the URDF file '{}' (does it exist?)", file.string()));
-   std::ostringstream text;
-   text << in.rdbuf();
-   return std::make_shared<UrdfChain>(text.str(), options, file.string());
+   std::string text;
+   try {
+      text = files::read_input(file.string(), "a URDF file");
+   } catch (const files::FileError &e) {
+      // A missing file keeps its own wording; a FIFO, device or huge file says what it is.
+      struct stat st {};
+      if (::stat(file.c_str(), &st) != 0)
+         throw UrdfError(
+             "file", fmt::format("cannot read the URDF file '{}' (does it exist?)", file.string()));
+      throw UrdfError("file", e.what());
+   }
+   return std::make_shared<UrdfChain>(text, options, file.string());
 }
 
 const std::vector<int> &UrdfChain::chain_joints(int chain) const noexcept {

@@ -1,4 +1,7 @@
+// Numeric CSV tables: reading demonstrations, and the task layer's adapters of segue/files.
 #include "segue/task/csv_table.hpp"
+
+#include "segue/files/files.hpp"
 
 #include "segue/task/errors.hpp"
 #include "segue/task/json_reader.hpp"
@@ -9,12 +12,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fcntl.h>
-#include <filesystem>
-#include <fstream>
-#include <unistd.h>
+#include <sstream>
 
 namespace segue::task {
 namespace {
@@ -67,13 +65,8 @@ int CsvTable::column(std::string_view name) const {
 }
 
 CsvTable read_csv(const std::string &path) {
-   std::error_code directory_error;
-   if (std::filesystem::is_directory(path, directory_error))
-      throw InputError(fmt::format("{}: is a directory, expected a CSV file", path));
-   std::ifstream in(path);
-   if (!in)
-      throw InputError(fmt::format("{}: cannot open the file", path));
-   CsvTable table;
+   std::istringstream in(read_input_file(path, "a CSV file"));
+   CsvTable           table;
    table.file = path;
    std::string                      line;
    std::vector<std::vector<double>> values;
@@ -119,35 +112,19 @@ CsvTable read_csv(const std::string &path) {
    return table;
 }
 
+std::string read_input_file(const std::string &path, std::string_view expected) {
+   try {
+      return files::read_input(path, expected);
+   } catch (const files::FileError &e) {
+      throw InputError(e.what());
+   }
+}
+
 void write_file_atomically(const std::string &path, std::string_view contents) {
-   const std::string temporary = fmt::format("{}.tmp.{}", path, ::getpid());
-   const int         fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-   if (fd < 0)
-      throw InputError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
-   std::size_t written = 0;
-   while (written < contents.size()) {
-      const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
-      if (n < 0) {
-         if (errno == EINTR)
-            continue;
-         const int error = errno;
-         ::close(fd);
-         ::unlink(temporary.c_str());
-         throw InputError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
-      }
-      written += std::size_t(n);
-   }
-   const bool synced = ::fsync(fd) == 0;
-   const int  sync_error = errno;
-   if (::close(fd) != 0 || !synced) {
-      const int error = synced ? errno : sync_error;
-      ::unlink(temporary.c_str());
-      throw InputError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
-   }
-   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-      const int error = errno;
-      ::unlink(temporary.c_str());
-      throw InputError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
+   try {
+      files::write_file_atomically(path, contents);
+   } catch (const files::FileError &e) {
+      throw InputError(e.what());
    }
 }
 

@@ -1,6 +1,7 @@
 #include "segue/task/json_reader.hpp"
 
 #include "segue/host/skill_info.hpp"
+#include "segue/task/csv_table.hpp"
 
 #include <fmt/format.h>
 
@@ -196,15 +197,7 @@ bool JsonNode::get_bool(std::string_view key, std::optional<bool> fallback) cons
 }
 
 nlohmann::json read_json_file(const std::string &path) {
-   std::error_code directory_error;
-   if (std::filesystem::is_directory(path, directory_error))
-      throw InputError(fmt::format("{}: is a directory, expected a JSON file", path));
-   std::ifstream in(path, std::ios::binary);
-   if (!in)
-      throw InputError(fmt::format("{}: cannot open the file", path));
-   std::stringstream buffer;
-   buffer << in.rdbuf();
-   const std::string text = buffer.str();
+   const std::string text = read_input_file(path, "a JSON file");
    // nlohmann keeps the last of two equal keys; a manifest saying "steps" twice is ambiguous, so
    // duplicates are refused, naming the JSON pointer of the second one.
    struct Container {

@@ -1,7 +1,9 @@
 // What a run writes: trajectory.csv (one row per step) and metrics.json (status, exclusions and
-// check values), each written atomically.
+// check values), committed as one folder (files::OutputFolder: never a mix of two runs, never
+// half).
 #include "segue/task/running.hpp"
 
+#include "segue/files/files.hpp"
 #include "segue/task/csv_table.hpp"
 #include "segue/task/errors.hpp"
 
@@ -91,15 +93,28 @@ std::string trajectory_csv(const Task &task, const RunOutcome &outcome) {
 
 } // namespace
 
+std::uint64_t predicted_run_bytes(const Task &task) {
+   const auto   &layout = task.layout;
+   std::uint64_t columns =
+       3 + std::uint64_t(task.robot->joint_names().size()) + layout.skills.size();
+   for (const auto &q : layout.quantities)
+      columns += std::uint64_t(q.dim);
+   const auto rows = std::uint64_t(task.manifest.execution.steps) +
+                     std::uint64_t(task.manifest.execution.extra_steps) + 2;
+   // A number is at most 24 characters ("-1.2345678901234567e-308") and its comma; metrics.json and
+   // a report are far below 1 MiB.
+   return rows * columns * 25 + (std::uint64_t(1) << 20);
+}
+
 void write_run(const std::string &dir, const Task &task, const RunOutcome &outcome) {
-   std::error_code ec;
-   fs::create_directories(dir, ec);
-   if (ec)
-      throw InputError(fmt::format("{}: cannot create the output folder: {}", dir, ec.message()));
-   const std::string csv = trajectory_csv(task, outcome);
-   const auto        metrics = metrics_json(task, outcome);
-   write_file_atomically((fs::path(dir) / "trajectory.csv").string(), csv);
-   write_file_atomically((fs::path(dir) / "metrics.json").string(), metrics.dump(1) + "\n");
+   try {
+      files::OutputFolder folder(dir, run_folder_files);
+      folder.write("trajectory.csv", trajectory_csv(task, outcome));
+      folder.write("metrics.json", metrics_json(task, outcome).dump(1) + "\n");
+      folder.commit();
+   } catch (const files::FileError &e) {
+      throw InputError(e.what());
+   }
 }
 
 } // namespace segue::task

@@ -23,7 +23,10 @@ struct CsvTable {
 // file, a row with the wrong number of fields, or a field that is not a finite number.
 CsvTable read_csv(const std::string &path);
 
-// Writes atomically: a temporary file next to `path`, flushed and fsync'ed, then renamed over it.
-void write_file_atomically(const std::string &path, std::string_view contents);
+// files::read_input and files::write_file_atomically (segue/files/files.hpp: regular files only,
+// bounded inputs, atomic outputs) with their FileError turned into InputError, as the task layer
+// reports every bad file.
+std::string read_input_file(const std::string &path, std::string_view expected);
+void        write_file_atomically(const std::string &path, std::string_view contents);
 
 } // namespace segue::task

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,8 +70,19 @@ RunOutcome run_task(Task &task, const weights::WeightModel &model);
 // (/execution/manual, exec::SequentialWeights); weight_rmse checks have no value (no model).
 RunOutcome run_task_manual(Task &task);
 
-// trajectory.csv and metrics.json into `dir` (created if needed), each written atomically.
+// trajectory.csv and metrics.json into the run folder `dir` (its parents created if needed),
+// committed as a whole (files::OutputFolder): an existing run folder is replaced, anything else at
+// `dir` (a file, a symlink, a folder with other files) is refused with InputError.
 void write_run(const std::string &dir, const Task &task, const RunOutcome &outcome);
+
+// The files a run folder may hold (report.html: segue run --report, segue report): an existing
+// folder holding only these is a previous run, which a new run replaces.
+inline const std::vector<std::string> run_folder_files{"trajectory.csv", "metrics.json",
+                                                       "report.html"};
+
+// An upper bound of the bytes write_run writes for `task` (its planned steps): for the free-space
+// check before a run (files::check_free_space).
+std::uint64_t predicted_run_bytes(const Task &task);
 
 // metrics.json's content.
 nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome);
