@@ -194,11 +194,11 @@ TEST_CASE("write_file_atomically: a failed write names the path and leaves nothi
    const auto target = (dir.path() / "missing-folder" / "model.json").string();
    CHECK_THAT(message_of([&] { segue::task::write_file_atomically(target, "x"); }),
               StartsWith(target + ": cannot write"));
-   // renaming onto a folder fails after the temporary was written: it must be removed
+   // a folder at the path is refused before any temporary is made (segue/files/files.hpp)
    std::filesystem::create_directory(dir.path() / "taken");
    const auto onto_folder = (dir.path() / "taken").string();
    CHECK_THAT(message_of([&] { segue::task::write_file_atomically(onto_folder, "x"); }),
-              StartsWith(onto_folder + ": cannot write"));
+              StartsWith(onto_folder + ": is a directory, not a regular file"));
    std::vector<std::string> names;
    for (const auto &entry : std::filesystem::directory_iterator(dir.path()))
       names.push_back(entry.path().filename().string());
