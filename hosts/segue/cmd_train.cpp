@@ -21,8 +21,8 @@ namespace segue::cli {
 namespace {
 
 // The space a model file (or a checkpoint) is assumed to need: its size is known only once the
-// weight model is trained; the sample's largest (full W, MLP) is below 200 KiB.
-constexpr std::uint64_t model_file_floor_bytes = std::uint64_t(1) << 20;
+// weight model is trained; the samples' largest (pouring's phase_table) is 0.8 MB.
+constexpr std::uint64_t model_file_floor_bytes = std::uint64_t(4) << 20;
 
 } // namespace
 

@@ -12,5 +12,6 @@ foreach(case symlink_at_temporary symlink_at_output device_at_output fifo_at_out
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/files_test.sh $<TARGET_FILE:segue>
                    $<TARGET_FILE:segue_test_fail_io> ${PROJECT_SOURCE_DIR}/samples
                    ${CMAKE_CURRENT_BINARY_DIR}/work ${case})
-  set_tests_properties("files: ${case}" PROPERTIES LABELS "files;cli" TIMEOUT 120)
+  set_tests_properties("files: ${case}" PROPERTIES LABELS "files;cli" TIMEOUT 120
+                       ENVIRONMENT "SEGUE_SANITIZE=$<BOOL:${SEGUE_SANITIZE}>")
 endforeach()

@@ -12,6 +12,10 @@ rm -rf "$work" && mkdir -p "$work"
 pouring=$samples/pouring
 pick=$samples/pick_and_place
 failures=0
+# Under ASan (SEGUE_SANITIZE=1) the preloaded shim comes before the sanitizer's runtime, which it
+# tolerates when told; an address-space limit (ulimit -v) cannot hold ASan's shadow memory.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0"
+sanitized=${SEGUE_SANITIZE:-0}
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 # A short run of the pouring sample with the manual weights (0.2 s): setup $1, into folder $2.
@@ -58,6 +62,7 @@ symlink_at_output)
    mkdir "$work/elsewhere" && echo mine > "$work/elsewhere/trajectory.csv"
    ln -s "$work/elsewhere" "$work/run_link"
    expect_refused "run -o SYMLINK" "$work/run_link" run new_0 "$work/run_link"
+   expect_refused "run -o SYMLINK/" "$work/run_link" run new_0 "$work/run_link/"
    [ "$(cat "$work/elsewhere/trajectory.csv")" = mine ] || fail "run -o SYMLINK wrote into the link's target"
    ;;
 device_at_output)
@@ -66,6 +71,9 @@ device_at_output)
    [ -c "$work/null" ] || fail "generate -o DEVICE replaced the device node"
    expect_refused "run -o DEVICE" "$work/null" run new_0 "$work/null"
    [ -c "$work/null" ] || fail "run -o DEVICE replaced the device node"
+   # segue train checks -o before it trains (a refusal after minutes of training helps nobody)
+   expect_refused "train -o DEVICE" "$work/null" timeout 10 "$segue" train "$pick/teacher_diagonal.json" -o "$work/null" --quiet
+   [ -c "$work/null" ] || fail "train -o DEVICE replaced the device node"
    ;;
 fifo_at_output)
    mkfifo "$work/pipe"
@@ -131,6 +139,9 @@ free_space)
    expect_refused "100 kB free" "not enough free space" env LD_PRELOAD="$shim" SEGUE_TEST_FREE_BYTES=100000 \
       bash -c "cd '$pouring' && exec '$segue' run pouring_diagonal.json --manual --variables setups/new_0.json -o '$work/out_D' --quiet"
    [ ! -e "$work/out_D" ] || fail "a refused run left a folder"
+   expect_refused "train, 100 kB free" "not enough free space" env LD_PRELOAD="$shim" SEGUE_TEST_FREE_BYTES=100000 \
+      timeout 10 "$segue" train "$pick/teacher_diagonal.json" -o "$work/m.json" --quiet
+   [ ! -e "$work/m.json" ] || fail "a refused training left a model file"
    ;;
 signal_mid_write)
    # SIGTERM while the output is being committed (the shim holds the rename 3 s): the temporaries go.
@@ -166,7 +177,9 @@ huge_input)
    elapsed=$((($(date +%s%N) - start) / 1000000))
    [ "$elapsed" -lt 3000 ] || fail "refusing three huge inputs took $elapsed ms"
    # /dev/zero: a bounded address space so that a host reading it to the end dies, not the machine.
-   expect_refused "validate /dev/zero" /dev/zero timeout 20 bash -c "ulimit -v 1500000; exec '$segue' validate /dev/zero"
+   limit="ulimit -v 1500000;"
+   [ "$sanitized" = 1 ] && limit=""
+   expect_refused "validate /dev/zero" /dev/zero timeout 20 bash -c "$limit exec '$segue' validate /dev/zero"
    ;;
 *) echo "unknown case $case"; exit 2 ;;
 esac

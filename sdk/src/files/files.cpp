@@ -97,6 +97,12 @@ std::string random_suffix() {
    return out;
 }
 
+std::string without_trailing_slashes(std::string path) {
+   while (path.size() > 1 && path.back() == '/')
+      path.pop_back();
+   return path;
+}
+
 std::string parent_of(const std::string &path) {
    const fs::path parent = fs::path(path).parent_path();
    return parent.empty() ? std::string(".") : parent.string();
@@ -155,8 +161,9 @@ void check_output_file(const std::string &path) {
 }
 
 // An existing output folder may be replaced only when it holds files of the same kind of output.
-void check_output_folder(const std::string &dir, const std::vector<std::string> &names) {
-   struct stat st {};
+void check_output_folder(const std::string &path, const std::vector<std::string> &names) {
+   const std::string dir = without_trailing_slashes(path); // "link/" would follow the link
+   struct stat       st {};
    if (::lstat(dir.c_str(), &st) != 0) {
       if (errno == ENOENT)
          return;
@@ -278,9 +285,7 @@ void write_file_atomically(const std::string &path, std::string_view contents) {
 }
 
 OutputFolder::OutputFolder(std::string dir, std::vector<std::string> replaceable)
-    : dir_(std::move(dir)), replaceable_(std::move(replaceable)) {
-   while (dir_.size() > 1 && dir_.back() == '/') // "out/" names the folder "out"
-      dir_.pop_back();
+    : dir_(without_trailing_slashes(std::move(dir))), replaceable_(std::move(replaceable)) {
    check_output_folder(dir_, replaceable_);
    std::error_code ec;
    fs::create_directories(parent_of(dir_), ec);
