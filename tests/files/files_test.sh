@@ -109,6 +109,15 @@ kill_between_renames)
    whole_run_of "$work/out_D" new_0 || whole_run_of "$work/out_D" new_1 ||
       fail "a kill between renames left a folder of two runs"
    ;;
+no_rename_exchange)
+   # A file system without RENAME_EXCHANGE: the old folder goes aside, the new one in, the old one away.
+   references new_0 new_1
+   expect_run new_0 "$work/out_D"
+   LD_PRELOAD=$shim SEGUE_TEST_NO_EXCHANGE=1 expect_run new_1 "$work/out_D"
+   whole_run_of "$work/out_D" new_1 || fail "without RENAME_EXCHANGE the new run did not replace the old one"
+   left=$(find "$work" -name '*.old-*' -o -name '*.tmp*')
+   [ -z "$left" ] || fail "left behind: $left"
+   ;;
 rename_fails)
    references new_0
    expect_run new_0 "$work/out_D"

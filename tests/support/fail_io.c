@@ -6,6 +6,8 @@
  *                                  renames), fail (return -1, EIO, without renaming),
  *                                  sleep_before or sleep_after (SEGUE_TEST_RENAME_SECONDS, default
  *                                  2: a slow commit, for a signal or a concurrent writer)
+ *   SEGUE_TEST_NO_EXCHANGE=1       renameat2() with RENAME_EXCHANGE fails with EINVAL, as on a file
+ *                                  system without it
  *   SEGUE_TEST_WRITE_LIMIT=N       write() to regular files fails with ENOSPC once N bytes have
  *                                  been written to them in total (a disk that fills up)
  *   SEGUE_TEST_FREE_BYTES=N        statvfs() reports N bytes available (f_bavail) */
@@ -93,6 +95,10 @@ int rename(const char *from, const char *to) {
 }
 
 int renameat2(int from_dir, const char *from, int to_dir, const char *to, unsigned flags) {
+   if ((flags & RENAME_EXCHANGE) != 0 && getenv("SEGUE_TEST_NO_EXCHANGE") != NULL) {
+      errno = EINVAL;
+      return -1;
+   }
    const struct rename_call call = {from, to, from_dir, to_dir, flags};
    return around(rename_action(to), real_renameat2, &call);
 }
