@@ -1,13 +1,14 @@
 # Tests of the task layer (segue::task) and of the `segue` command's task commands.
 #
-# C++ unit tests: compose(), the JSON and CSV readers, the atomic writer, the checks, the table of
-# check types against the schema and docs, the per-step displacements. CLI tests: cli_test.py runs
+# C++ unit tests: compose(), the JSON and CSV readers, the atomic writer and segue::files, the
+# checks, the table of check types against the schema and docs, the per-step displacements. CLI tests: cli_test.py runs
 # the real `segue` binary on mutated copies of the pick-and-place sample, one ctest test per case.
 # Tests labelled "bug" document a known defect and fail until it is fixed; "slow" ones train the
 # sample's full models (still run by default).
 add_executable(test_task test_main.cpp test_compose.cpp test_json_csv.cpp test_checks.cpp
                          test_checks_motion.cpp test_check_table.cpp test_variables.cpp
-                         test_config_file.cpp test_config_files.cpp test_weight_settings.cpp)
+                         test_config_file.cpp test_config_files.cpp test_weight_settings.cpp
+                         test_files.cpp)
 target_link_libraries(test_task PRIVATE segue::task Catch2::Catch2)
 # test_check_table.cpp reads docs/ and the sources of the source tree.
 target_compile_definitions(test_task PRIVATE SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
