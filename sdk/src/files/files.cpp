@@ -285,21 +285,24 @@ void write_file_atomically(const std::string &path, std::string_view contents) {
 }
 
 OutputFolder::OutputFolder(std::string dir, std::vector<std::string> replaceable)
-    : dir_(without_trailing_slashes(std::move(dir))), replaceable_(std::move(replaceable)) {
-   check_output_folder(dir_, replaceable_);
+    : shown_(without_trailing_slashes(std::move(dir))),
+      // Absolute: "-o ." is the current folder; its temporary and lock go beside it, not in it.
+      dir_(without_trailing_slashes(fs::absolute(fs::path(shown_)).lexically_normal().string())),
+      replaceable_(std::move(replaceable)) {
+   check_output_folder(shown_, replaceable_);
    std::error_code ec;
    fs::create_directories(parent_of(dir_), ec);
    if (ec)
-      fail(dir_, fmt::format("cannot create the output folder: {}", ec.message()));
+      fail(shown_, fmt::format("cannot create the output folder: {}", ec.message()));
    for (int attempt = 0; attempt < 100 && temporary_.empty(); ++attempt) {
       const std::string candidate = fmt::format("{}.tmp-{}", dir_, random_suffix());
       if (::mkdir(candidate.c_str(), 0777) == 0)
          temporary_ = candidate;
       else if (errno != EEXIST)
-         fail(dir_, fmt::format("cannot create the output folder: {}", std::strerror(errno)));
+         fail(shown_, fmt::format("cannot create the output folder: {}", std::strerror(errno)));
    }
    if (temporary_.empty())
-      fail(dir_, "cannot create the output folder: no free temporary name");
+      fail(shown_, "cannot create the output folder: no free temporary name");
    temporary_slot_ = register_temporary(temporary_, true);
 }
 
@@ -321,7 +324,7 @@ void OutputFolder::discard() noexcept {
 }
 
 void OutputFolder::write(const std::string &name, std::string_view contents) {
-   const std::string target = dir_ + "/" + name;
+   const std::string target = shown_ + "/" + name;
    const std::string path = temporary_ + "/" + name;
    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
    if (fd < 0)
@@ -346,21 +349,21 @@ void OutputFolder::commit() {
    struct stat st {};
    if (::lstat(dir_.c_str(), &st) != 0) {
       if (std::rename(temporary_.c_str(), dir_.c_str()) != 0)
-         fail_errno(dir_, "cannot write", errno);
+         fail_errno(shown_, "cannot write", errno);
    } else if (::renameat2(AT_FDCWD, temporary_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) ==
               0) {
       previous = temporary_;
    } else if (errno == EINVAL || errno == ENOSYS) { // no RENAME_EXCHANGE on this file system
       previous = fmt::format("{}.old-{}", dir_, random_suffix());
       if (std::rename(dir_.c_str(), previous.c_str()) != 0)
-         fail_errno(dir_, "cannot write", errno);
+         fail_errno(shown_, "cannot write", errno);
       if (std::rename(temporary_.c_str(), dir_.c_str()) != 0) {
          const int error = errno;
          std::rename(previous.c_str(), dir_.c_str());
-         fail_errno(dir_, "cannot write", error);
+         fail_errno(shown_, "cannot write", error);
       }
    } else {
-      fail_errno(dir_, "cannot write", errno);
+      fail_errno(shown_, "cannot write", errno);
    }
    committed_ = true;
    for (const int slot : file_slots_)

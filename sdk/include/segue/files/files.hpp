@@ -64,7 +64,9 @@ class OutputFolder {
  private:
    void discard() noexcept;
 
-   std::string              dir_, temporary_;
+   std::string              shown_; // as given, for messages
+   std::string              dir_;   // absolute, for the operations
+   std::string              temporary_;
    std::vector<std::string> replaceable_, written_;
    int                      temporary_slot_ = -1;
    std::vector<int>         file_slots_;
