@@ -6,7 +6,8 @@ add_library(segue_test_fail_io MODULE ${PROJECT_SOURCE_DIR}/tests/support/fail_i
 target_link_libraries(segue_test_fail_io PRIVATE ${CMAKE_DL_LIBS})
 segue_strict_warnings(segue_test_fail_io)
 foreach(case symlink_at_temporary symlink_at_output device_at_output fifo_at_output
-             foreign_folder_at_output concurrent_runs kill_between_renames no_rename_exchange rename_fails full_disk
+             foreign_folder_at_output concurrent_runs kill_between_renames no_rename_exchange dot_output
+             rename_fails full_disk
              free_space signal_mid_write fifo_input huge_input)
   add_test(NAME "files: ${case}"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/files_test.sh $<TARGET_FILE:segue>

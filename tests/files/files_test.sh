@@ -118,6 +118,18 @@ no_rename_exchange)
    left=$(find "$work" -name '*.old-*' -o -name '*.tmp*')
    [ -z "$left" ] || fail "left behind: $left"
    ;;
+dot_output)
+   # -o . replaces the current folder as a whole; the temporary and the lock go beside it.
+   references new_1
+   mkdir "$work/here"
+   for setup in new_0 new_1; do
+      code=0
+      (cd "$work/here" && exec "$segue" run "$pouring/pouring_diagonal.json" --manual --variables "$pouring/setups/$setup.json" -o . --quiet) || code=$?
+      [ "$code" -le 1 ] || fail "run -o . ($setup): exit $code"
+   done
+   [ "$(ls -A "$work/here")" = "$(printf 'metrics.json\ntrajectory.csv')" ] || fail "-o . holds: $(ls -A "$work/here")"
+   cmp -s "$work/here/trajectory.csv" "$work/ref_new_1/trajectory.csv" || fail "-o . does not hold the second run"
+   ;;
 rename_fails)
    references new_0
    expect_run new_0 "$work/out_D"
