@@ -108,6 +108,25 @@ kill_between_renames)
    [ "$code" = 137 ] || fail "the shim did not kill segue run (exit $code)"
    whole_run_of "$work/out_D" new_0 || whole_run_of "$work/out_D" new_1 ||
       fail "a kill between renames left a folder of two runs"
+   # What SIGKILL leaves (the previous run, exchanged out) goes with the next commit of out_D once
+   # it is over a minute old and no process holds it.
+   stale=$(find "$work" -maxdepth 1 -name 'out_D.tmp-*')
+   [ -n "$stale" ] || fail "expected the killed run's temporary folder"
+   touch -d '2 minutes ago' $stale
+   expect_run new_0 "$work/out_D"
+   no_temporaries "$work"
+   # The same for a single file: a segue generate killed while its temporary is written.
+   (export LD_PRELOAD=$shim SEGUE_TEST_RENAME_TO=/g.csv SEGUE_TEST_RENAME_DO=sleep_before SEGUE_TEST_RENAME_SECONDS=5
+    exec "${generate_argv[@]}" "$pick/data/demo_single.csv") > /dev/null 2>&1 &
+   pid=$!
+   sleep 1
+   kill -KILL $pid
+   wait $pid 2> /dev/null
+   stale=$(find "$work" -maxdepth 1 -name 'g.csv.tmp-*')
+   [ -n "$stale" ] || fail "expected the killed generate's temporary file"
+   touch -d '2 minutes ago' $stale
+   "${generate_argv[@]}" "$pick/data/demo_single.csv" || fail "segue generate after a kill: exit $?"
+   no_temporaries "$work"
    ;;
 no_rename_exchange)
    # A file system without RENAME_EXCHANGE: the old folder goes aside, the new one in, the old one away.

@@ -1,6 +1,7 @@
 // segue::files through its API (the CLI's use is tested in tests/files): an output folder that is
 // not committed leaves nothing, the signal-time cleanup removes the live temporaries, a commit
-// replaces a previous output as a whole, and the input opener's limits.
+// replaces a previous output as a whole, stale temporaries are swept (live ones kept), and the
+// input opener's limits.
 #include "temp_dir.hpp"
 
 #include <segue/files/files.hpp>
@@ -8,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -91,4 +93,31 @@ TEST_CASE("files: read_input refuses FIFOs and files above the limit without rea
               Catch::Contains("268435457 bytes, more than the input limit of 268435456 bytes"));
    fs::resize_file(big, 3);
    CHECK(segue::files::read_input(big, "a JSON file") == std::string(3, '\0'));
+}
+
+TEST_CASE("files: a commit sweeps old unlocked temporaries, not a live writer's") {
+   TempDir    dir;
+   const auto run = (dir.path() / "run").string();
+   const auto an_hour_ago = fs::file_time_type::clock::now() - std::chrono::hours(1);
+   // a killed writer's folder: unlocked, old
+   fs::create_directory(run + ".tmp-dead00");
+   fs::last_write_time(run + ".tmp-dead00", an_hour_ago);
+   // a live writer's folder, made old too: its flock keeps it
+   segue::files::OutputFolder live(run, {"a.txt"});
+   live.write("a.txt", "live");
+   std::string live_temporary;
+   for (const auto &name : names_in(dir.path()))
+      if (name.starts_with("run.tmp-") && name != "run.tmp-dead00")
+         live_temporary = (dir.path() / name).string();
+   REQUIRE(!live_temporary.empty());
+   fs::last_write_time(live_temporary, an_hour_ago);
+   {
+      segue::files::OutputFolder other(run, {"a.txt"});
+      other.write("a.txt", "other");
+      other.commit();
+   }
+   CHECK(!fs::exists(run + ".tmp-dead00"));
+   CHECK(fs::exists(live_temporary));
+   live.commit(); // and the live one still commits
+   CHECK(segue::files::read_input(run + "/a.txt", "a file") == "live");
 }

@@ -10,6 +10,7 @@
 #include <climits>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 
 #include <fcntl.h>
@@ -214,6 +215,36 @@ class Lock {
    int fd_ = -1;
 };
 
+// Temporaries left by a process that was killed (SIGKILL, a power cut) are removed by the next
+// write of the same output: "<name>.tmp-XXXXXX" (and "<name>.old-XXXXXX") beside it, owned by this
+// user, not locked (a live writer holds an flock on its temporary for its lifetime) and older
+// than a minute (a writer that has created its temporary but not yet locked it is not swept).
+void remove_stale_temporaries(const std::string &path, bool folders) noexcept {
+   const fs::path    target(path);
+   const fs::path    parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+   const std::string name = target.filename().string();
+   std::error_code   ec;
+   for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string entry = it->path().filename().string();
+      const bool        ours = entry.size() == name.size() + 11 && entry.starts_with(name) &&
+                        (entry.compare(name.size(), 5, ".tmp-") == 0 ||
+                         (folders && entry.compare(name.size(), 5, ".old-") == 0));
+      struct stat st {};
+      if (!ours || ::lstat(it->path().c_str(), &st) != 0 || st.st_uid != ::geteuid() ||
+          (folders ? !S_ISDIR(st.st_mode) : !S_ISREG(st.st_mode)) ||
+          st.st_mtime > ::time(nullptr) - 60)
+         continue;
+      const int fd = ::open(it->path().c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+      if (fd < 0)
+         continue;
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) { // no live owner
+         std::error_code ignored;
+         fs::remove_all(it->path(), ignored);
+      }
+      ::close(fd);
+   }
+}
+
 } // namespace
 
 std::string read_input(const std::string &path, std::string_view expected) {
@@ -259,10 +290,12 @@ std::string read_input(const std::string &path, std::string_view expected) {
 
 void write_file_atomically(const std::string &path, std::string_view contents) {
    check_output_file(path);
+   remove_stale_temporaries(path, false);
    std::string temporary;
    const int   fd = create_temporary(path, temporary);
    if (fd < 0)
       fail_errno(path, "cannot write", errno);
+   ::flock(fd, LOCK_EX | LOCK_NB); // "in use" for remove_stale_temporaries, until closed
    const int slot = register_temporary(temporary, false);
    try {
       write_all(fd, contents, path);
@@ -304,6 +337,9 @@ OutputFolder::OutputFolder(std::string dir, std::vector<std::string> replaceable
    if (temporary_.empty())
       fail(shown_, "cannot create the output folder: no free temporary name");
    temporary_slot_ = register_temporary(temporary_, true);
+   temporary_fd_ = ::open(temporary_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+   if (temporary_fd_ >= 0)
+      ::flock(temporary_fd_, LOCK_EX | LOCK_NB); // "in use" for remove_stale_temporaries
 }
 
 OutputFolder::~OutputFolder() {
@@ -320,6 +356,9 @@ void OutputFolder::discard() noexcept {
    file_slots_.clear();
    ::rmdir(temporary_.c_str());
    unregister_temporary(temporary_slot_);
+   if (temporary_fd_ >= 0)
+      ::close(temporary_fd_);
+   temporary_fd_ = -1;
    temporary_slot_ = -1;
 }
 
@@ -344,6 +383,7 @@ void OutputFolder::write(const std::string &name, std::string_view contents) {
 void OutputFolder::commit() {
    sync_folder(temporary_);
    const Lock lock(dir_ + ".lock");
+   remove_stale_temporaries(dir_, true);    // under the lock: no other commit of dir_ is running
    check_output_folder(dir_, replaceable_); // again: the folder may have changed meanwhile
    std::string previous;                    // where the replaced folder went, to be removed
    struct stat st {};
@@ -366,6 +406,8 @@ void OutputFolder::commit() {
       fail_errno(shown_, "cannot write", errno);
    }
    committed_ = true;
+   ::close(temporary_fd_);
+   temporary_fd_ = -1;
    for (const int slot : file_slots_)
       unregister_temporary(slot);
    unregister_temporary(temporary_slot_);

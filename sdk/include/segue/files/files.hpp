@@ -69,6 +69,7 @@ class OutputFolder {
    std::string              temporary_;
    std::vector<std::string> replaceable_, written_;
    int                      temporary_slot_ = -1;
+   int                      temporary_fd_ = -1; // holds the flock that marks the temporary live
    std::vector<int>         file_slots_;
    bool                     committed_ = false;
 };
