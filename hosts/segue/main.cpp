@@ -2,6 +2,7 @@
 #include "commands.hpp"
 #include "task_cli.hpp"
 
+#include <segue/host/plugin_scan.hpp>
 #include <segue/host/skill_info.hpp>
 
 #include <fmt/format.h>
@@ -14,8 +15,11 @@
 #include <string_view>
 #include <vector>
 
+#include <unistd.h>
+
 namespace {
 
+namespace host = segue::host;
 using segue::cli::commands;
 
 // Command names are C identifiers in the table; on the command line '_' is spelled '-'
@@ -79,9 +83,28 @@ bool is_help_flag(const char *arg) {
    return std::strcmp(arg, "--help") == 0 || std::strcmp(arg, "-h") == 0;
 }
 
+// Every library on the search path is scanned by a child: this program again, in the hidden mode
+// `segue --scan-library LIB` (docs/robustness.md), its results cached under $XDG_CACHE_HOME/segue.
+// SEGUE_SCAN_TIMEOUT (seconds, default 10) bounds one scan.
+void set_up_plugin_scan() {
+   host::ScanOptions options;
+   char              self[4096];
+   const ssize_t     n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+   if (n <= 0)
+      return; // no /proc: libraries are scanned in this process
+   options.scanner = {std::string(self, static_cast<std::size_t>(n)), "--scan-library"};
+   options.cache_file = host::default_scan_cache_file();
+   if (const char *t = std::getenv("SEGUE_SCAN_TIMEOUT"); t != nullptr && std::atof(t) > 0)
+      options.timeout_seconds = std::atof(t);
+   host::set_default_scan_options(std::move(options));
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
+   if (argc == 3 && std::strcmp(argv[1], "--scan-library") == 0)
+      return segue::host::scan_library_main(argv[2], 3);
+   set_up_plugin_scan();
    if (argc < 2) {
       print_usage(stderr);
       return 2;

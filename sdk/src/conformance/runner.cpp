@@ -1,183 +1,24 @@
 // Parent side of the suite: one child process per check, with a time limit.
 #include <segue/conformance/runner.hpp>
+#include <segue/host/child_process.hpp>
 
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
 #include <stdexcept>
 
-extern char **environ;
-
 namespace segue::conformance {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct ChildOutcome {
-   bool           timed_out = false;
-   bool           exited = false;
-   int            exit_code = 0;
-   int            signal = 0;
-   nlohmann::json verdict;     // the last JSON line the child wrote on the result fd (or null)
-   std::string    last_output; // the last non-empty line of its stdout/stderr
-   double         seconds = 0.0;
-};
-
-std::string last_line(const std::string &text) {
-   std::size_t end = text.find_last_not_of("\r\n \t");
-   if (end == std::string::npos)
-      return "";
-   std::size_t begin = text.find_last_of('\n', end);
-   begin = begin == std::string::npos ? 0 : begin + 1;
-   std::string line = text.substr(begin, end - begin + 1);
-   if (line.size() > 200)
-      line = line.substr(0, 200) + "...";
-   return line;
-}
-
-// fork + exec `argv` with the result pipe on fd 3 and stdout+stderr captured; kills the whole
-// process group after `timeout` seconds.
-ChildOutcome
-run_child(const std::vector<std::string> &args, const std::string &preload, double timeout) {
-   ChildOutcome outcome;
-   int          result_pipe[2], output_pipe[2];
-   if (pipe2(result_pipe, O_CLOEXEC) != 0 || pipe2(output_pipe, O_CLOEXEC) != 0)
-      throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-
-   // Everything the child needs is prepared before fork (only async-signal-safe calls after).
-   std::vector<char *> argv;
-   for (const auto &a : args)
-      argv.push_back(const_cast<char *>(a.c_str()));
-   argv.push_back(nullptr);
-   std::vector<std::string> env_store;
-   std::string              old_preload;
-   for (char **e = environ; *e != nullptr; ++e) {
-      if (std::strncmp(*e, "LD_PRELOAD=", 11) == 0)
-         old_preload = *e + 11;
-      else
-         env_store.emplace_back(*e);
-   }
-   if (!preload.empty())
-      env_store.push_back("LD_PRELOAD=" + preload + (old_preload.empty() ? "" : ":" + old_preload));
-   else if (!old_preload.empty())
-      env_store.push_back("LD_PRELOAD=" + old_preload);
-   std::vector<char *> envp;
-   for (auto &e : env_store)
-      envp.push_back(e.data());
-   envp.push_back(nullptr);
-
-   const auto  t0 = std::chrono::steady_clock::now();
-   const pid_t pid = fork();
-   if (pid < 0)
-      throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-   if (pid == 0) {
-      setpgid(0, 0);
-      dup2(result_pipe[1], 3);
-      dup2(output_pipe[1], 1);
-      dup2(output_pipe[1], 2);
-      const int devnull = open("/dev/null", O_RDONLY);
-      if (devnull >= 0)
-         dup2(devnull, 0);
-      const rlimit no_core{0, 0};
-      setrlimit(RLIMIT_CORE, &no_core);
-      const rlimit memory{rlim_t{4} << 30, rlim_t{4} << 30}; // a fuzzed config may ask for a lot
-      setrlimit(RLIMIT_AS, &memory);
-      execve(argv[0], argv.data(), envp.data());
-      _exit(127);
-   }
-   setpgid(pid, pid); // also in the parent, so a kill right away reaches the group
-   close(result_pipe[1]);
-   close(output_pipe[1]);
-
-   std::string result_text, output_text;
-   pollfd      fds[2] = {{result_pipe[0], POLLIN, 0}, {output_pipe[0], POLLIN, 0}};
-   bool        open_fd[2] = {true, true};
-   int         status = 0;
-   bool        reaped = false;
-   const auto  deadline = t0 + std::chrono::duration<double>(timeout);
-   while (open_fd[0] || open_fd[1] || !reaped) {
-      const auto now = std::chrono::steady_clock::now();
-      if (now >= deadline) {
-         outcome.timed_out = true;
-         kill(-pid, SIGKILL);
-         kill(pid, SIGKILL);
-         break;
-      }
-      if (!reaped && waitpid(pid, &status, WNOHANG) == pid)
-         reaped = true;
-      if (!open_fd[0] && !open_fd[1]) {
-         if (!reaped)
-            usleep(2000);
-         continue;
-      }
-      const int wait_ms = static_cast<int>(std::min<double>(
-          50.0, std::chrono::duration<double, std::milli>(deadline - now).count() + 1));
-      const int ready = poll(fds, 2, reaped ? 0 : wait_ms);
-      if (ready < 0 && errno != EINTR)
-         break;
-      for (int i = 0; i < 2; ++i) {
-         if (!open_fd[i] || (fds[i].revents & (POLLIN | POLLHUP | POLLERR)) == 0)
-            continue;
-         char          buffer[4096];
-         const ssize_t n = read(fds[i].fd, buffer, sizeof buffer);
-         if (n > 0) {
-            std::string &dst = i == 0 ? result_text : output_text;
-            dst.append(buffer, static_cast<std::size_t>(n));
-            if (dst.size() > (1u << 20)) // a plugin printing endlessly: keep the tail
-               dst.erase(0, dst.size() - (1u << 19));
-         } else {
-            open_fd[i] = false;
-            fds[i].fd = -1;
-         }
-      }
-      if (reaped && ready == 0) // child gone and nothing left to read right now
-         break;
-   }
-   close(result_pipe[0]);
-   close(output_pipe[0]);
-   if (!reaped)
-      waitpid(pid, &status, 0);
-   kill(-pid, SIGKILL); // grandchildren, if any
-   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-   if (!outcome.timed_out) {
-      outcome.exited = WIFEXITED(status);
-      outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 0;
-      outcome.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-   }
-   std::size_t pos = 0;
-   while (pos < result_text.size()) {
-      std::size_t nl = result_text.find('\n', pos);
-      std::string line = result_text.substr(pos, nl == std::string::npos ? nl : nl - pos);
-      auto        j = nlohmann::json::parse(line, nullptr, false);
-      if (j.is_object())
-         outcome.verdict = std::move(j);
-      if (nl == std::string::npos)
-         break;
-      pos = nl + 1;
-   }
-   outcome.last_output = last_line(output_text);
-   return outcome;
-}
-
-std::string signal_text(int sig) {
-   const char *name = sigabbrev_np(sig);
-   const char *desc = sigdescr_np(sig);
-   return std::string("SIG") + (name ? name : std::to_string(sig)) + " (" + (desc ? desc : "?") +
-          ")";
-}
+using host::ChildOutcome;
+using host::signal_text;
 
 Result
 to_result(const CheckInfo &check, const std::string &skill, const ChildOutcome &o, double timeout) {
@@ -293,6 +134,10 @@ Report run_suite(const SuiteOptions &options) {
    const std::string counter =
        options.alloc_counter.empty() ? find_alloc_counter(exe) : options.alloc_counter;
 
+   // A fuzzed config may ask for a lot of memory: the children run under 4 GiB of address space.
+   auto limits = [&](const std::string &preload) {
+      return host::ChildLimits{options.timeout_seconds, preload, 4ul << 30};
+   };
    auto child_args = [&](const std::string &check, const std::string &skill) {
       std::vector<std::string> a = {exe,
                                     "--library",
@@ -316,7 +161,7 @@ Report run_suite(const SuiteOptions &options) {
 
    // Enumerate first (in a child too: init may crash), so a bad --skill fails before the run.
    std::string  enumerate_error;
-   ChildOutcome listing = run_child(child_args("", ""), "", options.timeout_seconds);
+   ChildOutcome listing = run_child(child_args("", ""), limits(""));
    if (listing.verdict.is_object() && listing.verdict.contains("skills")) {
       std::set<std::string> seen;
       for (const auto &id : listing.verdict["skills"])
@@ -363,8 +208,7 @@ Report run_suite(const SuiteOptions &options) {
          }
       }
       const std::string  preload = check.needs_alloc_counter ? counter : "";
-      const ChildOutcome o =
-          run_child(child_args(check.id, skill), preload, options.timeout_seconds);
+      const ChildOutcome o = run_child(child_args(check.id, skill), limits(preload));
       r = to_result(check, skill, o, options.timeout_seconds);
       if (o.verdict.is_object() && o.verdict.contains("extra") &&
           o.verdict["extra"].contains("abi_version"))

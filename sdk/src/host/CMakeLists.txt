@@ -1,7 +1,7 @@
 # Host side of the skill ABI: discovery, loading (Boost.DLL, header-only with std::filesystem),
 # descriptor checks, skill instances.
 segue_add_library(host
-  SOURCES plugin_library.cpp plugin_registry.cpp skill_info.cpp skill_instance.cpp fit.cpp
+  SOURCES child_process.cpp plugin_library.cpp plugin_registry.cpp plugin_scan.cpp skill_info.cpp skill_instance.cpp fit.cpp
   DEPENDS Boost::headers fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # The bundled plugins' install folder relative to the programs' (bin/ → ../lib/segue/plugins): an
 # installed `segue` finds its plugins wherever its prefix is moved.

@@ -3,10 +3,16 @@
 #pragma once
 
 #include <segue/abi/segue.h>
+#include <segue/host/plugin_scan.hpp>
+#include <segue/host/skill_info.hpp>
 
 #include <boost/dll/shared_library.hpp>
+#include <nlohmann/json.hpp>
 
+#include <map>
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace segue::host {
 
@@ -35,6 +41,31 @@ class PluginLibrary {
 // Why a library cannot be used (becomes a Rejection).
 struct LoadRejected {
    std::string reason;
+};
+
+// What a scan of one library found: its skills, or why the whole library is refused (a bad skill
+// count or descriptor, an id it repeats, a failed load; `ids` then holds the ids the scan saw).
+struct ScanResult {
+   std::vector<SkillInfo>   skills;
+   std::string              rejection; // "" when usable
+   std::vector<std::string> ids;       // of a rejected library, when known
+};
+
+// Loads `path` in this process and reads its descriptors; `keep` receives the loaded library when
+// the scan succeeds (nullptr to unload it at once).
+ScanResult scan_in_process(const std::string &path, std::shared_ptr<const PluginLibrary> *keep);
+
+// Scans `path` in a child process (options.scanner), or takes the result from the cache.
+class ScanCache {
+ public:
+   explicit ScanCache(std::string file); // reads it; a missing or corrupt file is an empty cache
+   ScanResult scan(const std::string &path, const ScanOptions &options);
+   void       save(); // writes the file (atomically) if something changed; errors are ignored
+
+ private:
+   std::string    file_;
+   nlohmann::json entries_; // path -> {identity..., "result"}
+   bool           changed_ = false;
 };
 
 } // namespace segue::host

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <set>
 #include <system_error>
 
@@ -90,7 +91,12 @@ struct Candidate {
 
 } // namespace
 
-PluginRegistry::PluginRegistry() = default;
+struct PluginRegistry::Loaded {
+   std::mutex                                                  mutex;
+   std::map<std::string, std::shared_ptr<const PluginLibrary>> by_path;
+};
+
+PluginRegistry::PluginRegistry() : loaded_(std::make_unique<Loaded>()) {}
 PluginRegistry::PluginRegistry(PluginRegistry &&) noexcept = default;
 PluginRegistry &PluginRegistry::operator=(PluginRegistry &&) noexcept = default;
 PluginRegistry::~PluginRegistry() = default;
@@ -190,33 +196,16 @@ std::vector<Candidate> collect_candidates(const std::vector<std::string> &search
    return candidates;
 }
 
-// The skills of the library at `path` into `found`; returns why the whole library is refused
-// ("" when it is not): a bad skill count or descriptor, or an id it repeats or that an earlier
-// library (`provider`: skill id -> library path) already provides.
-std::string read_skills(const PluginLibrary                      &library,
-                        const std::string                        &path,
-                        const std::map<std::string, std::string> &provider,
-                        std::vector<SkillInfo>                   &found) {
-   const auto    &factory = library.factory();
-   const uint32_t count = factory.get_skill_count(&factory);
-   if (count == 0)
-      return "invalid descriptor: the library contains no skills";
-   if (count > max_skills)
-      return fmt::format("invalid descriptor: implausible skill count {}", count);
-   std::set<std::string> ids;
-   for (uint32_t i = 0; i < count; ++i) {
-      const segue_descriptor_t *d = factory.get_skill_descriptor(&factory, i);
-      if (std::string why = check_descriptor(d, false); !why.empty())
-         return fmt::format("invalid descriptor (skill {}): {}", i, why);
-      SkillInfo info = to_skill_info(d, path);
-      if (!ids.insert(info.id).second)
-         return fmt::format("duplicate skill id '{}' within the library", info.id);
+// Why a scanned library is refused for an id an earlier library (`provider`: skill id -> library
+// path) already provides; "" when it is not.
+std::string duplicate_reason(const ScanResult                         &scan,
+                             const std::string                        &path,
+                             const std::map<std::string, std::string> &provider) {
+   for (const auto &info : scan.skills)
       if (auto it = provider.find(info.id); it != provider.end())
          return fmt::format("duplicate skill id '{}': already provided by {} (this "
                             "library, {}, is ignored)",
                             info.id, it->second, path);
-      found.push_back(std::move(info));
-   }
    return {};
 }
 
@@ -236,6 +225,8 @@ PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
    // Load and check each candidate; first library to provide an id wins.
    std::map<std::string, std::string> provider; // skill id -> library path
    const bool                         allow_unsafe = unsafe_plugins_allowed(options);
+   const bool                         in_process = options.scan.scanner.empty();
+   ScanCache                          cache(in_process ? std::string() : options.scan.cache_file);
    for (const auto &candidate : candidates) {
       const std::string &path = candidate.path;
       if (!allow_unsafe) {
@@ -246,24 +237,28 @@ PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
             continue;
          }
       }
-      try {
-         auto                   library = std::make_shared<const PluginLibrary>(path);
-         std::vector<SkillInfo> found;
-         if (std::string problem = read_skills(*library, path, provider, found); !problem.empty()) {
-            registry.rejected_.push_back({path, problem});
-            continue; // `library` is released: deinit + unload
-         }
-         for (auto &info : found) {
-            provider.emplace(info.id, path);
-            registry.skills_.push_back(std::move(info));
-            registry.skill_library_.push_back(library);
-         }
-      } catch (const LoadRejected &r) {
-         registry.rejected_.push_back({path, r.reason});
-      } catch (const std::exception &e) {
-         registry.rejected_.push_back({path, fmt::format("load error: {}", e.what())});
+      std::shared_ptr<const PluginLibrary> library;
+      const ScanResult                     scan =
+          in_process ? scan_in_process(path, &library) : cache.scan(path, options.scan);
+      if (!scan.rejection.empty()) {
+         registry.rejected_.push_back({path, scan.rejection, scan.ids});
+         continue;
       }
+      if (std::string problem = duplicate_reason(scan, path, provider); !problem.empty()) {
+         std::vector<std::string> ids;
+         for (const auto &info : scan.skills)
+            ids.push_back(info.id);
+         registry.rejected_.push_back({path, problem, ids});
+         continue; // `library` is released: deinit + unload
+      }
+      for (const auto &info : scan.skills) {
+         provider.emplace(info.id, path);
+         registry.skills_.push_back(info);
+      }
+      if (library)
+         registry.loaded_->by_path.emplace(path, std::move(library));
    }
+   cache.save();
    return registry;
 }
 
@@ -274,27 +269,64 @@ const SkillInfo *PluginRegistry::find(std::string_view id) const noexcept {
    return nullptr;
 }
 
+std::string PluginRegistry::not_found_message(std::string_view id) const {
+   // A rejected library that would have provided the id (its scan saw it), else those whose ids
+   // are unknown (the scan did not get that far): the user's real problem is there.
+   std::vector<const Rejection *> saw, unknown;
+   for (const auto &r : rejected_) {
+      if (std::find(r.skill_ids.begin(), r.skill_ids.end(), id) != r.skill_ids.end())
+         saw.push_back(&r);
+      else if (r.skill_ids.empty())
+         unknown.push_back(&r);
+   }
+   if (!saw.empty())
+      return fmt::format(
+          "no skill '{}' was found: the library that provides it, {}, was rejected: {}", id,
+          saw.front()->library_path, saw.front()->reason);
+   std::vector<std::string> ids;
+   for (const auto &s : skills_)
+      ids.push_back(s.id);
+   const std::string suggestion = did_you_mean(id, ids);
+   std::string       text =
+       suggestion.empty()
+                 ? fmt::format("no skill '{}' was found (run 'segue plugins' to list the skills "
+                                     "on the search path)",
+                               id)
+                 : fmt::format("no skill '{}' was found; did you mean '{}'?", id, suggestion);
+   if (!unknown.empty())
+      text += fmt::format("; rejected libraries that may provide it: {} ({})",
+                          unknown.front()->library_path, unknown.front()->reason);
+   if (unknown.size() > 1)
+      text += fmt::format(" and {} more", unknown.size() - 1);
+   return text;
+}
+
 std::unique_ptr<SkillInstance> PluginRegistry::create(std::string_view   id,
                                                       const std::string &config_json) const {
    std::size_t index = skills_.size();
    for (std::size_t i = 0; i < skills_.size(); ++i)
       if (skills_[i].id == id)
          index = i;
-   if (index == skills_.size()) {
-      std::vector<std::string> ids;
-      for (const auto &s : skills_)
-         ids.push_back(s.id);
-      const std::string suggestion = did_you_mean(id, ids);
-      throw SkillNotFoundError(
-          suggestion.empty()
-              ? fmt::format("no skill '{}' was found (run 'segue plugins' to list the skills "
-                            "on the search path)",
-                            id)
-              : fmt::format("no skill '{}' was found; did you mean '{}'?", id, suggestion));
+   if (index == skills_.size())
+      throw SkillNotFoundError(not_found_message(id));
+   const SkillInfo                     &factory_info = skills_[index];
+   std::shared_ptr<const PluginLibrary> library;
+   {
+      // Loaded into this process on first use: only the libraries a task uses run code here.
+      const std::lock_guard lock(loaded_->mutex);
+      auto                 &slot = loaded_->by_path[factory_info.library_path];
+      if (!slot) {
+         try {
+            slot = std::make_shared<const PluginLibrary>(factory_info.library_path);
+         } catch (const LoadRejected &r) {
+            loaded_->by_path.erase(factory_info.library_path);
+            throw PluginError(
+                fmt::format("{} ({}): {}", factory_info.id, factory_info.library_path, r.reason));
+         }
+      }
+      library = slot;
    }
-   const SkillInfo &factory_info = skills_[index];
-   const auto      &library = skill_library_[index];
-   const auto      &factory = library->factory();
+   const auto &factory = library->factory();
 
    segue_error_t        err{};
    const std::string    id_string(id);

@@ -1,10 +1,12 @@
-// Plugin discovery and loading: finds skill libraries on the search path, loads them with
-// Boost.DLL (RTLD_NOW | RTLD_LOCAL, absolute paths), checks them against the ABI, and creates
-// skill instances by id. A library that cannot be used is rejected with its reason; discovery
-// never throws for a bad library.
+// Plugin discovery and loading: finds skill libraries on the search path, scans them (in a child
+// process when DiscoverOptions::scan names a scanner, else in this process), checks them against
+// the ABI, and creates skill instances by id; a library is loaded into this process (Boost.DLL,
+// RTLD_NOW | RTLD_LOCAL, absolute paths) only when one of its skills is created. A library that
+// cannot be used is rejected with its reason; discovery never throws for a bad library.
 #pragma once
 
 #include <segue/host/errors.hpp>
+#include <segue/host/plugin_scan.hpp>
 #include <segue/host/skill_info.hpp>
 #include <segue/host/skill_instance.hpp>
 
@@ -16,8 +18,9 @@
 namespace segue::host {
 
 struct Rejection {
-   std::string library_path;
-   std::string reason;
+   std::string              library_path;
+   std::string              reason;
+   std::vector<std::string> skill_ids = {}; // the ids the scan saw, when it got that far
 };
 
 // Where discover() looks, in this order (first found wins for a skill id).
@@ -35,6 +38,8 @@ struct DiscoverOptions {
    // sticky bit, or owned by a user other than root and the current one — are refused, as ssh and
    // sudo refuse unsafe paths, unless this is true or SEGUE_ALLOW_UNSAFE_PLUGINS=1.
    bool allow_unsafe = false;
+   // How libraries are scanned for their skills (plugin_scan.hpp).
+   ScanOptions scan = default_scan_options();
 };
 
 class PluginRegistry {
@@ -69,10 +74,14 @@ class PluginRegistry {
  private:
    PluginRegistry();
 
-   std::vector<SkillInfo>                            skills_;
-   std::vector<std::shared_ptr<const PluginLibrary>> skill_library_; // parallel to skills_
-   std::vector<Rejection>                            rejected_;
-   std::vector<std::string>                          searched_;
+   std::string not_found_message(std::string_view id) const;
+
+   struct Loaded; // the libraries loaded into this process, by path (guarded by a mutex)
+
+   std::vector<SkillInfo>   skills_;
+   std::vector<Rejection>   rejected_;
+   std::vector<std::string> searched_;
+   std::unique_ptr<Loaded>  loaded_;
 };
 
 } // namespace segue::host

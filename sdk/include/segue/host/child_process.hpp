@@ -1,0 +1,38 @@
+// Runs a program in a disposable child process with a time limit: the machinery behind
+// `segue check-plugin`'s checks and the out-of-process plugin scan (plugin_registry.hpp). The
+// child's result channel is fd 3 (one JSON object a line; the last one counts); its stdout and
+// stderr are captured, never shared with the caller's.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace segue::host {
+
+struct ChildOutcome {
+   bool           timed_out = false;
+   bool           exited = false;
+   int            exit_code = 0;
+   int            signal = 0;
+   nlohmann::json verdict;     // the last JSON line the child wrote on fd 3 (or null)
+   std::string    last_output; // the last non-empty line of its stdout/stderr
+   double         seconds = 0.0;
+};
+
+struct ChildLimits {
+   double        timeout_seconds = 10.0;
+   std::string   preload;                 // prepended to LD_PRELOAD ("" for none)
+   unsigned long address_space_bytes = 0; // RLIMIT_AS (0: none; ASan cannot run under one)
+};
+
+// fork + exec `args` (args[0] an absolute path) in a process group of its own, stdin /dev/null, no
+// core dump; kills the whole group after the timeout. Throws std::runtime_error if pipe or fork
+// fails.
+ChildOutcome run_child(const std::vector<std::string> &args, const ChildLimits &limits);
+
+// "SIGABRT (Aborted)".
+std::string signal_text(int sig);
+
+} // namespace segue::host

@@ -1,0 +1,106 @@
+// A rogue skill library for the host's own robustness (tests/rogue/test_rogue.py): built once per
+// ROGUE_* macro. The loading rogues misbehave in a static constructor (throw, abort, print to
+// stdout, hang) and provide org.segue.rogue.<kind>; the run-time rogue (ROGUE_RUNTIME) is a linear
+// attractor whose evaluate() misbehaves as its config says ("exit": calls exit(0); "sleep": sleeps
+// 2 s per call; "print": writes to stdout) after `after` good calls.
+#include <segue/plugin.hpp>
+#include <segue/plugin/config.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#ifndef ROGUE_ID
+#error "ROGUE_ID is set by tests/rogue/CMakeLists.txt"
+#endif
+
+namespace {
+
+#if defined(ROGUE_CTOR_THROW) || defined(ROGUE_CTOR_ABORT) || defined(ROGUE_CTOR_PRINT) ||         \
+    defined(ROGUE_CTOR_HANG)
+struct Constructor {
+   Constructor() {
+#if defined(ROGUE_CTOR_THROW)
+      throw std::runtime_error("rogue: thrown from a static constructor");
+#elif defined(ROGUE_CTOR_ABORT)
+      std::abort();
+#elif defined(ROGUE_CTOR_PRINT)
+      std::printf("rogue: printed to stdout by a static constructor\n");
+      std::fflush(stdout);
+#elif defined(ROGUE_CTOR_HANG)
+      std::this_thread::sleep_for(std::chrono::hours(1));
+#endif
+   }
+};
+const Constructor constructor;
+#endif
+
+constexpr const char *schema = R"json({
+  "type": "object",
+  "properties": {
+    "attractor": {"type": "array", "items": {"type": "number"}, "minItems": 1},
+    "fault": {"enum": ["none", "exit", "sleep", "print"]},
+    "after": {"type": "integer", "minimum": 0}
+  },
+  "required": ["attractor"],
+  "examples": [{"attractor": [1.0, 2.0]}],
+  "additionalProperties": false
+})json";
+
+class Rogue final : public segue::Skill {
+ public:
+   static constexpr segue::SkillMeta meta{ROGUE_ID,
+                                          "Rogue",
+                                          "1.0.0",
+                                          "Segue tests",
+                                          "A skill that misbehaves on purpose (tests only).",
+                                          schema,
+                                          ""};
+   static constexpr segue_channel_t  channels[] = {segue::channel(
+        "position", SEGUE_GEOMETRY_EUCLIDEAN, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET)};
+
+   explicit Rogue(std::string_view config_json) {
+      const nlohmann::json  json = segue::config::Object::parse(config_json);
+      segue::config::Object config(json, "");
+      attractor_ = config.vector("attractor");
+      fault_ = config.has("fault") ? config.string("fault") : "none";
+      after_ = config.has("after") ? config.integer("after") : 0;
+      config.finish();
+      resolve_channel(0, SEGUE_GEOMETRY_EUCLIDEAN, static_cast<uint32_t>(attractor_.size()));
+   }
+
+   void reset() override { calls_ = 0; }
+
+   segue_status_t
+   evaluate(const segue::State &state, double, std::span<double> out, segue::ErrorSink &) override {
+      const auto x = input(state, 0);
+      auto       p = output(out, 0);
+      for (std::size_t i = 0; i < x.size(); ++i)
+         p[i] = attractor_[i];
+      if (calls_++ < after_)
+         return SEGUE_OK;
+      if (fault_ == "exit")
+         std::exit(0);
+      if (fault_ == "sleep")
+         std::this_thread::sleep_for(std::chrono::seconds(2));
+      if (fault_ == "print") {
+         std::printf("rogue: printed to stdout by evaluate\n");
+         std::fflush(stdout);
+      }
+      return SEGUE_OK;
+   }
+
+ private:
+   std::vector<double> attractor_;
+   std::string         fault_;
+   long                after_ = 0;
+   long                calls_ = 0;
+};
+
+} // namespace
+
+SEGUE_EXPORT_SKILLS(Rogue);
