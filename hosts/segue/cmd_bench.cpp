@@ -1,5 +1,6 @@
 // `segue bench MANIFEST --model MODEL [--steps N] [--json]`: control-step time and allocations.
 #include "commands.hpp"
+#include "process_guard.hpp"
 #include "task_cli.hpp"
 
 #include <segue/conformance/alloc_counter.hpp>
@@ -46,7 +47,9 @@ void reexecute_with_counter(int argc, char **argv) {
    if (verbose())
       args.push_back(verbose_flag.data());
    args.push_back(nullptr);
+   restore_stdout_for_exec(); // the re-executed segue claims it again (process_guard.hpp)
    ::execv("/proc/self/exe", args.data());
+   redirect_stdout();
    ::unsetenv("LD_PRELOAD"); // the exec failed: go on without the shim
    ::unsetenv(preloaded_variable);
 }
@@ -132,12 +135,14 @@ int cmd_bench(int argc, char **argv) {
       j["allocations_per_step"] = double(allocations) / double(steps);
       j["faulted_steps"] = faults;
       if (args->json) {
-         fmt::print("{}\n", j.dump());
+         fmt::print(output(), "{}\n", j.dump());
       } else {
          fmt::print(
+             output(),
              "{}: {} control steps (skills through the plugin ABI + W(s) + QP + integration)\n",
              m.name, steps);
-         fmt::print("  median {:.2f} us   p99 {:.2f} us   max {:.2f} us   allocations/step {:g}\n",
+         fmt::print(output(),
+                    "  median {:.2f} us   p99 {:.2f} us   max {:.2f} us   allocations/step {:g}\n",
                     at(0.5), at(0.99), sorted.back(), double(allocations) / double(steps));
       }
       return faults ? 1 : 0;

@@ -3,6 +3,7 @@
 // FAILED, CRASHED or TIMED OUT, 2 on bad input.
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "process_guard.hpp"
 
 #include <segue/conformance/runner.hpp>
 
@@ -62,8 +63,9 @@ int cmd_check_plugin(int argc, char **argv) {
    }
    try {
       const conformance::Report report = conformance::run_suite(options);
-      fmt::print("{}", json ? conformance::format_json(report, only_failed)
-                            : conformance::format_text(report, only_failed));
+      fmt::print(output(), "{}",
+                 json ? conformance::format_json(report, only_failed)
+                      : conformance::format_text(report, only_failed));
       return report.ok() ? 0 : 1;
    } catch (const std::exception &e) {
       fmt::print(stderr, "segue check-plugin: {}\n", e.what());

@@ -3,6 +3,7 @@
 #include "arguments.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "process_guard.hpp"
 
 #include <segue/host/fit.hpp>
 #include <segue/host/plugin_registry.hpp>
@@ -133,10 +134,10 @@ void print_fitted(const FitArguments &args, std::size_t demos, std::size_t sampl
       j["output"] = args.output;
       j["demonstrations"] = demos;
       j["samples"] = samples;
-      fmt::print("{}\n", j.dump());
+      fmt::print(output(), "{}\n", j.dump());
    } else {
-      fmt::print("fitted {} on {} demonstration(s), {} samples -> {}\n", args.skill_id, demos,
-                 samples, args.output);
+      fmt::print(output(), "fitted {} on {} demonstration(s), {} samples -> {}\n", args.skill_id,
+                 demos, samples, args.output);
    }
 }
 

@@ -1,5 +1,6 @@
 // `segue generate MANIFEST --profile PROFILE.csv -o DEMO.csv`
 #include "commands.hpp"
+#include "process_guard.hpp"
 #include "task_cli.hpp"
 
 #include <segue/task/generate.hpp>
@@ -18,7 +19,7 @@ int cmd_generate(int argc, char **argv) {
       const auto profile = task::read_csv(args->profile);
       task::write_file_atomically(args->output, task::generate_demonstration(task, profile));
       if (!args->quiet)
-         fmt::print("wrote {} ({} steps)\n", args->output, task.manifest.execution.steps);
+         fmt::print(output(), "wrote {} ({} steps)\n", args->output, task.manifest.execution.steps);
       return 0;
    });
 }

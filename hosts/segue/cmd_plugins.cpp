@@ -1,6 +1,7 @@
 // `segue plugins [--json] [--path P]...`: every skill found and every library rejected.
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "process_guard.hpp"
 
 #include <segue/host/plugin_registry.hpp>
 
@@ -44,17 +45,17 @@ nlohmann::json to_json(const host::PluginRegistry &registry) {
 }
 
 void print_text(const host::PluginRegistry &registry) {
-   fmt::print("Skills ({}):\n", registry.skills().size());
+   fmt::print(output(), "Skills ({}):\n", registry.skills().size());
    for (const auto &s : registry.skills()) {
-      fmt::print("  {} {}  {}\n", s.id, s.version, s.library_path);
+      fmt::print(output(), "  {} {}  {}\n", s.id, s.version, s.library_path);
       for (const auto &c : s.channels)
-         fmt::print("      {:<14} {:<16} dim {:<7} {}\n", c.name, host::geometry_name(c.geometry),
-                    dim_text(c), host::level_name(c.level));
+         fmt::print(output(), "      {:<14} {:<16} dim {:<7} {}\n", c.name,
+                    host::geometry_name(c.geometry), dim_text(c), host::level_name(c.level));
    }
-   fmt::print("Rejected libraries ({}):\n", registry.rejected().size());
+   fmt::print(output(), "Rejected libraries ({}):\n", registry.rejected().size());
    for (const auto &r : registry.rejected())
-      fmt::print("  {}\n      {}\n", r.library_path, r.reason);
-   fmt::print("Searched: {}\n", fmt::join(registry.searched(), ":"));
+      fmt::print(output(), "  {}\n      {}\n", r.library_path, r.reason);
+   fmt::print(output(), "Searched: {}\n", fmt::join(registry.searched(), ":"));
 }
 
 } // namespace
@@ -83,7 +84,7 @@ int cmd_plugins(int argc, char **argv) {
    try {
       const auto registry = host::PluginRegistry::discover(paths);
       if (json)
-         fmt::print("{}\n", to_json(registry).dump(2));
+         fmt::print(output(), "{}\n", to_json(registry).dump(2));
       else
          print_text(registry);
    } catch (const std::exception &e) {

@@ -1,6 +1,7 @@
 // `segue report DIR [--manifest MANIFEST] [--model MODEL] [--quiet]`
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "process_guard.hpp"
 #include "task_cli.hpp"
 
 #include <segue/report/report.hpp>
@@ -40,7 +41,7 @@ int cmd_report(int argc, char **argv) {
    return guarded("report", [&] {
       const std::string path = report::write_report(dir, options);
       if (!quiet)
-         fmt::print("wrote {}\n", path);
+         fmt::print(output(), "wrote {}\n", path);
       return 0;
    });
 }

@@ -2,6 +2,7 @@
 // [--quiet]`
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "process_guard.hpp"
 #include "task_cli.hpp"
 
 #include <segue/report/report.hpp>
@@ -64,18 +65,19 @@ int cmd_run(int argc, char **argv) {
       const bool excluded = !outcome.trajectory.exclusions.empty();
       const int  code = !status.ok() ? exit_code(status.fault) : excluded ? 3 : (all_pass ? 0 : 1);
       if (args->json) {
-         fmt::print("{}\n", task::metrics_json(task, outcome).dump());
+         fmt::print(output(), "{}\n", task::metrics_json(task, outcome).dump());
       } else if (!args->quiet) {
-         fmt::print("{}: {} steps", task.manifest.name, outcome.trajectory.completed);
+         fmt::print(output(), "{}: {} steps", task.manifest.name, outcome.trajectory.completed);
          if (!status.ok())
-            fmt::print(" (stopped: {})", outcome.trajectory.message);
-         fmt::print("\n");
+            fmt::print(output(), " (stopped: {})", outcome.trajectory.message);
+         fmt::print(output(), "\n");
          for (const auto &c : outcome.checks)
-            fmt::print("  {:<30} {:>12.6g}  {:<14} {}\n", c.name, c.value, bounds_text(c),
+            fmt::print(output(), "  {:<30} {:>12.6g}  {:<14} {}\n", c.name, c.value, bounds_text(c),
                        c.bound || c.min_bound ? (c.pass ? "pass" : "FAIL") : "");
-         fmt::print("wrote {}/trajectory.csv and {}/metrics.json\n", args->output, args->output);
+         fmt::print(output(), "wrote {}/trajectory.csv and {}/metrics.json\n", args->output,
+                    args->output);
          if (with_report)
-            fmt::print("wrote {}\n", report_path);
+            fmt::print(output(), "wrote {}\n", report_path);
       }
       for (const auto &e : outcome.trajectory.exclusions)
          fmt::print(stderr, "segue run: skill '{}' excluded at step {}: {}\n",

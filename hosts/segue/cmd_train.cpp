@@ -2,6 +2,7 @@
 // CKPT]
 //  [--json] [--quiet]`
 #include "commands.hpp"
+#include "process_guard.hpp"
 #include "task_cli.hpp"
 
 #include <segue/task/pipeline.hpp>
@@ -68,9 +69,10 @@ int cmd_train(int argc, char **argv) {
          // Machine-readable: the weight type as model files name it ("baseline" for phase_table).
          j["weights"] = outcome.model_file["fingerprint"]["weights"]["type"];
          j["loss"] = train::to_string(task.manifest.training->loss);
-         fmt::print("{}\n", j.dump());
+         fmt::print(output(), "{}\n", j.dump());
       } else if (!args->quiet) {
-         fmt::print("trained {} W on {} samples: {} epochs in {:.2f} s, final loss {:.6g} -> {}\n",
+         fmt::print(output(),
+                    "trained {} W on {} samples: {} epochs in {:.2f} s, final loss {:.6g} -> {}\n",
                     weights::to_string(task.manifest.weights.type), data.phase.size(),
                     outcome.epochs, outcome.seconds, outcome.final_loss, args->output);
       }

@@ -1,5 +1,6 @@
 // `segue validate MANIFEST [--json]`: everything short of training and running.
 #include "commands.hpp"
+#include "process_guard.hpp"
 #include "task_cli.hpp"
 
 #include <segue/task/dataset.hpp>
@@ -28,9 +29,10 @@ int cmd_validate(int argc, char **argv) {
          j["n_z"] = task.layout.n_z;
          j["groups"] = task.layout.groups.size();
          j["samples"] = samples;
-         fmt::print("{}\n", j.dump());
+         fmt::print(output(), "{}\n", j.dump());
       } else if (!args->quiet) {
          fmt::print(
+             output(),
              "{}: valid — {} skills on {} quantities (z has {} entries, {} softmax groups), {} "
              "training samples\n",
              args->manifest, task.layout.skills.size(), task.layout.quantities.size(),

@@ -1,5 +1,6 @@
 // The `segue` command line tool: dispatches to the sub-commands listed in commands.hpp.
 #include "commands.hpp"
+#include "process_guard.hpp"
 #include "task_cli.hpp"
 
 #include <segue/host/plugin_scan.hpp>
@@ -47,7 +48,7 @@ constexpr const char *global_options =
     "                          default, like ssh and sudo refuse unsafe paths)\n";
 
 void print_command_help(const segue::cli::Command &command) {
-   fmt::print("{}\n\n{}", command.help, global_options);
+   fmt::print(segue::cli::output(), "{}\n\n{}", command.help, global_options);
 }
 
 void print_usage(std::FILE *out) {
@@ -99,24 +100,33 @@ void set_up_plugin_scan() {
    host::set_default_scan_options(std::move(options));
 }
 
+int run_command(int argc, char **argv);
+
 } // namespace
 
 int main(int argc, char **argv) {
    if (argc == 3 && std::strcmp(argv[1], "--scan-library") == 0)
       return segue::host::scan_library_main(argv[2], 3);
+   segue::cli::guard_process();
    set_up_plugin_scan();
+   return segue::cli::exit_with(run_command(argc, argv));
+}
+
+namespace {
+
+int run_command(int argc, char **argv) {
    if (argc < 2) {
       print_usage(stderr);
       return 2;
    }
    const std::string_view name = argv[1];
    if (is_help_flag(argv[1])) {
-      print_usage(stdout);
+      print_usage(segue::cli::output());
       return 0;
    }
    if (name == "help") {
       if (argc < 3) {
-         print_usage(stdout);
+         print_usage(segue::cli::output());
          return 0;
       }
       const auto *command = find_command(argv[2]);
@@ -160,3 +170,5 @@ int main(int argc, char **argv) {
    args.push_back(nullptr);
    return command->run(int(args.size()) - 1, args.data());
 }
+
+} // namespace

@@ -1,6 +1,7 @@
 // What the task commands share (task_cli.hpp): their options on the one parser, loading the task
 // with the exit code of each error, and --verbose.
 #include "task_cli.hpp"
+#include "process_guard.hpp"
 
 #include "arguments.hpp"
 #include "exit_codes.hpp"
@@ -131,6 +132,14 @@ double seconds_since(Clock::time_point start) {
    return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// The watchdog's limit for one skill call (docs/robustness.md): 100 control periods, within
+// [0.1 s, 1 s]; at least twice execution.skill_time_budget_us when the manifest sets one (the
+// executor excludes a skill that overruns that budget once the call returns).
+double skill_call_limit(const task::ExecutionEntry &execution) {
+   const double by_period = std::clamp(100.0 * execution.dt, 0.1, 1.0);
+   return std::max(by_period, 2e-6 * execution.skill_time_budget_us);
+}
+
 } // namespace
 
 void set_verbose(bool on) {
@@ -155,6 +164,7 @@ task::Task load_task(const TaskArguments &args) {
    auto task = task::load_task(args.manifest, args.plugin_paths,
                                args.variables.empty() ? task::Variables{}
                                                       : task::read_variables_file(args.variables));
+   arm_watchdog(skill_call_limit(task.manifest.execution));
    if (verbose_on) {
       for (const auto &skill : task.registry->skills())
          verbose_line("loaded {} {} from {}", skill.id, skill.version, skill.library_path);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <segue/abi/segue.h>
+#include <segue/host/plugin_call.hpp>
 #include <segue/host/plugin_scan.hpp>
 #include <segue/host/skill_info.hpp>
 
@@ -41,6 +42,19 @@ class PluginLibrary {
 // Why a library cannot be used (becomes a Rejection).
 struct LoadRejected {
    std::string reason;
+};
+
+// Records the plugin call in progress (plugin_call.hpp) for its lifetime; nests. [realtime]: two
+// atomic stores and a clock read, no allocation. `skill_id` must outlive the scope.
+class PluginCallScope {
+ public:
+   PluginCallScope(const char *skill_id, const char *function) noexcept;
+   ~PluginCallScope();
+   PluginCallScope(const PluginCallScope &) = delete;
+   PluginCallScope &operator=(const PluginCallScope &) = delete;
+
+ private:
+   PluginCall previous_;
 };
 
 // What a scan of one library found: its skills, or why the whole library is refused (a bad skill

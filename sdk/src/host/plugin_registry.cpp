@@ -316,6 +316,7 @@ std::unique_ptr<SkillInstance> PluginRegistry::create(std::string_view   id,
       const std::lock_guard lock(loaded_->mutex);
       auto                 &slot = loaded_->by_path[factory_info.library_path];
       if (!slot) {
+         const PluginCallScope call(factory_info.id.c_str(), "load");
          try {
             slot = std::make_shared<const PluginLibrary>(factory_info.library_path);
          } catch (const LoadRejected &r) {
@@ -330,8 +331,11 @@ std::unique_ptr<SkillInstance> PluginRegistry::create(std::string_view   id,
 
    segue_error_t        err{};
    const std::string    id_string(id);
-   const segue_skill_t *raw =
-       factory.create(&factory, &host_record, id_string.c_str(), config_json.c_str(), &err);
+   const segue_skill_t *raw = nullptr;
+   {
+      const PluginCallScope call(factory_info.id.c_str(), "create");
+      raw = factory.create(&factory, &host_record, id_string.c_str(), config_json.c_str(), &err);
+   }
    err.message[sizeof err.message - 1] = '\0';
    if (raw == nullptr) {
       std::string message = err.message[0] != '\0'
@@ -344,8 +348,10 @@ std::unique_ptr<SkillInstance> PluginRegistry::create(std::string_view   id,
 
    // The instance must honour the ABI before the host uses it.
    auto broken = [&](const std::string &why) {
-      if (raw->destroy != nullptr)
+      if (raw->destroy != nullptr) {
+         const PluginCallScope call(factory_info.id.c_str(), "destroy");
          raw->destroy(raw);
+      }
       return PluginError(fmt::format("{} ({}): created an invalid instance: {}", factory_info.id,
                                      library->path(), why));
    };

@@ -2,11 +2,45 @@
 
 #include "plugin_library.hpp"
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 
 namespace segue::host {
+namespace {
+
+// The record behind current_plugin_call(): lock-free atomics, readable from a signal handler or an
+// atexit handler while the call is still on the stack.
+std::atomic<const char *> call_skill{nullptr};
+std::atomic<const char *> call_function{nullptr};
+std::atomic<std::int64_t> call_started{0};
+
+} // namespace
+
+PluginCall current_plugin_call() noexcept {
+   PluginCall c;
+   c.skill_id = call_skill.load(std::memory_order_acquire);
+   c.function = call_function.load(std::memory_order_acquire);
+   c.started_ns = call_started.load(std::memory_order_acquire);
+   return c;
+}
+
+PluginCallScope::PluginCallScope(const char *skill_id, const char *function) noexcept
+    : previous_(current_plugin_call()) {
+   const auto now = std::chrono::steady_clock::now().time_since_epoch();
+   call_started.store(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count(),
+                      std::memory_order_release);
+   call_function.store(function, std::memory_order_release);
+   call_skill.store(skill_id, std::memory_order_release);
+}
+
+PluginCallScope::~PluginCallScope() {
+   call_skill.store(previous_.skill_id, std::memory_order_release);
+   call_function.store(previous_.function, std::memory_order_release);
+   call_started.store(previous_.started_ns, std::memory_order_release);
+}
 
 SkillInstance::SkillInstance(std::shared_ptr<const PluginLibrary> library,
                              const segue_skill_t                 *instance,
@@ -15,8 +49,10 @@ SkillInstance::SkillInstance(std::shared_ptr<const PluginLibrary> library,
       state_size_(info_.state_size()), output_size_(info_.output_size()) {}
 
 SkillInstance::~SkillInstance() {
-   if (instance_ != nullptr)
+   if (instance_ != nullptr) {
+      const PluginCallScope call(info_.id.c_str(), "destroy");
       instance_->destroy(instance_);
+   }
    // library_ is released after this body (and is declared first, so after every other member).
 }
 
@@ -51,6 +87,7 @@ segue_status_t SkillInstance::evaluate(const double *state,
    error_.message[0] = '\0';
    segue_status_t status = SEGUE_OK;
    try {
+      const PluginCallScope call(info_.id.c_str(), "evaluate");
       status =
           instance_->evaluate(instance_, &s, phase, out, static_cast<uint32_t>(out_size), &error_);
    } catch (...) {
@@ -83,6 +120,7 @@ segue_status_t SkillInstance::reset() noexcept {
    error_.message[0] = '\0';
    segue_status_t status = SEGUE_OK;
    try {
+      const PluginCallScope call(info_.id.c_str(), "reset");
       status = instance_->reset(instance_, &error_);
    } catch (...) {
       failed_ = true;
