@@ -133,10 +133,11 @@ double seconds_since(Clock::time_point start) {
 }
 
 // The watchdog's limit for one skill call (docs/robustness.md): 100 control periods, within
-// [0.1 s, 1 s]; at least twice execution.skill_time_budget_us when the manifest sets one (the
-// executor excludes a skill that overruns that budget once the call returns).
+// [0.5 s, 1.5 s] (a floor for a loaded machine, a ceiling so a hung call ends soon); at least twice
+// execution.skill_time_budget_us when the manifest sets one (the executor excludes a skill that
+// overruns that budget once the call returns).
 double skill_call_limit(const task::ExecutionEntry &execution) {
-   const double by_period = std::clamp(100.0 * execution.dt, 0.1, 1.0);
+   const double by_period = std::clamp(100.0 * execution.dt, 0.5, 1.5);
    return std::max(by_period, 2e-6 * execution.skill_time_budget_us);
 }
 

@@ -63,6 +63,8 @@ segue_test_library(segue_test_old_minor ${test_plugin_dir} SOURCES ${tiny}
   DEFINITIONS TINY_OLD_MINOR TINY_ID="org.segue.test.old_minor")
 segue_test_library(segue_test_new_minor ${test_plugin_dir} SOURCES ${tiny}
   DEFINITIONS TINY_NEW_MINOR TINY_ABI_MINOR=9 TINY_ID="org.segue.test.new_minor")
+segue_test_library(segue_test_late_writer ${test_plugin_dir} SOURCES ${tiny}
+  DEFINITIONS TINY_LATE_WRITER TINY_ID="org.segue.test.late_writer")
 
 segue_test_library(segue_rogue_no_entry ${rogue_dir} SOURCES ${tiny}
   DEFINITIONS TINY_NO_ENTRY TINY_ID="org.segue.test.no_entry")
@@ -78,7 +80,7 @@ segue_test_library(segue_rogue_undefined ${rogue_dir} SOURCES ${tiny} ALLOW_UNDE
   DEFINITIONS TINY_UNDEFINED_SYMBOL TINY_ID="org.segue.test.undefined")
 file(CONFIGURE OUTPUT ${rogue_dir}/libsegue_rogue_text.so
      CONTENT "This is a text file with a library's name: not a shared library.\n")
-set(test_libraries segue_test_c_spring segue_test_old_minor segue_test_new_minor
+set(test_libraries segue_test_c_spring segue_test_old_minor segue_test_new_minor segue_test_late_writer
     segue_rogue_no_entry segue_rogue_abi_major segue_rogue_bad_descriptor segue_rogue_dup_a
     segue_rogue_dup_b segue_rogue_undefined)
 

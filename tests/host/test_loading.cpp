@@ -97,6 +97,21 @@ TEST_CASE("a skill plugin written in plain C loads and evaluates") {
    CHECK_THROWS_AS(r.create("org.segue.test.c_spring", "[1, 2]"), host::ConfigError);
 }
 
+TEST_CASE("what a plugin writes after evaluate returned never reaches the host's buffer") {
+   const auto  &r = registry();
+   auto         instance = r.create("org.segue.test.late_writer", "{}");
+   const double state[2] = {0.0, 0.0};
+   double       out[2] = {};
+   REQUIRE(instance->evaluate(state, 2, 0.5, 0.0, 0.01, out, 2) == SEGUE_OK);
+   using Writer = void (*)();
+   const auto *writer =
+       static_cast<const Writer *>(instance->extension("org.segue.test.late_write/1"));
+   REQUIRE(writer != nullptr);
+   (*writer)(); // a plugin thread writing NaN into the last output buffer it was given
+   CHECK(out[0] == 0.5);
+   CHECK(out[1] == -0.5);
+}
+
 TEST_CASE("plugins built against an older or a newer minor version both load") {
    const auto &r = registry();
    const auto *old = r.find("org.segue.test.old_minor");

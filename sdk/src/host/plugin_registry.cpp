@@ -61,8 +61,8 @@ std::vector<std::string> split_path_list(const char *text) {
 }
 
 // Why loading `file` could run code someone else wrote, or "" when it is safe: the file and every
-// folder above it must be owned by root or by us, and not writable by others (a world-writable
-// folder is fine with the sticky bit, as /tmp).
+// folder above it must be owned by root or by us, and writable neither by every user nor by a
+// group other than root's (a folder writable by them is fine with the sticky bit, as /tmp).
 std::string unsafe_reason(const fs::path &file) {
    const uid_t me = ::geteuid();
    fs::path    p = file;
@@ -72,12 +72,16 @@ std::string unsafe_reason(const fs::path &file) {
          return {};
       const bool owner_ok = st.st_uid == 0 || st.st_uid == me;
       const bool others_write = (st.st_mode & S_IWOTH) != 0;
+      const bool group_write = (st.st_mode & S_IWGRP) != 0 && st.st_gid != 0;
       const bool sticky = (st.st_mode & S_ISVTX) != 0;
       if (!owner_ok)
          return fmt::format("unsafe plugin path: {} is owned by uid {}, neither root nor you",
                             p.string(), st.st_uid);
       if (others_write && (is_file || !sticky))
          return fmt::format("unsafe plugin path: {} is writable by every user", p.string());
+      if (group_write && (is_file || !sticky))
+         return fmt::format("unsafe plugin path: {} is writable by group {} (not root's)",
+                            p.string(), st.st_gid);
       if (!p.has_parent_path() || p.parent_path() == p)
          return {};
       p = p.parent_path();
@@ -85,9 +89,18 @@ std::string unsafe_reason(const fs::path &file) {
 }
 
 struct Candidate {
-   std::string path;
+   std::string path;          // absolute and canonical (symbolic links resolved)
+   std::string found_at;      // absolute, as found: the folder entry or the name given
    bool        explicit_file; // given by name (not found by a directory scan)
 };
+
+// The policy applies to the place a library was found as well as to what it resolves to: a
+// symbolic link in a folder others can write could be pointed anywhere.
+std::string unsafe_candidate(const Candidate &c) {
+   if (std::string why = unsafe_reason(fs::path(c.found_at).parent_path()); !why.empty())
+      return why;
+   return unsafe_reason(c.path);
+}
 
 } // namespace
 
@@ -141,11 +154,16 @@ std::vector<std::string> PluginRegistry::search_path(const DiscoverOptions &opti
    // (and must not load stale plugins) when the build tree is gone or rebuilt.
    if (options.use_build_dir && in_build_tree)
       out.emplace_back(SEGUE_BUILD_PLUGIN_DIR);
-   // Each folder once, first place kept (the install folder may be the configured one).
+   // Each folder once, absolute (a relative entry resolves against the working directory, and is
+   // printed resolved), first place kept (the install folder may be the configured one).
    std::vector<std::string> unique;
-   for (auto &p : out)
+   for (auto &entry : out) {
+      std::error_code   ec;
+      const fs::path    absolute = fs::absolute(entry, ec);
+      const std::string p = ec ? entry : absolute.lexically_normal().string();
       if (std::find(unique.begin(), unique.end(), p) == unique.end())
-         unique.push_back(std::move(p));
+         unique.push_back(p);
+   }
    return unique;
 }
 
@@ -171,7 +189,7 @@ std::vector<Candidate> collect_candidates(const std::vector<std::string> &search
       fs::path          canonical = fs::canonical(p, ec);
       const std::string key = ec ? fs::absolute(p).lexically_normal().string() : canonical.string();
       if (seen.insert(key).second)
-         candidates.push_back({key, explicit_file});
+         candidates.push_back({key, fs::absolute(p).lexically_normal().string(), explicit_file});
    };
    for (std::size_t i = 0; i < searched.size(); ++i) {
       const fs::path  entry(searched[i]);
@@ -230,7 +248,7 @@ PluginRegistry PluginRegistry::discover(const DiscoverOptions &options) {
    for (const auto &candidate : candidates) {
       const std::string &path = candidate.path;
       if (!allow_unsafe) {
-         if (std::string why = unsafe_reason(path); !why.empty()) {
+         if (std::string why = unsafe_candidate(candidate); !why.empty()) {
             registry.rejected_.push_back(
                 {path, why + " (refused; pass --allow-unsafe-plugins or set "
                              "SEGUE_ALLOW_UNSAFE_PLUGINS=1 to load it anyway)"});

@@ -2,6 +2,7 @@
 
 #include "plugin_library.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -46,7 +47,8 @@ SkillInstance::SkillInstance(std::shared_ptr<const PluginLibrary> library,
                              const segue_skill_t                 *instance,
                              SkillInfo                            info)
     : library_(std::move(library)), instance_(instance), info_(std::move(info)),
-      state_size_(info_.state_size()), output_size_(info_.output_size()) {}
+      state_size_(info_.state_size()), output_size_(info_.output_size()),
+      scratch_(static_cast<std::size_t>(output_size_), 0.0) {}
 
 SkillInstance::~SkillInstance() {
    if (instance_ != nullptr) {
@@ -88,8 +90,8 @@ segue_status_t SkillInstance::evaluate(const double *state,
    segue_status_t status = SEGUE_OK;
    try {
       const PluginCallScope call(info_.id.c_str(), "evaluate");
-      status =
-          instance_->evaluate(instance_, &s, phase, out, static_cast<uint32_t>(out_size), &error_);
+      status = instance_->evaluate(instance_, &s, phase, scratch_.data(),
+                                   static_cast<uint32_t>(out_size), &error_);
    } catch (...) {
       // The ABI forbids it, but a C++ plugin that lets an exception escape must not take the host
       // down: the instance is marked failed and reports the breach.
@@ -108,6 +110,8 @@ segue_status_t SkillInstance::evaluate(const double *state,
       error_.code = status;
       return status;
    }
+   // Copied once, then only the copy is checked and used.
+   std::copy(scratch_.begin(), scratch_.end(), out);
    for (int i = 0; i < out_size; ++i)
       if (!std::isfinite(out[i]))
          return fail(SEGUE_ERR_NUMERICAL, "%s: evaluate returned a non-finite output %d",

@@ -9,9 +9,13 @@
  *   TINY_BAD_DESCRIPTOR    a unit-quaternion channel of dim 5
  *   TINY_UNDEFINED_SYMBOL  references a function no library defines (fails under RTLD_NOW)
  *   TINY_NO_ENTRY          exports something, but not segue_entry
+ *   TINY_LATE_WRITER       keeps the output pointer of the last evaluate; its extension
+ *                          "org.segue.test.late_write/1" (a void (*)(void)) writes NaN through it
+ *                          after the call returned, as a rogue plugin thread would
  * The skill: channel "value", euclidean dim 2, target level, desired = (0.5, -0.5). */
 #include <segue/abi/segue.h>
 
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -103,6 +107,15 @@ static segue_status_t SEGUE_ABI tiny_reset(const segue_skill_t *self, segue_erro
    return SEGUE_OK;
 }
 
+#ifdef TINY_LATE_WRITER
+static double *late_out = NULL;
+
+static void late_write(void) {
+   if (late_out != NULL)
+      late_out[0] = late_out[1] = NAN;
+}
+#endif
+
 static segue_status_t SEGUE_ABI tiny_evaluate(const segue_skill_t *self,
                                               const segue_state_t *state,
                                               double               phase,
@@ -121,6 +134,9 @@ static segue_status_t SEGUE_ABI tiny_evaluate(const segue_skill_t *self,
    }
    out[0] = 0.5;
    out[1] = -0.5;
+#ifdef TINY_LATE_WRITER
+   late_out = out;
+#endif
 #ifdef TINY_NEW_MINOR
    /* Read the newer field only if the host's struct has it. */
    if (state->struct_size >= sizeof(tiny_state_t)) {
@@ -137,6 +153,11 @@ static segue_status_t SEGUE_ABI tiny_evaluate(const segue_skill_t *self,
 
 static const void *SEGUE_ABI tiny_get_extension(const segue_skill_t *self, const char *id) {
    (void)self;
+#ifdef TINY_LATE_WRITER
+   static void (*const writer)(void) = late_write;
+   if (id != NULL && strcmp(id, "org.segue.test.late_write/1") == 0)
+      return &writer;
+#endif
    (void)id;
    return NULL;
 }

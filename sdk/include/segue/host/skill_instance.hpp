@@ -5,6 +5,7 @@
 #include <segue/host/skill_info.hpp>
 
 #include <memory>
+#include <vector>
 
 namespace segue::host {
 
@@ -21,9 +22,12 @@ class SkillInstance {
 
    // [instance-thread][realtime] No allocation. `state` holds the bound quantities' current
    // values concatenated in channel order (info().state_size() values), `out` receives
-   // info().output_size() values. Returns SEGUE_OK, or an error code with a message in
-   // last_error(). On SEGUE_OK every output is finite (checked here). After SEGUE_ERR_INTERNAL
-   // the instance refuses further calls with SEGUE_ERR_BAD_STATE; destroy it.
+   // info().output_size() values. The plugin writes into a scratch buffer of the instance, never
+   // into `out`: the host copies it to `out` when the call returns and checks the copy, so what
+   // plugin code writes after returning (a thread of its own) never reaches the caller. Returns
+   // SEGUE_OK, or an error code with a message in last_error(). On SEGUE_OK every output is finite
+   // (checked here). After SEGUE_ERR_INTERNAL the instance refuses further calls with
+   // SEGUE_ERR_BAD_STATE; destroy it.
    segue_status_t evaluate(const double *state,
                            int           state_size,
                            double        phase,
@@ -61,6 +65,7 @@ class SkillInstance {
    SkillInfo                            info_;
    int                                  state_size_;
    int                                  output_size_;
+   std::vector<double>                  scratch_; // output_size_ values, what the plugin writes
    bool                                 failed_ = false;
    segue_error_t                        error_{};
 };
