@@ -311,11 +311,12 @@ std::string PluginRegistry::not_found_message(std::string_view id) const {
                                      "on the search path)",
                                id)
                  : fmt::format("no skill '{}' was found; did you mean '{}'?", id, suggestion);
-   if (!unknown.empty())
-      text += fmt::format("; rejected libraries that may provide it: {} ({})",
-                          unknown.front()->library_path, unknown.front()->reason);
-   if (unknown.size() > 1)
-      text += fmt::format(" and {} more", unknown.size() - 1);
+   // At most three, each with its reason: enough to see the cause without drowning the line.
+   for (std::size_t i = 0; i < unknown.size() && i < 3; ++i)
+      text += fmt::format("{} {} ({})", i == 0 ? "; rejected libraries that may provide it:" : ";",
+                          unknown[i]->library_path, unknown[i]->reason);
+   if (unknown.size() > 3)
+      text += fmt::format(" and {} more", unknown.size() - 3);
    return text;
 }
 
