@@ -1,8 +1,10 @@
 // The `segue` command line tool: dispatches to the sub-commands listed in commands.hpp.
 #include "commands.hpp"
+#include "process_guard.hpp"
 #include "task_cli.hpp"
 
 #include <segue/files/files.hpp>
+#include <segue/host/plugin_scan.hpp>
 #include <segue/host/skill_info.hpp>
 
 #include <fmt/format.h>
@@ -17,9 +19,11 @@
 #include <vector>
 
 #include <signal.h>
+#include <unistd.h>
 
 namespace {
 
+namespace host = segue::host;
 using segue::cli::commands;
 
 // Command names are C identifiers in the table; on the command line '_' is spelled '-'
@@ -47,7 +51,7 @@ constexpr const char *global_options =
     "                          default, like ssh and sudo refuse unsafe paths)\n";
 
 void print_command_help(const segue::cli::Command &command) {
-   fmt::print("{}\n\n{}", command.help, global_options);
+   fmt::print(segue::cli::output(), "{}\n\n{}", command.help, global_options);
 }
 
 void print_usage(std::FILE *out) {
@@ -107,22 +111,50 @@ bool is_help_flag(const char *arg) {
    return std::strcmp(arg, "--help") == 0 || std::strcmp(arg, "-h") == 0;
 }
 
+// Every library on the search path is scanned by a child: this program again, in the hidden mode
+// `segue --scan-library LIB` (docs/robustness.md), its results cached under $XDG_CACHE_HOME/segue.
+// SEGUE_SCAN_TIMEOUT (seconds, default 10) bounds one scan.
+void set_up_plugin_scan() {
+   host::ScanOptions options;
+   char              self[4096];
+   const ssize_t     n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+   if (n <= 0)
+      return; // no /proc: libraries are scanned in this process
+   options.scanner = {std::string(self, static_cast<std::size_t>(n)), "--scan-library"};
+   options.cache_file = host::default_scan_cache_file();
+   if (const char *t = std::getenv("SEGUE_SCAN_TIMEOUT"); t != nullptr && std::atof(t) > 0)
+      options.timeout_seconds = std::atof(t);
+   host::set_default_scan_options(std::move(options));
+}
+
+int run_command(int argc, char **argv);
+
 } // namespace
 
 int main(int argc, char **argv) {
+   if (argc == 3 && std::strcmp(argv[1], "--scan-library") == 0)
+      return segue::host::scan_library_main(argv[2], 3);
    install_output_cleanup();
+   segue::cli::guard_process();
+   set_up_plugin_scan();
+   return segue::cli::exit_with(run_command(argc, argv));
+}
+
+namespace {
+
+int run_command(int argc, char **argv) {
    if (argc < 2) {
       print_usage(stderr);
       return 2;
    }
    const std::string_view name = argv[1];
    if (is_help_flag(argv[1])) {
-      print_usage(stdout);
+      print_usage(segue::cli::output());
       return 0;
    }
    if (name == "help") {
       if (argc < 3) {
-         print_usage(stdout);
+         print_usage(segue::cli::output());
          return 0;
       }
       const auto *command = find_command(argv[2]);
@@ -166,3 +198,5 @@ int main(int argc, char **argv) {
    args.push_back(nullptr);
    return command->run(int(args.size()) - 1, args.data());
 }
+
+} // namespace
