@@ -27,3 +27,10 @@ add_test(NAME learn.partial_skill_does_not_capture_weight
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/partial_skill.sh $<TARGET_FILE:segue>
                  ${PROJECT_SOURCE_DIR}/samples/pick_and_place ${CMAKE_CURRENT_BINARY_DIR}/orbit_plugin)
 set_tests_properties(learn.partial_skill_does_not_capture_weight PROPERTIES LABELS "learn;cli")
+
+# A hand-over late in the phase (close at 0.30, open at 0.85) learnt with the default settings on
+# seeds 0-2: the per-phase initialisation; a random start kept w_close = 1 to the end.
+add_test(NAME learn.late_handover_is_learnt
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/late_handover.py $<TARGET_FILE:segue>
+                 ${CMAKE_CURRENT_BINARY_DIR}/late_handover)
+set_tests_properties(learn.late_handover_is_learnt PROPERTIES LABELS "learn;cli")

@@ -253,37 +253,42 @@ def write(path, text):
       fh.write(text)
 
 
+def write_task(t, out, segue, seed_label=None):
+   """Writes task t (as make_task returns it) into out and generates its demonstrations."""
+   label = t["seed"] if seed_label is None else seed_label
+   os.makedirs(out, exist_ok=True)
+   write(os.path.join(out, "robot.json"), json.dumps(robot_json(t), indent=1) + "\n")
+   for wt in ("diagonal", "full"):
+      write(os.path.join(out, f"task_{wt}.json"), json.dumps(manifest(t, wt), indent=1) + "\n")
+   rows = profile(t)
+   names = [s["name"] for s in t["skills"]]
+   write(os.path.join(out, "profile.csv"),
+         "s," + ",".join("w_" + n for n in names) + "\n" +
+         "".join(f"{s:.6f}," + ",".join(f"{w[n]:.9f}" for n in names) + "\n" for s, w in rows))
+   for k, q in enumerate(t["setups"]):
+      write(os.path.join(out, f"setup_{k}.json"), json.dumps({"q0": q}) + "\n")
+   truth = {"seed": t["seed"], "reach": t["reach"], "arm_joints": t["arm_joints"], "fingers": t["fingers"],
+            "skills": [{k: v for k, v in s.items()} for s in t["skills"]],
+            "distractors": [s["name"] for s in t["skills"] if not s["segments"]],
+            "handovers": t["phases"], "demonstrations": len(t["setups"])}
+   write(os.path.join(out, "truth.json"), json.dumps(truth, indent=1) + "\n")
+   for k in range(len(t["setups"])):
+      r = subprocess.run([segue, "generate", os.path.join(out, "task_diagonal.json"), "--profile",
+                          os.path.join(out, "profile.csv"), "-o", os.path.join(out, f"demo_{k}.csv"),
+                          "--variables", os.path.join(out, f"setup_{k}.json"), "--quiet"],
+                         capture_output=True, text=True)
+      if r.returncode != 0:
+         sys.exit(f"generate_task.py: seed {label}: segue generate failed ({r.returncode}): "
+                  f"{r.stderr.strip()}")
+
+
 def main():
    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
    ap.add_argument("seed", type=int)
    ap.add_argument("out")
    ap.add_argument("--segue", default=os.environ.get("SEGUE", "segue"))
    a = ap.parse_args()
-   t = make_task(a.seed)
-   os.makedirs(a.out, exist_ok=True)
-   write(os.path.join(a.out, "robot.json"), json.dumps(robot_json(t), indent=1) + "\n")
-   for wt in ("diagonal", "full"):
-      write(os.path.join(a.out, f"task_{wt}.json"), json.dumps(manifest(t, wt), indent=1) + "\n")
-   rows = profile(t)
-   names = [s["name"] for s in t["skills"]]
-   write(os.path.join(a.out, "profile.csv"),
-         "s," + ",".join("w_" + n for n in names) + "\n" +
-         "".join(f"{s:.6f}," + ",".join(f"{w[n]:.9f}" for n in names) + "\n" for s, w in rows))
-   for k, q in enumerate(t["setups"]):
-      write(os.path.join(a.out, f"setup_{k}.json"), json.dumps({"q0": q}) + "\n")
-   truth = {"seed": a.seed, "reach": t["reach"], "arm_joints": t["arm_joints"], "fingers": t["fingers"],
-            "skills": [{k: v for k, v in s.items()} for s in t["skills"]],
-            "distractors": [s["name"] for s in t["skills"] if not s["segments"]],
-            "handovers": t["phases"], "demonstrations": len(t["setups"])}
-   write(os.path.join(a.out, "truth.json"), json.dumps(truth, indent=1) + "\n")
-   for k in range(len(t["setups"])):
-      r = subprocess.run([a.segue, "generate", os.path.join(a.out, "task_diagonal.json"), "--profile",
-                          os.path.join(a.out, "profile.csv"), "-o", os.path.join(a.out, f"demo_{k}.csv"),
-                          "--variables", os.path.join(a.out, f"setup_{k}.json"), "--quiet"],
-                         capture_output=True, text=True)
-      if r.returncode != 0:
-         sys.exit(f"generate_task.py: seed {a.seed}: segue generate failed ({r.returncode}): "
-                  f"{r.stderr.strip()}")
+   write_task(make_task(a.seed), a.out, a.segue)
 
 
 if __name__ == "__main__":
