@@ -29,12 +29,13 @@ Eigen::MatrixXd skill_weights_at(const weights::WeightModel &model, const Datase
    return all;
 }
 
-// Mean over samples of Σ_q ‖ỹ_q − y*_q‖²/σ_q², y*_q = Σ_k w_k ẑ_kq / Σ_k w_k over q's skills.
-double solution_loss(const BlendLayout         &layout,
-                     const Dataset             &data,
-                     const std::vector<double> &sigma,
-                     const Eigen::MatrixXd     &w) {
-   double          sum = 0.0;
+// Per quantity q, the mean over samples of ‖ỹ_q − y*_q‖²/σ_q², y*_q = Σ_k w_k ẑ_kq / Σ_k w_k over
+// q's skills; the solution loss is their sum.
+Eigen::VectorXd quantity_losses(const BlendLayout         &layout,
+                                const Dataset             &data,
+                                const std::vector<double> &sigma,
+                                const Eigen::MatrixXd     &w) {
+   Eigen::VectorXd sum = Eigen::VectorXd::Zero(long(layout.quantities.size()));
    const long      N = long(data.phase.size());
    Eigen::VectorXd num, y_tilde;
    for (long i = 0; i < N; ++i)
@@ -51,9 +52,16 @@ double solution_loss(const BlendLayout         &layout,
          y_tilde = data.z_tilde.col(i).segment(first.z_offset, quantity.tangent_dim);
          const double error =
              total > 0.0 ? (y_tilde - num / total).squaredNorm() : y_tilde.squaredNorm();
-         sum += error / (sigma[q] * sigma[q]);
+         sum[long(q)] += error / (sigma[q] * sigma[q]);
       }
-   return N ? sum / double(N) : 0.0;
+   return N ? Eigen::VectorXd(sum / double(N)) : sum;
+}
+
+double solution_loss(const BlendLayout         &layout,
+                     const Dataset             &data,
+                     const std::vector<double> &sigma,
+                     const Eigen::MatrixXd     &w) {
+   return quantity_losses(layout, data, sigma, w).sum();
 }
 
 std::vector<train::Sample> samples_of(const Dataset &data) {
@@ -131,13 +139,16 @@ Diagnostics diagnose(Task &task, const Dataset &data, const weights::WeightModel
       const auto table =
           weights::PhaseTableWeights::fit(layout, data.phase, data.z_hat, data.z_tilde);
       out.phase_table_loss = solution_loss(layout, data, sigma, skill_weights_at(table, data));
-      out.far_from_phase_fit = out.loss > 2.0 * out.phase_table_loss + 1e-3;
+      // A network is smoother than the per-phase fit and does not match it exactly (a good fit was
+      // measured at up to 14× a tiny per-phase loss); a stuck hand-over costs far more.
+      out.far_from_phase_fit = out.loss > 10.0 * out.phase_table_loss + 0.2;
       if (out.far_from_phase_fit)
          out.warnings.push_back(fmt::format(
              "the model's loss {:.3g} is {:.1f}× the per-phase fit's {:.3g}: training may have "
              "stopped in a local minimum (try more restarts, or weights type 'phase_table' to "
              "compare)",
              out.loss, out.loss / std::max(out.phase_table_loss, 1e-300), out.phase_table_loss));
+      const Eigen::VectorXd per_quantity = quantity_losses(layout, data, sigma, w);
       for (std::size_t k = 0; k < layout.skills.size(); ++k) {
          Diagnostics::SkillUse use;
          use.skill = layout.skills[k].name;
@@ -152,8 +163,16 @@ Diagnostics diagnose(Task &task, const Dataset &data, const weights::WeightModel
                for (const int j : layout.groups[std::size_t(layout.skills[k].group)])
                   without(j, i) /= total;
          }
-         use.loss_without = solution_loss(layout, data, sigma, without);
-         use.idle_weight = use.max_weight >= 0.1 && use.loss_without <= 1.01 * out.loss + 1e-9;
+         const Eigen::VectorXd per_quantity_without = quantity_losses(layout, data, sigma, without);
+         use.loss_without = per_quantity_without.sum();
+         // Idle: no quantity the skill drives is fitted worse without it (a quantity nobody can
+         // fit would otherwise hide what the others gain).
+         bool helps = false;
+         for (const int c : layout.skills[k].channels) {
+            const long q = layout.channels[std::size_t(c)].quantity;
+            helps = helps || per_quantity_without[q] > 1.01 * per_quantity[q] + 1e-9;
+         }
+         use.idle_weight = use.max_weight >= 0.1 && !helps;
          if (use.idle_weight)
             out.warnings.push_back(fmt::format(
                 "skill '{}' carries weight up to {:.2f} but removing it does not raise the loss "
