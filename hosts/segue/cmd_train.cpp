@@ -5,8 +5,8 @@
 #include "process_guard.hpp"
 #include "task_cli.hpp"
 
-#include <segue/task/diagnostics.hpp>
 #include <segue/files/files.hpp>
+#include <segue/task/diagnostics.hpp>
 #include <segue/task/pipeline.hpp>
 
 #include <fmt/format.h>
