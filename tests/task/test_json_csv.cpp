@@ -107,6 +107,21 @@ TEST_CASE("json reader: a syntax error names the file and the line of the bad to
        Contains("none.json: cannot open the file"));
 }
 
+TEST_CASE("json reader: nesting deeper than max_json_nesting is refused while parsing") {
+   // 30 000 levels crashed the variable substitution (a stack overflow); the reader stops at the
+   // bound, naming the innermost container's pointer.
+   TempDir    dir;
+   const auto depth = segue::task::max_json_nesting;
+   const auto deep =
+       dir.write("deep.json", "{\"a\": " + std::string(30000, '[') + std::string(30000, ']') + "}");
+   const auto message = message_of([&] { (void)segue::task::read_json_file(deep); });
+   CHECK_THAT(message, StartsWith(deep + ": /a/0/0/0"));
+   CHECK_THAT(message, Contains("nested deeper than 128 levels"));
+   CHECK(message.find('\n') == std::string::npos);
+   const auto fits = dir.write("fits.json", std::string(depth, '[') + std::string(depth, ']'));
+   CHECK_NOTHROW(segue::task::read_json_file(fits));
+}
+
 TEST_CASE("read_csv: reads numbers under their header, tolerating spaces, CRLF and blank lines") {
    TempDir    dir;
    const auto path = dir.write("ok.csv", "s, x ,y\r\n0,1.5,-2e-3\r\n\r\n0.5, 2 ,3\n");

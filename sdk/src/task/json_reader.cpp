@@ -216,6 +216,16 @@ nlohmann::json read_json_file(const std::string &path) {
                                                              nlohmann::json               &parsed) {
       using Event = nlohmann::json::parse_event_t;
       if (event == Event::object_start || event == Event::array_start) {
+         if (open.size() == max_json_nesting) {
+            std::string pointer;
+            for (const auto &c : open)
+               pointer +=
+                   c.array ? fmt::format("/{}", c.index) : fmt::format("/{}", pointer_token(c.key));
+            if (pointer.size() > 80) // one line: the start of the path is what locates it
+               pointer = pointer.substr(0, pointer.rfind('/', 60)) + "/...";
+            throw InputError(fmt::format("{}: {}: arrays and objects nested deeper than {} levels",
+                                         path, pointer, max_json_nesting));
+         }
          open.push_back({event == Event::array_start, 0, {}, {}});
       } else if (event == Event::object_end || event == Event::array_end) {
          open.pop_back();

@@ -62,7 +62,13 @@ std::string pointer_token(std::string_view key);
 // The closest candidate by edit distance, or empty when nothing is close.
 std::string closest_match(std::string_view word, const std::vector<std::string> &candidates);
 
-// Parses a JSON file; a missing file or a syntax error is an InputError naming the file (and line).
+// Deepest nesting of arrays and objects a JSON input may have. Every walker of a document (variable
+// substitution, the checks, dump() when a config goes to a plugin) recurses: this bound, checked
+// while parsing, keeps them all far from the stack's end.
+inline constexpr std::size_t max_json_nesting = 128;
+
+// Parses a JSON file; a missing file, a syntax error or nesting deeper than max_json_nesting is an
+// InputError naming the file (and line, or the pointer of the innermost container too deep).
 nlohmann::json read_json_file(const std::string &path);
 
 } // namespace segue::task
