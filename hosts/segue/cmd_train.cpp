@@ -77,7 +77,14 @@ int cmd_train(int argc, char **argv) {
       };
       const auto outcome = task::train_task(task, data, args->seed, progress, checkpoints);
       task::write_model_file(args->output, outcome.model_file);
-      const auto diagnostics = task::diagnose(task, data, *outcome.model);
+      // The model is written: a diagnosis that cannot be made (a skill failing in a replay) is a
+      // warning, not a failed training.
+      task::Diagnostics diagnostics;
+      try {
+         diagnostics = task::diagnose(task, data, *outcome.model);
+      } catch (const std::exception &e) {
+         diagnostics.warnings.push_back(fmt::format("no diagnosis of the model: {}", e.what()));
+      }
       if (!args->json)
          for (const auto &warning : diagnostics.warnings)
             fmt::print(stderr, "segue train: warning: {}\n", warning);
