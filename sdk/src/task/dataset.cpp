@@ -82,6 +82,13 @@ std::vector<std::unique_ptr<host::SkillInstance>> skills_of_setup(Task          
 
 } // namespace
 
+std::vector<train::Sample> to_samples(const Dataset &data) {
+   std::vector<train::Sample> samples(data.phase.size());
+   for (std::size_t i = 0; i < samples.size(); ++i)
+      samples[i] = {data.phase[i], data.z_hat.col(long(i)), data.z_tilde.col(long(i))};
+   return samples;
+}
+
 Dataset build_dataset(Task &task) {
    const Manifest    &m = task.manifest;
    const BlendLayout &layout = task.layout;

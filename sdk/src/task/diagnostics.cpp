@@ -64,13 +64,6 @@ double solution_loss(const BlendLayout         &layout,
    return quantity_losses(layout, data, sigma, w).sum();
 }
 
-std::vector<train::Sample> samples_of(const Dataset &data) {
-   std::vector<train::Sample> samples(data.phase.size());
-   for (std::size_t i = 0; i < samples.size(); ++i)
-      samples[i] = {data.phase[i], data.z_hat.col(long(i)), data.z_tilde.col(long(i))};
-   return samples;
-}
-
 void replay(Task &task, const Dataset &data, const weights::WeightModel &model, Diagnostics &out) {
    const Manifest &m = task.manifest;
    for (std::size_t d = 0; d < m.training->demonstrations.size(); ++d) {
@@ -127,7 +120,7 @@ void replay(Task &task, const Dataset &data, const weights::WeightModel &model, 
 Diagnostics diagnose(Task &task, const Dataset &data, const weights::WeightModel &model) {
    Diagnostics out;
    const auto &layout = task.layout;
-   const auto  samples = samples_of(data);
+   const auto  samples = to_samples(data);
    const auto  sigma = train::quantity_scales(layout, samples);
    const auto  w = skill_weights_at(model, data);
    out.loss = solution_loss(layout, data, sigma, w);

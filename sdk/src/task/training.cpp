@@ -20,16 +20,6 @@
 namespace segue::task {
 namespace {
 
-std::vector<train::Sample> to_samples(const Dataset &data) {
-   std::vector<train::Sample> samples(data.phase.size());
-   for (std::size_t i = 0; i < samples.size(); ++i) {
-      samples[i].phase = data.phase[i];
-      samples[i].z_hat = data.z_hat.col(long(i));
-      samples[i].z_tilde = data.z_tilde.col(long(i));
-   }
-   return samples;
-}
-
 train::TrainOptions train_options(const TrainingEntry &t, std::uint64_t seed, int epochs) {
    train::TrainOptions o;
    o.loss = t.loss;
@@ -52,8 +42,9 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 
 // One training in progress: what its stages share.
 struct Training {
-   Training(Task &task_, std::uint64_t seed_, const Dataset &data, const TrainProgress &progress_)
-       : task(task_), m(task_.manifest), t(*m.training), seed(seed_), samples(to_samples(data)),
+   Training(Task &task_, std::uint64_t seed_, const Dataset &data_, const TrainProgress &progress_)
+       : task(task_), m(task_.manifest), t(*m.training), seed(seed_), data(data_),
+         samples(to_samples(data_)),
          settings(training_settings(m, seed, samples.size(), SettingsFor::checkpoint)),
          progress(progress_) {}
 
@@ -61,6 +52,7 @@ struct Training {
    const Manifest            &m;
    const TrainingEntry       &t;
    std::uint64_t              seed;
+   const Dataset             &data;
    std::vector<train::Sample> samples;
    nlohmann::json             settings; // training_settings(.., checkpoint)
    const TrainProgress       &progress;
@@ -151,16 +143,11 @@ std::uint64_t best_initialisation(const Training &run, const weights::DiagonalOp
 // takes over. A network trained from a random start can hold a skill's weight at 1 past its
 // hand-over (the softmax's gradient vanishes there); the per-phase fit has no such memory.
 void initialise_from_phase_table(Training &run, weights::DiagonalWeights &model) {
-   const auto         &layout = run.task.layout;
-   const long          N = long(run.samples.size());
-   Eigen::MatrixXd     z_hat(layout.n_z, N), z_tilde(layout.n_z, N);
-   std::vector<double> phases(static_cast<std::size_t>(N));
-   for (long i = 0; i < N; ++i) {
-      phases[std::size_t(i)] = run.samples[std::size_t(i)].phase;
-      z_hat.col(i) = run.samples[std::size_t(i)].z_hat;
-      z_tilde.col(i) = run.samples[std::size_t(i)].z_tilde;
-   }
-   const auto       table = weights::PhaseTableWeights::fit(layout, phases, z_hat, z_tilde);
+   const auto &layout = run.task.layout;
+   const auto &phases = run.data.phase;
+   const long  N = long(phases.size());
+   const auto  table =
+       weights::PhaseTableWeights::fit(layout, phases, run.data.z_hat, run.data.z_tilde);
    auto             ws = table.make_workspace();
    Eigen::VectorXd  w(table.n_skills());
    Eigen::MatrixXd  targets(table.n_skills(), N);

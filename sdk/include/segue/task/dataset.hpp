@@ -5,6 +5,7 @@
 
 #include "segue/task/csv_table.hpp"
 #include "segue/task/task.hpp"
+#include "segue/train/trainer.hpp"
 
 #include <Eigen/Core>
 
@@ -24,6 +25,9 @@ struct Dataset {
 // increasing or outside [0, 1], a unit quantity that is not unit) or PluginFailure (a skill
 // failed).
 Dataset build_dataset(Task &task);
+
+// The trainer's samples: one per column of the dataset.
+std::vector<train::Sample> to_samples(const Dataset &data);
 
 // The blend's unit, shared with the executor (segue/compose/blend_layout.hpp).
 using segue::desired_displacement;
