@@ -5,6 +5,7 @@
 
 #include <segue/conformance/alloc_counter.hpp>
 #include <segue/conformance/runner.hpp>
+#include <segue/task/json_reader.hpp>
 #include <segue/task/pipeline.hpp>
 
 #include <fmt/format.h>
@@ -135,7 +136,7 @@ int cmd_bench(int argc, char **argv) {
       j["allocations_per_step"] = double(allocations) / double(steps);
       j["faulted_steps"] = faults;
       if (args->json) {
-         fmt::print(output(), "{}\n", j.dump());
+         fmt::print(output(), "{}\n", task::json_text(j));
       } else {
          fmt::print(
              output(),

@@ -9,6 +9,7 @@
 #include <segue/host/plugin_registry.hpp>
 #include <segue/task/csv_table.hpp>
 #include <segue/task/errors.hpp>
+#include <segue/task/json_reader.hpp>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -134,7 +135,7 @@ void print_fitted(const FitArguments &args, std::size_t demos, std::size_t sampl
       j["output"] = args.output;
       j["demonstrations"] = demos;
       j["samples"] = samples;
-      fmt::print(output(), "{}\n", j.dump());
+      fmt::print(output(), "{}\n", task::json_text(j));
    } else {
       fmt::print(output(), "fitted {} on {} demonstration(s), {} samples -> {}\n", args.skill_id,
                  demos, samples, args.output);

@@ -4,6 +4,7 @@
 #include "process_guard.hpp"
 
 #include <segue/host/plugin_registry.hpp>
+#include <segue/task/json_reader.hpp>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -84,7 +85,7 @@ int cmd_plugins(int argc, char **argv) {
    try {
       const auto registry = host::PluginRegistry::discover(paths);
       if (json)
-         fmt::print(output(), "{}\n", to_json(registry).dump(2));
+         fmt::print(output(), "{}\n", task::json_text(to_json(registry), 2));
       else
          print_text(registry);
    } catch (const std::exception &e) {

@@ -7,6 +7,7 @@
 
 #include <segue/files/files.hpp>
 #include <segue/report/report.hpp>
+#include <segue/task/json_reader.hpp>
 #include <segue/task/pipeline.hpp>
 
 #include <fmt/format.h>
@@ -51,7 +52,9 @@ int cmd_run(int argc, char **argv) {
       return 2;
    return guarded("run", [&] {
       auto task = load_task(*args);
-      // A bad -o or a disk that cannot hold the trajectory is refused before the run, not after.
+      // Steps that cannot fit in memory, a bad -o or a disk that cannot hold the trajectory are
+      // refused before the run, not after.
+      task::check_run_memory(task);
       files::check_output_folder(args->output, task::run_folder_files);
       files::check_free_space(args->output, task::predicted_run_bytes(task));
       const auto outcome = manual ? task::run_task_manual(task)
@@ -69,7 +72,7 @@ int cmd_run(int argc, char **argv) {
       const bool excluded = !outcome.trajectory.exclusions.empty();
       const int  code = !status.ok() ? exit_code(status.fault) : excluded ? 3 : (all_pass ? 0 : 1);
       if (args->json) {
-         fmt::print(output(), "{}\n", task::metrics_json(task, outcome).dump());
+         fmt::print(output(), "{}\n", task::json_text(task::metrics_json(task, outcome)));
       } else if (!args->quiet) {
          fmt::print(output(), "{}: {} steps", task.manifest.name, outcome.trajectory.completed);
          if (!status.ok())

@@ -7,6 +7,7 @@
 
 #include <segue/files/files.hpp>
 #include <segue/task/diagnostics.hpp>
+#include <segue/task/json_reader.hpp>
 #include <segue/task/pipeline.hpp>
 
 #include <fmt/format.h>
@@ -99,7 +100,7 @@ int cmd_train(int argc, char **argv) {
          j["weights"] = outcome.model_file["fingerprint"]["weights"]["type"];
          j["loss"] = train::to_string(task.manifest.training->loss);
          j["diagnostics"] = diagnostics.to_json();
-         fmt::print(output(), "{}\n", j.dump());
+         fmt::print(output(), "{}\n", task::json_text(j));
       } else if (!args->quiet) {
          fmt::print(output(),
                     "trained {} W on {} samples: {} epochs in {:.2f} s, final loss {:.6g} -> {}\n",

@@ -4,6 +4,7 @@
 #include "task_cli.hpp"
 
 #include <segue/task/dataset.hpp>
+#include <segue/task/json_reader.hpp>
 #include <segue/task/task.hpp>
 
 #include <fmt/format.h>
@@ -29,7 +30,7 @@ int cmd_validate(int argc, char **argv) {
          j["n_z"] = task.layout.n_z;
          j["groups"] = task.layout.groups.size();
          j["samples"] = samples;
-         fmt::print(output(), "{}\n", j.dump());
+         fmt::print(output(), "{}\n", task::json_text(j));
       } else if (!args->quiet) {
          fmt::print(
              output(),

@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 
 #include <exception>
+#include <new>
+#include <system_error>
 
 namespace segue::cli {
 
@@ -52,6 +54,19 @@ int report_error(const char *command) {
    } catch (const host::PluginError &e) {
       fmt::print(stderr, "segue {}: plugin error: {}\n", command, e.what());
       return exit_plugin_failed;
+   } catch (const std::bad_alloc &) { // an input that asks for more memory than there is
+      fmt::print(stderr,
+                 "segue {}: error: out of memory: the input asks for more memory than this "
+                 "machine has (fewer steps, samples or skills?)\n",
+                 command);
+      return exit_bad_input;
+   } catch (const std::system_error &e) {
+      // The reader of the command's output went away (`segue plugins --json | head -c 10`;
+      // SIGPIPE is ignored, main.cpp): nothing is left to say to it.
+      if (e.code() == std::errc::broken_pipe)
+         return exit_ok;
+      fmt::print(stderr, "segue {}: internal error: {}\n", command, e.what());
+      return exit_task_failed;
    } catch (const std::exception &e) {
       fmt::print(stderr, "segue {}: internal error: {}\n", command, e.what());
       return exit_task_failed;

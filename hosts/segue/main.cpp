@@ -105,6 +105,9 @@ void install_output_cleanup() {
    // A file-size limit (ulimit -f) fails the write with EFBIG, reported as exit 2 with the
    // temporary removed, instead of killing the process mid-write.
    ::signal(SIGXFSZ, SIG_IGN);
+   // A reader that closes the pipe early (`segue plugins --json | head`) makes the CLI's writes
+   // fail with EPIPE, and the command end quietly (exit_codes.cpp), rather than be killed (141).
+   ::signal(SIGPIPE, SIG_IGN);
 }
 
 bool is_help_flag(const char *arg) {

@@ -55,7 +55,15 @@ std::vector<Option> task_options(TaskArguments &args) {
         }},
        {{"--steps"},
         "--steps needs a positive integer",
-        integer(1, args.steps, "--steps needs a positive integer")},
+        [&args](const char *v) {
+           // `segue bench` keeps every step's time (8 bytes) for its percentiles: bounded.
+           constexpr int max_steps = 10'000'000;
+           int           steps = 0;
+           if (!read_integer(v, 1, steps) || steps > max_steps)
+              return fmt::format("--steps needs a positive integer, at most {}", max_steps);
+           args.steps = steps;
+           return std::string();
+        }},
        {{"--plugin-path"},
         "--plugin-path needs a file or folder",
         [&args](const char *v) {
@@ -164,7 +172,8 @@ task::Task load_task(const TaskArguments &args) {
    }
    auto task = task::load_task(args.manifest, args.plugin_paths,
                                args.variables.empty() ? task::Variables{}
-                                                      : task::read_variables_file(args.variables));
+                                                      : task::read_variables_file(args.variables),
+                               args.variables);
    arm_watchdog(skill_call_limit(task.manifest.execution));
    if (verbose_on) {
       for (const auto &skill : task.registry->skills())

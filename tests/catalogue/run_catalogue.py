@@ -132,6 +132,8 @@ def make_input(ctx, entry, folder):
     how = entry["generate"]
     if how == "missing":
         return os.path.join(folder, "does_not_exist" + (".csv" if entry["kind"] == "csv" else ".json"))
+    if how == "dev_zero":
+        return "/dev/zero"
     if how == "directory":
         path = os.path.join(folder, "a_directory" + (".csv" if entry["kind"] == "csv" else ".json"))
         os.makedirs(path, exist_ok=True)

@@ -1,6 +1,7 @@
 // libFuzzer target: segue::task::load_model_file on arbitrary bytes, against the pick-and-place
 // teacher task (loaded once, with the bundled plugins of the build tree). A model that loads is
-// evaluated over the phase, so that a size the reader failed to check shows up under ASan.
+// evaluated over the phase, so that a size the reader failed to check shows up under ASan, and a
+// number it failed to bound as a non-finite weight.
 #include "fuzz_input.hpp"
 
 #include <segue/task/errors.hpp>
@@ -47,6 +48,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
    for (double s : {0.0, 0.5, 1.0}) {
       model->evaluate(s, W, *workspace);
       model->skill_weights(s, w, *workspace);
+      // The reader bounds every number (weights/json_checks.hpp): what it accepts evaluates finite.
+      if (!W.allFinite() || !w.allFinite())
+         std::abort();
    }
    return 0;
 }

@@ -626,6 +626,110 @@ def case_generate_reproduces_sample():
 
 # ---- cases: the sample's targets, end to end (slow) ----------------------------------------------
 
+# ---- inputs that got a wrong exit code or a misleading message (issue: a host that survives) ----
+
+def case_non_utf8_folder():
+    """A manifest in a folder whose name is not UTF-8 (bytes 0xFF 0xFE): validated, trained and run
+    like any other (it was an internal error, exit 1, when metrics.json recorded the path)."""
+    folder = os.path.join(os.fsencode(WORK), b"set-up \xff\xfe")
+    os.makedirs(folder)
+    manifest = os.path.join(folder, b"task.json")
+    with open(manifest, "w") as f:
+        json.dump(quick(sample("teacher_diagonal"), 20), f)
+    model = os.path.join(folder, b"model.json")
+    out = os.path.join(folder, b"run")
+    for argv in (["validate", manifest], ["train", manifest, "-o", model, "--quiet"],
+                 ["run", manifest, "--model", model, "-o", out, "--quiet"],
+                 ["run", manifest, "--model", model, "-o", out, "--json"]):
+        proc = subprocess.run([ARGS.segue, *argv], capture_output=True, timeout=300)
+        expect(proc.returncode in (0, 1) and b"internal error" not in proc.stderr,
+               f"segue {argv[0]} in a non-UTF-8 folder: exit {proc.returncode}\n{proc.stderr[-2000:]!r}")
+    expect(os.path.isfile(os.path.join(out, b"metrics.json")), "no metrics.json written")
+
+
+def case_broken_pipe():
+    """The reader of --json output closes the pipe before reading: the command ends quietly with
+    its own exit code (it was killed by SIGPIPE, 141)."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)  # every write to the pipe now fails with EPIPE
+    for argv in (["plugins", "--json"], ["validate", write_json("m.json", sample("teacher_diagonal")), "--json"]):
+        proc = subprocess.run([ARGS.segue, *argv], stdout=write_end, stderr=subprocess.PIPE,
+                              timeout=120)
+        expect(proc.returncode == 0, f"segue {' '.join(argv)} into a closed pipe: exit "
+                                     f"{proc.returncode}\n{proc.stderr.decode()[-2000:]}")
+        expect(b"error" not in proc.stderr, f"segue {argv[0]}: {proc.stderr.decode()}")
+    os.close(write_end)
+
+
+def case_steps_beyond_memory():
+    """10^9 steps cannot be held in memory: refused before the run with exit 2 naming
+    /execution/steps (it was bad_alloc, exit 1); `segue bench --steps` is bounded the same way."""
+    m = quick(sample("teacher_diagonal"), 20)
+    model = teacher_model(20)
+    m["execution"]["steps"] = 10**9
+    manifest = write_json("huge_steps.json", m)
+    out = os.path.join(WORK, "run")
+    r = segue("run", manifest, "--model", model, "-o", out)
+    expect_bad_input(r, "/execution/steps", "memory")
+    expect(not os.path.exists(out), "run folder written")
+    r = segue("bench", write_json("bench.json", quick(sample("teacher_diagonal"), 20)), "--model",
+              model, "--steps", str(10**9))
+    expect_bad_input(r, "--steps", "at most")
+
+
+def case_dt_beyond_a_control_period():
+    """dt 1e308 was accepted and wrote inf into the trajectory."""
+    m = quick(sample("teacher_diagonal"), 20)
+    m["execution"]["dt"] = 1e308
+    expect_manifest_refused(write_json("dt.json", m), "/execution/dt", "(0, 1]")
+
+
+def case_variables_type_error_names_the_file():
+    """A value of the wrong type in a --variables file is an error naming that file and the
+    variable, not only the manifest's field."""
+    m = quick(sample("teacher_diagonal"), 20)
+    m["variables"] = {"pick_goal": m["skills"][0]["config"]["goal"], "steps": 50}
+    m["skills"][0]["config"]["goal"] = "$pick_goal"
+    m["execution"]["steps"] = "$steps"
+    manifest = write_json("vars.json", m)
+    model = teacher_model(20)
+    for name, value, needle in (("steps", "fifty", "/execution/steps"),
+                                ("pick_goal", "north", "/skills/0/config")):
+        variables = write_json(f"set_{name}.json", {name: value})
+        for argv in (["validate", manifest], ["run", manifest, "--model", model, "-o",
+                                               os.path.join(WORK, "out")]):
+            r = segue(*argv, "--variables", variables)
+            expect_bad_input(r, manifest, needle, f"variable '{name}' of {variables}")
+
+
+def case_demo_line_ends_and_signs():
+    """A demonstration with CR-only line ends (old spreadsheet programs) and '+' signs trains the
+    same model as the plain file; a tab-separated one is refused with a message saying so."""
+    lines = demo_lines()
+    plain = write_demo("plain.csv", lines)
+    cr_only = os.path.join(WORK, "cr_only.csv")
+    with open(cr_only, "w", newline="") as f:
+        f.write("\r".join(lines) + "\r")
+    header, rows = lines[0], lines[1:]
+    signed = write_demo("signed.csv", [header] + [",".join(v if v.startswith("-") else "+" + v
+                                                           for v in row.split(",")) for row in rows])
+    models = []
+    for demo in (plain, cr_only, signed):
+        m = quick(sample("teacher_diagonal"), 20)
+        m["training"]["demonstrations"] = [demo]
+        model = os.path.join(WORK, os.path.basename(demo) + ".model.json")
+        r = segue("train", write_json(os.path.basename(demo) + ".json", m), "-o", model, "--quiet")
+        expect_code(r, 0)
+        with open(model) as f:
+            models.append(json.load(f)["weights"])
+    expect(models[0] == models[1] == models[2], "the three spellings trained different models")
+    tabs = write_demo("tabs.csv", [line.replace(",", "\t") for line in lines])
+    m = quick(sample("teacher_diagonal"), 20)
+    m["training"]["demonstrations"] = [tabs]
+    r = segue("train", write_json("tabs.json", m), "-o", os.path.join(WORK, "tabs.model.json"))
+    expect_bad_input(r, tabs, "line 1", "separated by tabs")
+
+
 def train_and_run(name, seed, model_from=None, tag=""):
     """Trains `name` (or reuses model_from) with the sample's settings and runs it; returns
     (checks, model path)."""

@@ -247,6 +247,28 @@ void remove_stale_temporaries(const std::string &path, bool folders) noexcept {
 
 } // namespace
 
+namespace {
+
+// An input is a regular file within max_input_bytes.
+void check_input_stat(const std::string &path, const struct stat &st, std::string_view expected) {
+   if (S_ISDIR(st.st_mode))
+      fail(path, fmt::format("is a directory, expected {}", expected));
+   if (!S_ISREG(st.st_mode))
+      fail(path,
+           fmt::format("is {}, not a regular file (expected {})", kind_of(st.st_mode), expected));
+   if (std::uint64_t(st.st_size) > max_input_bytes)
+      fail(path, fmt::format("{} bytes, more than the input limit of {} bytes", st.st_size,
+                             max_input_bytes));
+}
+
+} // namespace
+
+void check_input(const std::string &path, std::string_view expected) {
+   struct stat st {};
+   if (::stat(path.c_str(), &st) == 0)
+      check_input_stat(path, st, expected);
+}
+
 std::string read_input(const std::string &path, std::string_view expected) {
    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
    if (fd < 0)
@@ -258,14 +280,7 @@ std::string read_input(const std::string &path, std::string_view expected) {
    struct stat st {};
    if (::fstat(fd, &st) != 0)
       fail_errno(path, "cannot read the file", errno);
-   if (S_ISDIR(st.st_mode))
-      fail(path, fmt::format("is a directory, expected {}", expected));
-   if (!S_ISREG(st.st_mode))
-      fail(path,
-           fmt::format("is {}, not a regular file (expected {})", kind_of(st.st_mode), expected));
-   if (std::uint64_t(st.st_size) > max_input_bytes)
-      fail(path, fmt::format("{} bytes, more than the input limit of {} bytes", st.st_size,
-                             max_input_bytes));
+   check_input_stat(path, st, expected);
    std::string text(std::size_t(st.st_size), '\0');
    std::size_t got = 0;
    while (true) {

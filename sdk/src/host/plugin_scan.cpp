@@ -187,8 +187,9 @@ ScanResult scan_in_process(const std::string &path, std::shared_ptr<const Plugin
 
 int scan_library_main(const char *library, int result_fd) {
    const ScanResult  result = scan_in_process(library, nullptr);
-   const std::string line = result_to_json(result).dump() + "\n";
-   std::size_t       done = 0;
+   const std::string line =
+       result_to_json(result).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+   std::size_t done = 0;
    while (done < line.size()) {
       const ssize_t n = ::write(result_fd, line.data() + done, line.size() - done);
       if (n < 0 && errno == EINTR)
@@ -272,8 +273,9 @@ void ScanCache::save() {
    const int   fd = ::mkstemp(temp.data());
    if (fd < 0)
       return;
-   const std::string text =
-       nlohmann::json{{"stamp", cache_stamp()}, {"entries", entries_}}.dump(1) + "\n";
+   const std::string text = nlohmann::json{{"stamp", cache_stamp()}, {"entries", entries_}}.dump(
+                                1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                            "\n";
    bool ok = true;
    for (std::size_t done = 0; ok && done < text.size();) {
       const ssize_t n = ::write(fd, text.data() + done, text.size() - done);

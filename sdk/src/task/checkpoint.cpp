@@ -162,7 +162,7 @@ void write_checkpoint(const std::string       &path,
    c["loss_history"] = history;
    if (where.diagonal != nullptr)
       c["diagonal"] = *where.diagonal;
-   write_file_atomically(path, c.dump(1) + "\n");
+   write_file_atomically(path, json_text(c, 1) + "\n");
 }
 
 Checkpoint read_checkpoint(const std::string    &path,

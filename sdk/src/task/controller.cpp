@@ -44,7 +44,8 @@ std::shared_ptr<task::Task> load(const std::string &manifest, const ControllerOp
    return std::make_shared<task::Task>(task::load_task(
        manifest, options.plugin_paths,
        options.variables_file.empty() ? task::Variables{}
-                                      : task::read_variables_file(options.variables_file)));
+                                      : task::read_variables_file(options.variables_file),
+       options.variables_file));
 }
 
 template <class Names> std::string listed(const Names &names) {

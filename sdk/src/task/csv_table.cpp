@@ -12,7 +12,6 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <sstream>
 
 namespace segue::task {
 namespace {
@@ -65,19 +64,31 @@ int CsvTable::column(std::string_view name) const {
 }
 
 CsvTable read_csv(const std::string &path) {
-   std::istringstream in(read_input_file(path, "a CSV file"));
-   CsvTable           table;
-   table.file = path;
-   std::string                      line;
+   const std::string                text = read_input_file(path, "a CSV file");
+   CsvTable                         table;
    std::vector<std::vector<double>> values;
    int                              line_number = 0;
-   while (std::getline(in, line)) {
+   table.file = path;
+   // Lines end in \n, \r\n or a lone \r (as old spreadsheet programs write them).
+   for (std::size_t start = 0; start < text.size();) {
+      std::size_t end = text.find_first_of("\r\n", start);
+      if (end == std::string::npos)
+         end = text.size();
+      std::string_view line(text.data() + start, end - start);
+      start = end + (text.compare(end, 2, "\r\n") == 0 ? 2 : 1);
       ++line_number;
       if (line_number == 1 && line.starts_with("\xEF\xBB\xBF"))
-         line = line.substr(3); // a UTF-8 byte order mark, as spreadsheet programs write it
-      if (line.empty() || line == "\r")
+         line.remove_prefix(3); // a UTF-8 byte order mark, as spreadsheet programs write it
+      if (line.empty())
          continue;
       const auto fields = split(line);
+      if (table.columns.empty() && fields.size() == 1)
+         for (const char separator : {'\t', ';'})
+            if (line.find(separator) != std::string_view::npos)
+               throw InputError(
+                   fmt::format("{}: line {}: the columns are separated by {}; expected commas "
+                               "(comma-separated values)",
+                               path, line_number, separator == '\t' ? "tabs" : "semicolons"));
       if (table.columns.empty()) {
          for (auto f : fields) {
             if (f.empty())
@@ -95,7 +106,9 @@ CsvTable read_csv(const std::string &path) {
       std::vector<double> row(fields.size());
       for (std::size_t i = 0; i < fields.size(); ++i) {
          const auto f = fields[i];
-         const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), row[i]);
+         // A leading '+' is a sign, as strtod and spreadsheets read it; from_chars does not.
+         const char *first = f.data() + (f.starts_with('+') && f.size() > 1 && f[1] != '-' ? 1 : 0);
+         const auto [end, ec] = std::from_chars(first, f.data() + f.size(), row[i]);
          if (ec != std::errc() || end != f.data() + f.size() || f.empty() || !std::isfinite(row[i]))
             throw InputError(fmt::format("{}: line {}: column '{}': '{}' is not a finite number",
                                          path, line_number, shown(table.columns[i]), shown(f)));

@@ -71,13 +71,15 @@ bool is_reference(const nlohmann::json &value) {
 
 // Replaces every "$name" string below `value` by the variable's value, and "$$x" by "$x". The
 // variables' own definitions (/variables, /training/demonstrations/N/variables) are left alone.
-void substitute(nlohmann::json    &value,
-                const Variables   &variables,
-                const std::string &file,
-                const std::string &pointer) {
+void substitute(nlohmann::json           &value,
+                const Variables          &variables,
+                const std::string        &file,
+                const std::string        &pointer,
+                std::vector<VariableUse> &uses) {
    if (is_reference(value)) {
       const std::string name = value.get<std::string>().substr(1);
-      const auto        found = variables.find(name);
+      uses.push_back({pointer, name});
+      const auto found = variables.find(name);
       if (found == variables.end()) {
          const std::string hint = closest_match(name, names_of(variables));
          JsonNode(value, file, pointer)
@@ -102,11 +104,11 @@ void substitute(nlohmann::json    &value,
              child == "/variables" ||
              (it.key() == "variables" && pointer.starts_with("/training/demonstrations/"));
          if (!definition)
-            substitute(*it, variables, file, child);
+            substitute(*it, variables, file, child, uses);
       }
    } else if (value.is_array()) {
       for (std::size_t i = 0; i < value.size(); ++i)
-         substitute(value[i], variables, file, pointer + "/" + std::to_string(i));
+         substitute(value[i], variables, file, pointer + "/" + std::to_string(i), uses);
    }
 }
 
@@ -374,8 +376,8 @@ ExecutionEntry parse_execution(const JsonNode &node, const Manifest &m) {
    if (e.extra_steps < 0)
       node.at("extra_steps").fail("expected a non-negative integer");
    e.dt = node.get_number("dt", e.dt);
-   if (e.dt <= 0.0)
-      node.at("dt").fail("expected a positive number");
+   if (!(e.dt > 0.0 && e.dt <= 1.0)) // NaN too; a period beyond 1 s is no control loop
+      node.at("dt").fail("expected a control period in (0, 1] seconds");
    e.gain = node.get_number("gain", e.gain);
    if (e.gain <= 0.0 || e.gain > 1.0)
       node.at("gain").fail("expected a number in (0, 1]");
@@ -533,17 +535,10 @@ void parse_checks(const JsonNode &checks, Manifest &m) {
    }
 }
 
-} // namespace
-
-Manifest load_manifest(const std::string &path, const Variables &overrides) {
-   nlohmann::json document = read_json_file(path);
-   Manifest       m;
-   m.file = path;
-   m.folder = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
-   m.declared_variables = declared_variables(document, path, {});
-   m.variables = declared_variables(document, path, overrides);
-   substitute(document, m.variables, path, "");
-   const JsonNode root(document, path);
+// The manifest's parts, read from its document after the substitution of variables.
+void parse_document(const nlohmann::json &document, Manifest &m) {
+   const std::string &path = m.file;
+   const JsonNode     root(document, path);
    root.allow_only({"format", "version", "name", "description", "variables", "robot", "quantities",
                     "skills", "weights", "training", "execution", "checks"});
    if (root.get_string("format", std::string("segue.task")) != "segue.task")
@@ -561,6 +556,50 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
    m.execution = parse_execution(root.at("execution"), m);
    if (auto checks = root.find("checks"))
       parse_checks(*checks, m);
+}
+
+} // namespace
+
+std::string Manifest::with_variable_origin(const std::string &message) const {
+   const std::string prefix = file + ": /";
+   if (overrides_file.empty() || !message.starts_with(prefix))
+      return message;
+   const std::string pointer =
+       message.substr(prefix.size() - 1, message.find(": ", prefix.size()) - (prefix.size() - 1));
+   std::vector<std::string> names;
+   for (const auto &use : variable_uses) {
+      const bool related = (use.pointer + "/").starts_with(pointer + "/") ||
+                           (pointer + "/").starts_with(use.pointer + "/");
+      if (related &&
+          std::find(overridden.begin(), overridden.end(), use.name) != overridden.end() &&
+          std::find(names.begin(), names.end(), use.name) == names.end())
+         names.push_back(use.name);
+   }
+   if (names.empty())
+      return message;
+   return fmt::format("{}; the value is {} '{}' of {}", message,
+                      names.size() == 1 ? "variable" : "one of the variables",
+                      fmt::join(names, "', '"), overrides_file);
+}
+
+Manifest load_manifest(const std::string &path,
+                       const Variables   &overrides,
+                       const std::string &overrides_file) {
+   nlohmann::json document = read_json_file(path);
+   Manifest       m;
+   m.file = path;
+   m.folder = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
+   m.declared_variables = declared_variables(document, path, {});
+   m.variables = declared_variables(document, path, overrides);
+   for (const auto &[name, value] : overrides)
+      m.overridden.push_back(name);
+   m.overrides_file = overrides_file;
+   substitute(document, m.variables, path, "", m.variable_uses);
+   try {
+      parse_document(document, m);
+   } catch (const InputError &e) {
+      throw InputError(m.with_variable_origin(e.what()));
+   }
    return m;
 }
 

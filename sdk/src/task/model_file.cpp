@@ -112,7 +112,7 @@ model_file_json(const Task &task, nlohmann::json training, const weights::Weight
 }
 
 void write_model_file(const std::string &path, const nlohmann::json &model_file) {
-   write_file_atomically(path, model_file.dump(1) + "\n");
+   write_file_atomically(path, json_text(model_file, 1) + "\n");
 }
 
 std::unique_ptr<weights::WeightModel> load_model_file(const std::string &path, const Task &task) {
@@ -120,6 +120,7 @@ std::unique_ptr<weights::WeightModel> load_model_file(const std::string &path, c
    const JsonNode       root(file, path);
    if (root.get_string("format", std::string()) != "segue.model")
       root.fail("not a Segue model file (expected \"format\": \"segue.model\")");
+   root.allow_only({"format", "version", "task", "fingerprint", "training", "weights"});
    if (root.get_int("version", 0) != 1)
       root.at("version").fail("this segue reads model files of version 1");
    const auto difference =

@@ -6,6 +6,7 @@
 #include "segue/files/files.hpp"
 #include "segue/task/csv_table.hpp"
 #include "segue/task/errors.hpp"
+#include "segue/task/json_reader.hpp"
 
 #include <fmt/format.h>
 
@@ -112,7 +113,7 @@ void write_run(const std::string &dir, const Task &task, const RunOutcome &outco
    try {
       files::OutputFolder folder(dir, run_folder_files);
       folder.write("trajectory.csv", trajectory_csv(task, outcome));
-      folder.write("metrics.json", metrics_json(task, outcome).dump(1) + "\n");
+      folder.write("metrics.json", json_text(metrics_json(task, outcome), 1) + "\n");
       folder.commit();
    } catch (const files::FileError &e) {
       throw InputError(e.what());

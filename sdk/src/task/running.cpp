@@ -4,6 +4,13 @@
 
 #include "segue/exec/weight_source.hpp"
 #include "segue/task/csv_table.hpp"
+#include "segue/task/errors.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdint>
+#include <fstream>
+#include <string>
 
 namespace segue::task {
 
@@ -86,8 +93,22 @@ void read_demonstrations(const Manifest               &m,
    }
 }
 
+// The memory the kernel says a new allocation can get (/proc/meminfo's MemAvailable), 0 when it
+// does not say.
+std::uint64_t available_memory_bytes() {
+   std::ifstream meminfo("/proc/meminfo");
+   std::string   key;
+   std::uint64_t kib = 0;
+   std::string   unit;
+   while (meminfo >> key >> kib >> unit)
+      if (key == "MemAvailable:")
+         return kib * 1024;
+   return 0;
+}
+
 RunOutcome run_with(Task &task, Execution &execution, const weights::WeightModel *model) {
    const Manifest &m = task.manifest;
+   check_run_memory(task);
    for (auto &instance : task.skills)
       instance->reset();
    const Eigen::Map<const Eigen::VectorXd> q0(m.execution.q0.data(), long(m.execution.q0.size()));
@@ -116,6 +137,24 @@ RunOutcome run_with(Task &task, Execution &execution, const weights::WeightModel
 }
 
 } // namespace
+
+void check_run_memory(const Task &task) {
+   const auto   &e = task.manifest.execution;
+   std::uint64_t values = 0;
+   for (const auto &q : task.layout.quantities)
+      values += std::uint64_t(q.dim) + 1; // ambient coordinates: at most one more (a quaternion)
+   const std::uint64_t rows = std::uint64_t(e.steps) + std::uint64_t(e.extra_steps) + 2;
+   const std::uint64_t per_row = 8 * (3 + 3 * std::uint64_t(task.robot->joint_names().size()) +
+                                      2 * values + 2 * std::uint64_t(task.skills.size()));
+   const std::uint64_t needed = rows * per_row + predicted_run_bytes(task);
+   const std::uint64_t available = available_memory_bytes();
+   if (available > 0 && needed > available)
+      throw InputError(fmt::format(
+          "{}: /execution/steps: {} steps (and {} extra) need about {:.1f} GiB of memory for the "
+          "trajectory, more than the {:.1f} GiB available; run fewer steps",
+          task.manifest.file, e.steps, e.extra_steps, double(needed) / double(1ull << 30),
+          double(available) / double(1ull << 30)));
+}
 
 RunOutcome run_task(Task &task, const weights::WeightModel &model) {
    const auto execution = make_execution(task, model);

@@ -1,7 +1,9 @@
 #include "segue/task/task.hpp"
 
+#include "segue/files/files.hpp"
 #include "segue/host/errors.hpp"
 #include "segue/robot/description.hpp"
+#include "segue/task/config_files.hpp"
 #include "segue/task/errors.hpp"
 #include "segue/task/json_reader.hpp"
 
@@ -24,6 +26,15 @@ Geometry to_geometry(segue_geometry_t geometry) {
 
 std::unique_ptr<host::SkillInstance>
 create_skill(host::PluginRegistry &registry, const Manifest &m, const SkillEntry &entry) {
+   // A plugin reads its "_file" values itself: /dev/zero or a FIFO there would make it read
+   // without end or block, so the host checks them first, as it checks its own inputs.
+   for_each_file_value(entry.config, [&](const nlohmann::json &path) {
+      try {
+         files::check_input(path.get<std::string>(), "a file");
+      } catch (const files::FileError &e) {
+         throw InputError(fmt::format("{}: {}/config: {}", m.file, entry.pointer, e.what()));
+      }
+   });
    try {
       return registry.create(entry.plugin, entry.config.dump());
    } catch (const host::SkillNotFoundError &e) {
@@ -36,11 +47,10 @@ create_skill(host::PluginRegistry &registry, const Manifest &m, const SkillEntry
    }
 }
 
-Task load_task(const std::string              &manifest_path,
-               const std::vector<std::string> &plugin_paths,
-               const Variables                &variables) {
-   Task task;
-   task.manifest = load_manifest(manifest_path, variables);
+namespace {
+
+// The robot, the skills and their layout of `task`, whose manifest is read.
+void build(Task &task, const std::vector<std::string> &plugin_paths) {
    const Manifest &m = task.manifest;
 
    try {
@@ -117,6 +127,21 @@ Task load_task(const std::string              &manifest_path,
       task.layout = compose(m.quantity_specs(), specs);
    } catch (const CompositionError &e) {
       throw InputError(fmt::format("{}: /skills: {}", m.file, e.what()));
+   }
+}
+
+} // namespace
+
+Task load_task(const std::string              &manifest_path,
+               const std::vector<std::string> &plugin_paths,
+               const Variables                &variables,
+               const std::string              &variables_file) {
+   Task task;
+   task.manifest = load_manifest(manifest_path, variables, variables_file);
+   try {
+      build(task, plugin_paths);
+   } catch (const InputError &e) { // a skill config rejecting a value set by --variables
+      throw InputError(task.manifest.with_variable_origin(e.what()));
    }
    return task;
 }

@@ -1,5 +1,7 @@
 #include "segue/weights/mlp.hpp"
 
+#include "json_checks.hpp"
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -223,6 +225,7 @@ Mlp Mlp::from_json(const nlohmann::json &json, const std::string &where) {
    if (!json.contains("layers") || !json["layers"].is_array() || json["layers"].empty())
       throw std::invalid_argument(fmt::format(
           "{}/layers: missing or empty; expected [{{\"weight\": ..., \"bias\": ...}}]", where));
+   detail::require_only_keys(json, {"activation", "layers"}, where);
    MlpArchitecture arch;
    try {
       arch.activation =
@@ -240,6 +243,7 @@ Mlp Mlp::from_json(const nlohmann::json &json, const std::string &where) {
           !layer["weight"][0].is_array() || !layer["bias"].is_array())
          throw std::invalid_argument(
              fmt::format("{}: expected {{\"weight\": [[...], ...], \"bias\": [...]}}", at));
+      detail::require_only_keys(layer, {"weight", "bias"}, at);
       const int out = int(layer["weight"].size()), in = int(layer["weight"][0].size());
       if (l == 0)
          arch.sizes.push_back(in);
@@ -265,17 +269,14 @@ Mlp Mlp::from_json(const nlohmann::json &json, const std::string &where) {
             throw std::invalid_argument(
                 fmt::format("{}/layers/{}/weight/{}: expected {} numbers", where, l, i, in));
          for (int j = 0; j < in; ++j) {
-            if (!row[j].is_number())
-               throw std::invalid_argument(
-                   fmt::format("{}/layers/{}/weight/{}/{}: expected a number", where, l, i, j));
-            p[i * in + j] = row[j].get<double>();
+            p[i * in + j] =
+                detail::bounded_number(row[j], detail::max_parameter,
+                                       fmt::format("{}/layers/{}/weight/{}/{}", where, l, i, j));
          }
       }
       for (int i = 0; i < out; ++i) {
-         if (!layer["bias"][i].is_number())
-            throw std::invalid_argument(
-                fmt::format("{}/layers/{}/bias/{}: expected a number", where, l, i));
-         p[out * in + i] = layer["bias"][i].get<double>();
+         p[out * in + i] = detail::bounded_number(layer["bias"][i], detail::max_parameter,
+                                                  fmt::format("{}/layers/{}/bias/{}", where, l, i));
       }
    }
    return mlp;

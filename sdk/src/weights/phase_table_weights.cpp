@@ -1,5 +1,7 @@
 #include "segue/weights/phase_table_weights.hpp"
 
+#include "json_checks.hpp"
+
 #include "segue/qp/solver.hpp"
 
 #include <fmt/format.h>
@@ -157,15 +159,23 @@ PhaseTableWeights PhaseTableWeights::from_json(const nlohmann::json &json,
    if (!json.contains("weights") || !json["weights"].is_array() ||
        int(json["weights"].size()) != blocks.n_skills())
       throw std::invalid_argument("/weights: expected one row of weights per skill");
-   const auto      phases = json["phases"].get<std::vector<double>>();
-   Eigen::VectorXd p = Eigen::Map<const Eigen::VectorXd>(phases.data(), long(phases.size()));
+   const auto     &phases = json["phases"];
+   Eigen::VectorXd p(long(phases.size()));
+   for (std::size_t i = 0; i < phases.size(); ++i) {
+      p[long(i)] = detail::bounded_number(phases[i], 1.0, fmt::format("/phases/{}", i));
+      if (p[long(i)] < 0.0 || (i > 0 && p[long(i)] < p[long(i) - 1]))
+         throw std::invalid_argument(fmt::format(
+             "/phases/{}: {} is not a phase in [0, 1] after the previous one", i, p[long(i)]));
+   }
    Eigen::MatrixXd W(blocks.n_skills(), p.size());
    for (int k = 0; k < blocks.n_skills(); ++k) {
-      const auto row = json["weights"][std::size_t(k)].get<std::vector<double>>();
-      if (long(row.size()) != p.size())
+      const auto &row = json["weights"][std::size_t(k)];
+      if (!row.is_array() || long(row.size()) != p.size())
          throw std::invalid_argument(
              fmt::format("/weights/{}: {} values for {} phases", k, row.size(), p.size()));
-      W.row(k) = Eigen::Map<const Eigen::RowVectorXd>(row.data(), long(row.size()));
+      for (long i = 0; i < p.size(); ++i)
+         W(k, i) = detail::bounded_number(row[std::size_t(i)], detail::max_parameter,
+                                          fmt::format("/weights/{}/{}", k, i));
    }
    return PhaseTableWeights(blocks, std::move(p), std::move(W));
 }

@@ -4,6 +4,8 @@
 #include "segue/weights/full_weights.hpp"
 #include "segue/weights/phase_table_weights.hpp"
 
+#include "json_checks.hpp"
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -126,7 +128,11 @@ void check_header(const nlohmann::json &json, const SkillBlocks &blocks) {
                       skills.size(), blocks.n_skills()));
    for (int k = 0; k < blocks.n_skills(); ++k) {
       const auto &s = skills[k];
-      const auto  name = s.value("name", std::string());
+      if (!s.is_object())
+         throw std::invalid_argument(fmt::format(
+             "/skills/{}: expected {{\"name\": ..., \"z_dim\": ..., \"group\": ...}}", k));
+      detail::require_only_keys(s, {"name", "z_dim", "group"}, fmt::format("/skills/{}", k));
+      const auto name = s.value("name", std::string());
       if (name != blocks.names[k])
          throw std::invalid_argument(fmt::format(
              "/skills/{}/name: model skill '{}' where the task has '{}'; retrain or reorder", k,
@@ -146,8 +152,12 @@ DiagonalWeights
 diagonal_from(const nlohmann::json &json, const SkillBlocks &blocks, const std::string &where) {
    if (!json.contains("network"))
       throw std::invalid_argument(fmt::format("{}/network: missing", where));
-   return DiagonalWeights(blocks, Mlp::from_json(json["network"], where + "/network"),
-                          json.value("logit_floor", -30.0));
+   const double logit_floor =
+       json.contains("logit_floor")
+           ? detail::bounded_number(json["logit_floor"], detail::max_parameter,
+                                    where + "/logit_floor")
+           : -30.0;
+   return DiagonalWeights(blocks, Mlp::from_json(json["network"], where + "/network"), logit_floor);
 }
 
 // A full model: both networks, and the coupling its file names (absent in files older than the
@@ -164,9 +174,14 @@ std::unique_ptr<WeightModel> full_from(const nlohmann::json &json, const SkillBl
       throw std::invalid_argument(fmt::format("/coupling: '{}'; expected \"{}\" or \"{}\"",
                                               coupling, to_string(Coupling::all),
                                               to_string(Coupling::groups)));
+   if (!json["diagonal"].is_object())
+      throw std::invalid_argument("/diagonal: expected {\"logit_floor\": ..., \"network\": ...}");
+   detail::require_only_keys(json["diagonal"], {"logit_floor", "network"}, "/diagonal");
+   const double v_max =
+       json.contains("v_max") ? detail::bounded_number(json["v_max"], 1.0, "/v_max") : 0.9;
    return std::make_unique<FullWeights>(Mlp::from_json(json["offdiag"], "/offdiag"),
-                                        diagonal_from(json["diagonal"], blocks, "/diagonal"),
-                                        json.value("v_max", 0.9), *parsed);
+                                        diagonal_from(json["diagonal"], blocks, "/diagonal"), v_max,
+                                        *parsed);
 }
 
 } // namespace
@@ -181,10 +196,18 @@ std::unique_ptr<WeightModel> weight_model_from_json(const nlohmann::json &json,
    if (const auto parsed = weight_type_from_string(type); parsed && type == to_string(*parsed)) {
       switch (*parsed) {
       case WeightType::diagonal:
+         detail::require_only_keys(
+             json, {"format", "version", "type", "skills", "logit_floor", "network"}, "");
          return std::make_unique<DiagonalWeights>(diagonal_from(json, blocks, ""));
       case WeightType::full:
+         detail::require_only_keys(
+             json,
+             {"format", "version", "type", "skills", "v_max", "coupling", "diagonal", "offdiag"},
+             "");
          return full_from(json, blocks);
       case WeightType::phase_table:
+         detail::require_only_keys(
+             json, {"format", "version", "type", "skills", "phases", "weights"}, "");
          return std::make_unique<PhaseTableWeights>(PhaseTableWeights::from_json(json, blocks));
       }
    }

@@ -30,6 +30,11 @@ inline constexpr std::uint64_t max_input_bytes = std::uint64_t(256) << 20;
 // more than the input limit of 268435456 bytes".
 std::string read_input(const std::string &path, std::string_view expected);
 
+// The same checks without reading, for a file another reader will open (a skill's "_file" config
+// value, read by its plugin): FileError when `path` exists but is not a regular file within
+// max_input_bytes; nothing when it does not exist (its reader says so).
+void check_input(const std::string &path, std::string_view expected);
+
 // Writes `contents` to `path` atomically: a fresh temporary "<path>.tmp-XXXXXX" in the same folder
 // (random name, O_CREAT|O_EXCL|O_NOFOLLOW: a planted file or symlink is never written through),
 // written, fsync'ed, then renamed over `path`. `path` must be absent or a regular file: a symlink,

@@ -16,6 +16,9 @@
 
 namespace segue::config {
 
+// The largest magnitude of a config number (ConfigReader::number and numbers).
+inline constexpr double max_config_magnitude = 1e12;
+
 // The JSON type name used in messages ("a number", "an array", ...).
 inline std::string describe(const nlohmann::json &j) {
    switch (j.type()) {
@@ -127,6 +130,10 @@ class Object {
       const double d = v.get<double>();
       if (!std::isfinite(d))
          throw ConfigError(key, "expected a finite number");
+      // Beyond this no position, gain or duration is physical, and a skill's outputs built from it
+      // would overflow the blend problem (a goal of 1e300 made an "infeasible QP").
+      if (std::abs(d) > max_config_magnitude)
+         throw ConfigError(key, "expected a number within ±1e12, got " + v.dump());
       return d;
    }
 

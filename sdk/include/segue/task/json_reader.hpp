@@ -71,4 +71,10 @@ inline constexpr std::size_t max_json_nesting = 128;
 // InputError naming the file (and line, or the pointer of the innermost container too deep).
 nlohmann::json read_json_file(const std::string &path);
 
+// The text of `json` for a file or the terminal. Bytes that are not UTF-8 (a path in a folder named
+// in another encoding) are written as U+FFFD instead of making the dump throw.
+template <class Json> std::string json_text(const Json &json, int indent = -1) {
+   return json.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
+
 } // namespace segue::task

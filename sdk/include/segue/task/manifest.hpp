@@ -102,10 +102,19 @@ struct Check {
    std::shared_ptr<const CheckType> parameters;
 };
 
+// Where a "$name" string of the manifest was replaced by a variable's value.
+struct VariableUse {
+   std::string pointer; // JSON pointer of the string, e.g. /skills/0/config/goal
+   std::string name;
+};
+
 struct Manifest {
-   std::string    file;      // as given
-   Variables      variables; // every declared variable with the value this manifest was read with
-   Variables      declared_variables; // every declared variable with its value in /variables
+   std::string file;      // as given
+   Variables   variables; // every declared variable with the value this manifest was read with
+   Variables   declared_variables;          // every declared variable with its value in /variables
+   std::vector<VariableUse> variable_uses;  // every substitution, in document order
+   std::vector<std::string> overridden;     // the variables set by `overrides` (load_manifest)
+   std::string              overrides_file; // the file they came from (--variables), or empty
    std::string    folder; // absolute folder of the manifest: relative paths are resolved here
    std::string    name;
    nlohmann::json robot;      // the robot description (inline, or loaded from a file)
@@ -122,6 +131,10 @@ struct Manifest {
    int skill_index(const std::string &name) const noexcept;
    // Index of the quantity with this name in `quantities` (and in a run's record), −1 when absent.
    int quantity_index(const std::string &name) const noexcept;
+   // An error message "<file>: <pointer>: ..." about this manifest, with the variables file named
+   // when the value at <pointer> (or below it) is a variable it set: "...; the value is variable
+   // 'goal' of setups/new_0.json". Other messages are returned as they are.
+   std::string with_variable_origin(const std::string &message) const;
 };
 
 // Reads and checks a manifest's structure (types, unknown keys, cross-references between its own
@@ -129,7 +142,11 @@ struct Manifest {
 // Plugin-dependent checks (channels exist, geometry and dimension match) happen when the task is
 // composed. `overrides` replace the values of declared variables (an undeclared name is an
 // error). Throws InputError.
-Manifest load_manifest(const std::string &path, const Variables &overrides = {});
+// `overrides_file` names the file the overrides were read from (--variables), for errors about
+// their values (Manifest::with_variable_origin).
+Manifest load_manifest(const std::string &path,
+                       const Variables   &overrides = {},
+                       const std::string &overrides_file = {});
 
 // Reads a variables file: one JSON object, variable name → value. Throws InputError.
 Variables read_variables_file(const std::string &path);

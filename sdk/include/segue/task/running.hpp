@@ -84,6 +84,12 @@ inline const std::vector<std::string> run_folder_files{"trajectory.csv", "metric
 // check before a run (files::check_free_space).
 std::uint64_t predicted_run_bytes(const Task &task);
 
+// A run holds its whole trajectory in memory (exec::Trajectory, the record, trajectory.csv's text):
+// InputError naming /execution/steps when the planned steps need more memory than the kernel says
+// is available (MemAvailable), so that they are refused before the first step rather than end in
+// bad_alloc. run_task and run_task_manual call it.
+void check_run_memory(const Task &task);
+
 // metrics.json's content.
 nlohmann::ordered_json metrics_json(const Task &task, const RunOutcome &outcome);
 

@@ -26,10 +26,12 @@ struct Task {
 
 // Throws InputError (bad manifest, unknown plugin id, rejected config, binding mismatch: exit 2) or
 // PluginFailure (a plugin misbehaved while being created: exit 3). `plugin_paths` are searched
-// before SEGUE_PLUGIN_PATH; `variables` set the manifest's /variables (load_manifest).
+// before SEGUE_PLUGIN_PATH; `variables` set the manifest's /variables (load_manifest), read from
+// `variables_file` (named in errors about their values).
 Task load_task(const std::string              &manifest_path,
                const std::vector<std::string> &plugin_paths = {},
-               const Variables                &variables = {});
+               const Variables                &variables = {},
+               const std::string              &variables_file = {});
 
 // One skill of the manifest created with its config; errors as load_task's.
 std::unique_ptr<host::SkillInstance>
