@@ -147,22 +147,14 @@ int fit_skill(const FitArguments &args) {
    const auto registry = host::PluginRegistry::discover(args.plugin_paths);
    const auto config = config_text(args.config);
    auto       skill = registry.create(args.skill_id, config);
-   if (!host::supports_fit(*skill)) {
-      fmt::print(stderr,
-                 "segue fit: error: skill '{}' cannot learn from demonstrations (no "
-                 "\"segue.fit/1\" extension)\n",
-                 args.skill_id);
-      return 2;
-   }
+   host::require_fit(*skill); // before the demonstrations are read
    std::vector<host::Demonstration> demos;
    std::size_t                      samples = 0;
    for (const auto &path : args.demos) {
       demos.push_back(read_demo(path, args, skill->info().state_size()));
       samples += demos.back().time.size();
    }
-   const std::string learned = host::fit(*skill, demos);
-   // The learned config must create the same skill again (round trip).
-   (void)registry.create(args.skill_id, learned);
+   const std::string learned = host::fit_learned_config(registry, *skill, demos);
    task::write_file_atomically(args.output,
                                nlohmann::json::parse(learned).dump(2) + std::string("\n"));
    print_fitted(args, demos.size(), samples);

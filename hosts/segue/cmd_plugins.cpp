@@ -19,31 +19,6 @@ std::string dim_text(const host::ChannelInfo &c) {
    return c.dim == 0 ? std::string("config") : std::to_string(c.dim);
 }
 
-nlohmann::json to_json(const host::PluginRegistry &registry) {
-   nlohmann::json out;
-   out["search_path"] = registry.searched();
-   out["skills"] = nlohmann::json::array();
-   for (const auto &s : registry.skills()) {
-      nlohmann::json channels = nlohmann::json::array();
-      for (const auto &c : s.channels)
-         channels.push_back({{"name", c.name},
-                             {"geometry", host::geometry_name(c.geometry)},
-                             {"dim", c.dim == 0 ? nlohmann::json(nullptr) : nlohmann::json(c.dim)},
-                             {"level", host::level_name(c.level)}});
-      out["skills"].push_back({{"id", s.id},
-                               {"name", s.name},
-                               {"version", s.version},
-                               {"vendor", s.vendor},
-                               {"description", s.description},
-                               {"library", s.library_path},
-                               {"channels", channels}});
-   }
-   out["rejected"] = nlohmann::json::array();
-   for (const auto &r : registry.rejected())
-      out["rejected"].push_back({{"library", r.library_path}, {"reason", r.reason}});
-   return out;
-}
-
 void print_text(const host::PluginRegistry &registry) {
    fmt::print(output(), "Skills ({}):\n", registry.skills().size());
    for (const auto &s : registry.skills()) {
@@ -84,7 +59,7 @@ int cmd_plugins(int argc, char **argv) {
    try {
       const auto registry = host::PluginRegistry::discover(paths);
       if (json)
-         fmt::print(output(), "{}\n", to_json(registry).dump(2));
+         fmt::print(output(), "{}\n", registry.to_json().dump(2));
       else
          print_text(registry);
    } catch (const std::exception &e) {

@@ -77,14 +77,8 @@ int cmd_train(int argc, char **argv) {
       };
       const auto outcome = task::train_task(task, data, args->seed, progress, checkpoints);
       task::write_model_file(args->output, outcome.model_file);
-      // The model is written: a diagnosis that cannot be made (a skill failing in a replay) is a
-      // warning, not a failed training.
-      task::Diagnostics diagnostics;
-      try {
-         diagnostics = task::diagnose(task, data, *outcome.model);
-      } catch (const std::exception &e) {
-         diagnostics.warnings.push_back(fmt::format("no diagnosis of the model: {}", e.what()));
-      }
+      // The model is written: a diagnosis that cannot be made is a warning.
+      const task::Diagnostics diagnostics = task::diagnose_trained(task, data, *outcome.model);
       if (!args->json)
          for (const auto &warning : diagnostics.warnings)
             fmt::print(stderr, "segue train: warning: {}\n", warning);

@@ -20,6 +20,23 @@ bool supports_fit(const SkillInstance &skill) noexcept {
    return fit_table(skill) != nullptr;
 }
 
+void require_fit(const SkillInstance &skill) {
+   if (!supports_fit(skill))
+      throw ConfigError(fmt::format("skill '{}' cannot learn from demonstrations (no \"{}\" "
+                                    "extension)",
+                                    skill.info().id, SEGUE_FIT_EXTENSION_ID));
+}
+
+std::string fit_learned_config(const PluginRegistry             &registry,
+                               SkillInstance                    &skill,
+                               const std::vector<Demonstration> &demos) {
+   require_fit(skill);
+   std::string learned = fit(skill, demos);
+   // The learned config must create the same skill again (round trip).
+   (void)registry.create(skill.info().id, learned);
+   return learned;
+}
+
 std::string fit(SkillInstance &skill, const std::vector<Demonstration> &demos) {
    const std::string            id = skill.info().id;
    const segue_fit_extension_t *table = fit_table(skill);

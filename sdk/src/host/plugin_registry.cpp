@@ -116,11 +116,25 @@ PluginRegistry::~PluginRegistry() = default;
 
 namespace {
 
-// The running program, canonical ("" when /proc is not mounted).
+CodeLocation &code_location() {
+   static CodeLocation location;
+   return location;
+}
+
+// The running host code (the program, or the file set_code_location() named), canonical ("" when
+// /proc is not mounted).
 fs::path running_program() {
    std::error_code ec;
-   const fs::path  exe = fs::canonical("/proc/self/exe", ec);
+   const auto     &location = code_location();
+   const fs::path  exe = fs::canonical(
+        location.file.empty() ? fs::path("/proc/self/exe") : fs::path(location.file), ec);
    return ec ? fs::path() : exe;
+}
+
+fs::path plugin_dir_from_program() {
+   const auto &location = code_location();
+   return location.file.empty() ? fs::path(SEGUE_PLUGIN_DIR_FROM_BINDIR)
+                                : fs::path(location.plugin_dir_from_folder);
 }
 
 bool is_inside(const fs::path &file, const fs::path &folder) {
@@ -133,6 +147,35 @@ bool is_inside(const fs::path &file, const fs::path &folder) {
 }
 
 } // namespace
+
+void set_code_location(CodeLocation location) {
+   code_location() = std::move(location);
+}
+
+nlohmann::json PluginRegistry::to_json() const {
+   nlohmann::json out;
+   out["search_path"] = searched_;
+   out["skills"] = nlohmann::json::array();
+   for (const auto &s : skills_) {
+      nlohmann::json channels = nlohmann::json::array();
+      for (const auto &c : s.channels)
+         channels.push_back({{"name", c.name},
+                             {"geometry", geometry_name(c.geometry)},
+                             {"dim", c.dim == 0 ? nlohmann::json(nullptr) : nlohmann::json(c.dim)},
+                             {"level", level_name(c.level)}});
+      out["skills"].push_back({{"id", s.id},
+                               {"name", s.name},
+                               {"version", s.version},
+                               {"vendor", s.vendor},
+                               {"description", s.description},
+                               {"library", s.library_path},
+                               {"channels", channels}});
+   }
+   out["rejected"] = nlohmann::json::array();
+   for (const auto &r : rejected_)
+      out["rejected"].push_back({{"library", r.library_path}, {"reason", r.reason}});
+   return out;
+}
 
 std::vector<std::string> PluginRegistry::search_path(const DiscoverOptions &options) {
    std::vector<std::string> out = options.paths;
@@ -147,7 +190,7 @@ std::vector<std::string> PluginRegistry::search_path(const DiscoverOptions &opti
       // for programs of users linked against the SDK installed there.
       if (!program.empty() && !in_build_tree)
          out.push_back(
-             (program.parent_path() / SEGUE_PLUGIN_DIR_FROM_BINDIR).lexically_normal().string());
+             (program.parent_path() / plugin_dir_from_program()).lexically_normal().string());
       out.emplace_back(SEGUE_INSTALL_PLUGIN_DIR);
    }
    // The build tree's plugins only for programs of that build tree: an installed copy must work

@@ -1,5 +1,7 @@
 #include <segue/host/skill_instance.hpp>
 
+#include <segue/host/errors.hpp>
+
 #include "plugin_library.hpp"
 
 #include <algorithm>
@@ -43,12 +45,31 @@ PluginCallScope::~PluginCallScope() {
    call_started.store(previous_.started_ns, std::memory_order_release);
 }
 
-SkillInstance::SkillInstance(std::shared_ptr<const PluginLibrary> library,
-                             const segue_skill_t                 *instance,
-                             SkillInfo                            info)
+SkillInstance::SkillInstance(std::shared_ptr<const void> library,
+                             const segue_skill_t        *instance,
+                             SkillInfo                   info)
     : library_(std::move(library)), instance_(instance), info_(std::move(info)),
       state_size_(info_.state_size()), output_size_(info_.output_size()),
       scratch_(static_cast<std::size_t>(output_size_), 0.0) {}
+
+std::unique_ptr<SkillInstance> SkillInstance::adopt(const segue_skill_t        *instance,
+                                                    std::shared_ptr<const void> owner) {
+   if (instance == nullptr)
+      throw PluginError("in-process skill: no instance (NULL)");
+   if (instance->evaluate == nullptr || instance->reset == nullptr ||
+       instance->get_extension == nullptr || instance->destroy == nullptr) {
+      if (instance->destroy != nullptr)
+         instance->destroy(instance);
+      throw PluginError("in-process skill: NULL function pointer in the instance table");
+   }
+   if (std::string why = check_descriptor(instance->descriptor, true); !why.empty()) {
+      instance->destroy(instance);
+      throw PluginError("in-process skill: " + why);
+   }
+   SkillInfo info = to_skill_info(instance->descriptor, "");
+   return std::unique_ptr<SkillInstance>(
+       new SkillInstance(std::move(owner), instance, std::move(info)));
+}
 
 SkillInstance::~SkillInstance() {
    if (instance_ != nullptr) {

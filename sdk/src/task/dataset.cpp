@@ -68,9 +68,9 @@ std::vector<std::unique_ptr<host::SkillInstance>> skills_of_setup(Task          
    Variables       values = m.variables;
    for (const auto &[name, value] : demo.variables)
       values[name] = value;
-   const Manifest setup = load_manifest(m.file, values);
+   const Manifest setup = with_variables(m, values);
    for (std::size_t k = 0; k < setup.skills.size(); ++k) {
-      skills.push_back(create_skill(*task.registry, setup, setup.skills[k]));
+      skills.push_back(create_skill(task, setup, setup.skills[k]));
       const auto &theirs = skills.back()->info(), &ours = task.skills[k]->info();
       if (theirs.state_size() != ours.state_size() || theirs.output_size() != ours.output_size())
          throw InputError(fmt::format("{}: {}/variables: skill '{}' has other channel sizes in "

@@ -71,7 +71,8 @@ void replay(Task &task, const Dataset &data, const weights::WeightModel &model, 
       Variables   values = m.variables;
       for (const auto &[name, value] : demo.variables)
          values[name] = value;
-      Task        own = demo.variables.empty() ? Task{} : load_task(m.file, {}, values);
+      Task own =
+          demo.variables.empty() ? Task{} : load_task(with_variables(m, values), task.options);
       Task       &setup = demo.variables.empty() ? task : own;
       const auto  run = run_task(setup, model);
       const auto &table = data.tables[d];
@@ -200,6 +201,16 @@ nlohmann::ordered_json Diagnostics::to_json() const {
    j["warnings"] = warnings;
    j["flagged"] = !warnings.empty();
    return j;
+}
+
+Diagnostics diagnose_trained(Task &task, const Dataset &data, const weights::WeightModel &model) {
+   try {
+      return diagnose(task, data, model);
+   } catch (const std::exception &e) {
+      Diagnostics diagnostics;
+      diagnostics.warnings.push_back(fmt::format("no diagnosis of the model: {}", e.what()));
+      return diagnostics;
+   }
 }
 
 } // namespace segue::task

@@ -536,10 +536,26 @@ void parse_checks(const JsonNode &checks, Manifest &m) {
 } // namespace
 
 Manifest load_manifest(const std::string &path, const Variables &overrides) {
-   nlohmann::json document = read_json_file(path);
-   Manifest       m;
+   return parse_manifest(read_json_file(path), path,
+                         fs::absolute(fs::path(path)).parent_path().lexically_normal().string(),
+                         overrides);
+}
+
+Manifest with_variables(const Manifest &m, const Variables &overrides) {
+   if (!m.source)
+      return load_manifest(m.file, overrides);
+   return parse_manifest(*m.source, m.file, m.folder, overrides);
+}
+
+Manifest parse_manifest(nlohmann::json     document,
+                        const std::string &file,
+                        const std::string &folder,
+                        const Variables   &overrides) {
+   const std::string &path = file;
+   Manifest           m;
    m.file = path;
-   m.folder = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
+   m.folder = fs::absolute(fs::path(folder)).lexically_normal().string();
+   m.source = std::make_shared<const nlohmann::json>(document);
    m.declared_variables = declared_variables(document, path, {});
    m.variables = declared_variables(document, path, overrides);
    substitute(document, m.variables, path, "");

@@ -23,9 +23,12 @@ Geometry to_geometry(segue_geometry_t geometry) {
 }
 
 std::unique_ptr<host::SkillInstance>
-create_skill(host::PluginRegistry &registry, const Manifest &m, const SkillEntry &entry) {
+create_skill(const Task &task, const Manifest &m, const SkillEntry &entry) {
    try {
-      return registry.create(entry.plugin, entry.config.dump());
+      const auto &in_process = task.options.in_process_skills;
+      if (auto it = in_process.find(entry.plugin); it != in_process.end())
+         return it->second(entry.config);
+      return task.registry->create(entry.plugin, entry.config.dump());
    } catch (const host::SkillNotFoundError &e) {
       throw InputError(fmt::format("{}: {}/plugin: {}", m.file, entry.pointer, e.what()));
    } catch (const host::ConfigError &e) {
@@ -39,8 +42,20 @@ create_skill(host::PluginRegistry &registry, const Manifest &m, const SkillEntry
 Task load_task(const std::string              &manifest_path,
                const std::vector<std::string> &plugin_paths,
                const Variables                &variables) {
+   TaskOptions options;
+   options.plugin_paths = plugin_paths;
+   options.variables = variables;
+   return load_task(manifest_path, options);
+}
+
+Task load_task(const std::string &manifest_path, const TaskOptions &options) {
+   return load_task(load_manifest(manifest_path, options.variables), options);
+}
+
+Task load_task(Manifest manifest, const TaskOptions &options) {
    Task task;
-   task.manifest = load_manifest(manifest_path, variables);
+   task.manifest = std::move(manifest);
+   task.options = options;
    const Manifest &m = task.manifest;
 
    try {
@@ -72,10 +87,10 @@ Task load_task(const std::string              &manifest_path,
                                    m.execution.q0.size(), task.robot->dof()));
 
    task.registry =
-       std::make_unique<host::PluginRegistry>(host::PluginRegistry::discover(plugin_paths));
+       std::make_unique<host::PluginRegistry>(host::PluginRegistry::discover(options.plugin_paths));
    std::vector<SkillSpec> specs;
    for (const auto &entry : m.skills) {
-      task.skills.push_back(create_skill(*task.registry, m, entry));
+      task.skills.push_back(create_skill(task, m, entry));
       const auto              &info = task.skills.back()->info();
       SkillSpec                spec{entry.name, {}, entry.group};
       std::vector<std::string> channel_names;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <segue/host/errors.hpp>
+#include <segue/host/plugin_registry.hpp>
 #include <segue/host/skill_instance.hpp>
 
 #include <string>
@@ -32,5 +33,17 @@ bool supports_fit(const SkillInstance &skill) noexcept;
 // Throws DemonstrationError (bad demonstrations), PluginError (no fit extension, a numerical
 // failure, or the plugin broke the extension's contract).
 std::string fit(SkillInstance &skill, const std::vector<Demonstration> &demos);
+
+// Throws ConfigError ("skill 'ID' cannot learn from demonstrations (no "segue.fit/1" extension)":
+// bad input, exit 2 in `segue fit`) unless supports_fit(skill).
+void require_fit(const SkillInstance &skill);
+
+// `segue fit` and segue.fit (Python): require_fit(), fit(), and the learned config checked to
+// create the same skill again from `registry` (the registry `skill` came from). Returns the learned
+// config (JSON text). Throws as fit(), and as PluginRegistry::create when the learned config is not
+// accepted.
+std::string fit_learned_config(const PluginRegistry             &registry,
+                               SkillInstance                    &skill,
+                               const std::vector<Demonstration> &demos);
 
 } // namespace segue::host

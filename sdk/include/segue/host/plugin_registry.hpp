@@ -10,6 +10,8 @@
 #include <segue/host/skill_info.hpp>
 #include <segue/host/skill_instance.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <memory>
 #include <string>
 #include <string_view>
@@ -42,6 +44,17 @@ struct DiscoverOptions {
    ScanOptions scan = default_scan_options();
 };
 
+// Where the running host code is installed, for search_path()'s install and build-tree folders.
+// By default the program (/proc/self/exe), its prefix's plugins at ../lib/segue/plugins from its
+// folder. A host that is a library loaded by another program (the Python package, whose program is
+// python3) names its own file and its prefix's plugin folder relative to that file's folder. Not
+// thread-safe: set it once, before discovering.
+struct CodeLocation {
+   std::string file;                   // absolute; empty: the program
+   std::string plugin_dir_from_folder; // e.g. "../../../segue/plugins"
+};
+void set_code_location(CodeLocation location);
+
 class PluginRegistry {
  public:
    // Searches `extra_paths` (files or directories), then SEGUE_PLUGIN_PATH, then the install
@@ -60,6 +73,9 @@ class PluginRegistry {
    const std::vector<SkillInfo> &skills() const noexcept { return skills_; }
    // Every library rejected, in discovery order.
    const std::vector<Rejection> &rejected() const noexcept { return rejected_; }
+   // `segue plugins --json`: {"search_path", "skills" (id, name, version, vendor, description,
+   // library, channels), "rejected" (library, reason)}.
+   nlohmann::json to_json() const;
    // What was searched.
    const std::vector<std::string> &searched() const noexcept { return searched_; }
 

@@ -48,26 +48,36 @@ class SkillInstance {
    // The raw ABI object, for conformance tools. Owned by this instance.
    const segue_skill_t *raw() const noexcept { return instance_; }
 
+   // An instance made in this process rather than by a plugin library's factory (the Python
+   // package's skills, docs/python.md): `instance` must honour the ABI (every function set, a valid
+   // instance descriptor, checked here as PluginRegistry::create checks a plugin's); `owner` is
+   // kept alive until after instance->destroy(). Such instances are never discovered, scanned or
+   // listed: the ABI in a plugin library stays the one way to ship a skill. Throws PluginError
+   // (the instance is destroyed) when the table or the descriptor breaks the ABI.
+   static std::unique_ptr<SkillInstance> adopt(const segue_skill_t        *instance,
+                                               std::shared_ptr<const void> owner);
+
  private:
    friend class PluginRegistry;
-   SkillInstance(std::shared_ptr<const PluginLibrary> library,
-                 const segue_skill_t                 *instance,
-                 SkillInfo                            info);
+   SkillInstance(std::shared_ptr<const void> library,
+                 const segue_skill_t        *instance,
+                 SkillInfo                   info);
    segue_status_t fail(segue_status_t code, const char *format, ...) noexcept
 #if defined(__GNUC__)
        __attribute__((format(printf, 3, 4)))
 #endif
        ;
 
-   // Declared before instance_ so that the library outlives the instance made from it.
-   std::shared_ptr<const PluginLibrary> library_;
-   const segue_skill_t                 *instance_;
-   SkillInfo                            info_;
-   int                                  state_size_;
-   int                                  output_size_;
-   std::vector<double>                  scratch_; // output_size_ values, what the plugin writes
-   bool                                 failed_ = false;
-   segue_error_t                        error_{};
+   // Declared before instance_ so that the library (a PluginLibrary, or the owner of an adopted
+   // instance) outlives the instance made from it.
+   std::shared_ptr<const void> library_;
+   const segue_skill_t        *instance_;
+   SkillInfo                   info_;
+   int                         state_size_;
+   int                         output_size_;
+   std::vector<double>         scratch_; // output_size_ values, what the plugin writes
+   bool                        failed_ = false;
+   segue_error_t               error_{};
 };
 
 } // namespace segue::host

@@ -46,4 +46,9 @@ inline constexpr double replay_tolerance = 0.02; // of the demonstration's exten
 // Throws what load_task / run_task throw (a set-up's skills, the executor).
 Diagnostics diagnose(Task &task, const Dataset &data, const weights::WeightModel &model);
 
+// What `segue train` (and segue.Task.train in Python) reports once the model is trained:
+// diagnose(), where a diagnosis that cannot be made (a skill failing in a replay) is a warning
+// ("no diagnosis of the model: ..."), not a failed training.
+Diagnostics diagnose_trained(Task &task, const Dataset &data, const weights::WeightModel &model);
+
 } // namespace segue::task

@@ -116,6 +116,8 @@ struct Manifest {
    std::optional<TrainingEntry> training;
    ExecutionEntry               execution;
    std::vector<Check>           checks;
+   // The document as read, before the variables were substituted (with_variables re-reads it).
+   std::shared_ptr<const nlohmann::json> source;
 
    std::vector<QuantitySpec> quantity_specs() const;
    // Index of the skill with this name in `skills` (and in the task's layout), −1 when absent.
@@ -130,6 +132,17 @@ struct Manifest {
 // composed. `overrides` replace the values of declared variables (an undeclared name is an
 // error). Throws InputError.
 Manifest load_manifest(const std::string &path, const Variables &overrides = {});
+
+// The same from a document already parsed (segue.Task.from_dict in Python): `file` is what errors
+// name (and the manifest's default name), `folder` the folder relative paths are resolved in.
+Manifest parse_manifest(nlohmann::json     document,
+                        const std::string &file,
+                        const std::string &folder,
+                        const Variables   &overrides = {});
+
+// `m` read again with other values of its variables (a demonstration's own set-up): from its
+// source document, as it was read.
+Manifest with_variables(const Manifest &m, const Variables &overrides);
 
 // Reads a variables file: one JSON object, variable name → value. Throws InputError.
 Variables read_variables_file(const std::string &path);

@@ -9,11 +9,29 @@
 #include "segue/robot/task_map.hpp"
 #include "segue/task/manifest.hpp"
 
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace segue::task {
+
+// A skill made in this process instead of by a plugin library (the Python package's segue.Skill,
+// docs/python.md): it creates the instance from the skill entry's config, throwing
+// host::ConfigError for a config it rejects (an InputError at /skills/N/config) or
+// host::PluginError (a PluginFailure).
+using InProcessSkill =
+    std::function<std::unique_ptr<host::SkillInstance>(const nlohmann::json &config)>;
+
+// How a task is loaded besides its manifest.
+struct TaskOptions {
+   std::vector<std::string> plugin_paths; // searched before SEGUE_PLUGIN_PATH
+   Variables                variables;    // values of the manifest's /variables
+   // By skill id: a manifest skill whose "plugin" is one of these ids is made by it, not by a
+   // plugin (an id here hides a plugin's).
+   std::map<std::string, InProcessSkill> in_process_skills;
+};
 
 struct Task {
    Manifest                                          manifest;
@@ -22,6 +40,7 @@ struct Task {
    BlendLayout                                       layout;
    std::shared_ptr<const robot::RobotModel>          robot;
    std::vector<robot::QuantityBinding>               bindings; // per quantity, manifest order
+   TaskOptions options; // what it was loaded with (a demonstration's own set-up is loaded so too)
 };
 
 // Throws InputError (bad manifest, unknown plugin id, rejected config, binding mismatch: exit 2) or
@@ -30,10 +49,14 @@ struct Task {
 Task load_task(const std::string              &manifest_path,
                const std::vector<std::string> &plugin_paths = {},
                const Variables                &variables = {});
+Task load_task(const std::string &manifest_path, const TaskOptions &options);
+// A manifest already read (parse_manifest, with_variables); options.variables are not used.
+Task load_task(Manifest manifest, const TaskOptions &options);
 
-// One skill of the manifest created with its config; errors as load_task's.
+// One skill of the manifest created with its config, by the task's in-process skills or its
+// registry; errors as load_task's.
 std::unique_ptr<host::SkillInstance>
-create_skill(host::PluginRegistry &registry, const Manifest &m, const SkillEntry &entry);
+create_skill(const Task &task, const Manifest &m, const SkillEntry &entry);
 
 // Geometry of an ABI channel as the SDK's enum.
 Geometry to_geometry(segue_geometry_t geometry);
