@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include <cstring>
+
 namespace segue::python {
 namespace {
 
@@ -52,6 +54,18 @@ py::object from_json(const nlohmann::ordered_json &value) {
    return py::module_::import("json").attr("loads")(value.dump());
 }
 
+// The SDK's one-line message as the exception's: bytes that are not UTF-8 (a file's own garbage
+// quoted in the message) are replaced (U+FFFD), as a terminal shows them.
+void raise(PyObject *type, const char *message) {
+   PyObject *text = PyUnicode_DecodeUTF8(message, Py_ssize_t(std::strlen(message)), "replace");
+   if (text == nullptr) {
+      PyErr_SetString(type, "(an error message that cannot be decoded)");
+      return;
+   }
+   PyErr_SetObject(type, text);
+   Py_DECREF(text);
+}
+
 void register_exceptions(py::module_ &module) {
    PyObject *error = new_exception("segue.Error", PyExc_Exception, nullptr,
                                    "Base of the errors of segue: one-line messages as the "
@@ -75,23 +89,23 @@ void register_exceptions(py::module_ &module) {
          if (pending)
             std::rethrow_exception(pending);
       } catch (const task::InputError &e) {
-         PyErr_SetString(input_error, e.what());
+         raise(input_error, e.what());
       } catch (const files::FileError &e) {
-         PyErr_SetString(input_error, e.what());
+         raise(input_error, e.what());
       } catch (const host::DemonstrationError &e) {
-         PyErr_SetString(input_error, e.what());
+         raise(input_error, e.what());
       } catch (const host::ConfigError &e) {
-         PyErr_SetString(input_error, e.what());
+         raise(input_error, e.what());
       } catch (const host::SkillNotFoundError &e) {
-         PyErr_SetString(input_error, e.what());
+         raise(input_error, e.what());
       } catch (const task::PluginFailure &e) {
-         PyErr_SetString(plugin_error, e.what());
+         raise(plugin_error, e.what());
       } catch (const host::PluginError &e) {
-         PyErr_SetString(plugin_error, e.what());
+         raise(plugin_error, e.what());
       } catch (const TaskFailedError &e) {
-         PyErr_SetString(task_failed, e.what());
+         raise(task_failed, e.what());
       } catch (const nlohmann::json::exception &e) {
-         PyErr_SetString(input_error, e.what());
+         raise(input_error, e.what());
       }
    });
 }

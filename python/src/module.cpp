@@ -555,7 +555,7 @@ PYBIND11_MODULE(_segue, m) {
            },
            "Each skill's weight w_k(s) (by name) at every step: an array (steps,).")
        .def_property_readonly(
-           "checks", [](const PyRun &r) { return metrics(r)["checks"]; },
+           "checks", [](const PyRun &r) { return py::object(metrics(r)["checks"]); },
            "The task's checks by name: {'value', 'bound', 'pass'[, 'min', "
            "'skipped']}, as metrics.json.")
        .def_property_readonly("metrics", &segue::python::metrics,

@@ -152,7 +152,8 @@ segue_level_t level_of(const std::string &text, const std::string &where) {
 std::string text_attribute(py::handle object, const char *name, const std::string &fallback) {
    if (!py::hasattr(object, name) || object.attr(name).is_none())
       return fallback;
-   return py::str(object.attr(name));
+   const std::string text = py::str(object.attr(name));
+   return text.empty() ? fallback : text;
 }
 
 // The instance of `cls` made from `config`, described by its `channels`.

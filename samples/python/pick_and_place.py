@@ -40,7 +40,8 @@ for warning in model.warnings:
 result = task.run(model)
 result.write(os.path.join(out, "run"))  # trajectory.csv and metrics.json, as `segue run`
 for name, check in result.checks.items():
-    print(f"  {name:<28} {check['value']:>10.4g}  {'pass' if check['pass'] else 'FAIL'}")
+    verdict = "" if check["bound"] is None and "min" not in check else ("pass" if check["pass"] else "FAIL")
+    print(f"  {name:<28} {check['value']:>10.4g}  {verdict}")
 print("report:", task.report(os.path.join(out, "run"), os.path.join(out, "teacher.model.json")))
 
 # 3. Plot the learned weights w_k(s) and the wrist's path.
@@ -68,4 +69,6 @@ for t in range(controller.planned_steps):
     q += qdot * controller.dt
 print("controller:", controller.planned_steps, "steps; same end as the run:",
       bool(np.array_equal(q, result.q[-1])))
-sys.exit(0 if result.passed and np.array_equal(q, result.q[-1]) else 1)
+# (Failed checks are the task's outcome, as `segue run` prints them: result.check() would raise
+# segue.TaskFailed. This script fails only if the controller loop leaves the run's trajectory.)
+sys.exit(0 if np.array_equal(q, result.q[-1]) else 1)

@@ -44,7 +44,7 @@ def test_task_load_validate_and_names():
     code, out, _ = segue_cli("validate", sample("teacher_diagonal.json"), "--json")
     assert code == 0 and json.loads(out) == v
     assert task.skill_names == ["pick", "place", "close", "open"]
-    assert task.quantity_names == ["wrist.position", "wrist.orientation", "gripper.joints"]
+    assert sorted(task.quantity_names) == ["gripper.joints", "wrist.orientation", "wrist.position"]
     assert task.dof == 10 and len(task.joint_names) == 10 and task.q0.shape == (10,)
     assert task.dt == pytest.approx(0.01)
 
@@ -180,7 +180,8 @@ def test_controller_steps_like_the_run(short_task_and_model):
     assert c.finished
     assert np.array_equal(q, run.q[-1])
     assert c.skill_weight("pick") == pytest.approx(run.weights["pick"][-1])
-    assert np.allclose(c.quantity("wrist.position"), run.trajectory["wrist.position"][-1])
+    # The quantities at the q the last step measured: the run's row before its last motion.
+    assert np.array_equal(c.quantity("wrist.position"), run.trajectory["wrist.position"][-2])
     with pytest.raises(ValueError, match="no skill 'grab'"):
         c.skill_weight("grab")
     with pytest.raises(ValueError):

@@ -42,7 +42,8 @@ def test_a_python_skill_trains_and_runs_like_the_plugin():
     plugin_model, python_model = plugin_task.train(seed=4), python_task.train(seed=4)
     # The same outputs give the same learned weights; only the fingerprint (ids, versions) differs.
     assert python_model.to_dict()["weights"] == plugin_model.to_dict()["weights"]
-    assert python_model.fingerprint["skills"][2]["id"] == "py.gripper"
+    assert python_model.fingerprint["skills"][2]["plugin"] == "py.gripper"
+    assert python_model.fingerprint["skills"][2]["plugin_version"] == "1.0.0"
     a, b = plugin_task.run(plugin_model), python_task.run(python_model)
     assert b.ok and b.completed == a.completed
     assert np.array_equal(a.q, b.q)
