@@ -29,6 +29,18 @@ PyObject *new_exception(const char *name, PyObject *base, PyObject *also, const 
    return type;
 }
 
+// The SDK's one-line message as the exception's: bytes that are not UTF-8 (a file's own garbage
+// quoted in the message) are replaced (U+FFFD), as a terminal shows them.
+void raise(PyObject *type, const char *message) {
+   PyObject *text = PyUnicode_DecodeUTF8(message, Py_ssize_t(std::strlen(message)), "replace");
+   if (text == nullptr) {
+      PyErr_SetString(type, "(an error message that cannot be decoded)");
+      return;
+   }
+   PyErr_SetObject(type, text);
+   Py_DECREF(text);
+}
+
 } // namespace
 
 nlohmann::json to_json(py::handle object, const char *what) {
@@ -52,18 +64,6 @@ py::object from_json(const nlohmann::json &value) {
 
 py::object from_json(const nlohmann::ordered_json &value) {
    return py::module_::import("json").attr("loads")(value.dump());
-}
-
-// The SDK's one-line message as the exception's: bytes that are not UTF-8 (a file's own garbage
-// quoted in the message) are replaced (U+FFFD), as a terminal shows them.
-void raise(PyObject *type, const char *message) {
-   PyObject *text = PyUnicode_DecodeUTF8(message, Py_ssize_t(std::strlen(message)), "replace");
-   if (text == nullptr) {
-      PyErr_SetString(type, "(an error message that cannot be decoded)");
-      return;
-   }
-   PyErr_SetObject(type, text);
-   Py_DECREF(text);
 }
 
 void register_exceptions(py::module_ &module) {

@@ -198,6 +198,18 @@ PyTask load(const py::object &path,
    return t;
 }
 
+// The bound of a manifest file (task::max_json_nesting) for a dict: every walker of the document
+// recurses.
+void check_nesting(const nlohmann::json &value, const std::string &label, std::size_t depth = 0) {
+   if (!value.is_structured())
+      return;
+   if (depth >= task::max_json_nesting)
+      throw task::InputError(
+          fmt::format("{}: nested deeper than {} levels", label, task::max_json_nesting));
+   for (const auto &item : value)
+      check_nesting(item, label, depth + 1);
+}
+
 PyTask from_dict(const py::object &manifest,
                  const py::object &base_dir,
                  const py::object &variables,
@@ -207,7 +219,8 @@ PyTask from_dict(const py::object &manifest,
    const std::string folder = path_of(base_dir);
    nlohmann::json    document = to_json(manifest, "manifest");
    const std::string label = (fs::path(folder) / "<dict>").lexically_normal().string();
-   PyTask            t;
+   check_nesting(document, label);
+   PyTask t;
    t.task = std::make_shared<task::Task>(task::load_task(
        task::parse_manifest(std::move(document), label, folder, options.variables), options));
    t.from_file = false;
@@ -238,10 +251,12 @@ PyModel train(const PyTask &t, std::optional<std::uint64_t> seed, const py::obje
           fmt::format("{}: /training: the manifest has no training section", task.manifest.file));
    task::TrainProgress callback;
    if (!progress.is_none()) {
-      const py::object function = progress;
+      // Copies of the callback made inside the training (GIL released) copy only this pointer;
+      // the last owner is `callback` here, released with the GIL held.
+      const auto function = std::make_shared<py::object>(progress);
       callback = [function](const char *stage, int epoch, int epochs, double loss) {
          py::gil_scoped_acquire gil;
-         function(stage, epoch, epochs, loss);
+         (*function)(stage, epoch, epochs, loss);
       };
    }
    PyModel model;

@@ -86,7 +86,7 @@ set(test_libraries segue_test_c_spring segue_test_old_minor segue_test_new_minor
 
 # ---- The host test program (Catch2) ----
 add_executable(test_host test_main.cpp test_loading.cpp test_bundled.cpp test_config.cpp
-                          test_policy.cpp)
+                          test_policy.cpp test_in_process.cpp)
 target_link_libraries(test_host PRIVATE segue::host Catch2::Catch2 nlohmann_json::nlohmann_json
                                         segue_test_allocator)
 # Exported so that its heap counter also serves the dlopen'ed plugins.

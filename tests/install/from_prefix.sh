@@ -79,4 +79,27 @@ for name, vals in zip(names, values):
 print(f"control_loop at 100 Hz ends where segue run does ({', '.join(names)})")
 PY
 
+# The Python package (docs/python.md), when the build has it: importable from the prefix alone, it
+# finds the prefix's plugins (not python3's prefix, not a tree) and writes the CLI's model file.
+site=$(ls -d "$work"/prefix/lib/python3*/site-packages 2> /dev/null | head -n 1)
+if [ -n "$site" ] && [ -d "$site/segue" ]; then
+   step "the Python package from $site"
+   "$segue" train teacher_diagonal.json -o "$work/model_seed5.json" --seed 5 --quiet
+   PYTHONPATH=$site /usr/bin/python3 - "$work" "$build_dir" "$source_dir" <<'PY'
+import os, sys
+import segue
+work, build_dir, source_dir = sys.argv[1:]
+print("segue", segue.__version__, "from", os.path.dirname(segue.__file__))
+found = segue.plugins()
+searched = found["search_path"]
+assert f"{work}/prefix/lib/segue/plugins" in searched, searched
+assert not any(p.startswith(build_dir) or p.startswith(source_dir) for p in searched), searched
+assert {"segue.ds_mlp", "segue.gripper"} <= {s["id"] for s in found["skills"]}, found
+task = segue.Task.load("teacher_diagonal.json")
+task.train(seed=5).save(f"{work}/model_python.json")
+assert open(f"{work}/model_python.json", "rb").read() == open(f"{work}/model_seed5.json", "rb").read()
+print("the installed package trains the CLI's model, byte for byte")
+PY
+fi
+
 step "relocated install OK"

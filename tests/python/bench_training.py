@@ -38,7 +38,7 @@ with tempfile.TemporaryDirectory() as tmp:
     for i in range(args.runs):
         before = children_cpu()
         subprocess.run([args.segue, "train", args.manifest, "-o", os.path.join(tmp, "cli.json"), "--quiet"],
-                       check=True)
+                       check=True, stderr=subprocess.DEVNULL)  # its warnings: Python has them as model.warnings
         cli.append(children_cpu() - before)
 
         before, own = children_cpu(), time.process_time()

@@ -69,6 +69,13 @@ def test_from_dict_errors_name_the_pointer():
         segue.Task.from_dict(manifest, PICK)
     with pytest.raises(TypeError):
         segue.Task.from_dict({"robot": object()}, PICK)
+    deep = {}
+    node = deep
+    for _ in range(200):
+        node["a"] = {}
+        node = node["a"]
+    with pytest.raises(segue.InputError, match="nested deeper than 128 levels"):
+        segue.Task.from_dict(deep, PICK)
 
 
 def test_variables_as_dict_and_unknown_variable(tmp_path):
