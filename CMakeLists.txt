@@ -58,6 +58,10 @@ if(Python3_FOUND AND pybind11_FOUND AND NOT SEGUE_SANITIZE)
 endif()
 option(SEGUE_BUILD_PYTHON "Build the Python package (python/)" ${segue_python_default})
 if(SEGUE_BUILD_PYTHON)
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(FATAL_ERROR "SEGUE_BUILD_PYTHON needs Python 3 with its development files and pybind11 "
+                        "(Debian: python3-dev pybind11-dev python3-numpy)")
+  endif()
   add_subdirectory(python)
 endif()
 
