@@ -44,17 +44,25 @@ void raise(PyObject *type, const char *message) {
 } // namespace
 
 nlohmann::json to_json(py::handle object, const char *what) {
-   const auto        json = py::module_::import("json");
-   const auto        fallback = py::cpp_function([what](py::handle value) -> py::object {
+   const auto  json = py::module_::import("json");
+   const auto  fallback = py::cpp_function([what](py::handle value) -> py::object {
       if (py::hasattr(value, "tolist")) // NumPy arrays and scalars
          return value.attr("tolist")();
       throw py::type_error(fmt::format("{}: a {} is not JSON (use dict, list, str, numbers, bool, "
-                                                     "None)",
-                                              what,
-                                              std::string(py::str(value.get_type().attr("__name__")))));
+                                         "None)",
+                                        what,
+                                        std::string(py::str(value.get_type().attr("__name__")))));
    });
-   const std::string text = py::str(
-       json.attr("dumps")(object, py::arg("default") = fallback, py::arg("allow_nan") = false));
+   std::string text;
+   try {
+      text = py::str(
+          json.attr("dumps")(object, py::arg("default") = fallback, py::arg("allow_nan") = false));
+   } catch (py::error_already_set &e) {
+      if (!e.matches(PyExc_ValueError) || e.matches(PyExc_RecursionError))
+         throw; // a TypeError (not JSON) stays one
+      throw task::InputError(
+          fmt::format("{}: {}", what, std::string(py::str(e.value())))); // NaN, inf
+   }
    return nlohmann::json::parse(text);
 }
 

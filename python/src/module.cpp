@@ -381,7 +381,10 @@ host::Demonstration demo_of(py::handle item, int width, std::size_t k) {
       throw task::InputError(
           fmt::format("demos[{}]: time has {} samples and values the shape {}; the "
                       "skill's channels need ({}, {})",
-                      k, t.size(), std::string(py::str(values.attr("shape"))), t.size(), width));
+                      k, t.size(),
+                      std::string(py::str(py::tuple(
+                          py::cast(std::vector<py::ssize_t>(v.shape(), v.shape() + v.ndim()))))),
+                      t.size(), width));
    host::Demonstration demo;
    demo.time.assign(t.data(), t.data() + t.size());
    demo.values.assign(v.data(), v.data() + v.size());

@@ -57,9 +57,10 @@ void set_error(segue_error_t *err, segue_status_t code, const std::string &messa
    err->message[n] = '\0';
 }
 
-// "ValueError: what": the exception in flight, one line.
+// "ValueError: what": the exception in flight, one line (no traceback).
 std::string one_line(const py::error_already_set &e) {
-   std::string text = e.what();
+   std::string text = fmt::format("{}: {}", std::string(py::str(e.type().attr("__name__"))),
+                                  std::string(py::str(e.value())));
    std::replace(text.begin(), text.end(), '\n', ' ');
    return text;
 }

@@ -74,6 +74,8 @@ def test_from_dict_errors_name_the_pointer():
     for _ in range(200):
         node["a"] = {}
         node = node["a"]
+    with pytest.raises(segue.InputError, match="manifest: Out of range float values"):
+        segue.Task.from_dict({"name": float("nan")}, PICK)
     with pytest.raises(segue.InputError, match="nested deeper than 128 levels"):
         segue.Task.from_dict(deep, PICK)
 
@@ -251,5 +253,7 @@ def test_fit_learns_a_vmp(tmp_path):
         segue.fit("segue.vmp", [(t, values[:, :1])], {"dim": 2, "kernels": 10})
     with pytest.raises(segue.InputError, match="cannot learn from demonstrations"):
         segue.fit("segue.gripper", [(t, values)], json.load(open(sample("teacher_diagonal.json")))["skills"][2]["config"])
+    with pytest.raises(segue.InputError, match=r"demos\[0\]: time has 1 samples and values the shape \(\)"):
+        segue.fit("segue.vmp", [(1, 2)], {"dim": 2, "kernels": 10})
     with pytest.raises(segue.InputError, match="no skill 'segue.vpm'"):
         segue.fit("segue.vpm", [(t, values)])
