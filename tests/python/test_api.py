@@ -219,28 +219,36 @@ def test_controller_outlives_its_task():
 
 
 def test_training_releases_the_gil():
+    import time
     with open(sample("teacher_diagonal.json")) as f:
         manifest = json.load(f)
-    manifest["training"]["epochs"] = 400
+    manifest["training"]["epochs"] = 1000
     task = segue.Task.from_dict(manifest, PICK)
     ticks = []
     done = threading.Event()
 
     def count():
         while not done.is_set():
-            ticks.append(1)
+            ticks.append(time.perf_counter())
 
     counter = threading.Thread(target=count)
     counter.start()
     try:
+        time.sleep(0.02)
+        start = time.perf_counter()
         model = task.train()
+        end = time.perf_counter()
     finally:
         done.set()
         counter.join()
-    # With the GIL held through the training, the counting thread would get only the switch
-    # interval's share before and after; released, it counts all the while (millions of ticks).
-    assert model.seconds > 0.05
-    assert len(ticks) > 20000, len(ticks)
+    # The counting thread ran while the training did: ticks in the middle of [start, end], 30 % of
+    # the training from either end. Had the training held the GIL, the thread could have run only
+    # just before the call and just after it (a switch interval, 5 ms, more on a loaded machine):
+    # none in the middle (checked with a C++ call that holds the GIL, _bench_cpp_replay).
+    duration = end - start
+    assert duration > 0.15, "the training is too short for the test"
+    inside = [t for t in ticks if start + 0.3 * duration < t < end - 0.3 * duration]
+    assert len(inside) > 1000, (len(inside), duration)
 
 
 def test_fit_learns_a_vmp(tmp_path):
