@@ -41,7 +41,8 @@ def catalogue_entries():
         entries = json.load(f)["entries"]
     # The committed bad files that `segue train` reads: manifests, and CSVs, robots and networks
     # put into the base manifest (as run_catalogue.py does).
-    return [e for e in entries if "file" in e and "stderr" in e and e["kind"] in ("manifest", "csv", "robot", "network")]
+    return [e for e in entries
+            if "file" in e and "stderr" in e and e["kind"] in ("manifest", "csv", "robot", "network", "model")]
 
 
 WRAP = {"csv": ("training", "demonstrations"), "robot": ("robot",), "network": ("skills", 0, "config", "network_file")}
@@ -80,11 +81,17 @@ def test_catalogue_bad_input_raises_input_error(entry, tmp_path):
         with open(manifest, "w") as f:
             json.dump(wrapper, f, indent=1)
     expected = entry["stderr"]
-    assert expected.startswith("segue train: error: ")
-    expected = expected[len("segue train: error: "):]
+    command = "segue run: error: " if entry["kind"] == "model" else "segue train: error: "
+    assert expected.startswith(command)
+    expected = expected[len(command):]
     for key, value in [("{file}", path), ("{manifest}", manifest), ("{files}", files),
                        ("{samples}", PICK)]:
         expected = expected.replace(key, value)
     with pytest.raises(segue.InputError) as caught:
-        segue.Task.load(manifest).train(seed=0)
+        if entry["kind"] == "model":  # `segue run BASE --model FILE`
+            base = tmp_path / "base.json"
+            base.write_text(json.dumps(absolute_base(), indent=1))
+            segue.Model.load(path, segue.Task.load(str(base)))
+        else:
+            segue.Task.load(manifest).train(seed=0)
     assert str(caught.value) == expected
