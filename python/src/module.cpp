@@ -457,6 +457,11 @@ PYBIND11_MODULE(_segue, m) {
        .def_property_readonly(
            "type", [](const PyModel &p) { return p.model->type(); },
            "The weight model's type: diagonal, full or phase_table.")
+       .def("__repr__",
+            [](const PyModel &p) {
+               return fmt::format("<segue.Model {} W, final loss {:.6g}>", p.model->type(),
+                                  p.final_loss);
+            })
        .def_property_readonly("final_loss", [](const PyModel &p) { return p.final_loss; })
        .def_property_readonly(
            "epochs", [](const PyModel &p) { return p.epochs; },
@@ -636,6 +641,11 @@ PYBIND11_MODULE(_segue, m) {
            py::arg("dir"), py::arg("model") = py::none(),
            "Writes DIR/report.html for the run folder DIR (RunResult.write), as `segue report`; "
            "`model` the model file shown in its header. Returns the report's path.")
+       .def("__repr__",
+            [](const PyTask &t) {
+               return fmt::format("<segue.Task '{}': {} skills, {} joints>", t.task->manifest.name,
+                                  t.task->manifest.skills.size(), t.task->robot->dof());
+            })
        .def_property_readonly("name", [](const PyTask &t) { return t.task->manifest.name; })
        .def_property_readonly("manifest_file",
                               [](const PyTask &t) { return t.task->manifest.file; })
