@@ -116,6 +116,10 @@ class Task:
         self,
         seed: Optional[int] = None,
         progress: Optional[Callable[[str, int, int, float], None]] = None,
+        *,
+        checkpoint: Optional[_Path] = None,
+        checkpoint_every: int = 0,
+        resume: Optional[_Path] = None,
     ) -> Model: ...
     def run(self, model: Optional[Model] = None, steps: Optional[int] = None, *, manual: bool = False) -> RunResult: ...
     def report(self, dir: _Path, model: Optional[_Path] = None) -> str: ...

@@ -244,7 +244,22 @@ py::dict validate(const PyTask &t) {
    return out;
 }
 
-PyModel train(const PyTask &t, std::optional<std::uint64_t> seed, const py::object &progress) {
+PyModel train(const PyTask                &t,
+              std::optional<std::uint64_t> seed,
+              const py::object            &progress,
+              const py::object            &checkpoint,
+              int                          checkpoint_every,
+              const py::object            &resume) {
+   task::TrainCheckpoints checkpoints;
+   if (!checkpoint.is_none()) {
+      checkpoints.path = path_of(checkpoint);
+      files::check_output_file(checkpoints.path);
+   }
+   if (checkpoint_every < 0)
+      throw std::invalid_argument("train: checkpoint_every must be positive (epochs)");
+   checkpoints.every = checkpoint_every;
+   if (!resume.is_none())
+      checkpoints.resume = path_of(resume);
    task::Task &task = *t.task;
    if (!task.manifest.training)
       throw task::InputError(
@@ -263,7 +278,7 @@ PyModel train(const PyTask &t, std::optional<std::uint64_t> seed, const py::obje
    {
       py::gil_scoped_release release;
       const auto             data = task::build_dataset(task);
-      auto                   outcome = task::train_task(task, data, seed, callback);
+      auto                   outcome = task::train_task(task, data, seed, callback, checkpoints);
       const auto             diagnostics = task::diagnose_trained(task, data, *outcome.model);
       model.model = std::move(outcome.model);
       model.file = std::move(outcome.model_file);
@@ -614,10 +629,13 @@ PYBIND11_MODULE(_segue, m) {
             "training data too. Returns {'valid', 'skills', 'quantities', 'n_z', 'groups', "
             "'samples'}.")
        .def("train", &segue::python::train, py::arg("seed") = py::none(),
-            py::arg("progress") = py::none(),
+            py::arg("progress") = py::none(), py::kw_only(), py::arg("checkpoint") = py::none(),
+            py::arg("checkpoint_every") = 0, py::arg("resume") = py::none(),
             "Trains the manifest's weight model on its demonstrations (`segue train`), the GIL "
             "released. `seed` overrides /training/seed; `progress(stage, epoch, epochs, loss)` is "
-            "called each epoch (with the GIL: keep it short). Returns a Model.")
+            "called each epoch (with the GIL: keep it short). `checkpoint` (a file), "
+            "`checkpoint_every` (epochs; 0: the default) and `resume` (a checkpoint to continue "
+            "from) are `--checkpoint`, `--checkpoint-every` and `--resume`. Returns a Model.")
        .def("run", &segue::python::run, py::arg("model") = py::none(),
             py::arg("steps") = py::none(), py::kw_only(), py::arg("manual") = false,
             "Runs the task with the model's W(s) (`segue run`), or the manual sequence with "

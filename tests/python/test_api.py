@@ -115,6 +115,26 @@ def test_train_progress_and_model_roundtrip(tmp_path, short_task_and_model):
     assert w.shape == (5, 4) and np.allclose(w, model.skill_weights(np.linspace(0, 1, 5)))
 
 
+def test_checkpoints_and_resume(tmp_path, short_task_and_model):
+    task, _ = short_task_and_model
+    whole = task.train(seed=5)
+    whole.save(tmp_path / "whole.json")
+    stop_at = 25
+
+    def stop(stage, epoch, epochs, loss):
+        if epoch == stop_at:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        task.train(seed=5, progress=stop, checkpoint=tmp_path / "ckpt.json", checkpoint_every=10)
+    assert (tmp_path / "ckpt.json").exists()
+    resumed = task.train(seed=5, resume=tmp_path / "ckpt.json")
+    resumed.save(tmp_path / "resumed.json")
+    assert (tmp_path / "resumed.json").read_bytes() == (tmp_path / "whole.json").read_bytes()
+    with pytest.raises(segue.InputError):
+        task.train(resume=tmp_path / "whole.json")  # a model file is no checkpoint
+
+
 def test_progress_exception_stops_training(short_task_and_model):
     task, _ = short_task_and_model
 
