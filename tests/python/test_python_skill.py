@@ -119,3 +119,20 @@ def test_python_skill_exceptions_in_a_controller_never_crash():
     for t in range(5):
         q = q + c.step(q, t * c.dt) * c.dt
     assert np.isfinite(q).all()
+
+
+def test_a_controller_keeps_its_python_skills_alive():
+    import gc
+
+    task = segue.Task.from_dict(manifest_with("py.gripper", 30), PICK, skills=[Gripper])
+    model = task.train()
+    controller = segue.Controller(task, model)
+    del task, model
+    gc.collect()
+    controller.reset()
+    q = controller.q0.copy()
+    for t in range(30):
+        q = q + controller.step(q, t * controller.dt) * controller.dt
+    assert controller.ok and np.isfinite(q).all()
+    del controller
+    gc.collect()  # the skills (and the class's last reference from the task) go with it
