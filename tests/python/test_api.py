@@ -191,7 +191,8 @@ def test_report_writes_html(tmp_path):
     model.save(tmp_path / "m.json")
     task.run(model).write(tmp_path / "run")
     path = task.report(tmp_path / "run", tmp_path / "m.json")
-    assert path.endswith("report.html") and "<svg" in open(path).read()
+    with open(path) as f:
+        assert path.endswith("report.html") and "<svg" in f.read()
 
 
 def test_controller_steps_like_the_run(short_task_and_model):
@@ -280,7 +281,9 @@ def test_fit_learns_a_vmp(tmp_path):
     with pytest.raises(segue.InputError, match="demos\\[0\\]"):
         segue.fit("segue.vmp", [(t, values[:, :1])], {"dim": 2, "kernels": 10})
     with pytest.raises(segue.InputError, match="cannot learn from demonstrations"):
-        segue.fit("segue.gripper", [(t, values)], json.load(open(sample("teacher_diagonal.json")))["skills"][2]["config"])
+        with open(sample("teacher_diagonal.json")) as f:
+            gripper = json.load(f)["skills"][2]["config"]
+        segue.fit("segue.gripper", [(t, values)], gripper)
     with pytest.raises(segue.InputError, match=r"demos\[0\]: time has 1 samples and values the shape \(\)"):
         segue.fit("segue.vmp", [(1, 2)], {"dim": 2, "kernels": 10})
     with pytest.raises(segue.InputError, match="no skill 'segue.vpm'"):
