@@ -585,16 +585,32 @@ std::string Manifest::with_variable_origin(const std::string &message) const {
 Manifest load_manifest(const std::string &path,
                        const Variables   &overrides,
                        const std::string &overrides_file) {
-   nlohmann::json document = read_json_file(path);
-   Manifest       m;
-   m.file = path;
-   m.folder = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
-   m.declared_variables = declared_variables(document, path, {});
-   m.variables = declared_variables(document, path, overrides);
+   return parse_manifest(read_json_file(path), path,
+                         fs::absolute(fs::path(path)).parent_path().lexically_normal().string(),
+                         overrides, overrides_file);
+}
+
+Manifest with_variables(const Manifest &m, const Variables &overrides) {
+   if (!m.source)
+      return load_manifest(m.file, overrides);
+   return parse_manifest(*m.source, m.file, m.folder, overrides);
+}
+
+Manifest parse_manifest(nlohmann::json     document,
+                        const std::string &file,
+                        const std::string &folder,
+                        const Variables   &overrides,
+                        const std::string &overrides_file) {
+   Manifest m;
+   m.file = file;
+   m.folder = fs::absolute(fs::path(folder)).lexically_normal().string();
+   m.source = std::make_shared<const nlohmann::json>(document);
+   m.declared_variables = declared_variables(document, file, {});
+   m.variables = declared_variables(document, file, overrides);
    for (const auto &[name, value] : overrides)
       m.overridden.push_back(name);
    m.overrides_file = overrides_file;
-   substitute(document, m.variables, path, "", m.variable_uses);
+   substitute(document, m.variables, file, "", m.variable_uses);
    try {
       parse_document(document, m);
    } catch (const InputError &e) {

@@ -25,7 +25,7 @@ Geometry to_geometry(segue_geometry_t geometry) {
 }
 
 std::unique_ptr<host::SkillInstance>
-create_skill(host::PluginRegistry &registry, const Manifest &m, const SkillEntry &entry) {
+create_skill(const Task &task, const Manifest &m, const SkillEntry &entry) {
    // A plugin reads its "_file" values itself: /dev/zero or a FIFO there would make it read
    // without end or block, so the host checks them first, as it checks its own inputs.
    for_each_file_value(entry.config, [&](const nlohmann::json &path) {
@@ -36,7 +36,10 @@ create_skill(host::PluginRegistry &registry, const Manifest &m, const SkillEntry
       }
    });
    try {
-      return registry.create(entry.plugin, entry.config.dump());
+      const auto &in_process = task.options.in_process_skills;
+      if (auto it = in_process.find(entry.plugin); it != in_process.end())
+         return it->second(entry.config);
+      return task.registry->create(entry.plugin, entry.config.dump());
    } catch (const host::SkillNotFoundError &e) {
       throw InputError(fmt::format("{}: {}/plugin: {}", m.file, entry.pointer, e.what()));
    } catch (const host::ConfigError &e) {
@@ -50,7 +53,7 @@ create_skill(host::PluginRegistry &registry, const Manifest &m, const SkillEntry
 namespace {
 
 // The robot, the skills and their layout of `task`, whose manifest is read.
-void build(Task &task, const std::vector<std::string> &plugin_paths) {
+void build(Task &task) {
    const Manifest &m = task.manifest;
 
    try {
@@ -81,11 +84,11 @@ void build(Task &task, const std::vector<std::string> &plugin_paths) {
       throw InputError(fmt::format("{}: /execution/q0: {} values, the robot has {} joints", m.file,
                                    m.execution.q0.size(), task.robot->dof()));
 
-   task.registry =
-       std::make_unique<host::PluginRegistry>(host::PluginRegistry::discover(plugin_paths));
+   task.registry = std::make_unique<host::PluginRegistry>(
+       host::PluginRegistry::discover(task.options.plugin_paths));
    std::vector<SkillSpec> specs;
    for (const auto &entry : m.skills) {
-      task.skills.push_back(create_skill(*task.registry, m, entry));
+      task.skills.push_back(create_skill(task, m, entry));
       const auto              &info = task.skills.back()->info();
       SkillSpec                spec{entry.name, {}, entry.group};
       std::vector<std::string> channel_names;
@@ -136,10 +139,24 @@ Task load_task(const std::string              &manifest_path,
                const std::vector<std::string> &plugin_paths,
                const Variables                &variables,
                const std::string              &variables_file) {
+   TaskOptions options;
+   options.plugin_paths = plugin_paths;
+   options.variables = variables;
+   options.variables_file = variables_file;
+   return load_task(manifest_path, options);
+}
+
+Task load_task(const std::string &manifest_path, const TaskOptions &options) {
+   return load_task(load_manifest(manifest_path, options.variables, options.variables_file),
+                    options);
+}
+
+Task load_task(Manifest manifest, const TaskOptions &options) {
    Task task;
-   task.manifest = load_manifest(manifest_path, variables, variables_file);
+   task.manifest = std::move(manifest);
+   task.options = options;
    try {
-      build(task, plugin_paths);
+      build(task);
    } catch (const InputError &e) { // a skill config rejecting a value set by --variables
       throw InputError(task.manifest.with_variable_origin(e.what()));
    }
