@@ -1,6 +1,10 @@
 // The command-line parser of the `segue` commands (arguments.hpp).
 #include "arguments.hpp"
 
+#include <segue/task/json_reader.hpp>
+
+#include <fmt/format.h>
+
 #include <algorithm>
 
 namespace segue::cli {
@@ -20,6 +24,12 @@ bool parse_command_line(const CommandLine &line, int argc, char **argv) {
             problem = option->take(flag ? nullptr : argv[++i]);
       } else if (!arg.empty() && arg[0] == '-') {
          problem = line.unknown(arg);
+         std::vector<std::string> names;
+         for (const auto &o : line.options)
+            names.insert(names.end(), o.names.begin(), o.names.end());
+         if (const auto hint = task::closest_match(arg, names);
+             !problem.empty() && arg.size() > 2 && !hint.empty())
+            problem += fmt::format(" (did you mean '{}'?)", hint);
       } else {
          problem = line.positional(arg);
       }

@@ -86,11 +86,13 @@ std::vector<Option> task_options(TaskArguments &args) {
 
 // The first argument the command requires and the command line lacks ("missing ..."), or "".
 template <typename Allows>
-std::string missing_argument(const TaskArguments &args, const Allows &allows) {
+std::string
+missing_argument(const TaskArguments &args, const Allows &allows, const std::string &command) {
    if (args.manifest.empty())
       return "missing MANIFEST";
    if (allows("--model") && args.model.empty())
-      return "missing --model MODEL";
+      return command == "run" ? "missing --model MODEL (or --manual: the manual sequence, no model)"
+                              : "missing --model MODEL";
    if (allows("-o") && args.output.empty())
       return "missing -o OUTPUT";
    if (allows("--profile") && args.profile.empty())
@@ -124,7 +126,7 @@ parse_task_arguments(int argc, char **argv, const std::vector<std::string> &allo
    line.error = bad;
    if (!parse_command_line(line, argc, argv))
       return std::nullopt;
-   if (const std::string what = missing_argument(args, allows); !what.empty()) {
+   if (const std::string what = missing_argument(args, allows, command); !what.empty()) {
       bad(what);
       return std::nullopt;
    }

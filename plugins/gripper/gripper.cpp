@@ -95,17 +95,24 @@ class Gripper final : public segue::Skill {
                                             "this instance drives");
       }
       // Every target is checked (not only the selected one) so a typo anywhere fails early.
+      // Without "joints" the targets must agree with each other: a mismatch names both.
+      const bool  joints_given = joints.has_value();
+      std::string first_target;
       for (auto it = targets.json().begin(); it != targets.json().end(); ++it) {
-         const std::size_t   n = joints ? static_cast<std::size_t>(*joints) : 0;
+         const std::size_t   n = joints_given ? static_cast<std::size_t>(*joints) : 0;
          std::vector<double> values = targets.vector(it.key(), n);
          if (values.empty())
             throw segue::ConfigError(targets.key(it.key()), "expected at least one joint value");
-         if (!joints)
+         if (!joints) {
             joints = static_cast<long>(values.size());
-         else if (values.size() != static_cast<std::size_t>(*joints))
-            throw segue::ConfigError(targets.key(it.key()), "expected " + std::to_string(*joints) +
-                                                                " numbers, got " +
-                                                                std::to_string(values.size()));
+            first_target = it.key();
+         } else if (values.size() != static_cast<std::size_t>(*joints)) {
+            throw segue::ConfigError(
+                targets.key(it.key()),
+                "has " + std::to_string(values.size()) + " joint values, '" + first_target +
+                    "' has " + std::to_string(*joints) +
+                    "; every target drives the same joints (set \"joints\" to say how many)");
+         }
          if (it.key() == selected)
             target_ = std::move(values);
       }

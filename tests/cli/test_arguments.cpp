@@ -59,7 +59,7 @@ TEST_CASE("a value is the next argument, even one that looks like an option") {
 
 TEST_CASE("the first error is reported once, in the command's words") {
    CHECK(parse({"-o"}).error == "-o needs a path\n");
-   CHECK(parse({"--jsn", "bad"}).error == "unknown option '--jsn'\n");
+   CHECK(parse({"--jsn", "bad"}).error == "unknown option '--jsn' (did you mean '--json'?)\n");
    CHECK(parse({"-"}).error == "unknown option '-'\n");
    const Parsed p = parse({"bad", "--nope"});
    CHECK_FALSE(p.ok);

@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::Equals;
@@ -205,10 +206,18 @@ TEST_CASE("write_file_atomically: replaces the target whole and leaves no tempor
 }
 
 TEST_CASE("write_file_atomically: a failed write names the path and leaves nothing behind") {
-   TempDir    dir;
-   const auto target = (dir.path() / "missing-folder" / "model.json").string();
+   TempDir dir;
+   // a missing folder is made (as `segue run -o` makes a run folder's parents)
+   const auto in_new_folder = (dir.path() / "new-folder" / "model.json").string();
+   segue::task::write_file_atomically(in_new_folder, "x");
+   CHECK(std::filesystem::is_regular_file(in_new_folder));
+   std::filesystem::remove_all(dir.path() / "new-folder");
+   // a folder that cannot be made (a file is in the way) is an error naming the path
+   { std::ofstream(dir.path() / "taken-file") << "keep"; }
+   const auto target = (dir.path() / "taken-file" / "model.json").string();
    CHECK_THAT(message_of([&] { segue::task::write_file_atomically(target, "x"); }),
-              StartsWith(target + ": cannot write"));
+              StartsWith(target + ": cannot write: Not a directory"));
+   std::filesystem::remove(dir.path() / "taken-file");
    // a folder at the path is refused before any temporary is made (segue/files/files.hpp)
    std::filesystem::create_directory(dir.path() / "taken");
    const auto onto_folder = (dir.path() / "taken").string();

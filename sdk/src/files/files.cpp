@@ -305,6 +305,11 @@ std::string read_input(const std::string &path, std::string_view expected) {
 
 void write_file_atomically(const std::string &path, std::string_view contents) {
    check_output_file(path);
+   // Its folder is made if needed, as a run folder's parents are (OutputFolder).
+   std::error_code ec;
+   fs::create_directories(parent_of(fs::absolute(fs::path(path)).lexically_normal().string()), ec);
+   if (ec)
+      fail(path, fmt::format("cannot create its folder: {}", ec.message()));
    remove_stale_temporaries(path, false);
    std::string temporary;
    const int   fd = create_temporary(path, temporary);

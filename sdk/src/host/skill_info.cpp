@@ -419,9 +419,10 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string> &
          best = candidate;
       }
    }
-   // Close enough to be a typo: at most a third of the word (and at least one edit allowed).
+   // Close enough to be a typo: at most a third of the word (and at least one edit allowed), and
+   // not every letter of it ('z' is no typo of 'x').
    const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
-   return best_distance <= limit ? best : std::string();
+   return best_distance <= limit && best_distance < word.size() ? best : std::string();
 }
 
 } // namespace segue::host

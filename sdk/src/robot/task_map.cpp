@@ -55,8 +55,13 @@ TaskMap::TaskMap(std::shared_ptr<const RobotModel> model, std::vector<TaskQuanti
             throw fail("the joint list is empty");
          for (const std::string &name : q.binding.joints) {
             const int j = model_->joint_index(name);
-            if (j < 0)
-               throw fail(fmt::format("'{}' is not a joint of the robot", name));
+            if (j < 0) {
+               std::string known;
+               for (const auto &joint : model_->joint_names())
+                  known += (known.empty() ? "" : ", ") + joint;
+               throw fail(
+                   fmt::format("'{}' is not a joint of the robot (joints: {})", name, known));
+            }
             e.joints.push_back(j);
          }
          expect(Geometry::euclidean, int(e.joints.size()));

@@ -1,9 +1,11 @@
 #include "segue/task/dataset.hpp"
 
 #include "segue/task/errors.hpp"
+#include "segue/task/json_reader.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace segue::task {
@@ -22,12 +24,30 @@ struct Columns {
 
 Columns
 check_demonstration(const Manifest &m, const DemonstrationEntry &demo, const CsvTable &table) {
+   // A column the manifest names and the file lacks: the error names both places, and suggests
+   // only a column the manifest does not map already ('ori_y' missing is no typo of 'ori_x').
+   std::vector<std::string> mapped{demo.phase_column};
+   for (const auto &[quantity, names] : demo.columns)
+      mapped.insert(mapped.end(), names.begin(), names.end());
+   const auto column = [&](const std::string &name, const std::string &where) {
+      const auto found = std::find(table.columns.begin(), table.columns.end(), name);
+      if (found != table.columns.end())
+         return int(found - table.columns.begin());
+      std::vector<std::string> unmapped;
+      for (const auto &candidate : table.columns)
+         if (std::find(mapped.begin(), mapped.end(), candidate) == mapped.end())
+            unmapped.push_back(candidate);
+      const std::string hint = closest_match(name, unmapped);
+      throw InputError(fmt::format("{}: {}: column '{}': no such column{}", table.file, where, name,
+                                   hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
+   };
    Columns c;
-   c.phase = table.column(demo.phase_column);
+   c.phase = column(demo.phase_column, fmt::format("{} {}", m.file, demo.pointer));
    for (const auto &q : m.quantities) {
       std::vector<int> cols;
       for (const auto &name : demo.columns.at(q.spec.name))
-         cols.push_back(table.column(name));
+         cols.push_back(column(
+             name, fmt::format("{} {}, the columns of '{}'", m.file, demo.pointer, q.spec.name)));
       c.quantity.push_back(std::move(cols));
    }
    const long rows = table.rows.rows();

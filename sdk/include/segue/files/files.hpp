@@ -39,7 +39,8 @@ void check_input(const std::string &path, std::string_view expected);
 // (random name, O_CREAT|O_EXCL|O_NOFOLLOW: a planted file or symlink is never written through),
 // written, fsync'ed, then renamed over `path`. `path` must be absent or a regular file: a symlink,
 // device node, FIFO, socket or folder there is refused (FileError), never replaced. On any failure
-// (ENOSPC, EFBIG, EIO) the temporary is removed and `path` is untouched.
+// (ENOSPC, EFBIG, EIO) the temporary is removed and `path` is untouched. A missing folder of
+// `path` is created first, as OutputFolder creates a run folder's parents.
 void write_file_atomically(const std::string &path, std::string_view contents);
 
 // The checks write_file_atomically and OutputFolder make before writing, for a command to call
