@@ -31,7 +31,7 @@ add_dependencies(test_skills ${skill_plugins})
 catch_discover_tests(test_skills TEST_PREFIX "skills.")
 
 # The learning algorithms (GMM EM, Lyapunov fit, RBF fit, LWR) and plugins/support, linked directly.
-add_executable(test_skill_learning test_main.cpp test_learning.cpp)
+add_executable(test_skill_learning test_main.cpp test_learning.cpp test_shapes.cpp)
 target_link_libraries(test_skill_learning PRIVATE segue_ds_lpv_learning segue_vmp_learning
                                                   segue_dmp_learning segue_plugin_support
                                                   Catch2::Catch2)

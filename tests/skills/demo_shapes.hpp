@@ -37,6 +37,16 @@ inline const std::vector<std::string> &shapes_3d() {
    static const std::vector<std::string> s{"helix", "arc3d", "sshape3d"};
    return s;
 }
+// Shapes that move away from the attractor before approaching it (issue 19): a hook, a loop
+// around the attractor, an S-bend that overshoots it, a spiral in around a centre beside it (2-D)
+// and a 3-D spiral in (rising and falling along z). None crosses itself (a first-order DS cannot
+// follow a path that does). Their parameters were fixed by the share of velocities that increase
+// the best-fit quadratic Lyapunov function (quadratic_lyapunov_increase(), >= 30 % each) before any
+// skill was fitted on them.
+inline const std::vector<std::string> &shapes_nonmonotone() {
+   static const std::vector<std::string> s{"hook", "loop", "overshoot", "spiral_in", "spiral3d"};
+   return s;
+}
 
 inline double min_jerk(double a) {
    return a * a * a * (10.0 - 15.0 * a + 6.0 * a * a);
@@ -62,6 +72,25 @@ inline std::array<double, 3> shape_point(const std::string &name, double u) {
       return {0.6 * std::sin(pi * v), 0.6 * (1.0 - std::cos(pi * v)) - 0.2 * v, 0.4 * v};
    if (name == "sshape3d")
       return {0.4 * std::sin(2.0 * pi * v), -0.7 * v, 0.3 * std::sin(pi * v)};
+   // The non-monotone shapes. Hook and loop: polar about the attractor, the angle monotone over
+   // less than a turn; spirals: polar about a centre beside it, the radius shrinking; overshoot:
+   // x runs past 0 to ~1.5 and back while y is above on the way out and below on the way back.
+   // So none crosses itself.
+   if (name == "hook" || name == "loop") { // out first, then around and in
+      const bool   hook = name == "hook";
+      const double r = v * (hook ? 0.3 + 2.2 * u : 0.25 + 2.6 * u);
+      const double phi = hook ? pi - 1.1 * pi * u : 0.5 * pi - 1.7 * pi * u;
+      return {r * std::cos(phi), r * std::sin(phi), 0.0};
+   }
+   if (name == "overshoot") { // an S-bend that runs past the attractor and comes back
+      const double x = v * (6.5 * u - 0.1);
+      return {x, v * (0.2 * v + 1.6 * std::sin(2.0 * pi * u)), 0.0};
+   }
+   if (name == "spiral_in" || name == "spiral3d") { // 2 turns around c = (0.45, 0), into the origin
+      const double rho = 0.65 - 0.2 * u, phi = pi * (1.0 + 4.0 * (1.0 - u));
+      return {0.45 + rho * std::cos(phi), rho * std::sin(phi),
+              name == "spiral3d" ? 0.4 * v * std::sin(3.0 * pi * u) : 0.0};
+   }
    return {0.0, 0.0, 0.0};
 }
 
@@ -69,7 +98,7 @@ inline std::size_t shape_dim(const std::string &name) {
    for (const auto &s : shapes_3d())
       if (s == name)
          return 3;
-   return 2;
+   return name == "spiral3d" ? 3 : 2;
 }
 
 // A family of demonstrations of `name` (positions, dim 2 or 3).
@@ -137,6 +166,117 @@ inline std::vector<Demo> make_quaternion_family(const std::string           &nam
       }
       out.push_back(std::move(d));
    }
+   return out;
+}
+
+} // namespace segue::skills_test
+
+namespace segue::skills_test {
+
+// The share of demonstrated velocities that increase the best-fit quadratic Lyapunov function
+// V = (x - x*)^T P (x - x*): the smallest share of samples with (x - x*)^T P xdot > 0 over SPD P
+// (2-D: a grid over P's eigenvector angle and eigenvalue ratio; 3-D: a seeded random search over
+// Cholesky factors, then a shrinking local search). x* = the mean last sample, xdot = central
+// differences; samples slower than 10 % of the demo's top speed are left out (near rest the
+// noise decides the sign). A single quadratic Lyapunov function allows none of these samples.
+struct LyapunovIncrease {
+   double      share = 0.0;          // best P
+   double      share_identity = 0.0; // P = I (distance to the attractor grows)
+   std::size_t samples = 0;
+};
+
+inline LyapunovIncrease quadratic_lyapunov_increase(const std::vector<Demo> &demos) {
+   const std::size_t   dim = demos[0].dim;
+   std::vector<double> end(dim, 0.0), xs, vs;
+   for (const auto &d : demos)
+      for (std::size_t k = 0; k < dim; ++k)
+         end[k] += d.at(d.size() - 1, k) / double(demos.size());
+   for (const auto &d : demos) {
+      std::vector<double> speed(d.size(), 0.0), v(d.size() * dim);
+      double              top = 0.0;
+      for (std::size_t i = 0; i < d.size(); ++i) {
+         const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == d.size() ? i : i + 1;
+         for (std::size_t k = 0; k < dim; ++k) {
+            v[i * dim + k] = (d.at(b, k) - d.at(a, k)) / (d.time[b] - d.time[a]);
+            speed[i] += v[i * dim + k] * v[i * dim + k];
+         }
+         top = std::max(top, speed[i] = std::sqrt(speed[i]));
+      }
+      for (std::size_t i = 0; i < d.size(); ++i)
+         if (speed[i] >= 0.1 * top)
+            for (std::size_t k = 0; k < dim; ++k) {
+               xs.push_back(d.at(i, k) - end[k]);
+               vs.push_back(v[i * dim + k]);
+            }
+   }
+   const std::size_t n = xs.size() / dim;
+   // share of increasing samples for P = L L^T (L lower triangular, row-major 3 x 3)
+   const auto share = [&](const std::array<double, 9> &L) {
+      std::size_t up = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+         double lx[3] = {0, 0, 0}, lv[3] = {0, 0, 0};
+         for (std::size_t r = 0; r < dim; ++r)
+            for (std::size_t c = 0; c <= r; ++c) {
+               lx[r] += L[r * 3 + c] * xs[i * dim + c];
+               lv[r] += L[r * 3 + c] * vs[i * dim + c];
+            }
+         double s = 0.0; // x^T L^T L v (= x^T P v with P = L^T L, any SPD P)
+         for (std::size_t r = 0; r < dim; ++r)
+            s += lx[r] * lv[r];
+         up += s > 0.0 ? 1 : 0;
+      }
+      return double(up) / double(std::max<std::size_t>(n, 1));
+   };
+   LyapunovIncrease out;
+   out.samples = n;
+   out.share_identity = share({1, 0, 0, 0, 1, 0, 0, 0, 1});
+   out.share = out.share_identity;
+   if (dim == 2) {
+      constexpr double pi = 3.14159265358979323846;
+      for (int a = 0; a < 180; ++a) // P = M^T M, M = diag(1, l) R(theta)^T (P up to scale)
+         for (int b = -60; b <= 60; ++b) {
+            const double th = pi * a / 180.0, l = std::exp(0.1 * b);
+            const double c = std::cos(th), s = std::sin(th);
+            std::size_t  up = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+               const double x0 = c * xs[2 * i] + s * xs[2 * i + 1],
+                            x1 = l * (-s * xs[2 * i] + c * xs[2 * i + 1]);
+               const double v0 = c * vs[2 * i] + s * vs[2 * i + 1],
+                            v1 = l * (-s * vs[2 * i] + c * vs[2 * i + 1]);
+               up += x0 * v0 + x1 * v1 > 0.0 ? 1 : 0;
+            }
+            out.share = std::min(out.share, double(up) / double(std::max<std::size_t>(n, 1)));
+         }
+      return out;
+   }
+   std::mt19937                           rng(12345);
+   std::uniform_real_distribution<double> u(-1.0, 1.0);
+   std::array<double, 9>                  best{1, 0, 0, 0, 1, 0, 0, 0, 1};
+   const auto random_factor = [&](const std::array<double, 9> &base, double scale) {
+      std::array<double, 9> L = base;
+      for (std::size_t r = 0; r < 3; ++r)
+         for (std::size_t c = 0; c <= r; ++c)
+            L[r * 3 + c] = r == c ? base[r * 3 + c] * std::exp(2.0 * scale * u(rng))
+                                  : base[r * 3 + c] + 2.0 * scale * u(rng);
+      return L;
+   };
+   for (int i = 0; i < 6000; ++i) {
+      const auto   L = random_factor({1, 0, 0, 0, 1, 0, 0, 0, 1}, 1.5);
+      const double s = share(L);
+      if (s < out.share) {
+         out.share = s;
+         best = L;
+      }
+   }
+   for (double scale = 0.5; scale > 0.01; scale *= 0.7)
+      for (int i = 0; i < 300; ++i) {
+         const auto   L = random_factor(best, scale);
+         const double s = share(L);
+         if (s <= out.share) {
+            out.share = s;
+            best = L;
+         }
+      }
    return out;
 }
 

@@ -58,6 +58,7 @@ int main(int argc, char **argv) {
    if (shape == "all") {
       names = shapes_2d();
       names.insert(names.end(), shapes_3d().begin(), shapes_3d().end());
+      names.insert(names.end(), shapes_nonmonotone().begin(), shapes_nonmonotone().end());
    } else {
       names = {shape};
    }

@@ -68,6 +68,18 @@ int main(int argc, char **argv) {
    }
    std::printf("seed %u, %zu demos x %zu samples, noise %.3g, nominal duration %.2f s\n\n", o.seed,
                o.demos, o.samples, o.noise, o.duration);
+   if (wanted("lyapunov")) { // the generator's check: non-monotone shapes need >= 30 %
+      std::printf("| shape | dim | velocities increasing the best-fit quadratic V | with P = I | "
+                  "samples |\n|---|---|---|---|---|\n");
+      std::vector<std::string> every = all;
+      if (shape.empty())
+         every.insert(every.end(), shapes_nonmonotone().begin(), shapes_nonmonotone().end());
+      for (const auto &s : every) {
+         const auto r = quadratic_lyapunov_increase(make_family(s, o));
+         std::printf("| %s | %zu | %.1f %% | %.1f %% | %zu |\n", s.c_str(), shape_dim(s),
+                     100.0 * r.share, 100.0 * r.share_identity, r.samples);
+      }
+   }
    if (wanted("ds_lpv")) {
       std::printf("| ds_lpv shape | dim | reproduction / size | final dist. demo starts | final "
                   "dist. 20 random starts | Vdot<0 on grid | max Vdot/V [1/s] "
