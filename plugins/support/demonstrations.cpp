@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace segue::plugin_support {
 
@@ -46,6 +47,40 @@ std::vector<double> resample_uniform(const segue::Demonstration &demo,
          out[j * dim + d] = (1.0 - a) * p[d] + a * sign * q[d];
    }
    return out;
+}
+
+std::string goal_spread_problem(const std::vector<std::array<double, 3>> &ends,
+                                std::size_t                               dim,
+                                double                                    size,
+                                double                                    tolerance,
+                                bool                                      quaternion,
+                                std::span<const segue::Demonstration>     demos) {
+   std::size_t a = 0, b = 0;
+   double      spread = 0.0;
+   for (std::size_t i = 0; i < ends.size(); ++i)
+      for (std::size_t j = i + 1; j < ends.size(); ++j) {
+         double s = 0.0;
+         for (std::size_t c = 0; c < dim; ++c)
+            s += (ends[i][c] - ends[j][c]) * (ends[i][c] - ends[j][c]);
+         if (std::sqrt(s) > spread) {
+            spread = std::sqrt(s);
+            a = i;
+            b = j;
+         }
+      }
+   if (!(spread > tolerance * size))
+      return "";
+   const auto number = [](double v) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.3g", v);
+      return std::string(text);
+   };
+   const std::string unit = quaternion ? " rad" : "";
+   return "demos[" + std::to_string(demos[a].index) + "] and demos[" +
+          std::to_string(demos[b].index) + "] end " + number(spread) + unit + " apart (" +
+          number(100.0 * spread / size) + " % of the workspace diagonal " + number(size) + unit +
+          ", more than goal_tolerance " + number(100.0 * tolerance) +
+          " %): they do not share one goal";
 }
 
 } // namespace segue::plugin_support

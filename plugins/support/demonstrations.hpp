@@ -4,6 +4,7 @@
 
 #include <segue/plugin/fit.hpp>
 
+#include <array>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -26,5 +27,18 @@ std::vector<double> resample_uniform(const segue::Demonstration &demo,
                                      std::size_t                 dim,
                                      std::size_t                 n,
                                      bool                        align_pairs);
+
+// The one-attractor check of a DS fit: `ends[n]` is demos[n]'s last sample (first `dim` values,
+// in any common frame; orientation: its rotation vector about a common goal, in rad). Returns ""
+// when every two ends are within tolerance * size (size: the workspace diagonal), else the
+// problem naming the two demonstrations farthest apart and their distance, e.g.
+// "demos[0] and demos[3] end 0.256 apart (42 % of the workspace diagonal 0.61, more than
+// goal_tolerance 10 %): they do not share one goal".
+std::string goal_spread_problem(const std::vector<std::array<double, 3>> &ends,
+                                std::size_t                               dim,
+                                double                                    size,
+                                double                                    tolerance,
+                                bool                                      quaternion,
+                                std::span<const segue::Demonstration>     demos);
 
 } // namespace segue::plugin_support

@@ -1,7 +1,7 @@
 # Skill library tests (tests/skills): fit + quality targets of ds_lpv, vmp, dmp on generated
 # demonstration families, bad-input errors, the demonstration generator, and the plugins' learning
 # algorithms and plugins/support as units.
-set(skill_plugins segue_ds_lpv segue_vmp)
+set(skill_plugins segue_ds_lpv segue_vmp segue_ds_diffeo)
 foreach(p segue_dmp)
   if(TARGET ${p})
     list(APPEND skill_plugins ${p})
@@ -43,7 +43,7 @@ target_link_libraries(skills_report PRIVATE segue::host nlohmann_json::nlohmann_
                                             segue_test_allocator)
 target_compile_definitions(skills_report PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
 segue_strict_warnings(skills_report)
-add_dependencies(skills_report ${skill_plugins} segue_ds_linear segue_gripper)
+add_dependencies(skills_report ${skill_plugins} segue_ds_linear segue_gripper segue_ds_diffeo)
 
 # segue.dmp and segue.gripper (grasp window, segue.status/1).
 if(TARGET segue_dmp)

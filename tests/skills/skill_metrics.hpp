@@ -388,3 +388,123 @@ double median_evaluate_us(host::SkillInstance       &s,
 }
 
 } // namespace segue::skills_test
+
+namespace segue::skills_test {
+
+// Issue 19's measures of a velocity-level DS skill (`id`: segue.ds_lpv, segue.ds_diffeo) on one
+// family. Rollouts (RK4, dt 0.005 s) from each demo's start for 5x its duration: spatial error =
+// mean over the demo's samples of the distance to the nearest rollout point, timed error = to the
+// rollout at the sample's time stamp (from the demo's start), both / workspace diagonal;
+// convergence: 20 seeded random starts uniform in the bounding box scaled 1.5x about its centre,
+// for 5x the longest duration, converged when within 1e-3 of the workspace of the attractor.
+struct DsRow {
+   double size = 0, spatial = 0, timed = 0, worst_spatial = 0, worst_final = 0, fit_seconds = 0;
+   int    converged = 0, starts = 20;
+   Fitted fitted;
+};
+
+inline DsRow measure_velocity_ds(const std::string       &id,
+                                 const std::vector<Demo> &demos,
+                                 nlohmann::json           config,
+                                 unsigned                 seed = 7) {
+   const std::size_t dim = demos[0].dim;
+   DsRow             r;
+   config["dim"] = dim;
+   const auto t0 = std::chrono::steady_clock::now();
+   r.fitted = fit_skill(id, config.dump(), demos);
+   r.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+   r.size = workspace_size(demos);
+   const auto          attractor = r.fitted.config["model"]["attractor"].get<std::vector<double>>();
+   const double        dt = 0.005;
+   double              spatial = 0.0, timed = 0.0, longest = 0.0;
+   std::size_t         count = 0;
+   std::vector<double> lo(dim, 1e300), hi(dim, -1e300);
+   for (const auto &d : demos) {
+      const double T = d.time.back() - d.time.front();
+      longest = std::max(longest, T);
+      std::vector<double> x0(d.values.begin(), d.values.begin() + long(dim));
+      const auto          path = rollout(*r.fitted.skill, x0, 5.0 * T, dt);
+      double              sum = 0.0;
+      for (std::size_t i = 0; i < d.size(); ++i) {
+         double best = 1e300;
+         for (const auto &p : path)
+            best = std::min(best, distance(p, &d.values[i * dim]));
+         sum += best;
+         const double        t = (d.time[i] - d.time.front()) / dt;
+         const std::size_t   j = std::min(std::size_t(t), path.size() - 2);
+         const double        w = std::min(t - double(j), 1.0);
+         std::vector<double> at(dim);
+         for (std::size_t k = 0; k < dim; ++k) {
+            at[k] = (1.0 - w) * path[j][k] + w * path[j + 1][k];
+            lo[k] = std::min(lo[k], d.at(i, k));
+            hi[k] = std::max(hi[k], d.at(i, k));
+         }
+         timed += distance(at, &d.values[i * dim]);
+      }
+      spatial += sum;
+      count += d.size();
+      r.worst_spatial = std::max(r.worst_spatial, sum / double(d.size()) / r.size);
+   }
+   r.spatial = spatial / double(count) / r.size;
+   r.timed = timed / double(count) / r.size;
+   std::mt19937                           rng(seed);
+   std::uniform_real_distribution<double> u(-0.75, 0.75);
+   for (int n = 0; n < r.starts; ++n) {
+      std::vector<double> x0(dim);
+      for (std::size_t k = 0; k < dim; ++k)
+         x0[k] = 0.5 * (lo[k] + hi[k]) + u(rng) * (hi[k] - lo[k]);
+      const auto   path = rollout(*r.fitted.skill, x0, 5.0 * longest, 0.01);
+      const double final = distance(path.back(), attractor.data()) / r.size;
+      r.worst_final = std::max(r.worst_final, final);
+      r.converged += final <= 1e-3 ? 1 : 0;
+   }
+   return r;
+}
+
+// segue.ds_linear (configured, not learned) as the baseline: the closed loop x <- desired at
+// 100 Hz with the attractor at the demos' mean end and the gain that leaves 1 % of the start
+// distance after the mean duration; spatial and timed errors as measure_velocity_ds.
+inline DsRow measure_linear(const std::vector<Demo> &demos) {
+   const std::size_t   dim = demos[0].dim;
+   DsRow               r;
+   std::vector<double> end(dim, 0.0);
+   double              mean_T = 0.0;
+   for (const auto &d : demos) {
+      mean_T += (d.time.back() - d.time.front()) / double(demos.size());
+      for (std::size_t k = 0; k < dim; ++k)
+         end[k] += d.values[(d.size() - 1) * dim + k] / double(demos.size());
+   }
+   const double   dt = 0.01, gain = 1.0 - std::pow(0.01, dt / mean_T);
+   nlohmann::json c{{"attractor", end}, {"gain", gain}};
+   auto           s = registry().create("segue.ds_linear", c.dump());
+   r.size = workspace_size(demos);
+   double      spatial = 0.0, timed = 0.0;
+   std::size_t count = 0;
+   for (const auto &d : demos) {
+      const double                     T = d.time.back() - d.time.front();
+      std::vector<std::vector<double>> path{
+          std::vector<double>(d.values.begin(), d.values.begin() + long(dim))};
+      for (double t = 0.0; t < 5.0 * T; t += dt)
+         path.push_back(eval(*s, path.back(), 0.0, t, dt));
+      for (std::size_t i = 0; i < d.size(); ++i) {
+         double best = 1e300;
+         for (const auto &p : path)
+            best = std::min(best, distance(p, &d.values[i * dim]));
+         spatial += best;
+         const double        t = (d.time[i] - d.time.front()) / dt;
+         const std::size_t   j = std::min(std::size_t(t), path.size() - 2);
+         const double        w = std::min(t - double(j), 1.0);
+         std::vector<double> at(dim);
+         for (std::size_t k = 0; k < dim; ++k)
+            at[k] = (1.0 - w) * path[j][k] + w * path[j + 1][k];
+         timed += distance(at, &d.values[i * dim]);
+         ++count;
+      }
+   }
+   r.spatial = spatial / double(count) / r.size;
+   r.timed = timed / double(count) / r.size;
+   r.converged = r.starts; // linear: converges from everywhere
+   return r;
+}
+
+} // namespace segue::skills_test

@@ -1,6 +1,7 @@
 // Prints the skill library's quality tables (docs/skills.md) on the generated families.
-// usage: skills_report [--seed N] [--only ds_lpv|vmp|dmp|time] [--shape S] [--ds-config JSON]
-//                      [--dmp-config JSON]
+// usage: skills_report [--seed N] [--only ds_lpv|vmp|dmp|time|lyapunov|shapes] [--shape S]
+//                      [--ds-config JSON] [--dmp-config JSON] [--diffeo-config JSON]
+//                      [--demos N] [--samples N] [--skills ds_linear,ds_lpv,ds_diffeo,vmp,dmp]
 //                      [--dev-seeds A B]
 // The tests use seed 1; the report defaults to seed 1001, a family none of the skills was tuned
 // on. --dev-seeds prints, per ds_lpv shape, the worst reproduction over seeds A..B (the
@@ -18,9 +19,11 @@ using namespace segue::skills_test;
 int main(int argc, char **argv) {
    FamilyOptions  o;
    std::string    only;
-   nlohmann::json ds_config = nlohmann::json::object(), dmp_config = nlohmann::json::object();
-   unsigned       dev_first = 0, dev_last = 0;
-   std::string    shape;
+   nlohmann::json ds_config = nlohmann::json::object(), dmp_config = nlohmann::json::object(),
+                  diffeo_config = nlohmann::json::object();
+   std::string skills = "ds_linear,ds_lpv,ds_diffeo,vmp,dmp";
+   unsigned    dev_first = 0, dev_last = 0;
+   std::string shape;
    o.seed = 1001;
    for (int i = 1; i + 1 < argc; ++i) {
       if (std::strcmp(argv[i], "--seed") == 0)
@@ -33,6 +36,14 @@ int main(int argc, char **argv) {
          dmp_config = nlohmann::json::parse(argv[++i]);
       else if (std::strcmp(argv[i], "--shape") == 0)
          shape = argv[++i];
+      else if (std::strcmp(argv[i], "--diffeo-config") == 0)
+         diffeo_config = nlohmann::json::parse(argv[++i]);
+      else if (std::strcmp(argv[i], "--demos") == 0)
+         o.demos = std::size_t(std::atoi(argv[++i]));
+      else if (std::strcmp(argv[i], "--samples") == 0)
+         o.samples = std::size_t(std::atoi(argv[++i]));
+      else if (std::strcmp(argv[i], "--skills") == 0)
+         skills = argv[++i];
       else if (std::strcmp(argv[i], "--dev-seeds") == 0 && i + 2 < argc) {
          dev_first = unsigned(std::atoi(argv[++i]));
          dev_last = unsigned(std::atoi(argv[++i]));
@@ -68,6 +79,47 @@ int main(int argc, char **argv) {
    }
    std::printf("seed %u, %zu demos x %zu samples, noise %.3g, nominal duration %.2f s\n\n", o.seed,
                o.demos, o.samples, o.noise, o.duration);
+   if (only == "shapes") { // issue 19: every skill on every shape (old and non-monotone)
+      std::vector<std::string> every = all;
+      if (shape.empty())
+         every.insert(every.end(), shapes_nonmonotone().begin(), shapes_nonmonotone().end());
+      const auto has = [&](const char *name) { return skills.find(name) != std::string::npos; };
+      std::printf("| shape | V-increasing velocities | skill | spatial %% | timed %% | worst "
+                  "demo spatial %% | random starts converged | worst final / size | fit s "
+                  "|\n|---|---|---|---|---|---|---|---|---|\n");
+      for (const auto &s : every) {
+         const auto demos = make_family(s, o);
+         const auto share = quadratic_lyapunov_increase(demos).share;
+         const auto row = [&](const char *skill, const DsRow &r) {
+            std::printf("| %s | %.0f %% | %s | %.2f | %.2f | %.2f | %d/%d | %.1e | %.2f |\n",
+                        s.c_str(), 100.0 * share, skill, 100.0 * r.spatial, 100.0 * r.timed,
+                        100.0 * r.worst_spatial, r.converged, r.starts, r.worst_final,
+                        r.fit_seconds);
+            std::fflush(stdout);
+         };
+         if (has("ds_linear"))
+            row("ds_linear", measure_linear(demos));
+         if (has("ds_lpv"))
+            row("ds_lpv", measure_velocity_ds("segue.ds_lpv", demos, ds_config));
+         if (has("ds_diffeo"))
+            row("ds_diffeo", measure_velocity_ds("segue.ds_diffeo", demos, diffeo_config));
+         FamilyOptions fo = o;
+         if (has("vmp")) {
+            const auto v = measure_vmp(s, fo);
+            std::printf("| %s | %.0f %% | vmp | %.2f | %.2f | | n/a (trajectory) | | |\n",
+                        s.c_str(), 100.0 * share, 100.0 * v.reproduction,
+                        100.0 * v.reproduction_timed);
+         }
+         if (has("dmp")) {
+            const auto v = measure_dmp(s, fo, dmp_config);
+            std::printf("| %s | %.0f %% | dmp | %.2f | %.2f | | new goal %.1e | | |\n", s.c_str(),
+                        100.0 * share, 100.0 * v.reproduction, 100.0 * v.reproduction_timed,
+                        v.goal_convergence);
+         }
+         std::fflush(stdout);
+      }
+      return 0;
+   }
    if (wanted("lyapunov")) { // the generator's check: non-monotone shapes need >= 30 %
       std::printf("| shape | dim | velocities increasing the best-fit quadratic V | with P = I | "
                   "samples |\n|---|---|---|---|---|\n");
