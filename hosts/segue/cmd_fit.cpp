@@ -126,18 +126,54 @@ std::optional<FitArguments> parse_fit_arguments(int argc, char **argv) {
    return args;
 }
 
-// What fit wrote: a line for people, or one JSON object with --json.
-void print_fitted(const FitArguments &args, std::size_t demos, std::size_t samples) {
+// The fit quality a plugin recorded in its model ("fit_quality", docs/abi.md section 9), as one
+// line: "reproduction 1.2 % of the workspace (timed 3.4 %), worst demos[2] 2.1 %, random starts
+// converged 20/20".
+std::string quality_line(const nlohmann::json &q) {
+   const auto number = [&](const char *key) {
+      return q.contains(key) && q[key].is_number() ? fmt::format("{:.3g}", q[key].get<double>())
+                                                   : std::string("?");
+   };
+   std::string line =
+       fmt::format("reproduction {} % of the workspace", number("reproduction_percent"));
+   if (q.contains("timed_percent"))
+      line += fmt::format(" (timed {} %)", number("timed_percent"));
+   if (q.contains("worst_demo"))
+      line += fmt::format(", worst demos[{}] {} %", q["worst_demo"].dump(),
+                          number("worst_demo_reproduction_percent"));
+   if (q.contains("random_starts"))
+      line += fmt::format(", random starts converged {}/{}", q.value("random_starts_converged", 0),
+                          q["random_starts"].dump());
+   return line;
+}
+
+// What fit wrote: a line for people (and the fit quality, and the plugin's warnings on stderr), or
+// one JSON object with --json.
+void print_fitted(const FitArguments   &args,
+                  std::size_t           demos,
+                  std::size_t           samples,
+                  const nlohmann::json &learned) {
+   const nlohmann::json model = learned.value("model", nlohmann::json::object());
+   const nlohmann::json quality = model.value("fit_quality", nlohmann::json());
+   const nlohmann::json warnings = model.value("fit_warnings", nlohmann::json::array());
+   for (const auto &w : warnings)
+      if (w.is_string())
+         fmt::print(stderr, "segue fit: warning: {}\n", w.get<std::string>());
    if (args.json) {
       nlohmann::ordered_json j;
       j["skill"] = args.skill_id;
       j["output"] = args.output;
       j["demonstrations"] = demos;
       j["samples"] = samples;
+      j["fit_quality"] = quality;
+      j["warnings"] = warnings;
       fmt::print(output(), "{}\n", j.dump());
    } else {
       fmt::print(output(), "fitted {} on {} demonstration(s), {} samples -> {}\n", args.skill_id,
                  demos, samples, args.output);
+      fmt::print(output(), "fit quality: {}\n",
+                 quality.is_object() ? quality_line(quality)
+                                     : std::string("not reported by the plugin"));
    }
 }
 
@@ -163,9 +199,9 @@ int fit_skill(const FitArguments &args) {
    const std::string learned = host::fit(*skill, demos);
    // The learned config must create the same skill again (round trip).
    (void)registry.create(args.skill_id, learned);
-   task::write_file_atomically(args.output,
-                               nlohmann::json::parse(learned).dump(2) + std::string("\n"));
-   print_fitted(args, demos.size(), samples);
+   const nlohmann::json learned_json = nlohmann::json::parse(learned);
+   task::write_file_atomically(args.output, learned_json.dump(2) + std::string("\n"));
+   print_fitted(args, demos.size(), samples, learned_json);
    return 0;
 }
 

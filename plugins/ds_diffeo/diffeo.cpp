@@ -92,6 +92,8 @@ Point Diffeo::invert(const Point &y_in) const noexcept {
       for (int n = 0; n < 100; ++n) {
          const Kernel kg = kernel(at(t), b, dim);
          const double f = t - kg.k;
+         if (f == 0.0)
+            break;
          if (f > 0.0)
             hi = t;
          else
@@ -102,7 +104,7 @@ Point Diffeo::invert(const Point &y_in) const noexcept {
          double next = t - f / slope;
          if (!(next > lo && next < hi)) // keep Newton inside the bracket
             next = 0.5 * (lo + hi);
-         if (std::abs(next - t) <= 1e-16 || f == 0.0) {
+         if (std::abs(next - t) <= 1e-16) {
             t = next;
             break;
          }

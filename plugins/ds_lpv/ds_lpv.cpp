@@ -46,6 +46,10 @@ constexpr const char *ds_lpv_schema = R"json({
     "components": {"type": "integer", "minimum": 1, "maximum": 32,
                    "description": "fit: GMM components; default chosen in 1..10 by the rollout error on the demonstrations"},
     "seed": {"type": "integer", "minimum": 0, "default": 1},
+    "goals": {"enum": ["common", "mean"], "default": "common",
+              "description": "fit: demonstrations whose ends spread more than goal_tolerance are an error ('common') or fitted to one attractor at their mean end with a warning ('mean')"},
+    "goal_tolerance": {"type": "number", "exclusiveMinimum": 0, "default": 0.1,
+                       "description": "fit: the largest distance between two demonstrations' ends, as a fraction of the workspace diagonal"},
     "rate": {"type": "number", "exclusiveMinimum": 0,
              "description": "fit: guaranteed decay rate of V in 1/s (default 1 / demo duration)"},
     "model": {"type": "object", "description": "learned model (from segue fit)"}
@@ -168,7 +172,9 @@ struct Flow {
 // not reach 1e-4 of the size from every demo start and from 10 random starts (uniform in
 // +- 0.75 x size) is ranked after every one that does.
 struct Validation {
-   double reproduction = 0.0, score = 0.0, final_demo = 0.0, final_random = 0.0;
+   double      reproduction = 0.0, score = 0.0, final_demo = 0.0, final_random = 0.0;
+   double      worst = 0.0; // the worst demo's reproduction (/ size)
+   std::size_t worst_demo = 0, random_converged = 0, random_starts = 10;
 };
 Validation validate(const Model                                           &m,
                     const std::vector<std::vector<std::array<double, 3>>> &paths,
@@ -233,9 +239,11 @@ Validation validate(const Model                                           &m,
    Validation  v;
    bool        converged = true;
    std::size_t count = 0;
-   for (const auto &p : paths) {
+   for (std::size_t n = 0; n < paths.size(); ++n) {
+      const auto &p = paths[n];
       converged = rollout(p.front()) && converged;
       v.final_demo = std::max(v.final_demo, last_final);
+      double sum = 0.0;
       for (const auto &x : p) {
          double best = 1e300;
          for (const auto &y : path) {
@@ -244,8 +252,13 @@ Validation validate(const Model                                           &m,
                e += (x[c] - y[c]) * (x[c] - y[c]);
             best = std::min(best, e);
          }
-         v.reproduction += std::sqrt(best);
+         sum += std::sqrt(best);
          ++count;
+      }
+      v.reproduction += sum;
+      if (sum / double(p.size()) / size > v.worst) {
+         v.worst = sum / double(p.size()) / size;
+         v.worst_demo = demos[n].index;
       }
    }
    v.reproduction /= double(count) * size;
@@ -255,7 +268,9 @@ Validation validate(const Model                                           &m,
       std::array<double, 3> x0{};
       for (std::size_t c = 0; c < d; ++c)
          x0[c] = u(rng) * size;
-      converged = rollout(x0) && converged;
+      const bool reached = rollout(x0);
+      converged = reached && converged;
+      v.random_converged += reached ? 1 : 0;
       v.final_random = std::max(v.final_random, last_final);
    }
    v.score = v.reproduction + (converged ? 0.0 : 1e3);
@@ -349,7 +364,8 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
    }
 
    std::string fit(std::span<const segue::Demonstration> demos) override {
-      const Samples                  data = model_frame_samples(demos);
+      std::vector<std::string>       warnings;
+      const Samples                  data = model_frame_samples(demos, warnings);
       const std::vector<std::size_t> candidates = candidate_components(demos, data.total);
       // Keep at most ~3000 samples (evenly strided) for speed.
       const std::size_t stride = std::max<std::size_t>(1, data.total / 3000);
@@ -359,10 +375,10 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          Xds.row(i) = data.Xdot.row(i * Eigen::Index(stride));
       }
       const double   eps = 0.5 * (rate_ > 0.0 ? rate_ : 1.0 / data.duration);
-      double         best_error = 0.0;
-      const Model    best = best_model(data, Xs, Xds, candidates, eps, demos, best_error);
+      Validation     validation;
+      const Model    best = best_model(data, Xs, Xds, candidates, eps, demos, validation);
       nlohmann::json config = nlohmann::json::parse(config_text_);
-      config["model"] = model_json(best, data, eps, best_error);
+      config["model"] = model_json(best, data, eps, validation, warnings);
       const std::string text = config.dump();
       configure(text); // re-checks stability; throws ConfigError (-> NUMERICAL) otherwise
       config_text_ = text;
@@ -381,7 +397,8 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
       Matrix                X, Xdot;
       double                max_speed = 0.0;
    };
-   Samples model_frame_samples(std::span<const segue::Demonstration> demos) const {
+   Samples model_frame_samples(std::span<const segue::Demonstration> demos,
+                               std::vector<std::string>             &warnings) const {
       const std::size_t d = d_;
       Samples           out;
       for (const auto &demo : demos) {
@@ -423,6 +440,30 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
             out.max_speed = std::max(out.max_speed, std::sqrt(speed));
             ++row;
          }
+      }
+      // One attractor for all: the ends must agree (or the user chose their mean).
+      std::array<double, 3>              lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+      std::vector<std::array<double, 3>> ends;
+      for (const auto &p : out.paths) {
+         ends.push_back(p.back());
+         for (const auto &x : p)
+            for (std::size_t c = 0; c < d; ++c) {
+               lo[c] = std::min(lo[c], x[c]);
+               hi[c] = std::max(hi[c], x[c]);
+            }
+      }
+      double size = 0.0;
+      for (std::size_t c = 0; c < d; ++c)
+         size += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+      const std::string spread = support::goal_spread_problem(
+          ends, d, std::max(std::sqrt(size), 1e-12), goal_tolerance_, quaternion_, demos);
+      if (!spread.empty()) {
+         if (!mean_goal_)
+            throw segue::DemonstrationError(
+                spread + "; fit each goal's demonstrations separately, or set \"goals\": "
+                         "\"mean\" to fit one attractor at their mean end");
+         warnings.push_back(spread + "; fitted one attractor at their mean end (\"goals\": "
+                                     "\"mean\")");
       }
       return out;
    }
@@ -480,7 +521,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                     const std::vector<std::size_t>       &candidates,
                     double                                eps,
                     std::span<const segue::Demonstration> demos,
-                    double                               &best_error) const {
+                    Validation                           &best_validation) const {
       const std::size_t      d = d_;
       const double           kappa = 2.0 / data.duration; // the background's rate
       const std::vector<Gmm> gmms = mixtures(Xs, candidates);
@@ -523,7 +564,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
                const Validation v = validate(m, data.paths, demos, seed_);
                if (v.score < best_score) {
                   best_score = v.score;
-                  best_error = v.reproduction;
+                  best_validation = v;
                   best = std::move(m);
                }
             }
@@ -533,8 +574,12 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
    }
 
    // The model file's "model" object (the tag under "type", as it always was).
-   nlohmann::json
-   model_json(const Model &best, const Samples &data, double eps, double best_error) const {
+   nlohmann::json model_json(const Model                    &best,
+                             const Samples                  &data,
+                             double                          eps,
+                             const Validation               &v,
+                             const std::vector<std::string> &warnings) const {
+      const double      best_error = v.reproduction;
       const std::size_t d = d_;
       nlohmann::json    model;
       model["type"] = "segue.ds_lpv/1";
@@ -562,6 +607,19 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
       model["means"] = means;
       model["covariances"] = covs;
       model["A"] = A;
+      model["fit_quality"] = {
+          {"reproduction_percent", 100.0 * v.reproduction},
+          {"worst_demo", v.worst_demo},
+          {"worst_demo_reproduction_percent", 100.0 * v.worst},
+          {"random_starts", v.random_starts},
+          {"random_starts_converged", v.random_converged},
+          {"worst_final_distance_percent", 100.0 * std::max(v.final_demo, v.final_random)},
+          {"measure", "rollouts from each demo start for 5x the longest duration: mean distance "
+                      "of its samples to the rollout, % of the workspace diagonal; random starts "
+                      "uniform in +-0.75 x the workspace about the attractor, converged within "
+                      "1e-4 of the workspace"}};
+      if (!warnings.empty())
+         model["fit_warnings"] = warnings;
       return model;
    }
 
@@ -580,12 +638,22 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          if (!(rate > 0.0))
             throw segue::ConfigError("rate", "expected a number > 0 (1/s)");
       }
-      const Model m = config.has("model") ? read_model(config.object("model"), quaternion, d)
-                                          : untrained_model(quaternion, d);
+      bool mean_goal = false;
+      if (config.has("goals")) {
+         const std::string g = config.string("goals");
+         if (g != "common" && g != "mean")
+            throw segue::ConfigError("goals", "expected \"common\" or \"mean\", got \"" + g + "\"");
+         mean_goal = g == "mean";
+      }
+      const double tolerance = support::number_in(config, "goal_tolerance", 0.1, 1e-9, 1e9);
+      const Model  m = config.has("model") ? read_model(config.object("model"), quaternion, d)
+                                           : untrained_model(quaternion, d);
       d = m.dim;
       const Frame frame = read_frame(config, m, quaternion);
       config.ignore("model");
       config.finish();
+      mean_goal_ = mean_goal;
+      goal_tolerance_ = tolerance;
 
       // Commit: runtime tables in a fixed 3-stride layout.
       quaternion_ = quaternion;
@@ -696,6 +764,8 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          throw segue::ConfigError("model.max_speed", "expected a number >= 0");
       model.ignore("rate");
       model.ignore("training_reproduction");
+      model.ignore("fit_quality");
+      model.ignore("fit_warnings");
       read_components(model, m);
       model.finish();
       check_stable(m);
@@ -762,7 +832,8 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
    bool                  quaternion_ = false;
    std::size_t           d_ = 0, K_ = 0, components_ = 0; // 0: chosen by validation
    unsigned              seed_ = 1;
-   double                rate_ = 0.0, max_speed_ = 0.0;
+   double                rate_ = 0.0, max_speed_ = 0.0, goal_tolerance_ = 0.1;
+   bool                  mean_goal_ = false;
    std::array<double, 9> R_{};
    std::array<double, 4> attractor_{};
    Quaternion            target_conj_{1.0, 0.0, 0.0, 0.0};

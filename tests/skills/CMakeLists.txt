@@ -23,16 +23,17 @@ add_test(NAME abi.ext_fit_h_compiles_as_cxx20
 add_executable(generate_demos generate_demos.cpp)
 segue_strict_warnings(generate_demos)
 
-add_executable(test_skills test_main.cpp test_skills.cpp)
-target_link_libraries(test_skills PRIVATE segue::host Catch2::Catch2 nlohmann_json::nlohmann_json)
+add_executable(test_skills test_main.cpp test_skills.cpp test_ds_diffeo.cpp)
+target_link_libraries(test_skills PRIVATE segue::host Catch2::Catch2 nlohmann_json::nlohmann_json
+                                          segue_ds_diffeo_learning)
 target_compile_definitions(test_skills PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
 segue_strict_warnings(test_skills)
 add_dependencies(test_skills ${skill_plugins})
 catch_discover_tests(test_skills TEST_PREFIX "skills.")
 
 # The learning algorithms (GMM EM, Lyapunov fit, RBF fit, LWR) and plugins/support, linked directly.
-add_executable(test_skill_learning test_main.cpp test_learning.cpp test_shapes.cpp)
-target_link_libraries(test_skill_learning PRIVATE segue_ds_lpv_learning segue_vmp_learning
+add_executable(test_skill_learning test_main.cpp test_learning.cpp test_shapes.cpp test_diffeo.cpp)
+target_link_libraries(test_skill_learning PRIVATE segue_ds_lpv_learning segue_vmp_learning segue_ds_diffeo_learning
                                                   segue_dmp_learning segue_plugin_support
                                                   Catch2::Catch2)
 segue_strict_warnings(test_skill_learning)

@@ -475,8 +475,15 @@ inline DsRow measure_linear(const std::vector<Demo> &demos) {
          end[k] += d.values[(d.size() - 1) * dim + k] / double(demos.size());
    }
    const double   dt = 0.01, gain = 1.0 - std::pow(0.01, dt / mean_T);
-   nlohmann::json c{{"attractor", end}, {"gain", gain}};
+   nlohmann::json c{{"attractor", end}, {"gain", gain}, {"orientation", {1.0, 0.0, 0.0, 0.0}}};
    auto           s = registry().create("segue.ds_linear", c.dump());
+   const auto     step = [&](const std::vector<double> &x, double t) { // position channel only
+      std::vector<double> state = x;
+      state.insert(state.end(), {1.0, 0.0, 0.0, 0.0});
+      auto out = eval(*s, state, 0.0, t, dt);
+      out.resize(dim);
+      return out;
+   };
    r.size = workspace_size(demos);
    double      spatial = 0.0, timed = 0.0;
    std::size_t count = 0;
@@ -485,7 +492,7 @@ inline DsRow measure_linear(const std::vector<Demo> &demos) {
       std::vector<std::vector<double>> path{
           std::vector<double>(d.values.begin(), d.values.begin() + long(dim))};
       for (double t = 0.0; t < 5.0 * T; t += dt)
-         path.push_back(eval(*s, path.back(), 0.0, t, dt));
+         path.push_back(step(path.back(), t));
       for (std::size_t i = 0; i < d.size(); ++i) {
          double best = 1e300;
          for (const auto &p : path)

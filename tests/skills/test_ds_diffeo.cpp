@@ -1,0 +1,161 @@
+// segue.ds_diffeo through the ABI (issue 19): it follows demonstrations that move away from the
+// attractor first (which segue.ds_lpv cuts short), converges from random starts, its Lyapunov
+// function V = |Phi(x) - y*|^2 decreases on a dense grid (Phi rebuilt from the model with the
+// learning unit), hand-edited models that are not invertible are rejected, goals that spread are
+// an error, and every fit records its quality.
+#include "ds_diffeo/diffeo.hpp"
+#include "skill_metrics.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace segue::skills_test;
+using segue::host::DemonstrationError;
+
+namespace {
+// The model's diffeomorphism, rebuilt with the learning unit.
+segue::ds_diffeo::Diffeo diffeo_of(const nlohmann::json &model, std::size_t dim) {
+   segue::ds_diffeo::Diffeo phi;
+   phi.dim = dim;
+   for (std::size_t k = 0; k < model["radii"].size(); ++k) {
+      segue::ds_diffeo::Bump b;
+      for (std::size_t c = 0; c < dim; ++c) {
+         b.centre[c] = model["centres"][k][c].get<double>();
+         b.vector[c] = model["vectors"][k][c].get<double>();
+      }
+      b.radius = model["radii"][k].get<double>();
+      phi.bumps.push_back(b);
+   }
+   return phi;
+}
+} // namespace
+
+TEST_CASE("ds_diffeo: follows non-monotone shapes and converges from random starts",
+          "[ds_diffeo]") {
+   for (const char *shape : {"hook", "loop", "overshoot", "spiral3d", "angle"}) {
+      INFO("shape " << shape);
+      const auto  demos = make_family(shape, FamilyOptions{});
+      const DsRow r = measure_velocity_ds("segue.ds_diffeo", demos, nlohmann::json::object());
+      CHECK(r.spatial <= 0.05);
+      CHECK(r.converged == r.starts);
+      CHECK(r.worst_final <= 1e-3);
+      const auto &q = r.fitted.config["model"]["fit_quality"];
+      CHECK(q["random_starts_converged"] == q["random_starts"]);
+      CHECK(q["reproduction_percent"].get<double>() <= 5.0);
+   }
+}
+
+TEST_CASE("ds_lpv: cuts the hook short (the limitation ds_diffeo lifts)", "[ds_lpv]") {
+   const auto  demos = make_family("hook", FamilyOptions{});
+   const DsRow lpv = measure_velocity_ds("segue.ds_lpv", demos, nlohmann::json::object());
+   const DsRow diffeo = measure_velocity_ds("segue.ds_diffeo", demos, nlohmann::json::object());
+   CHECK(lpv.spatial > 0.05);
+   CHECK(diffeo.spatial < 0.5 * lpv.spatial);
+}
+
+TEST_CASE("ds_diffeo: V = |Phi(x) - y*|^2 decreases on a dense grid", "[ds_diffeo]") {
+   for (const char *shape : {"loop", "spiral3d"}) {
+      INFO("shape " << shape);
+      const auto        demos = make_family(shape, FamilyOptions{});
+      const std::size_t dim = demos[0].dim;
+      const Fitted      f =
+          fit_skill("segue.ds_diffeo", "{\"dim\": " + std::to_string(dim) + "}", demos);
+      const auto  &model = f.config["model"];
+      const auto   phi = diffeo_of(model, dim);
+      const auto   attractor = model["attractor"].get<std::vector<double>>();
+      const auto   latent = phi.apply({});
+      const double size = workspace_size(demos);
+      const int    per_axis = dim == 2 ? 101 : 31;
+      int          violations = 0, points = 0;
+      double       worst_rate = -1e300;
+      for (int i = 0; i < per_axis * per_axis * (dim == 3 ? per_axis : 1); ++i) {
+         segue::ds_diffeo::Point xi{};
+         std::vector<double>     x(dim);
+         int                     rest = i;
+         for (std::size_t k = 0; k < dim; ++k) {
+            xi[k] = size * (-1.0 + 2.0 * double(rest % per_axis) / (per_axis - 1));
+            x[k] = attractor[k] + xi[k];
+            rest /= per_axis;
+         }
+         std::array<double, 9> J{};
+         const auto            y = phi.apply(xi, J);
+         double                V = 0.0;
+         for (std::size_t k = 0; k < dim; ++k)
+            V += (y[k] - latent[k]) * (y[k] - latent[k]);
+         if (V < 1e-20)
+            continue;
+         const auto v = eval(*f.skill, x, 0.0);
+         double     Vdot = 0.0; // 2 (y - y*)^T J xdot
+         for (std::size_t r = 0; r < dim; ++r)
+            for (std::size_t c = 0; c < dim; ++c)
+               Vdot += 2.0 * (y[r] - latent[r]) * J[r * 3 + c] * v[c];
+         ++points;
+         violations += Vdot < 0.0 ? 0 : 1;
+         worst_rate = std::max(worst_rate, Vdot / V);
+      }
+      CHECK(points > 900);
+      CHECK(violations == 0);
+      CHECK(worst_rate < 0.0);
+   }
+}
+
+TEST_CASE("ds_diffeo: orientation variant converges to the attractor quaternion", "[ds_diffeo]") {
+   const std::array<double, 4> goal{std::cos(0.3), 0.0, std::sin(0.3), 0.0};
+   const auto                  demos = make_quaternion_family("arc3d", FamilyOptions{}, goal);
+   const Fitted f = fit_skill("segue.ds_diffeo", R"({"geometry": "unit_quaternion"})", demos);
+   std::vector<double> q(demos[0].values.begin(), demos[0].values.begin() + 4);
+   for (int i = 0; i < 2000; ++i) { // q <- Exp(w dt) q, 10 s
+      const auto            w = eval(*f.skill, q, 0.0);
+      const double          dt = 0.005, a = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * dt;
+      std::array<double, 4> e{1, 0, 0, 0};
+      if (a > 0)
+         e = {std::cos(a / 2), std::sin(a / 2) * w[0] * dt / a, std::sin(a / 2) * w[1] * dt / a,
+              std::sin(a / 2) * w[2] * dt / a};
+      const std::array<double, 4> p{q[0], q[1], q[2], q[3]};
+      q = {e[0] * p[0] - e[1] * p[1] - e[2] * p[2] - e[3] * p[3],
+           e[0] * p[1] + e[1] * p[0] + e[2] * p[3] - e[3] * p[2],
+           e[0] * p[2] - e[1] * p[3] + e[2] * p[0] + e[3] * p[1],
+           e[0] * p[3] + e[1] * p[2] - e[2] * p[1] + e[3] * p[0]};
+   }
+   const auto   target = f.config["model"]["attractor"].get<std::vector<double>>();
+   const double c =
+       std::abs(q[0] * target[0] + q[1] * target[1] + q[2] * target[2] + q[3] * target[3]);
+   CHECK(2.0 * std::acos(std::min(1.0, c)) < 1e-3);
+}
+
+TEST_CASE("ds_diffeo: a hand-edited model that is not invertible is rejected", "[ds_diffeo]") {
+   const auto   demos = make_family("angle", FamilyOptions{});
+   const Fitted f = fit_skill("segue.ds_diffeo", R"({"dim": 2})", demos);
+   auto         c = f.config;
+   const double radius = c["model"]["radii"][0].get<double>();
+   c["model"]["vectors"][0] = {radius, 0.0}; // |v| slope / radius = 1.72
+   CHECK_THROWS_WITH(registry().create("segue.ds_diffeo", c.dump()),
+                     Catch::Contains("model.vectors[0]") && Catch::Contains("not invertible"));
+   c = f.config;
+   c["model"]["speed"]["rate"][0] = 0.0;
+   CHECK_THROWS_WITH(registry().create("segue.ds_diffeo", c.dump()),
+                     Catch::Contains("model.speed.rate[0]"));
+   c = f.config;
+   c["dim"] = 3;
+   CHECK_THROWS_WITH(registry().create("segue.ds_diffeo", c.dump()), Catch::Contains("model.dim"));
+}
+
+TEST_CASE("DS fits: demonstrations ending at different goals", "[ds_diffeo][ds_lpv][goals]") {
+   auto demos = make_family("arc3d", FamilyOptions{});
+   for (std::size_t i = 0; i < demos[2].size(); ++i) // demo 2 ends 0.4 away
+      demos[2].values[i * 3] += 0.4 * double(i) / double(demos[2].size() - 1);
+   for (const char *id : {"segue.ds_diffeo", "segue.ds_lpv"}) {
+      INFO(id);
+      auto s = registry().create(id, R"({"dim": 3})");
+      CHECK_THROWS_WITH(segue::host::fit(*s, to_host(demos)),
+                        Catch::Contains("demos[") && Catch::Contains("demos[2]") &&
+                            Catch::Contains("0.4 apart") && Catch::Contains("\"goals\": \"mean\""));
+      const Fitted f = fit_skill(id, R"({"dim": 3, "goals": "mean"})", demos);
+      REQUIRE(f.config["model"].contains("fit_warnings"));
+      CHECK_THAT(f.config["model"]["fit_warnings"][0].get<std::string>(),
+                 Catch::Contains("demos[2]") && Catch::Contains("mean end"));
+      // the untouched family fits without a warning
+      const Fitted ok = fit_skill(id, R"({"dim": 3})", make_family("arc3d", FamilyOptions{}));
+      CHECK_FALSE(ok.config["model"].contains("fit_warnings"));
+      CHECK(ok.config["model"].contains("fit_quality"));
+   }
+}
