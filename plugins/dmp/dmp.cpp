@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -134,13 +135,56 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       return id == SEGUE_FIT_EXTENSION_ID ? segue::fit_extension() : nullptr;
    }
 
+   // A DMP starts and ends at rest (ydot = 0 at x = 1 and at the goal): a demonstration whose
+   // mean speed over its first or last 5 % (the displacement over that window, so sample noise
+   // does not count) is above 5 % of its top speed is reproduced from and to rest anyway, so the
+   // fit says so (one warning per demonstration and end). Y: the resampled rows, V: velocities.
+   void rest_warnings(const segue::Demonstration &demo,
+                      const std::vector<double>  &Y,
+                      const std::vector<double>  &V,
+                      double                      dt,
+                      std::vector<std::string>   &warnings) const {
+      const std::size_t n = samples_, F = dof_, D = dim_, m = std::max<std::size_t>(3, n / 20);
+      double            top = 0.0;
+      for (std::size_t j = 0; j < n; ++j) {
+         double s = 0.0;
+         for (std::size_t d = 0; d < F; ++d)
+            s += V[j * F + d] * V[j * F + d];
+         top = std::max(top, std::sqrt(s));
+      }
+      for (const bool at_start : {true, false}) {
+         const std::size_t a = at_start ? 0 : n - 1 - m, b = at_start ? m : n - 1;
+         double            step = 0.0;
+         if (quaternion_) {
+            const auto r = rotation_log(multiply(row(Y, b), conjugate(row(Y, a))));
+            step = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+         } else {
+            for (std::size_t d = 0; d < D; ++d)
+               step += (Y[b * D + d] - Y[a * D + d]) * (Y[b * D + d] - Y[a * D + d]);
+            step = std::sqrt(step);
+         }
+         const double v = step / (double(m) * dt);
+         if (top > 0.0 && v > 0.05 * top) {
+            char text[256];
+            std::snprintf(text, sizeof text,
+                          "demos[%zu]: does not %s at rest (mean speed %.3g over its %s 5 %%, "
+                          "%.0f %% of its top speed); the DMP %s at rest, so its reproduction "
+                          "differs there",
+                          demo.index, at_start ? "start" : "end", v, at_start ? "first" : "last",
+                          100.0 * v / top, at_start ? "starts" : "ends");
+            warnings.emplace_back(text);
+         }
+      }
+   }
+
    std::string fit(std::span<const segue::Demonstration> demos) override {
-      const std::size_t   n = samples_, K = kernels_, D = dim_, F = dof_;
-      segue::dmp::Lwr     lwr(F, K);
-      std::vector<double> start_sum(D, 0.0), goal_sum(D, 0.0);
-      double              tau_sum = 0.0;
-      std::vector<double> Y(n * D), V(n * F), A(n * F), psi(K);
-      Quaternion          reference{1.0, 0.0, 0.0, 0.0};
+      const std::size_t        n = samples_, K = kernels_, D = dim_, F = dof_;
+      segue::dmp::Lwr          lwr(F, K);
+      std::vector<double>      start_sum(D, 0.0), goal_sum(D, 0.0);
+      double                   tau_sum = 0.0;
+      std::vector<double>      Y(n * D), V(n * F), A(n * F), psi(K);
+      Quaternion               reference{1.0, 0.0, 0.0, 0.0};
+      std::vector<std::string> warnings;
       for (const auto &demo : demos) {
          if (demo.size() < 2 * K)
             throw segue::DemonstrationError::at(
@@ -158,6 +202,7 @@ class Dmp final : public segue::Skill, public segue::Fittable {
          else
             derivative(Y, dt, V, D);
          derivative(V, dt, A, F);
+         rest_warnings(demo, Y, V, dt, warnings);
          // Per dof: the error to the goal at j (g - y, or 2 log(g (x) q_j^-1)).
          const auto error = [&](std::size_t j, std::size_t d) {
             if (!quaternion_)
@@ -217,6 +262,8 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       model["start"] = start;
       model["goal"] = goal;
       model["duration"] = tau_sum / count;
+      if (!warnings.empty())
+         model["fit_warnings"] = warnings;
 
       nlohmann::json config = nlohmann::json::parse(config_text_);
       config["model"] = model;
@@ -334,6 +381,7 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       sys.weights = read_weights(model, st.quaternion ? 3 : st.dim, sys.kernels);
       sys.start = support::point(model, "start", st.dim, st.quaternion);
       sys.goal = support::point(model, "goal", st.dim, st.quaternion);
+      model.ignore("fit_warnings");
       model.finish();
       return sys;
    }

@@ -330,10 +330,17 @@ SpeedProfile fit_speed(const std::vector<std::vector<double>> &times,
    for (const auto &r : radii)
       starts.push_back(r.front());
    std::nth_element(starts.begin(), starts.begin() + long(starts.size() / 2), starts.end());
-   const double      top = std::log(std::max(starts[starts.size() / 2], 1e-300));
-   const std::size_t levels = 48;
-   const double      step = std::log(100.0) / double(levels); // down to 1 % of the start
-   const double      floor = 0.25 / duration;
+   const double top = std::log(std::max(starts[starts.size() / 2], 1e-300));
+   // Levels (ln of the radius): fine near the start, where the demos leave rest slowly (0.5 %,
+   // 1 %, 2 %, 3.5 %, 5 %, 7.5 % below it), then 40 even steps in ln r down to 1 % of it.
+   std::vector<double> level{top};
+   for (const double f : {0.995, 0.99, 0.98, 0.965, 0.95, 0.925})
+      level.push_back(top + std::log(f));
+   for (int b = 1; b <= 40; ++b)
+      level.push_back(top + std::log(0.925) + (std::log(0.01) - std::log(0.925)) * b / 40.0);
+   const std::size_t levels = level.size() - 1;
+   const double      step = level[levels - 1] - level[levels];
+   const double      floor = 0.05 / duration;
    // t_n(level b): when demo n's running minimum of r first falls to exp(top - b step); the
    // segment between levels b and b + 1 counts for the demos that started above level b.
    std::vector<double> sum_dt(levels, 0.0), count(levels, 0.0);
@@ -344,15 +351,15 @@ SpeedProfile fit_speed(const std::vector<std::vector<double>> &times,
       double              low = r[0];
       std::vector<double> when(levels + 1, -1.0); // -1: not reached
       for (std::size_t b = 0; b <= levels; ++b) {
-         const double level = std::exp(top - double(b) * step);
-         if (low <= level) {
+         const double radius = std::exp(level[b]);
+         if (low <= radius) {
             when[b] = i == 0 ? 0.0 : t[i] - t.front();
             continue;
          }
          for (; i + 1 < r.size(); ++i) {
             const double next = std::min(low, r[i + 1]);
-            if (next <= level) { // crosses between samples i and i + 1
-               const double w = (low - level) / std::max(low - next, 1e-300);
+            if (next <= radius) { // crosses between samples i and i + 1
+               const double w = (low - radius) / std::max(low - next, 1e-300);
                when[b] = t[i] - t.front() + w * (t[i + 1] - t[i]);
                low = next;
                ++i;
@@ -364,7 +371,7 @@ SpeedProfile fit_speed(const std::vector<std::vector<double>> &times,
             break;
       }
       for (std::size_t b = 0; b < levels; ++b)
-         if (r[0] > std::exp(top - double(b) * step) && when[b] >= 0.0 && when[b + 1] >= 0.0) {
+         if (r[0] > std::exp(level[b]) && when[b] >= 0.0 && when[b + 1] >= 0.0) {
             sum_dt[b] += when[b + 1] - when[b];
             count[b] += 1.0;
          }
@@ -375,9 +382,9 @@ SpeedProfile fit_speed(const std::vector<std::vector<double>> &times,
    for (std::size_t b = levels; b-- > 0;) { // ascending q: segment b between levels b and b + 1
       double s = previous;                  // no demo measured it: the segment below's rate
       if (count[b] > 0.0 && sum_dt[b] > 0.0)
-         s = step / (sum_dt[b] / count[b]);
+         s = (level[b] - level[b + 1]) / (sum_dt[b] / count[b]);
       s = std::clamp(s, floor, 1e3 / duration);
-      out.log_radius.push_back(top - (double(b) + 0.5) * step);
+      out.log_radius.push_back(0.5 * (level[b] + level[b + 1]));
       out.rate.push_back(s);
       rates.push_back(s);
       previous = s;

@@ -93,7 +93,7 @@ struct SpeedProfile {
 // minimum of r, so noise never counts twice), averaged over the demos, gives the rate ln-drop /
 // time; beyond the demonstrated levels (far out) the median rate, below them (at the attractor)
 // at least 3 / duration so that every rollout reaches the attractor; every rate at least
-// 0.25 / duration.
+// 0.05 / duration; the levels are finer near the start, where the demos leave rest.
 SpeedProfile fit_speed(const std::vector<std::vector<double>> &times,
                        const std::vector<std::vector<double>> &radii,
                        double                                  duration);

@@ -53,6 +53,11 @@ void evaluate_configured(benchmark::State &state, const char *id, const char *co
 
 BENCHMARK_CAPTURE(evaluate_skill, ds_lpv_3d, "segue.ds_lpv", R"({"dim": 3})");
 BENCHMARK_CAPTURE(evaluate_skill, ds_lpv_3d_k10, "segue.ds_lpv", R"({"dim": 3, "components": 10})");
+BENCHMARK_CAPTURE(evaluate_skill, ds_diffeo_3d, "segue.ds_diffeo", R"({"dim": 3})");
+BENCHMARK_CAPTURE(evaluate_skill,
+                  ds_diffeo_3d_1000,
+                  "segue.ds_diffeo",
+                  R"({"dim": 3, "bumps": 1000})");
 BENCHMARK_CAPTURE(evaluate_skill, vmp_3d, "segue.vmp", R"({"dim": 3})");
 BENCHMARK_CAPTURE(
     evaluate_skill,

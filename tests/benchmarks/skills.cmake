@@ -6,4 +6,4 @@ target_link_libraries(bench_skills PRIVATE segue::host nlohmann_json::nlohmann_j
                       benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(bench_skills PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
 segue_strict_warnings(bench_skills)
-add_dependencies(bench_skills segue_ds_lpv segue_vmp segue_dmp segue_ds_linear segue_gripper)
+add_dependencies(bench_skills segue_ds_diffeo segue_ds_lpv segue_vmp segue_dmp segue_ds_linear segue_gripper)

@@ -185,7 +185,7 @@ int main(int argc, char **argv) {
              median_evaluate_us(s, x, 20001, [](bool on) { segue::test::counting = on; });
          std::printf("| %s | %.3f | %ld |\n", name, us, segue::test::allocations.load());
       };
-      for (const char *id : {"segue.ds_lpv", "segue.vmp", "segue.dmp"}) {
+      for (const char *id : {"segue.ds_lpv", "segue.ds_diffeo", "segue.vmp", "segue.dmp"}) {
          const Fitted f = fit_skill(id, "{\"dim\": 3}", demos);
          row(id, *f.skill);
       }

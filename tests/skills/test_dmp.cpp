@@ -176,3 +176,21 @@ TEST_CASE("dmp: quaternion variant reproduces and converges to a new goal", "[dm
                                                               Catch::Contains("unit quaternion"));
    }
 }
+
+TEST_CASE("dmp: demonstrations that do not start or end at rest get a warning", "[dmp][warnings]") {
+   const auto   demos = make_family("angle", FamilyOptions{});
+   const Fitted ok = fit_skill("segue.dmp", R"({"dim": 2})", demos);
+   CHECK_FALSE(ok.config["model"].contains("fit_warnings"));
+   auto cut = demos;
+   // demo 1 starts mid-motion: its first 30 % cut off
+   const std::size_t skip = cut[1].size() * 3 / 10;
+   cut[1].time.erase(cut[1].time.begin(), cut[1].time.begin() + long(skip));
+   cut[1].values.erase(cut[1].values.begin(), cut[1].values.begin() + long(2 * skip));
+   const Fitted f = fit_skill("segue.dmp", R"({"dim": 2})", cut);
+   REQUIRE(f.config["model"].contains("fit_warnings"));
+   REQUIRE(f.config["model"]["fit_warnings"].size() == 1);
+   CHECK_THAT(f.config["model"]["fit_warnings"][0].get<std::string>(),
+              Catch::Contains("demos[1]") && Catch::Contains("does not start at rest"));
+   // the model with its warnings is a valid config
+   CHECK_NOTHROW(registry().create("segue.dmp", f.config.dump()));
+}
