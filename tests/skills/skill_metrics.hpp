@@ -493,11 +493,13 @@ inline DsRow measure_linear(const std::vector<Demo> &demos) {
           std::vector<double>(d.values.begin(), d.values.begin() + long(dim))};
       for (double t = 0.0; t < 5.0 * T; t += dt)
          path.push_back(step(path.back(), t));
+      double demo_sum = 0.0;
       for (std::size_t i = 0; i < d.size(); ++i) {
          double best = 1e300;
          for (const auto &p : path)
             best = std::min(best, distance(p, &d.values[i * dim]));
          spatial += best;
+         demo_sum += best;
          const double        t = (d.time[i] - d.time.front()) / dt;
          const std::size_t   j = std::min(std::size_t(t), path.size() - 2);
          const double        w = std::min(t - double(j), 1.0);
@@ -507,6 +509,7 @@ inline DsRow measure_linear(const std::vector<Demo> &demos) {
          timed += distance(at, &d.values[i * dim]);
          ++count;
       }
+      r.worst_spatial = std::max(r.worst_spatial, demo_sum / double(d.size()) / r.size);
    }
    r.spatial = spatial / double(count) / r.size;
    r.timed = timed / double(count) / r.size;
