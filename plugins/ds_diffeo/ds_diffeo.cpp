@@ -179,7 +179,8 @@ struct Flow {
 // samples of the distance to the nearest rollout point; timed: to the rollout at the sample's
 // time; both / workspace size (bounding-box diagonal of every sample). Convergence: 20 seeded
 // random starts uniform in the bounding box scaled 1.5x about its centre, for 5x the longest
-// demo; converged when within 1e-3 of the size.
+// demo; converged when within 1e-3 of the size. A candidate whose spatial error is already at
+// least `cutoff` (the best score so far) skips the random starts (it cannot win).
 struct Quality {
    double      size = 0.0, spatial = 0.0, timed = 0.0, worst = 0.0, worst_final = 0.0;
    std::size_t worst_demo = 0, converged = 0, starts = 20;
@@ -190,7 +191,8 @@ Quality assess(const Flow                            &flow,
                double                                 max_speed,
                const std::vector<std::vector<Point>> &paths,
                std::span<const segue::Demonstration>  demos,
-               unsigned                               seed) {
+               unsigned                               seed,
+               double cutoff = std::numeric_limits<double>::infinity()) {
    const std::size_t d = flow.d;
    Quality           q;
    Point             lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
@@ -278,6 +280,8 @@ Quality assess(const Flow                            &flow,
    }
    q.spatial /= double(count) * q.size;
    q.timed /= double(count) * q.size;
+   if (q.spatial >= cutoff) // cannot win the validation: the random starts are not needed
+      return q;
    std::mt19937                           rng(seed + 4242u);
    std::uniform_real_distribution<double> u(-0.75, 0.75);
    for (std::size_t n = 0; n < q.starts; ++n) {
@@ -427,7 +431,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
             m.max_speed = 3.0 * data.max_speed;
             m.rotation = latent.rotation;
             m.speed = learn_speed(m.diffeo, data, demos);
-            const Quality q = assess(Flow(m), m.max_speed, data.paths, demos, seed_);
+            const Quality q = assess(Flow(m), m.max_speed, data.paths, demos, seed_, best_score);
             const double  score = q.spatial + (q.failed || q.converged < q.starts ? 1e3 : 0.0) +
                                  1e-4 * double(n) / 200;
             if (score < best_score) {
