@@ -29,6 +29,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -270,8 +271,28 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       // Hyper-parameters now live in the model; explicit start/goal/duration stay (adaptation).
       for (const char *key : {"kernels", "alpha_z", "beta_z", "alpha_x"})
          config.erase(key);
-      const std::string text = config.dump();
-      configure(text); // throws ConfigError (non-finite weights...): the old model stays
+      std::string text = config.dump();
+      configure(text); // throws ConfigError (the model is unusable): the old model stays
+      // The fit quality (docs/abi.md section 9): each demo reproduced with its own start and goal.
+      std::vector<std::unique_ptr<Dmp>> replay;
+      for (const auto &demo : demos) {
+         nlohmann::json c = config;
+         const auto     first = demo.sample(0), last = demo.sample(demo.size() - 1);
+         c["start"] = std::vector<double>(first.begin(), first.end());
+         c["goal"] = std::vector<double>(last.begin(), last.end());
+         c["duration"] = demo.duration();
+         replay.push_back(std::make_unique<Dmp>(c.dump()));
+      }
+      const std::size_t width = quaternion_ ? 4 : dim_;
+      config["model"]["fit_quality"] = support::trajectory_quality(
+          demos, dim_, quaternion_, 1.0 / config.value("horizon", 1.0),
+          [&](std::size_t n, double phase, double *out) {
+             segue::ErrorSink sink(nullptr);
+             (void)replay[n]->evaluate(segue::State{{}, 0.0, 0.01}, phase,
+                                       std::span<double>(out, width), sink);
+          });
+      text = config.dump();
+      configure(text);
       config_text_ = text;
       return text;
    }
@@ -382,6 +403,7 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       sys.start = support::point(model, "start", st.dim, st.quaternion);
       sys.goal = support::point(model, "goal", st.dim, st.quaternion);
       model.ignore("fit_warnings");
+      model.ignore("fit_quality");
       model.finish();
       return sys;
    }

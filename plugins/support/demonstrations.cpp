@@ -83,4 +83,77 @@ std::string goal_spread_problem(const std::vector<std::array<double, 3>> &ends,
           " %): they do not share one goal";
 }
 
+nlohmann::json trajectory_quality(std::span<const segue::Demonstration> demos,
+                                  std::size_t                           dim,
+                                  bool                                  quaternion,
+                                  double                                phase_scale,
+                                  const std::function<void(std::size_t, double, double *)> &point) {
+   const auto distance = [&](const double *a, const double *b) {
+      if (quaternion) { // angle of a (x) b^-1 by atan2
+         const double w = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+         const double x = -a[0] * b[1] + a[1] * b[0] - a[2] * b[3] + a[3] * b[2];
+         const double y = -a[0] * b[2] + a[1] * b[3] + a[2] * b[0] - a[3] * b[1];
+         const double z = -a[0] * b[3] - a[1] * b[2] + a[2] * b[1] + a[3] * b[0];
+         return 2.0 * std::atan2(std::sqrt(x * x + y * y + z * z), std::abs(w));
+      }
+      double s = 0.0;
+      for (std::size_t c = 0; c < dim; ++c)
+         s += (a[c] - b[c]) * (a[c] - b[c]);
+      return std::sqrt(s);
+   };
+   double size = 0.0;
+   if (quaternion) {
+      for (const auto &demo : demos)
+         size =
+             std::max(size, distance(demo.sample(0).data(), demo.sample(demo.size() - 1).data()));
+   } else {
+      std::vector<double> lo(dim, 1e300), hi(dim, -1e300);
+      for (const auto &demo : demos)
+         for (std::size_t i = 0; i < demo.size(); ++i)
+            for (std::size_t c = 0; c < dim; ++c) {
+               lo[c] = std::min(lo[c], demo.sample(i)[c]);
+               hi[c] = std::max(hi[c], demo.sample(i)[c]);
+            }
+      for (std::size_t c = 0; c < dim; ++c)
+         size += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+      size = std::sqrt(size);
+   }
+   size = std::max(size, 1e-12);
+   const std::size_t   width = quaternion ? 4 : dim, steps = 2000;
+   std::vector<double> path((steps + 1) * width), at(width);
+   double              spatial = 0.0, timed = 0.0, worst = 0.0;
+   std::size_t         count = 0, worst_demo = 0;
+   for (std::size_t n = 0; n < demos.size(); ++n) {
+      const auto &demo = demos[n];
+      for (std::size_t j = 0; j <= steps; ++j)
+         point(n, double(j) / double(steps), &path[j * width]);
+      double sum = 0.0;
+      for (std::size_t i = 0; i < demo.size(); ++i) {
+         const double *x = demo.sample(i).data();
+         double        best = 1e300;
+         for (std::size_t j = 0; j <= steps; ++j)
+            best = std::min(best, distance(x, &path[j * width]));
+         sum += best;
+         const double u = (demo.time[i] - demo.time.front()) / demo.duration();
+         point(n, std::min(1.0, u * phase_scale), at.data());
+         timed += distance(x, at.data());
+      }
+      spatial += sum;
+      count += demo.size();
+      if (sum / double(demo.size()) / size > worst) {
+         worst = sum / double(demo.size()) / size;
+         worst_demo = demo.index;
+      }
+   }
+   return {
+       {"reproduction_percent", 100.0 * spatial / double(count) / size},
+       {"timed_percent", 100.0 * timed / double(count) / size},
+       {"worst_demo", worst_demo},
+       {"worst_demo_reproduction_percent", 100.0 * worst},
+       {"measure", std::string("each demo reproduced with its own start and goal: mean distance "
+                               "of its samples to the reproduced path (spatial) and to the point "
+                               "at the sample's normalised time (timed), % of the ") +
+                       (quaternion ? "largest start-goal angle" : "workspace diagonal")}};
+}
+
 } // namespace segue::plugin_support

@@ -4,8 +4,11 @@
 
 #include <segue/plugin/fit.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,5 +43,18 @@ std::string goal_spread_problem(const std::vector<std::array<double, 3>> &ends,
                                 double                                    tolerance,
                                 bool                                      quaternion,
                                 std::span<const segue::Demonstration>     demos);
+
+// The fit quality of a trajectory skill (vmp, dmp), recorded in the model's "fit_quality"
+// (docs/abi.md section 9): `point(n, phase, out)` writes the skill's output for demos[n]
+// (reproduced with that demo's own start and goal) at `phase`; the demo's sample at normalised
+// time u is compared with the output at phase u * phase_scale (timed) and with the nearest of
+// 2001 outputs over phases [0, 1] (spatial). Distances: Euclidean on the first `dim` values, or
+// the rotation angle (quaternions); / the workspace diagonal (quaternions: the largest angle
+// between a demo's start and goal).
+nlohmann::json trajectory_quality(std::span<const segue::Demonstration> demos,
+                                  std::size_t                           dim,
+                                  bool                                  quaternion,
+                                  double                                phase_scale,
+                                  const std::function<void(std::size_t, double, double *)> &point);
 
 } // namespace segue::plugin_support

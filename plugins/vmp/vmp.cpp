@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -221,8 +222,26 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       nlohmann::json config = nlohmann::json::parse(config_text_);
       config["model"] = model;
       // Explicit start/goal/via-points/duration of the creation config are kept (adaptation).
-      const std::string text = config.dump();
-      configure(text); // throws ConfigError if the model is unusable; then nothing changed below
+      std::string text = config.dump();
+      configure(text); // throws ConfigError (the model is unusable): the old model stays
+      // The fit quality (docs/abi.md section 9): each demo reproduced with its own start and goal.
+      std::vector<std::unique_ptr<Vmp>> replay;
+      for (const auto &demo : demos) {
+         nlohmann::json c = config;
+         const auto     first = demo.sample(0), last = demo.sample(demo.size() - 1);
+         c["start"] = std::vector<double>(first.begin(), first.end());
+         c["goal"] = std::vector<double>(last.begin(), last.end());
+         replay.push_back(std::make_unique<Vmp>(c.dump()));
+      }
+      const std::size_t width = quaternion_ ? 4 : dim_;
+      config["model"]["fit_quality"] = support::trajectory_quality(
+          demos, dim_, quaternion_, 1.0, [&](std::size_t n, double phase, double *out) {
+             segue::ErrorSink sink(nullptr);
+             (void)replay[n]->evaluate(segue::State{{}, 0.0, 0.01}, phase,
+                                       std::span<double>(out, width), sink);
+          });
+      text = config.dump();
+      configure(text);
       config_text_ = text;
       return text;
    }
@@ -341,6 +360,7 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          shape.mean.insert(shape.mean.end(), row.begin(), row.end());
       }
       model.ignore("covariance");
+      model.ignore("fit_quality");
       model.finish();
       return shape;
    }

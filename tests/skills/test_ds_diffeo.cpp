@@ -159,3 +159,22 @@ TEST_CASE("DS fits: demonstrations ending at different goals", "[ds_diffeo][ds_l
       CHECK(ok.config["model"].contains("fit_quality"));
    }
 }
+
+TEST_CASE("every fit records its quality in the model", "[fit_quality]") {
+   const auto demos = make_family("hook", FamilyOptions{});
+   for (const char *id : {"segue.vmp", "segue.dmp", "segue.ds_lpv", "segue.ds_diffeo"}) {
+      INFO(id);
+      const Fitted f = fit_skill(id, R"({"dim": 2})", demos);
+      REQUIRE(f.config["model"].contains("fit_quality"));
+      const auto &q = f.config["model"]["fit_quality"];
+      CHECK(q["reproduction_percent"].get<double>() > 0.0);
+      CHECK(q["worst_demo_reproduction_percent"].get<double>() >=
+            q["reproduction_percent"].get<double>() * 0.999);
+      CHECK(q["worst_demo"].get<std::size_t>() < demos.size());
+   }
+   // VMP reproduces the hook within 2 %, the DS skills are told apart by it: ds_lpv cuts it short.
+   const Fitted v = fit_skill("segue.vmp", R"({"dim": 2})", demos);
+   CHECK(v.config["model"]["fit_quality"]["reproduction_percent"].get<double>() < 2.0);
+   const Fitted lpv = fit_skill("segue.ds_lpv", R"({"dim": 2})", demos);
+   CHECK(lpv.config["model"]["fit_quality"]["reproduction_percent"].get<double>() > 5.0);
+}
