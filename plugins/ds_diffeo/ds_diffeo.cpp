@@ -44,6 +44,8 @@ constexpr const char *ds_diffeo_schema = R"json({
                  "description": "rotates the DS frame (unit quaternion w, x, y, z; dim 2: about z)"},
     "max_speed": {"type": "number", "exclusiveMinimum": 0,
                   "description": "speed saturation (m/s or rad/s); default the model's"},
+    "duration": {"type": "number", "exclusiveMinimum": 0,
+                 "description": "time scaling: the motion takes this long instead of the demonstrations' mean duration (the velocity is scaled by model duration / duration); default the model's"},
     "bumps": {"type": "integer", "minimum": 1, "maximum": 1000, "default": 200,
               "description": "fit: the most bumps of the diffeomorphism (the count is chosen by validation)"},
     "goals": {"enum": ["common", "mean"], "default": "common",
@@ -80,6 +82,7 @@ struct Model {
    Diffeo              diffeo;
    SpeedProfile        speed;
    Point               rotation{};      // latent w: ydot = s (-(y - y*) + w x (y - y*)); 2-D: w_z
+   double              duration = 0.0;  // the demos' mean duration (0: not recorded)
    double              max_speed = 0.0; // 0: none
 };
 
@@ -118,7 +121,8 @@ struct Flow {
    }
 
    // False if the Jacobian is numerically singular or the result not finite.
-   bool velocity(const Point &x, Point &xdot) const noexcept {
+   // `time_scale` > 0 multiplies the rate (a positive scaling: the same paths, faster or slower).
+   bool velocity(const Point &x, Point &xdot, double time_scale = 1.0) const noexcept {
       Point                 y = x;
       std::array<double, 9> J{1, 0, 0, 0, 1, 0, 0, 0, 1};
       for (std::size_t n = 0; n < N; ++n) {
@@ -149,7 +153,7 @@ struct Flow {
       xdot = {0.0, 0.0, 0.0};
       if (r2 == 0.0)
          return true;
-      const double s = rate_at(0.5 * std::log(r2));
+      const double s = time_scale * rate_at(0.5 * std::log(r2));
       const Point  ydot{s * (-e[0] + w[1] * e[2] - w[2] * e[1]),
                        s * (-e[1] + w[2] * e[0] - w[0] * e[2]),
                        s * (-e[2] + w[0] * e[1] - w[1] * e[0])};
@@ -345,7 +349,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
             xi[r] += R_[c * 3 + r] * world[c];
       }
       Point xidot{};
-      if (!flow_.velocity(xi, xidot))
+      if (!flow_.velocity(xi, xidot, time_scale_))
          return err.fail(SEGUE_ERR_NUMERICAL,
                          "segue.ds_diffeo: the diffeomorphism's Jacobian is singular at the "
                          "state (numerically)");
@@ -559,6 +563,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
                                ? std::vector<double>(data.goal.begin(), data.goal.end())
                                : std::vector<double>(data.end.begin(), data.end.begin() + long(d));
       model["max_speed"] = m.max_speed;
+      model["duration"] = data.duration;
       nlohmann::json centres = nlohmann::json::array(), vectors = nlohmann::json::array(),
                      radii = nlohmann::json::array();
       for (const Bump &b : m.diffeo.bumps) {
@@ -618,6 +623,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
       mean_goal_ = mean_goal;
       goal_tolerance_ = tolerance;
       max_speed_ = frame.max_speed;
+      time_scale_ = frame.duration > 0.0 && m.duration > 0.0 ? m.duration / frame.duration : 1.0;
       R_ = frame.R;
       attractor_.fill(0.0);
       for (std::size_t i = 0; i < frame.attractor.size() && i < 4; ++i)
@@ -659,6 +665,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
       std::vector<double>   attractor;
       std::array<double, 9> R{1, 0, 0, 0, 1, 0, 0, 0, 1};
       double                max_speed = 0.0;
+      double                duration = 0.0; // 0: the model's
    };
    static Frame read_frame(segue::config::Object &config, const Model &m, bool quaternion) {
       const std::size_t d = m.dim;
@@ -682,6 +689,11 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
          f.max_speed = config.number("max_speed");
          if (!(f.max_speed > 0.0))
             throw segue::ConfigError("max_speed", "expected a number > 0");
+      }
+      if (config.has("duration")) {
+         f.duration = config.number("duration");
+         if (!(f.duration > 0.0) || !std::isfinite(f.duration))
+            throw segue::ConfigError("duration", "expected a number > 0 (s)");
       }
       return f;
    }
@@ -710,6 +722,9 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
       if (quaternion)
          support::normalize_unit(m.attractor, "model.attractor");
       m.max_speed = model.number("max_speed", 0.0);
+      m.duration = model.number("duration", 0.0);
+      if (!(m.duration >= 0.0) || !std::isfinite(m.duration))
+         throw segue::ConfigError("model.duration", "expected a number >= 0 (s)");
       if (!(m.max_speed >= 0.0))
          throw segue::ConfigError("model.max_speed", "expected a number >= 0");
       const std::vector<double> radii = model.vector("radii");
@@ -773,7 +788,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
    bool                  quaternion_ = false, mean_goal_ = false;
    std::size_t           d_ = 0, bumps_ = 200;
    unsigned              seed_ = 1;
-   double                goal_tolerance_ = 0.1, max_speed_ = 0.0;
+   double                goal_tolerance_ = 0.1, max_speed_ = 0.0, time_scale_ = 1.0;
    std::array<double, 9> R_{};
    std::array<double, 4> attractor_{};
    Quaternion            target_conj_{1.0, 0.0, 0.0, 0.0};

@@ -399,6 +399,7 @@ namespace segue::skills_test {
 // for 5x the longest duration, converged when within 1e-3 of the workspace of the attractor.
 struct DsRow {
    double size = 0, spatial = 0, timed = 0, worst_spatial = 0, worst_final = 0, fit_seconds = 0;
+   double timed_own = -1; // timed error with each demo's own "duration" (ds_diffeo); -1: n/a
    int    converged = 0, starts = 20;
    Fitted fitted;
 };
@@ -447,6 +448,27 @@ inline DsRow measure_velocity_ds(const std::string       &id,
    }
    r.spatial = spatial / double(count) / r.size;
    r.timed = timed / double(count) / r.size;
+   if (r.fitted.config["model"].contains("duration")) { // time scaling to each demo's duration
+      double own = 0.0;
+      for (const auto &d : demos) {
+         const double   T = d.time.back() - d.time.front();
+         nlohmann::json c = r.fitted.config;
+         c["duration"] = T;
+         auto                s = registry().create(id, c.dump());
+         std::vector<double> x0(d.values.begin(), d.values.begin() + long(dim));
+         const auto          path = rollout(*s, x0, 1.01 * T, dt);
+         for (std::size_t i = 0; i < d.size(); ++i) {
+            const double        t = (d.time[i] - d.time.front()) / dt;
+            const std::size_t   j = std::min(std::size_t(t), path.size() - 2);
+            const double        w = std::min(t - double(j), 1.0);
+            std::vector<double> at(dim);
+            for (std::size_t k = 0; k < dim; ++k)
+               at[k] = (1.0 - w) * path[j][k] + w * path[j + 1][k];
+            own += distance(at, &d.values[i * dim]);
+         }
+      }
+      r.timed_own = own / double(count) / r.size;
+   }
    std::mt19937                           rng(seed);
    std::uniform_real_distribution<double> u(-0.75, 0.75);
    for (int n = 0; n < r.starts; ++n) {

@@ -84,16 +84,18 @@ int main(int argc, char **argv) {
       if (shape.empty())
          every.insert(every.end(), shapes_nonmonotone().begin(), shapes_nonmonotone().end());
       const auto has = [&](const char *name) { return skills.find(name) != std::string::npos; };
-      std::printf("| shape | V-increasing velocities | skill | spatial %% | timed %% | worst "
-                  "demo spatial %% | random starts converged | worst final / size | fit s "
-                  "|\n|---|---|---|---|---|---|---|---|---|\n");
+      std::printf("| shape | V-increasing velocities | skill | spatial %% | timed %% | timed, own "
+                  "duration %% | worst demo spatial %% | random starts converged | worst final / "
+                  "size | fit s |\n|---|---|---|---|---|---|---|---|---|---|\n");
       for (const auto &s : every) {
          const auto demos = make_family(s, o);
          const auto share = quadratic_lyapunov_increase(demos).share;
          const auto row = [&](const char *skill, const DsRow &r) {
-            std::printf("| %s | %.0f %% | %s | %.2f | %.2f | %.2f | %d/%d | %.1e | %.2f |\n",
+            const std::string own =
+                r.timed_own < 0.0 ? "" : std::to_string(100.0 * r.timed_own).substr(0, 5);
+            std::printf("| %s | %.0f %% | %s | %.2f | %.2f | %s | %.2f | %d/%d | %.1e | %.2f |\n",
                         s.c_str(), 100.0 * share, skill, 100.0 * r.spatial, 100.0 * r.timed,
-                        100.0 * r.worst_spatial, r.converged, r.starts, r.worst_final,
+                        own.c_str(), 100.0 * r.worst_spatial, r.converged, r.starts, r.worst_final,
                         r.fit_seconds);
             std::fflush(stdout);
          };
@@ -106,13 +108,13 @@ int main(int argc, char **argv) {
          FamilyOptions fo = o;
          if (has("vmp")) {
             const auto v = measure_vmp(s, fo);
-            std::printf("| %s | %.0f %% | vmp | %.2f | %.2f | | n/a (trajectory) | | |\n",
+            std::printf("| %s | %.0f %% | vmp | %.2f | | %.2f | | n/a (trajectory) | | |\n",
                         s.c_str(), 100.0 * share, 100.0 * v.reproduction,
                         100.0 * v.reproduction_timed);
          }
          if (has("dmp")) {
             const auto v = measure_dmp(s, fo, dmp_config);
-            std::printf("| %s | %.0f %% | dmp | %.2f | %.2f | | new goal %.1e | | |\n", s.c_str(),
+            std::printf("| %s | %.0f %% | dmp | %.2f | | %.2f | | new goal %.1e | | |\n", s.c_str(),
                         100.0 * share, 100.0 * v.reproduction, 100.0 * v.reproduction_timed,
                         v.goal_convergence);
          }

@@ -178,3 +178,21 @@ TEST_CASE("every fit records its quality in the model", "[fit_quality]") {
    const Fitted lpv = fit_skill("segue.ds_lpv", R"({"dim": 2})", demos);
    CHECK(lpv.config["model"]["fit_quality"]["reproduction_percent"].get<double>() > 5.0);
 }
+
+TEST_CASE("ds_diffeo: 'duration' scales time only", "[ds_diffeo]") {
+   const auto   demos = make_family("loop", FamilyOptions{});
+   const Fitted f = fit_skill("segue.ds_diffeo", R"({"dim": 2})", demos);
+   const double T = f.config["model"]["duration"].get<double>();
+   auto         c = f.config;
+   c["max_speed"] = 1e6; // no saturation in either
+   auto fast = registry().create("segue.ds_diffeo", c.dump());
+   c["duration"] = 2.0 * T;
+   auto slow = registry().create("segue.ds_diffeo", c.dump());
+   for (const std::vector<double> &x : {std::vector<double>{0.1, 0.2}, {-0.3, 0.05}, {0.4, -0.4}}) {
+      const auto a = eval(*fast, x, 0.0), b = eval(*slow, x, 0.0);
+      CHECK(b[0] == Approx(0.5 * a[0]).margin(1e-12));
+      CHECK(b[1] == Approx(0.5 * a[1]).margin(1e-12));
+   }
+   c["duration"] = 0.0;
+   CHECK_THROWS_WITH(registry().create("segue.ds_diffeo", c.dump()), Catch::Contains("duration"));
+}
