@@ -416,6 +416,10 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
                sources.push_back(p[i]);
                targets.push_back(t[i]);
             }
+            for (int k = 0; k < 20; ++k) { // the start weighs 20 samples: it sets the timing
+               sources.push_back(p.front());
+               targets.push_back(t.front());
+            }
             sources.push_back(p.back());
             targets.push_back(t.back());
          }
