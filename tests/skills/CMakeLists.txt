@@ -1,7 +1,7 @@
 # Skill library tests (tests/skills): fit + quality targets of ds_lpv, vmp, dmp on generated
 # demonstration families, bad-input errors, the demonstration generator, and the plugins' learning
 # algorithms and plugins/support as units.
-set(skill_plugins segue_ds_lpv segue_vmp)
+set(skill_plugins segue_ds_lpv segue_vmp segue_ds_diffeo)
 foreach(p segue_dmp)
   if(TARGET ${p})
     list(APPEND skill_plugins ${p})
@@ -23,16 +23,17 @@ add_test(NAME abi.ext_fit_h_compiles_as_cxx20
 add_executable(generate_demos generate_demos.cpp)
 segue_strict_warnings(generate_demos)
 
-add_executable(test_skills test_main.cpp test_skills.cpp)
-target_link_libraries(test_skills PRIVATE segue::host Catch2::Catch2 nlohmann_json::nlohmann_json)
+add_executable(test_skills test_main.cpp test_skills.cpp test_ds_diffeo.cpp)
+target_link_libraries(test_skills PRIVATE segue::host Catch2::Catch2 nlohmann_json::nlohmann_json
+                                          segue_ds_diffeo_learning)
 target_compile_definitions(test_skills PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
 segue_strict_warnings(test_skills)
 add_dependencies(test_skills ${skill_plugins})
 catch_discover_tests(test_skills TEST_PREFIX "skills.")
 
 # The learning algorithms (GMM EM, Lyapunov fit, RBF fit, LWR) and plugins/support, linked directly.
-add_executable(test_skill_learning test_main.cpp test_learning.cpp)
-target_link_libraries(test_skill_learning PRIVATE segue_ds_lpv_learning segue_vmp_learning
+add_executable(test_skill_learning test_main.cpp test_learning.cpp test_shapes.cpp test_diffeo.cpp)
+target_link_libraries(test_skill_learning PRIVATE segue_ds_lpv_learning segue_vmp_learning segue_ds_diffeo_learning
                                                   segue_dmp_learning segue_plugin_support
                                                   Catch2::Catch2)
 segue_strict_warnings(test_skill_learning)
@@ -43,7 +44,7 @@ target_link_libraries(skills_report PRIVATE segue::host nlohmann_json::nlohmann_
                                             segue_test_allocator)
 target_compile_definitions(skills_report PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
 segue_strict_warnings(skills_report)
-add_dependencies(skills_report ${skill_plugins} segue_ds_linear segue_gripper)
+add_dependencies(skills_report ${skill_plugins} segue_ds_linear segue_gripper segue_ds_diffeo)
 
 # segue.dmp and segue.gripper (grasp window, segue.status/1).
 if(TARGET segue_dmp)
