@@ -3,6 +3,7 @@
 // FAILED, CRASHED or TIMED OUT, 2 on bad input.
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "process_guard.hpp"
 
 #include <segue/conformance/runner.hpp>
@@ -68,6 +69,8 @@ int cmd_check_plugin(int argc, char **argv) {
                       : conformance::format_text(report, only_failed));
       return report.ok() ? 0 : 1;
    } catch (const std::exception &e) {
+      if (broken_pipe(e))
+         return 0;
       fmt::print(stderr, "segue check-plugin: {}\n", e.what());
       return 2;
    }

@@ -1,6 +1,7 @@
 // `segue plugins [--json] [--path P]...`: every skill found and every library rejected.
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "process_guard.hpp"
 
 #include <segue/host/plugin_registry.hpp>
@@ -64,6 +65,8 @@ int cmd_plugins(int argc, char **argv) {
       else
          print_text(registry);
    } catch (const std::exception &e) {
+      if (broken_pipe(e))
+         return 0;
       fmt::print(stderr, "segue plugins: {}\n", e.what());
       return 3;
    }

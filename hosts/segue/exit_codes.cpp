@@ -60,17 +60,19 @@ int report_error(const char *command) {
                  "machine has (fewer steps, samples or skills?)\n",
                  command);
       return exit_bad_input;
-   } catch (const std::system_error &e) {
-      // The reader of the command's output went away (`segue plugins --json | head -c 10`;
-      // SIGPIPE is ignored, main.cpp): nothing is left to say to it.
-      if (e.code() == std::errc::broken_pipe)
+   } catch (const std::exception &e) {
+      // The reader of the command's output went away (`segue run --json | head -c 10`; SIGPIPE is
+      // ignored, main.cpp): nothing is left to say to it.
+      if (broken_pipe(e))
          return exit_ok;
       fmt::print(stderr, "segue {}: internal error: {}\n", command, e.what());
       return exit_task_failed;
-   } catch (const std::exception &e) {
-      fmt::print(stderr, "segue {}: internal error: {}\n", command, e.what());
-      return exit_task_failed;
    }
+}
+
+bool broken_pipe(const std::exception &e) noexcept {
+   const auto *error = dynamic_cast<const std::system_error *>(&e);
+   return error != nullptr && error->code() == std::errc::broken_pipe;
 }
 
 } // namespace segue::cli

@@ -3,6 +3,8 @@
 // command throws (report_error).
 #pragma once
 
+#include <exception>
+
 #include <segue/exec/executor.hpp>
 
 namespace segue::cli {
@@ -22,5 +24,9 @@ int exit_code(exec::Fault fault) noexcept;
 // ("segue COMMAND: error: ..." for bad input, "plugin error" for a plugin, "internal error"
 // otherwise) and returns its exit code (2, 3, 1).
 int report_error(const char *command);
+
+// True for the error of a write to a pipe whose reader went away (SIGPIPE is ignored by the CLI):
+// the command then ends quietly, exit 0, as report_error does.
+bool broken_pipe(const std::exception &e) noexcept;
 
 } // namespace segue::cli
