@@ -27,6 +27,24 @@ find_package(Boost 1.74 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
+# The simulation host (hosts/segue-sim, docs/simulation.md): MuJoCo (Debian: libmujoco-dev).
+find_package(mujoco QUIET)
+option(SEGUE_BUILD_SIM "Build the MuJoCo simulation host segue-sim" ${mujoco_FOUND})
+if(SEGUE_BUILD_SIM AND NOT mujoco_FOUND)
+  message(FATAL_ERROR "SEGUE_BUILD_SIM is ON but MuJoCo was not found (Debian: libmujoco-dev)")
+endif()
+if(SEGUE_BUILD_SIM)
+  # Debian 12's mujoco::mujoco names /usr/include/libqhull_r/, which only libqhull-dev installs and
+  # MuJoCo's public headers do not need: keep the include folders that exist.
+  get_target_property(mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+  set(mujoco_existing_includes)
+  foreach(dir IN LISTS mujoco_includes)
+    if(EXISTS "${dir}")
+      list(APPEND mujoco_existing_includes "${dir}")
+    endif()
+  endforeach()
+  set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_includes}")
+endif()
 # Eigen's switch for "no heap allocation here" (Eigen::internal::set_is_malloc_allowed), used by the
 # real-time tests. Defined for every target of the build, and exported with the SDK libraries
 # (SegueTargets.cmake), so that every translation unit sees the same Eigen; without assertions

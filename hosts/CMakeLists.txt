@@ -1,1 +1,4 @@
 add_subdirectory(segue)
+if(SEGUE_BUILD_SIM)
+  add_subdirectory(segue-sim)
+endif()

@@ -545,7 +545,7 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
    substitute(document, m.variables, path, "");
    const JsonNode root(document, path);
    root.allow_only({"format", "version", "name", "description", "variables", "robot", "quantities",
-                    "skills", "weights", "training", "execution", "checks"});
+                    "skills", "weights", "training", "execution", "checks", "simulation"});
    if (root.get_string("format", std::string("segue.task")) != "segue.task")
       root.at("format").fail("expected \"segue.task\"");
    if (root.get_int("version", 1) != 1)
@@ -561,6 +561,14 @@ Manifest load_manifest(const std::string &path, const Variables &overrides) {
    m.execution = parse_execution(root.at("execution"), m);
    if (auto checks = root.find("checks"))
       parse_checks(*checks, m);
+   if (auto simulation = root.find("simulation")) {
+      m.simulation = parse_simulation(*simulation, m.execution.dt);
+      for (std::size_t i = 0; i < m.simulation->checks.size(); ++i)
+         for (const auto &c : m.checks)
+            if (c.name == m.simulation->checks[i].name)
+               simulation->at("checks")[i].at("name").fail(
+                   fmt::format("check name '{}' is also a name in /checks", c.name));
+   }
    return m;
 }
 

@@ -64,6 +64,8 @@ std::string csv_number(double v) {
    return fmt::format("{:.17g}", v);
 }
 
+} // namespace
+
 // trajectory.csv: per step the phase, time, joints, every quantity's coordinates and skill weights.
 std::string trajectory_csv(const Task &task, const RunOutcome &outcome) {
    const auto        &layout = task.layout;
@@ -92,8 +94,6 @@ std::string trajectory_csv(const Task &task, const RunOutcome &outcome) {
    }
    return csv.str();
 }
-
-} // namespace
 
 std::uint64_t predicted_run_bytes(const Task &task) {
    const auto   &layout = task.layout;

@@ -91,9 +91,20 @@ RunOutcome run_with(Task &task, Execution &execution, const weights::WeightModel
    for (auto &instance : task.skills)
       instance->reset();
    const Eigen::Map<const Eigen::VectorXd> q0(m.execution.q0.data(), long(m.execution.q0.size()));
-   RunOutcome                              outcome;
-   outcome.trajectory =
-       exec::run(*execution.executor, q0, {m.execution.steps, m.execution.extra_steps});
+   return finish_run(
+       task, exec::run(*execution.executor, q0, {m.execution.steps, m.execution.extra_steps}),
+       execution.executor->task_map(), model);
+}
+
+} // namespace
+
+RunOutcome finish_run(Task                       &task,
+                      exec::Trajectory            trajectory,
+                      const robot::TaskMap       &map,
+                      const weights::WeightModel *model) {
+   const Manifest &m = task.manifest;
+   RunOutcome      outcome;
+   outcome.trajectory = std::move(trajectory);
    const auto &traj = outcome.trajectory;
 
    // One record row per completed step: the state after it (trajectory row t + 1).
@@ -103,7 +114,6 @@ RunOutcome run_with(Task &task, Execution &execution, const weights::WeightModel
    record.phase = traj.phase.head(steps);
    record.q = traj.q.middleRows(1, steps);
    record.skill_weights = traj.skill_weights.topRows(steps);
-   const auto &map = execution.executor->task_map();
    for (int i = 0; i < map.size(); ++i)
       record.quantities.push_back(
           traj.values.block(1, map.entry(i).value_offset, steps, map.entry(i).dim));
@@ -114,8 +124,6 @@ RunOutcome run_with(Task &task, Execution &execution, const weights::WeightModel
    outcome.checks = evaluate_checks(m, record, demos, learned);
    return outcome;
 }
-
-} // namespace
 
 RunOutcome run_task(Task &task, const weights::WeightModel &model) {
    const auto execution = make_execution(task, model);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "segue/compose/blend_layout.hpp"
+#include "segue/task/simulation.hpp"
 #include "segue/train/trainer.hpp"
 #include "segue/weights/full_weights.hpp"
 
@@ -110,12 +111,13 @@ struct Manifest {
    std::string    name;
    nlohmann::json robot;      // the robot description (inline, or loaded from a file)
    std::string    robot_file; // file the robot came from (the manifest itself when inline)
-   std::vector<QuantityEntry>   quantities;
-   std::vector<SkillEntry>      skills;
-   WeightsEntry                 weights;
-   std::optional<TrainingEntry> training;
-   ExecutionEntry               execution;
-   std::vector<Check>           checks;
+   std::vector<QuantityEntry>     quantities;
+   std::vector<SkillEntry>        skills;
+   WeightsEntry                   weights;
+   std::optional<TrainingEntry>   training;
+   ExecutionEntry                 execution;
+   std::vector<Check>             checks;
+   std::optional<SimulationEntry> simulation; // /simulation (segue/task/simulation.hpp)
 
    std::vector<QuantitySpec> quantity_specs() const;
    // Index of the skill with this name in `skills` (and in the task's layout), −1 when absent.

@@ -70,6 +70,17 @@ RunOutcome run_task(Task &task, const weights::WeightModel &model);
 // (/execution/manual, exec::SequentialWeights); weight_rmse checks have no value (no model).
 RunOutcome run_task_manual(Task &task);
 
+// The outcome of a trajectory run elsewhere (segue-sim: measured joints from a physics
+// simulation): its record (the state after each step, the quantities through `map`) and the
+// manifest's checks; `model` null for the manual sequence (weight_rmse has no value).
+RunOutcome finish_run(Task                       &task,
+                      exec::Trajectory            trajectory,
+                      const robot::TaskMap       &map,
+                      const weights::WeightModel *model);
+
+// trajectory.csv's content: per step the phase, time, joints, quantities and skill weights.
+std::string trajectory_csv(const Task &task, const RunOutcome &outcome);
+
 // trajectory.csv and metrics.json into the run folder `dir` (its parents created if needed),
 // committed as a whole (files::OutputFolder): an existing run folder is replaced, anything else at
 // `dir` (a file, a symlink, a folder with other files) is refused with InputError.

@@ -1,0 +1,91 @@
+// The manifest's optional `simulation` section (docs/manifest.md, "simulation";
+// docs/simulation.md): how the task's robot becomes a MuJoCo model (scale, collision sizes, servo
+// gains), the scene's bodies and the simulation checks that `segue-sim` evaluates. Read with the
+// rest of the manifest (so `segue validate` checks it) but used only by the simulation host
+// (hosts/segue-sim).
+//
+// Units: SI (metres, kilograms, seconds). A planar robot moves in the vertical x-y plane of the
+// simulation (y up, gravity −y), its lengths scaled by /simulation/length_unit (metres per robot
+// unit); a URDF robot is in metres already, z up, gravity −z.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace segue::task {
+
+class JsonNode;
+
+enum class BodyShape { box, sphere, cylinder, capsule };
+
+// /simulation/bodies/N: a rigid body of the scene. `size` holds MuJoCo's half sizes: box (x, y, z),
+// sphere (radius), cylinder and capsule (radius, half length along the body's z axis).
+struct SimulationBody {
+   std::string           name;
+   BodyShape             shape = BodyShape::box;
+   std::vector<double>   size;
+   double                mass = 0.1;             // [kg]; ignored for a fixed body
+   double                friction = 0.8;         // sliding friction coefficient, in (0, 1]
+   std::array<double, 3> position{};             // [m] world frame
+   std::array<double, 4> quaternion{1, 0, 0, 0}; // (w, x, y, z), normalised when read
+   bool                  fixed = false;          // a fixture (table, shelf): welded to the world
+   std::string           pointer;                // /simulation/bodies/N
+};
+
+// /simulation/robot: how the generated MJCF realises the robot (docs/simulation.md, "robot").
+struct SimulationRobot {
+   double length_unit = 1.0;         // [m per robot length unit] (planar robots)
+   double radius_ratio = 0.075;      // link capsule radius = ratio × link length
+   double finger_depth = 0.01;       // [m] half depth (out of the plane) of a finger pad box
+   std::vector<std::string> fingers; // joints whose links are box pads (default: none)
+   double                   density = 1000.0; // [kg/m³] of the links
+   double                   damping = 0.5;    // [N·m·s/rad] joint damping
+   double                   armature = 0.05;  // [kg·m²] reflected rotor inertia per joint
+   double                   kp = 400.0;       // [N·m/rad] position servo on the integrated command
+   double                   kv = 20.0; // [N·m·s/rad] velocity servo on the commanded velocity
+   double                   finger_kp = 20.0; // [N·m/rad] the same for the joints in `fingers`
+   double                   finger_kv = 1.0;  // [N·m·s/rad]
+   double                   windup = 0.3;     // [rad] |q_ref − q| bound of the integrated command
+   double                   friction = 1.0;   // finger and link friction coefficient, in (0, 1]
+};
+
+enum class SimulationCheckType {
+   object_at_end,
+   object_lifted,
+   object_never_dropped,
+   object_off_fixtures
+};
+
+// /simulation/checks/N (docs/simulation.md, "checks").
+struct SimulationCheck {
+   std::string           name;
+   SimulationCheckType   type = SimulationCheckType::object_at_end;
+   int                   body = 0;        // index into bodies
+   std::array<double, 3> point{};         // object_at_end: [m]
+   double                radius = 0.02;   // object_at_end: [m] pass when the distance ≤ radius
+   double                height = 0.0;    // object_lifted: [m] above the body's initial height
+   double                from = 0.0;      // window [s] (object_lifted, object_never_dropped)
+   double                to = 1e300;      // [s]; default: the end of the run
+   double                max_fall = 0.05; // object_never_dropped: [s] of free flight at most
+   std::string           pointer;
+};
+
+struct SimulationEntry {
+   double                       timestep = 0.002; // [s] physics step; /execution/dt a multiple
+   int                          substeps = 5;     // dt / timestep
+   SimulationRobot              robot;
+   std::vector<SimulationBody>  bodies;
+   std::vector<SimulationCheck> checks;
+   std::string                  pointer = "/simulation";
+   int body_index(const std::string &name) const noexcept; // −1 when absent
+};
+
+// Reads /simulation; `dt` is /execution/dt (the timestep must divide it). Throws InputError naming
+// the file and the JSON pointer.
+SimulationEntry parse_simulation(const JsonNode &node, double dt);
+
+std::string to_string(BodyShape shape);
+
+} // namespace segue::task

@@ -1,0 +1,226 @@
+// The manifest's `simulation` section (segue/task/simulation.hpp).
+#include "segue/task/simulation.hpp"
+
+#include "segue/task/json_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <set>
+
+namespace segue::task {
+namespace {
+
+double positive(const JsonNode &node, std::string_view key, double fallback) {
+   const auto value = node.find(key);
+   if (!value)
+      return fallback;
+   const double v = value->as_number();
+   if (!(v > 0.0) || !std::isfinite(v))
+      value->fail("expected a positive number");
+   return v;
+}
+
+double non_negative(const JsonNode &node, std::string_view key, double fallback) {
+   const auto value = node.find(key);
+   if (!value)
+      return fallback;
+   const double v = value->as_number();
+   if (!(v >= 0.0) || !std::isfinite(v))
+      value->fail("expected a number >= 0");
+   return v;
+}
+
+// Physical honesty (issue 18): one friction model, coefficients at most 1.
+double friction_coefficient(const JsonNode &node, std::string_view key, double fallback) {
+   const auto value = node.find(key);
+   if (!value)
+      return fallback;
+   const double v = value->as_number();
+   if (!(v > 0.0 && v <= 1.0))
+      value->fail("expected a friction coefficient in (0, 1]");
+   return v;
+}
+
+std::array<double, 3> point3(const JsonNode &node) {
+   const auto v = node.as_numbers();
+   if (v.size() != 3)
+      node.fail(fmt::format("expected 3 numbers [m] (x, y, z), got {}", v.size()));
+   for (double x : v)
+      if (!std::isfinite(x))
+         node.fail("expected finite numbers");
+   return {v[0], v[1], v[2]};
+}
+
+BodyShape parse_shape(const JsonNode &node) {
+   const std::string s = node.as_string();
+   if (s == "box")
+      return BodyShape::box;
+   if (s == "sphere")
+      return BodyShape::sphere;
+   if (s == "cylinder")
+      return BodyShape::cylinder;
+   if (s == "capsule")
+      return BodyShape::capsule;
+   node.fail("expected \"box\", \"sphere\", \"cylinder\" or \"capsule\"");
+}
+
+SimulationBody parse_body(const JsonNode &node) {
+   node.expect_object();
+   node.allow_only(
+       {"name", "shape", "size", "mass", "friction", "position", "quaternion", "fixed"});
+   SimulationBody b;
+   b.pointer = node.pointer();
+   b.name = node.get_string("name");
+   if (b.name.empty())
+      node.at("name").fail("expected a non-empty name");
+   b.shape = parse_shape(node.at("shape"));
+   const auto size = node.at("size");
+   b.size = size.as_numbers();
+   const std::size_t expected = b.shape == BodyShape::box      ? 3
+                                : b.shape == BodyShape::sphere ? 1
+                                                               : 2;
+   if (b.size.size() != expected)
+      size.fail(fmt::format("a {} has {} half size{} [m], got {}", to_string(b.shape), expected,
+                            expected == 1 ? "" : "s", b.size.size()));
+   for (double s : b.size)
+      if (!(s > 0.0) || !std::isfinite(s))
+         size.fail("expected positive half sizes [m]");
+   b.fixed = node.get_bool("fixed", false);
+   b.mass = positive(node, "mass", 0.1);
+   b.friction = friction_coefficient(node, "friction", 0.8);
+   b.position = point3(node.at("position"));
+   if (const auto q = node.find("quaternion")) {
+      const auto v = q->as_numbers();
+      if (v.size() != 4)
+         q->fail("expected 4 numbers (w, x, y, z)");
+      const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+      if (!(n > 1e-9) || !std::isfinite(n))
+         q->fail("expected a non-zero quaternion");
+      b.quaternion = {v[0] / n, v[1] / n, v[2] / n, v[3] / n};
+   }
+   return b;
+}
+
+SimulationRobot parse_robot_options(const JsonNode &node) {
+   node.expect_object();
+   node.allow_only({"length_unit", "radius_ratio", "finger_depth", "fingers", "density", "damping",
+                    "armature", "kp", "kv", "finger_kp", "finger_kv", "windup", "friction"});
+   SimulationRobot r;
+   r.length_unit = positive(node, "length_unit", r.length_unit);
+   r.radius_ratio = positive(node, "radius_ratio", r.radius_ratio);
+   if (r.radius_ratio >= 0.5)
+      node.at("radius_ratio").fail("expected a ratio below 0.5 (a link thinner than long)");
+   r.finger_depth = positive(node, "finger_depth", r.finger_depth);
+   if (const auto f = node.find("fingers"))
+      r.fingers = f->as_strings();
+   r.density = positive(node, "density", r.density);
+   r.damping = non_negative(node, "damping", r.damping);
+   r.armature = non_negative(node, "armature", r.armature);
+   r.kp = positive(node, "kp", r.kp);
+   r.kv = non_negative(node, "kv", r.kv);
+   r.finger_kp = positive(node, "finger_kp", r.finger_kp);
+   r.finger_kv = non_negative(node, "finger_kv", r.finger_kv);
+   r.windup = positive(node, "windup", r.windup);
+   r.friction = friction_coefficient(node, "friction", r.friction);
+   return r;
+}
+
+SimulationCheck parse_sim_check(const JsonNode &node, const SimulationEntry &s) {
+   node.expect_object();
+   SimulationCheck c;
+   c.pointer = node.pointer();
+   c.name = node.get_string("name");
+   const std::string type = node.get_string("type");
+   if (type == "object_at_end") {
+      c.type = SimulationCheckType::object_at_end;
+      node.allow_only({"name", "type", "body", "point", "radius"});
+      c.point = point3(node.at("point"));
+      c.radius = positive(node, "radius", c.radius);
+   } else if (type == "object_lifted") {
+      c.type = SimulationCheckType::object_lifted;
+      node.allow_only({"name", "type", "body", "height", "from", "to"});
+      c.height = node.at("height").as_number();
+   } else if (type == "object_never_dropped") {
+      c.type = SimulationCheckType::object_never_dropped;
+      node.allow_only({"name", "type", "body", "from", "to", "max_fall"});
+      c.max_fall = positive(node, "max_fall", c.max_fall);
+   } else if (type == "object_off_fixtures") {
+      c.type = SimulationCheckType::object_off_fixtures;
+      node.allow_only({"name", "type", "body", "from", "to"});
+   } else {
+      node.at("type").fail("expected \"object_at_end\", \"object_lifted\", "
+                           "\"object_never_dropped\" or \"object_off_fixtures\"");
+   }
+   c.from = non_negative(node, "from", 0.0);
+   c.to = non_negative(node, "to", 1e300);
+   if (c.to <= c.from)
+      node.at("to").fail("expected a window end after /from");
+   const auto body = node.at("body");
+   c.body = s.body_index(body.as_string());
+   if (c.body < 0)
+      body.fail(fmt::format("no body '{}' in /simulation/bodies", body.as_string()));
+   if (s.bodies[std::size_t(c.body)].fixed)
+      body.fail("a fixed body does not move: check a free one");
+   return c;
+}
+
+} // namespace
+
+std::string to_string(BodyShape shape) {
+   switch (shape) {
+   case BodyShape::box:
+      return "box";
+   case BodyShape::sphere:
+      return "sphere";
+   case BodyShape::cylinder:
+      return "cylinder";
+   case BodyShape::capsule:
+      return "capsule";
+   }
+   return "box";
+}
+
+int SimulationEntry::body_index(const std::string &name) const noexcept {
+   for (std::size_t i = 0; i < bodies.size(); ++i)
+      if (bodies[i].name == name)
+         return int(i);
+   return -1;
+}
+
+SimulationEntry parse_simulation(const JsonNode &node, double dt) {
+   node.expect_object();
+   node.allow_only({"timestep", "robot", "bodies", "checks"});
+   SimulationEntry s;
+   s.pointer = node.pointer();
+   s.timestep = positive(node, "timestep", s.timestep);
+   const double ratio = dt / s.timestep;
+   s.substeps = int(std::lround(ratio));
+   if (s.substeps < 1 || std::abs(ratio - double(s.substeps)) > 1e-9 * ratio)
+      node.at("timestep")
+          .fail(fmt::format(
+              "the physics step must divide the control period /execution/dt = {:g} s", dt));
+   if (const auto robot = node.find("robot"))
+      s.robot = parse_robot_options(*robot);
+   std::set<std::string> names;
+   if (const auto bodies = node.find("bodies")) {
+      bodies->expect_array();
+      for (std::size_t i = 0; i < bodies->size(); ++i) {
+         s.bodies.push_back(parse_body((*bodies)[i]));
+         if (!names.insert(s.bodies.back().name).second)
+            (*bodies)[i].at("name").fail("body name used twice");
+      }
+   }
+   if (const auto checks = node.find("checks")) {
+      checks->expect_array();
+      std::set<std::string> check_names;
+      for (std::size_t i = 0; i < checks->size(); ++i) {
+         s.checks.push_back(parse_sim_check((*checks)[i], s));
+         if (!check_names.insert(s.checks.back().name).second)
+            (*checks)[i].at("name").fail("check name used twice");
+      }
+   }
+   return s;
+}
+
+} // namespace segue::task

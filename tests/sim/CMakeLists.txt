@@ -1,0 +1,17 @@
+# The simulation host (label sim, not in the ASan job: .ci/sanitize): the MJCF generator against the
+# forward kinematics, a one-seed pick-and-place run in MuJoCo, bad input.
+if(NOT SEGUE_BUILD_SIM)
+  return()
+endif()
+add_executable(test_sim_mjcf test_mjcf.cpp)
+target_link_libraries(test_sim_mjcf PRIVATE segue_sim_core Catch2::Catch2)
+segue_strict_warnings(test_sim_mjcf)
+catch_discover_tests(test_sim_mjcf TEST_PREFIX "sim mjcf: " PROPERTIES LABELS sim)
+
+foreach(case pick_and_place_one_seed mjcf_does_not_compile overlapping_bodies out_of_reach
+             timestep_not_divisor unknown_key friction_above_one unstable)
+  add_test(NAME "sim: ${case}"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_test.sh $<TARGET_FILE:segue> $<TARGET_FILE:segue-sim>
+                   ${PROJECT_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/work ${case})
+  set_tests_properties("sim: ${case}" PROPERTIES LABELS "sim;cli" TIMEOUT 300)
+endforeach()

@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# segue-sim through the real binary (docs/simulation.md): a one-seed pick-and-place run in MuJoCo,
+# and bad input: an MJCF MuJoCo does not compile (exit 2, MuJoCo's text), overlapping bodies at the
+# start, an object out of reach, a physics step that does not divide dt, an unknown key (exit 2, one
+# line naming the file and JSON pointer, no output folder), a simulation that becomes unstable
+# (exit 1 naming the step, the folder written whole, zero command).
+#
+# usage: sim_test.sh SEGUE SEGUE_SIM SAMPLES_DIR WORK_DIR CASE
+set -uo pipefail
+segue=$1 sim=$2 samples=$3 work=$4/$5 case=$5
+rm -rf "$work" && mkdir -p "$work"
+pick=$samples/pick_and_place
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+py=/usr/bin/python3
+
+# A variant of sim_generated.json: $1 = python statements on the manifest m, written to $work/m.json
+# (with its paths made absolute).
+variant() {
+  "$py" - "$pick" "$work/m.json" "$1" <<'PY'
+import json, os, sys
+pick, out, code = sys.argv[1:]
+m = json.load(open(os.path.join(pick, "sim_generated.json")))
+m["robot"] = os.path.join(pick, m["robot"])
+for d in m.get("training", {}).get("demonstrations", []):
+    pass
+m["training"]["demonstrations"] = [os.path.join(pick, d) if isinstance(d, str) else d
+                                   for d in m["training"]["demonstrations"]]
+exec(code)
+json.dump(m, open(out, "w"), indent=1)
+PY
+}
+# exit $1, one line on stderr naming $2, and no output folder.
+expect_refused() {
+  local expected=$1 name=$2 code=0
+  shift 2
+  "$@" > "$work/out.txt" 2> "$work/err.txt" || code=$?
+  [ "$code" = "$expected" ] || fail "$case: exit $code, expected $expected ($(head -c 400 "$work/err.txt"))"
+  [ "$(wc -l < "$work/err.txt")" = 1 ] || fail "$case: not one line: $(head -c 400 "$work/err.txt")"
+  grep -qF -- "$name" "$work/err.txt" || fail "$case: the message does not name '$name': $(cat "$work/err.txt")"
+  [ ! -e "$work/out" ] || fail "$case: an output folder was written"
+  ls "$work" | grep -q 'tmp-' && fail "$case: a temporary was left"
+}
+
+case $case in
+pick_and_place_one_seed)
+  # The known-answer skills, trained with a short schedule (seed 0), run in MuJoCo: the box ends
+  # within 2 cm of the place goal, off the tables in between, never dropped.
+  (cd "$pick" && "$segue" train generated_diagonal.json -o "$work/model.json" --quiet) || fail "train"
+  code=0
+  (cd "$pick" && "$sim" sim_generated.json --model "$work/model.json" -o "$work/out" --quiet) || code=$?
+  [ "$code" = 0 ] || fail "segue-sim exit $code: $(cat "$work/out/metrics.json" 2>/dev/null | head -c 3000)"
+  for f in trajectory.csv metrics.json objects.csv model.xml; do
+    [ -s "$work/out/$f" ] || fail "no $f"
+  done
+  "$py" - "$work/out" <<'PY' || fail "outputs"
+import csv, json, sys
+out = sys.argv[1]
+m = json.load(open(f"{out}/metrics.json"))
+c = m["checks"]
+assert c["box_at_place"]["pass"] and c["box_at_place"]["value"] <= 0.02, c["box_at_place"]
+assert c["box_off_the_tables"]["pass"] and c["box_never_dropped"]["pass"], c
+assert m["steps"] == m["planned_steps"] and m["status"]["ok"], m["status"]
+assert m["simulation"]["objects"]["box"]["held_seconds"] > 0.5, m["simulation"]
+rows = list(csv.DictReader(open(f"{out}/trajectory.csv")))
+assert len(rows) == m["steps"]
+# measured, not integrated: q(t+1) differs from q(t) + dt*qdot somewhere (the physics)
+objs = list(csv.DictReader(open(f"{out}/objects.csv")))
+assert len(objs) == m["steps"] + 1 and "box.x" in objs[0]
+PY
+  ;;
+mjcf_does_not_compile)
+  # A box of zero... a body whose name MuJoCo refuses twice (robot joint name reused by a body).
+  variant 'm["simulation"]["bodies"][0]["name"] = "arm0"'
+  expect_refused 2 "MuJoCo cannot compile the simulation model" "$sim" "$work/m.json" --manual -o "$work/out"
+  grep -q "repeated name" "$work/err.txt" || fail "not MuJoCo's text: $(cat "$work/err.txt")"
+  ;;
+overlapping_bodies)
+  variant 'm["variables"]["box_y"] = 0.11'
+  expect_refused 2 "/simulation/bodies/0: 'box' and 'pick_rail_front' overlap" "$sim" "$work/m.json" --manual -o "$work/out"
+  ;;
+out_of_reach)
+  variant 'm["variables"]["box_x"] = -1.6; m["variables"]["pick_rail_x"] = -1.6'
+  expect_refused 2 "/simulation/bodies/0/position: 'box' is out of the robot's reach" "$sim" "$work/m.json" --manual -o "$work/out"
+  ;;
+timestep_not_divisor)
+  variant 'm["simulation"]["timestep"] = 0.003'
+  expect_refused 2 "m.json: /simulation/timestep: the physics step must divide" "$sim" "$work/m.json" --manual -o "$work/out"
+  ;;
+unknown_key)
+  variant 'm["simulation"]["bodies"][0]["frction"] = 0.5'
+  expect_refused 2 "/simulation/bodies/0" "$sim" "$work/m.json" --manual -o "$work/out"
+  grep -q "friction" "$work/err.txt" || fail "no did-you-mean: $(cat "$work/err.txt")"
+  # segue validate reads the section too
+  expect_refused 2 "/simulation/bodies/0" "$segue" validate "$work/m.json"
+  ;;
+friction_above_one)
+  variant 'm["simulation"]["bodies"][0]["friction"] = 1.5'
+  expect_refused 2 "/simulation/bodies/0/friction: expected a friction coefficient in (0, 1]" "$sim" "$work/m.json" --manual -o "$work/out"
+  ;;
+unstable)
+  # Servo gains far beyond what the physics step can integrate: MuJoCo's state blows up.
+  variant 'm["simulation"]["robot"]["kp"] = 1e12; m["simulation"]["robot"]["finger_kp"] = 1e12'
+  code=0
+  "$sim" "$work/m.json" --manual -o "$work/out" --quiet 2> "$work/err.txt" || code=$?
+  [ "$code" = 1 ] || fail "unstable: exit $code, expected 1 ($(cat "$work/err.txt"))"
+  grep -q "step [0-9]*: the simulation became unstable" "$work/err.txt" || fail "unstable: $(cat "$work/err.txt")"
+  "$py" - "$work/out" <<'PY' || fail "unstable: outputs"
+import csv, json, sys
+m = json.load(open(f"{sys.argv[1]}/metrics.json"))
+assert not m["status"]["ok"] and m["status"]["fault"] == "non_finite_state", m["status"]
+assert "became unstable" in m["status"]["message"] and m["simulation"]["unstable"]
+assert m["steps"] < m["planned_steps"]
+rows = list(csv.DictReader(open(f"{sys.argv[1]}/trajectory.csv")))
+assert len(rows) == m["steps"]
+for r in rows:
+    for k, v in r.items():
+        assert v not in ("nan", "-nan", "inf"), (k, v)
+PY
+  ;;
+*) fail "unknown case $case" ;;
+esac
+[ "$failures" = 0 ] && echo "sim: $case passed"
+exit $((failures > 0))

@@ -1,0 +1,106 @@
+// The MJCF generator (hosts/segue-sim/mjcf.hpp): MuJoCo's kinematics of the generated model equal
+// Segue's forward kinematics to 1e-9 on random configurations (positions and orientations of every
+// frame), for the paper's planar robots and a planar tree read from JSON; joint limits and
+// actuators are there; a model MuJoCo cannot compile is MuJoCo's error text.
+#define CATCH_CONFIG_MAIN
+#include <catch2/catch.hpp>
+
+#include "mjcf.hpp"
+#include "simulator.hpp"
+
+#include <segue/robot/description.hpp>
+#include <segue/robot/paper_robots.hpp>
+#include <segue/task/errors.hpp>
+
+#include <mujoco/mujoco.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <random>
+
+namespace {
+
+using namespace segue;
+
+struct DataDeleter {
+   void operator()(mjData *d) const noexcept { mj_deleteData(d); }
+};
+
+// Max deviation of MuJoCo's frames from the model's over `samples` random configurations.
+double kinematics_error(const robot::RobotModel &robot, double unit, int samples) {
+   task::SimulationEntry sim;
+   sim.robot.length_unit = unit;
+   const auto model =
+       sim::compile_mjcf(sim::generate_mjcf(robot, sim, "test", "test.json"), "test");
+   std::unique_ptr<mjData, DataDeleter> data(mj_makeData(model.get()));
+   REQUIRE(model->nu == 2 * robot.dof());
+   auto            cache = robot.make_cache();
+   std::mt19937    rng(7);
+   double          worst = 0.0;
+   Eigen::VectorXd q(robot.dof());
+   Eigen::VectorXd p(robot.workspace_dim()), o(robot.orientation_dim());
+   for (int s = 0; s < samples; ++s) {
+      for (int j = 0; j < robot.dof(); ++j) {
+         const auto &l = robot.limits()[std::size_t(j)];
+         q[j] = std::uniform_real_distribution<double>(l.lower, l.upper)(rng);
+         const int id =
+             mj_name2id(model.get(), mjOBJ_JOINT, robot.joint_names()[std::size_t(j)].c_str());
+         REQUIRE(id >= 0);
+         REQUIRE(model->jnt_range[2 * id] == l.lower);
+         REQUIRE(model->jnt_range[2 * id + 1] == l.upper);
+         data->qpos[model->jnt_qposadr[id]] = q[j];
+      }
+      mj_kinematics(model.get(), data.get());
+      robot.forward(q, *cache);
+      for (int f = 0; f < int(robot.frame_names().size()); ++f) {
+         const int site = mj_name2id(model.get(), mjOBJ_SITE,
+                                     sim::frame_site(robot.frame_names()[std::size_t(f)]).c_str());
+         REQUIRE(site >= 0);
+         robot.frame_position(*cache, f, p);
+         robot.frame_orientation(*cache, f, o);
+         const mjtNum *x = data->site_xpos + 3 * site;
+         const mjtNum *R = data->site_xmat + 9 * site; // row-major: column 0 = the link's x axis
+         worst = std::max({worst, std::abs(x[0] / unit - p[0]), std::abs(x[1] / unit - p[1]),
+                           std::abs(x[2]), std::abs(R[0] - o[0]), std::abs(R[3] - o[1])});
+      }
+   }
+   return worst;
+}
+
+} // namespace
+
+TEST_CASE("the teacher's MJCF has the model's kinematics to 1e-9") {
+   CHECK(kinematics_error(*robot::paper_teacher(), 0.05, 200) < 1e-9);
+   CHECK(kinematics_error(*robot::paper_teacher(), 1.0, 50) < 1e-9);
+}
+
+TEST_CASE("the student's MJCF (16 joints) has the model's kinematics to 1e-9") {
+   CHECK(kinematics_error(*robot::paper_student(), 0.05, 200) < 1e-9);
+}
+
+TEST_CASE("a planar tree from JSON with a branch and uneven links") {
+   const auto json = nlohmann::json::parse(R"({"type": "planar", "limits": 3.0, "velocity_limit": 5,
+     "joints": [{"name": "a", "length": 0.7}, {"name": "b", "parent": "a", "length": 1.3},
+                {"name": "c", "parent": "a", "length": 0.4}, {"name": "d", "parent": "c", "length": 2.1}],
+     "frames": {"tool": "d"}})");
+   const auto robot = robot::parse_robot(json);
+   CHECK(kinematics_error(*robot, 0.1, 300) < 1e-9);
+}
+
+TEST_CASE("an MJCF MuJoCo cannot compile is MuJoCo's error text") {
+   try {
+      sim::compile_mjcf("<mujoco><worldbody><geom type=\"box\"/></worldbody></mujoco>", "x.json");
+      FAIL("compiled");
+   } catch (const task::InputError &e) {
+      const std::string what = e.what();
+      CHECK(what.starts_with("x.json: MuJoCo cannot compile the simulation model: "));
+      CHECK(what.find('\n') == std::string::npos);
+   }
+}
+
+TEST_CASE("a finger name that is not a joint names its pointer") {
+   task::SimulationEntry sim;
+   sim.robot.fingers = {"lf0", "thumb"};
+   CHECK_THROWS_WITH(sim::generate_mjcf(*robot::paper_teacher(), sim, "t", "m.json"),
+                     "m.json: /simulation/robot/fingers/1: 'thumb' is not a joint of the robot");
+}
