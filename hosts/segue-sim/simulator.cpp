@@ -424,15 +424,21 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
          break;
       }
       case task::SimulationCheckType::object_off_fixtures: {
-         double touching = 0.0;
+         // The longest stretch of the window the object spent touching no fixture (carried,
+         // not dragged along a table).
+         double longest = 0.0, run = 0.0;
          for (std::size_t s = 0; s < touching_fixture[k].size(); ++s) {
             const double time = double(s + 1) * h;
-            if (time >= c.from - 1e-9 && time <= c.to + 1e-9 && touching_fixture[k][s])
-               touching += h;
+            if (time < c.from - 1e-9 || time > c.to + 1e-9) {
+               run = 0.0;
+               continue;
+            }
+            run = touching_fixture[k][s] ? 0.0 : run + h;
+            longest = std::max(longest, run);
          }
-         o.value = touching;
-         o.bound = 0.0;
-         o.pass = touching <= 0.0;
+         o.value = longest;
+         o.min_bound = c.min_seconds;
+         o.pass = longest >= c.min_seconds - 1e-9;
          break;
       }
       }

@@ -147,7 +147,8 @@ SimulationCheck parse_sim_check(const JsonNode &node, const SimulationEntry &s) 
       c.max_fall = positive(node, "max_fall", c.max_fall);
    } else if (type == "object_off_fixtures") {
       c.type = SimulationCheckType::object_off_fixtures;
-      node.allow_only({"name", "type", "body", "from", "to"});
+      node.allow_only({"name", "type", "body", "from", "to", "min_seconds"});
+      c.min_seconds = positive(node, "min_seconds", c.min_seconds);
    } else {
       node.at("type").fail("expected \"object_at_end\", \"object_lifted\", "
                            "\"object_never_dropped\" or \"object_off_fixtures\"");

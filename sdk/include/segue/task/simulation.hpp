@@ -69,6 +69,7 @@ struct SimulationCheck {
    double                from = 0.0;      // window [s] (object_lifted, object_never_dropped)
    double                to = 1e300;      // [s]; default: the end of the run
    double                max_fall = 0.05; // object_never_dropped: [s] of free flight at most
+   double                min_seconds = 0.3; // object_off_fixtures: [s] off every fixture at least
    std::string           pointer;
 };
 
