@@ -71,7 +71,7 @@ PY
   ;;
 mjcf_does_not_compile)
   # A box of zero... a body whose name MuJoCo refuses twice (robot joint name reused by a body).
-  variant 'm["simulation"]["bodies"][0]["name"] = "arm0"'
+  variant 'm["simulation"]["bodies"][1]["name"] = "arm0"'
   expect_refused 2 "MuJoCo cannot compile the simulation model" "$sim" "$work/m.json" --manual -o "$work/out"
   grep -q "repeated name" "$work/err.txt" || fail "not MuJoCo's text: $(cat "$work/err.txt")"
   ;;
