@@ -272,22 +272,27 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
    };
    record_pose(0);
 
-   Eigen::VectorXd q(dof), qdot(dof), q_ref = q0;
-   const auto     &limits = task.robot->limits();
-   const double    windup = simulation.robot.windup;
-   double          control_seconds = 0.0, physics_seconds = 0.0;
-   const int       warnings_at_start = warnings(d);
-   std::string     unstable_message;
-   int             t = 0;
+   Eigen::VectorXd     q(dof), qdot(dof), q_ref = q0;
+   const auto         &limits = task.robot->limits();
+   const double        windup = simulation.robot.windup;
+   double              control_seconds = 0.0, physics_seconds = 0.0;
+   std::vector<double> control_us, physics_us; // per control step
+   control_us.reserve(std::size_t(steps));
+   physics_us.reserve(std::size_t(steps));
+   const int   warnings_at_start = warnings(d);
+   std::string unstable_message;
+   int         t = 0;
    for (; t < steps; ++t) {
       for (int j = 0; j < dof; ++j)
          q[j] = d->qpos[qpos_adr[std::size_t(j)]];
       traj.q.row(t) = q.transpose();
       map.update(q);
       traj.values.row(t) = map.values().transpose();
-      const auto c0 = Clock::now();
-      const auto status = controller.step(q, t * dt, qdot);
-      control_seconds += std::chrono::duration<double>(Clock::now() - c0).count();
+      const auto   c0 = Clock::now();
+      const auto   status = controller.step(q, t * dt, qdot);
+      const double control_step = std::chrono::duration<double>(Clock::now() - c0).count();
+      control_seconds += control_step;
+      control_us.push_back(control_step * 1e6);
       if (!status.ok()) {
          traj.status = status;
          traj.message = status.message;
@@ -313,7 +318,9 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
          if (stable)
             record_contacts();
       }
-      physics_seconds += std::chrono::duration<double>(Clock::now() - p0).count();
+      const double physics_step = std::chrono::duration<double>(Clock::now() - p0).count();
+      physics_seconds += physics_step;
+      physics_us.push_back(physics_step * 1e6);
       if (!stable) {
          // Stopped: zero command, the state is MuJoCo's no longer.
          for (int a = 0; a < m->nu; ++a)
@@ -460,6 +467,17 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
        (control_seconds + physics_seconds) > 0.0
            ? nlohmann::ordered_json(sim_seconds / (control_seconds + physics_seconds))
            : nlohmann::ordered_json();
+   const auto quantile = [](std::vector<double> v, double p) {
+      if (v.empty())
+         return nlohmann::ordered_json();
+      const auto at = v.begin() + long(p * double(v.size() - 1));
+      std::nth_element(v.begin(), at, v.end());
+      return nlohmann::ordered_json(*at);
+   };
+   j["control_step_us_median"] = quantile(control_us, 0.5);
+   j["control_step_us_p99"] = quantile(control_us, 0.99);
+   j["physics_per_control_step_us_median"] = quantile(physics_us, 0.5);
+   j["physics_per_control_step_us_p99"] = quantile(physics_us, 0.99);
    j["unstable"] = out.unstable;
    nlohmann::ordered_json objects = nlohmann::ordered_json::object();
    for (std::size_t k = 0; k < nt; ++k) {

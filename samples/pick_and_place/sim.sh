@@ -30,15 +30,16 @@ done
 /usr/bin/python3 - "$out" "${runs[@]}" <<'PY'
 import json, sys
 out, runs = sys.argv[1], sys.argv[2:]
-print(f"{'run':<22} {'box_to_goal_cm':>14} {'off_tables':>10} {'max_fall_s':>10} {'success':>8} {'rtf':>6}")
+print(f"{'run':<22} {'box_to_goal_cm':>14} {'off_tables_s':>12} {'max_fall_s':>10} {'held_s':>7} {'success':>8} {'rtf':>6}")
 ok = {}
 for r in runs:
     m = json.load(open(f"{out}/{r}/metrics.json"))
     c = m["checks"]
     success = all(c[k]["pass"] for k in ("box_at_place", "box_off_the_tables", "box_never_dropped"))
     ok.setdefault(r.split(".")[0], []).append(success)
-    print(f"{r:<22} {100 * c['box_at_place']['value']:>14.2f} {str(c['box_off_the_tables']['pass']):>10} "
-          f"{c['box_never_dropped']['value']:>10.3f} {str(success):>8} {m['simulation']['real_time_factor']:>6.1f}")
+    print(f"{r:<22} {100 * c['box_at_place']['value']:>14.2f} {c['box_off_the_tables']['value']:>12.3f} "
+          f"{c['box_never_dropped']['value']:>10.3f} {m['simulation']['objects']['box']['held_seconds']:>7.3f} "
+          f"{str(success):>8} {m['simulation']['real_time_factor']:>6.1f}")
 for k, v in ok.items():
     print(f"{k}: {sum(v)} of {len(v)} seeds succeed")
 PY

@@ -62,13 +62,13 @@ enum class SimulationCheckType {
 struct SimulationCheck {
    std::string           name;
    SimulationCheckType   type = SimulationCheckType::object_at_end;
-   int                   body = 0;        // index into bodies
-   std::array<double, 3> point{};         // object_at_end: [m]
-   double                radius = 0.02;   // object_at_end: [m] pass when the distance ≤ radius
-   double                height = 0.0;    // object_lifted: [m] above the body's initial height
-   double                from = 0.0;      // window [s] (object_lifted, object_never_dropped)
-   double                to = 1e300;      // [s]; default: the end of the run
-   double                max_fall = 0.05; // object_never_dropped: [s] of free flight at most
+   int                   body = 0;          // index into bodies
+   std::array<double, 3> point{};           // object_at_end: [m]
+   double                radius = 0.02;     // object_at_end: [m] pass when the distance ≤ radius
+   double                height = 0.0;      // object_lifted: [m] above the body's initial height
+   double                from = 0.0;        // window [s] (object_lifted, object_never_dropped)
+   double                to = 1e300;        // [s]; default: the end of the run
+   double                max_fall = 0.05;   // object_never_dropped: [s] of free flight at most
    double                min_seconds = 0.3; // object_off_fixtures: [s] off every fixture at least
    std::string           pointer;
 };
