@@ -4,7 +4,9 @@
 set(cli ${CMAKE_CURRENT_SOURCE_DIR}/../segue)
 add_library(segue_sim_core STATIC mjcf.cpp simulator.cpp)
 target_include_directories(segue_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(segue_sim_core PUBLIC segue::sdk mujoco::mujoco fmt::fmt nlohmann_json::nlohmann_json)
+find_package(urdfdom REQUIRED CONFIG)
+target_link_libraries(segue_sim_core PUBLIC segue::sdk mujoco::mujoco fmt::fmt nlohmann_json::nlohmann_json
+                      PRIVATE urdfdom::urdfdom_model)
 segue_strict_warnings(segue_sim_core)
 
 add_executable(segue-sim main.cpp ${cli}/arguments.cpp ${cli}/exit_codes.cpp ${cli}/process_guard.cpp

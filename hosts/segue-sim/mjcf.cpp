@@ -1,14 +1,20 @@
 // The MJCF generator (mjcf.hpp).
 #include "mjcf.hpp"
 
+#include <segue/files/files.hpp>
 #include <segue/robot/planar_tree.hpp>
+#include <segue/robot/urdf_chain.hpp>
 #include <segue/task/errors.hpp>
+
+#include <urdf_parser/urdf_parser.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
+#include <set>
 #include <sstream>
 
 namespace segue::sim {
@@ -113,6 +119,101 @@ void planar_bodies(const robot::PlanarTree     &tree,
       body(root, 2);
 }
 
+// A spatial chain read from URDF: one body per link on the chains (base = the world frame), at its
+// joint's origin; hinge or slide joints about the URDF axis; a capsule from each link to each child
+// joint's origin (a sphere for a link without such an offset).
+void urdf_bodies(const robot::UrdfChain      &chain,
+                 const std::string           &urdf_text,
+                 const task::SimulationEntry &simulation,
+                 std::ostringstream          &xml) {
+   const auto model = urdf::parseURDF(urdf_text);
+   if (!model)
+      throw robot::ModelError("the URDF of the robot could not be parsed again");
+   const auto &o = simulation.robot;
+   // The links on the chains: every frame's link and its ancestors up to the base.
+   std::map<std::string, std::vector<std::string>> children; // link → child links on the chains
+   std::set<std::string>                           on_chain{chain.base_link()};
+   for (int f = 0; f < int(chain.frame_names().size()); ++f) {
+      std::string link = chain.frame_link(f);
+      while (link != chain.base_link() && !on_chain.contains(link)) {
+         on_chain.insert(link);
+         const auto l = model->getLink(link);
+         if (!l || !l->getParent())
+            throw robot::ModelError("link '" + link + "' is not below the base in the URDF");
+         const std::string parent = l->getParent()->name;
+         children[parent].push_back(link);
+         link = parent;
+      }
+   }
+   std::map<std::string, std::vector<std::string>> sites; // link → frame names on it
+   for (int f = 0; f < int(chain.frame_names().size()); ++f)
+      sites[chain.frame_link(f)].push_back(chain.frame_names()[std::size_t(f)]);
+   const auto &names = chain.joint_names();
+   const auto &limits = chain.limits();
+
+   const auto geoms = [&](const std::string &link, const std::string &pad) {
+      bool any = false;
+      for (const auto &child : children[link]) {
+         const auto &p =
+             model->getLink(child)->parent_joint->parent_to_joint_origin_transform.position;
+         const double length = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+         if (length < 1e-6)
+            continue;
+         xml << pad << "<geom type=\"capsule\" fromto=\"0 0 0 " << num(p.x) << ' ' << num(p.y)
+             << ' ' << num(p.z) << "\" size=\"" << num(std::max(o.radius_ratio * length, 0.005))
+             << "\" " << robot_class << "/>\n";
+         any = true;
+      }
+      if (!any)
+         xml << pad << "<geom type=\"sphere\" size=\"0.02\" " << robot_class << "/>\n";
+      for (const auto &frame : sites[link])
+         xml << pad << "<site name=\"" << xml_escape(frame_site(frame)) << "\"/>\n";
+   };
+   std::function<void(const std::string &, int)> body = [&](const std::string &link, int depth) {
+      const std::string pad(std::size_t(depth) * 2, ' ');
+      const auto        joint = model->getLink(link)->parent_joint;
+      const auto       &t = joint->parent_to_joint_origin_transform;
+      xml << pad << "<body name=\"" << xml_escape(link) << "\" pos=\"" << num(t.position.x) << ' '
+          << num(t.position.y) << ' ' << num(t.position.z) << "\" quat=\"" << num(t.rotation.w)
+          << ' ' << num(t.rotation.x) << ' ' << num(t.rotation.y) << ' ' << num(t.rotation.z)
+          << "\">\n";
+      if (joint->type == urdf::Joint::REVOLUTE || joint->type == urdf::Joint::CONTINUOUS ||
+          joint->type == urdf::Joint::PRISMATIC) {
+         const auto it = std::find(names.begin(), names.end(), joint->name);
+         if (it == names.end())
+            throw robot::ModelError("joint '" + joint->name + "' is not a joint of the model");
+         const auto &l = limits[std::size_t(it - names.begin())];
+         xml << pad << "  <joint name=\"" << xml_escape(joint->name) << "\" type=\""
+             << (joint->type == urdf::Joint::PRISMATIC ? "slide" : "hinge") << "\" axis=\""
+             << num(joint->axis.x) << ' ' << num(joint->axis.y) << ' ' << num(joint->axis.z)
+             << "\"";
+         if (joint->type == urdf::Joint::CONTINUOUS)
+            xml << " limited=\"false\"/>\n";
+         else
+            xml << " limited=\"true\" range=\"" << num(l.lower) << ' ' << num(l.upper) << "\"/>\n";
+      }
+      geoms(link, pad + "  ");
+      for (const auto &child : children[link])
+         body(child, depth + 1);
+      xml << pad << "</body>\n";
+   };
+   // The base link is the world frame: its geoms and sites in the worldbody.
+   geoms(chain.base_link(), "    ");
+   for (const auto &child : children[chain.base_link()])
+      body(child, 2);
+   // Joints outside the URDF's chains (a hand it does not model): a small body each at the base.
+   for (std::size_t j = 0; j < names.size(); ++j) {
+      if (model->getJoint(names[j]))
+         continue;
+      xml << "    <body name=\"extra:" << xml_escape(names[j]) << "\">\n"
+          << "      <inertial pos=\"0 0 0\" mass=\"0.01\" diaginertia=\"1e-5 1e-5 1e-5\"/>\n"
+          << "      <joint name=\"" << xml_escape(names[j])
+          << "\" type=\"hinge\" axis=\"0 0 1\" limited=\"true\" range=\"" << num(limits[j].lower)
+          << ' ' << num(limits[j].upper) << "\"/>\n"
+          << "    </body>\n";
+   }
+}
+
 void scene_bodies(const task::SimulationEntry &simulation, std::ostringstream &xml) {
    for (const auto &b : simulation.bodies) {
       const auto &p = b.position;
@@ -158,25 +259,26 @@ double reach(const robot::RobotModel &robot, const task::SimulationEntry &simula
       }
       return longest * simulation.robot.length_unit;
    }
-   return 0.0;
+   return 0.0; // URDF chains: not bounded here (no reach check)
 }
 
 std::string generate_mjcf(const robot::RobotModel     &robot,
                           const task::SimulationEntry &simulation,
                           const std::string           &name,
-                          const std::string           &manifest_file) {
+                          const std::string           &manifest_file,
+                          const std::string           &urdf_text) {
    check_fingers(robot, simulation, manifest_file);
    const auto *tree = dynamic_cast<const robot::PlanarTree *>(&robot);
-   if (!tree)
-      throw robot::ModelError("segue-sim generates MJCF for planar robots only (a URDF robot is "
-                              "not supported yet)");
+   const auto *chain = dynamic_cast<const robot::UrdfChain *>(&robot);
+   if (!tree && !(chain && !urdf_text.empty()))
+      throw robot::ModelError("segue-sim generates MJCF for planar robots and URDF chains only");
    const auto        &o = simulation.robot;
    std::ostringstream xml;
    xml << "<mujoco model=\"" << xml_escape(name) << "\">\n";
    xml << "  <compiler angle=\"radian\"/>\n";
-   // A planar robot moves in the vertical x-y plane: y up.
-   xml << "  <option timestep=\"" << num(simulation.timestep)
-       << "\" gravity=\"0 -9.81 0\" integrator=\"implicit\" cone=\"elliptic\"/>\n";
+   // A planar robot moves in the vertical x-y plane: y up. A URDF robot: z up.
+   xml << "  <option timestep=\"" << num(simulation.timestep) << "\" gravity=\""
+       << (tree ? "0 -9.81 0" : "0 0 -9.81") << "\" integrator=\"implicit\" cone=\"elliptic\"/>\n";
    xml << "  <default>\n";
    // One contact parameter set for every experiment: condim 4 (torsional friction, for grasps).
    xml << "    <geom condim=\"4\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\" density=\""
@@ -186,7 +288,10 @@ std::string generate_mjcf(const robot::RobotModel     &robot,
    xml << "  </default>\n";
    xml << "  <worldbody>\n";
    xml << "    <light pos=\"0 0 3\" dir=\"0 0 -1\"/>\n";
-   planar_bodies(*tree, simulation, xml);
+   if (tree)
+      planar_bodies(*tree, simulation, xml);
+   else
+      urdf_bodies(*chain, urdf_text, simulation, xml);
    scene_bodies(simulation, xml);
    xml << "  </worldbody>\n";
    xml << "  <actuator>\n";

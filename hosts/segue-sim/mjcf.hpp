@@ -1,4 +1,5 @@
-// The MJCF (MuJoCo's model format) of a task's robot and scene (docs/simulation.md, "robot").
+// The MJCF (MuJoCo's model format) of a task's robot and scene (docs/simulation.md, "robot"):
+// planar trees (robot::PlanarTree) and spatial chains read from URDF (robot::UrdfChain).
 //
 // The robot is generated from its kinematics, never from meshes: each link is a capsule from its
 // joint to the next (radius = radius_ratio × length), each finger link a box pad; hinge joints with
@@ -24,10 +25,13 @@ struct MjcfScale {
 // The MJCF text. `name` becomes the model's name. Throws robot::ModelError for a robot the
 // generator cannot build (the message names the joint or link) and task::InputError when a
 // /simulation/robot/fingers name is not a joint (naming its pointer and `manifest_file`).
+// A URDF chain (robot::UrdfChain) needs its URDF text, `urdf_text`, for the joint origins and
+// axes: its links become bodies at their joints' origins (positions in metres, z up, gravity −z).
 std::string generate_mjcf(const robot::RobotModel     &robot,
                           const task::SimulationEntry &simulation,
                           const std::string           &name,
-                          const std::string           &manifest_file);
+                          const std::string           &manifest_file,
+                          const std::string           &urdf_text = "");
 
 // The site name of a robot frame, the actuator names of a joint.
 std::string frame_site(const std::string &frame);

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
@@ -108,7 +109,20 @@ struct Tracked {
 } // namespace
 
 std::string task_mjcf(const task::Task &task) {
-   return generate_mjcf(*task.robot, simulation_of(task), task.manifest.name, task.manifest.file);
+   const auto &m = task.manifest;
+   std::string urdf;
+   if (m.robot.is_object() && m.robot.value("type", "") == "urdf" && m.robot.contains("file") &&
+       m.robot["file"].is_string()) {
+      std::filesystem::path file = m.robot["file"].get<std::string>();
+      if (file.is_relative())
+         file = std::filesystem::absolute(m.robot_file).parent_path() / file;
+      try {
+         urdf = files::read_input(file.string(), "a URDF file");
+      } catch (const files::FileError &e) {
+         throw task::InputError(e.what());
+      }
+   }
+   return generate_mjcf(*task.robot, simulation_of(task), m.name, m.file, urdf);
 }
 
 SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,

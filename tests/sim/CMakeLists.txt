@@ -5,6 +5,7 @@ if(NOT SEGUE_BUILD_SIM)
 endif()
 add_executable(test_sim_mjcf test_mjcf.cpp)
 target_link_libraries(test_sim_mjcf PRIVATE segue_sim_core Catch2::Catch2)
+target_compile_definitions(test_sim_mjcf PRIVATE SEGUE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
 segue_strict_warnings(test_sim_mjcf)
 catch_discover_tests(test_sim_mjcf TEST_PREFIX "sim mjcf: " PROPERTIES LABELS sim)
 

@@ -16,6 +16,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 namespace {
@@ -27,11 +29,14 @@ struct DataDeleter {
 };
 
 // Max deviation of MuJoCo's frames from the model's over `samples` random configurations.
-double kinematics_error(const robot::RobotModel &robot, double unit, int samples) {
+double kinematics_error(const robot::RobotModel &robot,
+                        double                   unit,
+                        int                      samples,
+                        const std::string       &urdf = "") {
    task::SimulationEntry sim;
    sim.robot.length_unit = unit;
    const auto model =
-       sim::compile_mjcf(sim::generate_mjcf(robot, sim, "test", "test.json"), "test");
+       sim::compile_mjcf(sim::generate_mjcf(robot, sim, "test", "test.json", urdf), "test");
    std::unique_ptr<mjData, DataDeleter> data(mj_makeData(model.get()));
    REQUIRE(model->nu == 2 * robot.dof());
    auto            cache = robot.make_cache();
@@ -46,8 +51,12 @@ double kinematics_error(const robot::RobotModel &robot, double unit, int samples
          const int id =
              mj_name2id(model.get(), mjOBJ_JOINT, robot.joint_names()[std::size_t(j)].c_str());
          REQUIRE(id >= 0);
-         REQUIRE(model->jnt_range[2 * id] == l.lower);
-         REQUIRE(model->jnt_range[2 * id + 1] == l.upper);
+         if (model->jnt_limited[id]) {
+            REQUIRE(model->jnt_range[2 * id] == l.lower);
+            REQUIRE(model->jnt_range[2 * id + 1] == l.upper);
+         } else {
+            q[j] = std::uniform_real_distribution<double>(-10.0, 10.0)(rng); // continuous
+         }
          data->qpos[model->jnt_qposadr[id]] = q[j];
       }
       mj_kinematics(model.get(), data.get());
@@ -60,8 +69,19 @@ double kinematics_error(const robot::RobotModel &robot, double unit, int samples
          robot.frame_orientation(*cache, f, o);
          const mjtNum *x = data->site_xpos + 3 * site;
          const mjtNum *R = data->site_xmat + 9 * site; // row-major: column 0 = the link's x axis
-         worst = std::max({worst, std::abs(x[0] / unit - p[0]), std::abs(x[1] / unit - p[1]),
-                           std::abs(x[2]), std::abs(R[0] - o[0]), std::abs(R[3] - o[1])});
+         if (robot.workspace_dim() == 2) {
+            worst = std::max({worst, std::abs(x[0] / unit - p[0]), std::abs(x[1] / unit - p[1]),
+                              std::abs(x[2]), std::abs(R[0] - o[0]), std::abs(R[3] - o[1])});
+         } else {
+            mjtNum quat[4];
+            mju_mat2Quat(quat, R);
+            const double sign =
+                quat[0] * o[0] + quat[1] * o[1] + quat[2] * o[2] + quat[3] * o[3] < 0 ? -1.0 : 1.0;
+            for (int i = 0; i < 3; ++i)
+               worst = std::max(worst, std::abs(x[i] / unit - p[i]));
+            for (int i = 0; i < 4; ++i)
+               worst = std::max(worst, std::abs(sign * quat[i] - o[i]));
+         }
       }
    }
    return worst;
@@ -85,6 +105,29 @@ TEST_CASE("a planar tree from JSON with a branch and uneven links") {
      "frames": {"tool": "d"}})");
    const auto robot = robot::parse_robot(json);
    CHECK(kinematics_error(*robot, 0.1, 300) < 1e-9);
+}
+
+TEST_CASE(
+    "the WAM (URDF chain, 7 joints + 5 extra hand joints) has the model's kinematics to 1e-9") {
+   const std::string dir = SEGUE_SAMPLES_DIR "/pouring/robots";
+   std::ifstream     in(dir + "/wam_hand.json");
+   const auto        robot = robot::parse_robot(nlohmann::json::parse(in), "", dir);
+   std::ifstream     urdf_in(SEGUE_SAMPLES_DIR "/robots/wam.urdf");
+   const std::string urdf((std::istreambuf_iterator<char>(urdf_in)),
+                          std::istreambuf_iterator<char>());
+   CHECK(kinematics_error(*robot, 1.0, 200, urdf) < 1e-9);
+}
+
+TEST_CASE("Atlas's two arms from the torso (URDF, two chains sharing joints)") {
+   const std::string dir = SEGUE_SAMPLES_DIR "/sweeping";
+   const auto        json =
+       nlohmann::json::parse(R"({"type": "urdf", "file": "../robots/atlas_v3_no_head.urdf",
+     "base": "utorso", "chains": [{"tip": "l_hand"}, {"tip": "r_hand"}]})");
+   const auto        robot = robot::parse_robot(json, "", dir);
+   std::ifstream     urdf_in(SEGUE_SAMPLES_DIR "/robots/atlas_v3_no_head.urdf");
+   const std::string urdf((std::istreambuf_iterator<char>(urdf_in)),
+                          std::istreambuf_iterator<char>());
+   CHECK(kinematics_error(*robot, 1.0, 200, urdf) < 1e-9);
 }
 
 TEST_CASE("an MJCF MuJoCo cannot compile is MuJoCo's error text") {
