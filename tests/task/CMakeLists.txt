@@ -6,7 +6,7 @@
 # Tests labelled "bug" document a known defect and fail until it is fixed; "slow" ones train the
 # sample's full models (still run by default).
 add_executable(test_task test_main.cpp test_compose.cpp test_json_csv.cpp test_checks.cpp
-                         test_checks_motion.cpp test_check_table.cpp test_variables.cpp
+                         test_checks_motion.cpp test_check_table.cpp test_variables.cpp test_simulation_section.cpp
                          test_config_file.cpp test_config_files.cpp test_weight_settings.cpp
                          test_controller.cpp test_checks_setup.cpp test_files.cpp)
 target_link_libraries(test_task PRIVATE segue::task Catch2::Catch2)
