@@ -99,9 +99,7 @@ int run(int argc, char **argv) {
       sim::write_simulation(args->output, *task, out);
       const int code = sim::exit_code(out);
       if (args->json) {
-         auto metrics = task::metrics_json(*task, out.run);
-         metrics["simulation"] = out.measures;
-         fmt::print(cli::output(), "{}\n", metrics.dump());
+         fmt::print(cli::output(), "{}\n", sim::simulation_metrics(*task, out).dump());
       } else if (!args->quiet) {
          fmt::print(cli::output(), "{}: {} steps in simulation", task->manifest.name,
                     out.run.trajectory.completed);

@@ -254,8 +254,17 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
             poses(row, long(7 * k) + 6) = d->xquat[4 * tracked[k].body + 3];
          }
    };
-   const auto record_contacts = [&]() {
-      std::vector<char> any(nt, 0), rob(nt, 0), fix(nt, 0);
+   // Reserved before the run: the loop allocates nothing per step (MuJoCo works in its arena).
+   for (std::size_t k = 0; k < nt; ++k) {
+      touching_any[k].reserve(std::size_t(steps) * std::size_t(simulation.substeps));
+      touching_robot[k].reserve(std::size_t(steps) * std::size_t(simulation.substeps));
+      touching_fixture[k].reserve(std::size_t(steps) * std::size_t(simulation.substeps));
+   }
+   std::vector<char> any(nt), rob(nt), fix(nt);
+   const auto        record_contacts = [&]() {
+      std::fill(any.begin(), any.end(), 0);
+      std::fill(rob.begin(), rob.end(), 0);
+      std::fill(fix.begin(), fix.end(), 0);
       for (int c = 0; c < d->ncon; ++c) {
          const auto &con = d->contact[c];
          if (con.dist > 0.0)
@@ -265,8 +274,8 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
          const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
          for (std::size_t k = 0; k < nt; ++k) {
             const int other = b1 == tracked[k].body   ? con.geom2
-                              : b2 == tracked[k].body ? con.geom1
-                                                      : -1;
+                                     : b2 == tracked[k].body ? con.geom1
+                                                             : -1;
             if (other < 0)
                continue;
             any[k] = 1;
@@ -444,6 +453,12 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
          o.pass = longest <= c.max_fall;
          break;
       }
+      case task::SimulationCheckType::object_contact_force: {
+         o.value = max_force[k];
+         o.bound = c.max_force;
+         o.pass = max_force[k] <= c.max_force;
+         break;
+      }
       case task::SimulationCheckType::object_off_fixtures: {
          // The longest stretch of the window the object spent touching no fixture (carried,
          // not dragged along a table).
@@ -518,9 +533,7 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
    return out;
 }
 
-void write_simulation(const std::string       &dir,
-                      const task::Task        &task,
-                      const SimulationOutcome &out) {
+nlohmann::ordered_json simulation_metrics(const task::Task &task, const SimulationOutcome &out) {
    auto metrics = task::metrics_json(task, out.run);
    for (const auto &c : out.checks) {
       metrics["checks"][c.name] = {
@@ -532,6 +545,13 @@ void write_simulation(const std::string       &dir,
          metrics["checks"][c.name]["min"] = *c.min_bound;
    }
    metrics["simulation"] = out.measures;
+   return metrics;
+}
+
+void write_simulation(const std::string       &dir,
+                      const task::Task        &task,
+                      const SimulationOutcome &out) {
+   const auto metrics = simulation_metrics(task, out);
    try {
       files::OutputFolder folder(dir, simulation_folder_files);
       folder.write("trajectory.csv", task::trajectory_csv(task, out.run));

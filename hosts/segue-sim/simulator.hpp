@@ -50,6 +50,10 @@ std::string task_mjcf(const task::Task &task);
 SimulationOutcome simulate(std::shared_ptr<task::Task>                 task,
                            std::shared_ptr<const weights::WeightModel> model);
 
+// metrics.json's content: `segue run`'s, the simulation checks in "checks", the "simulation"
+// object.
+nlohmann::ordered_json simulation_metrics(const task::Task &task, const SimulationOutcome &out);
+
 // The run folder: trajectory.csv, metrics.json, objects.csv, model.xml, committed as a whole.
 void write_simulation(const std::string &dir, const task::Task &task, const SimulationOutcome &out);
 inline const std::vector<std::string> simulation_folder_files{

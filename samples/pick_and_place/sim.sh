@@ -3,7 +3,8 @@
 # training seeds 0..4, train the known-answer (generated_diagonal) and the reference
 # (teacher_diagonal) models, run sim_generated.json and sim_teacher.json with them in segue-sim,
 # and print one row per run: the box's distance to the place goal, off the tables in between,
-# never dropped, success, real-time factor.
+# never dropped, held, the largest contact force on the box, success (the issue's: the first three checks;
+# box_contact_force is reported beside it), real-time factor.
 # Usage: sim.sh [OUTPUT_DIR] (default build/samples/pick_and_place_sim). SEEDS="0 1 2 3 4" overrides.
 # SEGUE / SEGUE_SIM override the binaries.
 set -euo pipefail
@@ -30,7 +31,7 @@ done
 /usr/bin/python3 - "$out" "${runs[@]}" <<'PY'
 import json, sys
 out, runs = sys.argv[1], sys.argv[2:]
-print(f"{'run':<22} {'box_to_goal_cm':>14} {'off_tables_s':>12} {'max_fall_s':>10} {'held_s':>7} {'success':>8} {'rtf':>6}")
+print(f"{'run':<22} {'box_to_goal_cm':>14} {'off_tables_s':>12} {'max_fall_s':>10} {'held_s':>7} {'force_N':>8} {'success':>8} {'rtf':>6}")
 ok = {}
 for r in runs:
     m = json.load(open(f"{out}/{r}/metrics.json"))
@@ -38,7 +39,7 @@ for r in runs:
     success = all(c[k]["pass"] for k in ("box_at_place", "box_off_the_tables", "box_never_dropped"))
     ok.setdefault(r.split(".")[0], []).append(success)
     print(f"{r:<22} {100 * c['box_at_place']['value']:>14.2f} {c['box_off_the_tables']['value']:>12.3f} "
-          f"{c['box_never_dropped']['value']:>10.3f} {m['simulation']['objects']['box']['held_seconds']:>7.3f} "
+          f"{c['box_never_dropped']['value']:>10.3f} {m['simulation']['objects']['box']['held_seconds']:>7.3f} {c['box_contact_force']['value']:>8.1f} "
           f"{str(success):>8} {m['simulation']['real_time_factor']:>6.1f}")
 for k, v in ok.items():
     print(f"{k}: {sum(v)} of {len(v)} seeds succeed")

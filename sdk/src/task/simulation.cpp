@@ -149,9 +149,16 @@ SimulationCheck parse_sim_check(const JsonNode &node, const SimulationEntry &s) 
       c.type = SimulationCheckType::object_off_fixtures;
       node.allow_only({"name", "type", "body", "from", "to", "min_seconds"});
       c.min_seconds = positive(node, "min_seconds", c.min_seconds);
+   } else if (type == "object_contact_force") {
+      c.type = SimulationCheckType::object_contact_force;
+      node.allow_only({"name", "type", "body", "max"});
+      c.max_force = positive(node, "max", 1e300);
+      if (!node.has("max"))
+         node.fail("an object_contact_force check needs \"max\" [N]");
    } else {
       node.at("type").fail("expected \"object_at_end\", \"object_lifted\", "
-                           "\"object_never_dropped\" or \"object_off_fixtures\"");
+                           "\"object_never_dropped\", \"object_off_fixtures\" or "
+                           "\"object_contact_force\"");
    }
    c.from = non_negative(node, "from", 0.0);
    c.to = non_negative(node, "to", 1e300);

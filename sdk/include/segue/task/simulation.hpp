@@ -55,7 +55,8 @@ enum class SimulationCheckType {
    object_at_end,
    object_lifted,
    object_never_dropped,
-   object_off_fixtures
+   object_off_fixtures,
+   object_contact_force
 };
 
 // /simulation/checks/N (docs/simulation.md, "checks").
@@ -70,6 +71,7 @@ struct SimulationCheck {
    double                to = 1e300;        // [s]; default: the end of the run
    double                max_fall = 0.05;   // object_never_dropped: [s] of free flight at most
    double                min_seconds = 0.3; // object_off_fixtures: [s] off every fixture at least
+   double                max_force = 1e300; // object_contact_force: [N] normal force at most
    std::string           pointer;
 };
 
