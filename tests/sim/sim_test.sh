@@ -53,9 +53,11 @@ pick_and_place_one_seed)
   for f in trajectory.csv metrics.json objects.csv model.xml; do
     [ -s "$work/out/$f" ] || fail "no $f"
   done
-  "$py" - "$work/out" <<'PY' || fail "outputs"
+  # The same task and model run kinematically (q += dt·q̇), to compare with the measured joints.
+  (cd "$pick" && "$segue" run sim_generated.json --model "$work/model.json" -o "$work/kinematic" --quiet) || true
+  "$py" - "$work/out" "$work/kinematic" <<'PY' || fail "outputs"
 import csv, json, sys
-out = sys.argv[1]
+out, kinematic = sys.argv[1], sys.argv[2]
 m = json.load(open(f"{out}/metrics.json"))
 c = m["checks"]
 assert c["box_at_place"]["pass"] and c["box_at_place"]["value"] <= 0.02, c["box_at_place"]
@@ -64,7 +66,13 @@ assert m["steps"] == m["planned_steps"] and m["status"]["ok"], m["status"]
 assert m["simulation"]["objects"]["box"]["held_seconds"] > 0.5, m["simulation"]
 rows = list(csv.DictReader(open(f"{out}/trajectory.csv")))
 assert len(rows) == m["steps"]
-# measured, not integrated: q(t+1) differs from q(t) + dt*qdot somewhere (the physics)
+# measured, not integrated: the joints differ from the kinematic run's (servo lag, gravity, the box
+# blocking the fingers), but it is the same motion
+kin = list(csv.DictReader(open(f"{kinematic}/trajectory.csv")))
+assert len(kin) == len(rows)
+joints = [k for k in rows[0] if k.startswith("q_")]
+gap = max(abs(float(a[j]) - float(b[j])) for a, b in zip(rows, kin) for j in joints)
+assert 1e-3 < gap < 0.6, gap
 objs = list(csv.DictReader(open(f"{out}/objects.csv")))
 assert len(objs) == m["steps"] + 1 and "box.x" in objs[0]
 PY
