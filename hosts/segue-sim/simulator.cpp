@@ -218,6 +218,17 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
                                distance - extent, reach_m)));
    }
 
+   // External pushes (/simulation/perturbations): the body of a robot joint's link or a scene body.
+   std::vector<int> pushed(simulation.perturbations.size());
+   for (std::size_t i = 0; i < pushed.size(); ++i) {
+      const auto &p = simulation.perturbations[i];
+      pushed[i] = mj_name2id(m, mjOBJ_BODY, p.body.c_str());
+      if (pushed[i] <= 0)
+         throw task::InputError(fmt::format("{}: {}/body: no body '{}' to push (a joint of the "
+                                            "robot or a body of /simulation/bodies)",
+                                            manifest.file, p.pointer, p.body));
+   }
+
    // The controller: the same API a user's loop calls.
    Controller controller =
        weight_model ? Controller(task_ptr, weight_model) : Controller::manual(task_ptr);
@@ -336,6 +347,16 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
       const auto p0 = Clock::now();
       bool       stable = true;
       for (int k = 0; k < substeps && stable; ++k) {
+         const double now = t * dt + k * simulation.timestep;
+         for (const int body : pushed)
+            for (int a = 0; a < 3; ++a)
+               d->xfrc_applied[6 * body + a] = 0.0;
+         for (std::size_t i = 0; i < pushed.size(); ++i) {
+            const auto &p = simulation.perturbations[i];
+            if (now >= p.from - 1e-12 && now < p.from + p.duration - 1e-12)
+               for (int a = 0; a < 3; ++a)
+                  d->xfrc_applied[6 * pushed[i] + a] += p.force[std::size_t(a)];
+         }
          mj_step(m, d);
          stable = state_finite(m, d) && warnings(d) == warnings_at_start;
          if (stable)

@@ -10,7 +10,8 @@ segue_strict_warnings(test_sim_mjcf)
 catch_discover_tests(test_sim_mjcf TEST_PREFIX "sim mjcf: " PROPERTIES LABELS sim)
 
 foreach(case pick_and_place_one_seed mjcf_does_not_compile overlapping_bodies out_of_reach
-             timestep_not_divisor unknown_key friction_above_one unstable)
+             timestep_not_divisor unknown_key friction_above_one unstable push_unknown_body
+             pushed_wrist_recovers)
   add_test(NAME "sim: ${case}"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_test.sh $<TARGET_FILE:segue> $<TARGET_FILE:segue-sim>
                    ${PROJECT_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/work ${case})

@@ -3,7 +3,8 @@
 # and bad input: an MJCF MuJoCo does not compile (exit 2, MuJoCo's text), overlapping bodies at the
 # start, an object out of reach, a physics step that does not divide dt, an unknown key (exit 2, one
 # line naming the file and JSON pointer, no output folder), a simulation that becomes unstable
-# (exit 1 naming the step, the folder written whole, zero command).
+# (exit 1 naming the step, the folder written whole, zero command), a push on an unknown body; a push on
+# the wrist the blended skills recover from, and one on the box that tears it out of the grasp.
 #
 # usage: sim_test.sh SEGUE SEGUE_SIM SAMPLES_DIR WORK_DIR CASE
 set -uo pipefail
@@ -101,6 +102,23 @@ unknown_key)
   grep -q "friction" "$work/err.txt" || fail "no did-you-mean: $(cat "$work/err.txt")"
   # segue validate reads the section too
   expect_refused 2 "/simulation/bodies/0" "$segue" validate "$work/m.json"
+  ;;
+push_unknown_body)
+  variant 'm["simulation"]["perturbations"] = [{"body": "elbow", "force": [0, -10, 0], "from": 1.0}]'
+  expect_refused 2 "/simulation/perturbations/0/body: no body 'elbow' to push" "$sim" "$work/m.json" --manual -o "$work/out"
+  ;;
+pushed_wrist_recovers)
+  # A 100 N push on the wrist link for 0.2 s during the transport: the box still ends at the goal.
+  (cd "$pick" && "$segue" train generated_diagonal.json -o "$work/model.json" --quiet) || fail "train"
+  variant 'm["simulation"]["perturbations"] = [{"body": "arm3", "force": [0, -100, 0], "from": 2.1, "duration": 0.2}]'
+  code=0
+  "$sim" "$work/m.json" --model "$work/model.json" -o "$work/out" --quiet || code=$?
+  [ "$code" = 0 ] || fail "pushed: exit $code"
+  # and a push that the blend cannot absorb is seen by the checks: 2 kN on the box pulls it out
+  variant 'm["simulation"]["perturbations"] = [{"body": "box", "force": [0, -2000, 0], "from": 2.1, "duration": 0.2}]'
+  code=0
+  "$sim" "$work/m.json" --model "$work/model.json" -o "$work/out2" --quiet || code=$?
+  [ "$code" = 1 ] || fail "torn out: exit $code"
   ;;
 friction_above_one)
   variant 'm["simulation"]["bodies"][0]["friction"] = 1.5'

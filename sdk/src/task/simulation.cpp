@@ -198,7 +198,7 @@ int SimulationEntry::body_index(const std::string &name) const noexcept {
 
 SimulationEntry parse_simulation(const JsonNode &node, double dt) {
    node.expect_object();
-   node.allow_only({"timestep", "robot", "bodies", "checks"});
+   node.allow_only({"timestep", "robot", "bodies", "checks", "perturbations"});
    SimulationEntry s;
    s.pointer = node.pointer();
    s.timestep = positive(node, "timestep", s.timestep);
@@ -217,6 +217,21 @@ SimulationEntry parse_simulation(const JsonNode &node, double dt) {
          s.bodies.push_back(parse_body((*bodies)[i]));
          if (!names.insert(s.bodies.back().name).second)
             (*bodies)[i].at("name").fail("body name used twice");
+      }
+   }
+   if (const auto perturbations = node.find("perturbations")) {
+      perturbations->expect_array();
+      for (std::size_t i = 0; i < perturbations->size(); ++i) {
+         const auto p = (*perturbations)[i];
+         p.expect_object();
+         p.allow_only({"body", "force", "from", "duration"});
+         SimulationPerturbation push;
+         push.pointer = p.pointer();
+         push.body = p.get_string("body");
+         push.force = point3(p.at("force"));
+         push.from = non_negative(p, "from", 0.0);
+         push.duration = positive(p, "duration", push.duration);
+         s.perturbations.push_back(push);
       }
    }
    if (const auto checks = node.find("checks")) {

@@ -75,13 +75,24 @@ struct SimulationCheck {
    std::string           pointer;
 };
 
+// /simulation/perturbations/N: an external force pushing a body (a robot link: its joint's name, or
+// a scene body) during [from, from + duration] s, in the world frame, at the body's centre of mass.
+struct SimulationPerturbation {
+   std::string           body;
+   std::array<double, 3> force{}; // [N]
+   double                from = 0.0;
+   double                duration = 0.2;
+   std::string           pointer;
+};
+
 struct SimulationEntry {
    double                       timestep = 0.002; // [s] physics step; /execution/dt a multiple
    int                          substeps = 5;     // dt / timestep
    SimulationRobot              robot;
    std::vector<SimulationBody>  bodies;
    std::vector<SimulationCheck> checks;
-   std::string                  pointer = "/simulation";
+   std::vector<SimulationPerturbation> perturbations;
+   std::string                         pointer = "/simulation";
    int body_index(const std::string &name) const noexcept; // −1 when absent
 };
 
