@@ -540,7 +540,7 @@ void parse_document(const nlohmann::json &document, Manifest &m) {
    const std::string &path = m.file;
    const JsonNode     root(document, path);
    root.allow_only({"format", "version", "name", "description", "variables", "robot", "quantities",
-                    "skills", "weights", "training", "execution", "checks"});
+                    "skills", "weights", "training", "execution", "checks", "simulation"});
    if (root.get_string("format", std::string("segue.task")) != "segue.task")
       root.at("format").fail("expected \"segue.task\"");
    if (root.get_int("version", 1) != 1)
@@ -556,6 +556,14 @@ void parse_document(const nlohmann::json &document, Manifest &m) {
    m.execution = parse_execution(root.at("execution"), m);
    if (auto checks = root.find("checks"))
       parse_checks(*checks, m);
+   if (auto simulation = root.find("simulation")) {
+      m.simulation = parse_simulation(*simulation, m.execution.dt);
+      for (std::size_t i = 0; i < m.simulation->checks.size(); ++i)
+         for (const auto &c : m.checks)
+            if (c.name == m.simulation->checks[i].name)
+               simulation->at("checks")[i].at("name").fail(
+                   fmt::format("check name '{}' is also a name in /checks", c.name));
+   }
 }
 
 } // namespace
