@@ -171,10 +171,18 @@ BlendLayout compose(const std::vector<QuantitySpec> &quantities,
          }
       }
    }
-   layout.projector = Eigen::MatrixXd::Identity(layout.n_z, layout.n_z);
-   if (layout.P.rows() > 0) {
-      const Eigen::MatrixXd PPt = layout.P * layout.P.transpose();
-      layout.projector -= layout.P.transpose() * PPt.ldlt().solve(layout.P);
+   // Π = I − Pᵀ(PPᵀ)⁻¹P projects onto the null space of P, which is the range of E: Π = E(EᵀE)⁻¹Eᵀ,
+   // EᵀE diagonal (the number of channels of each component). Entry (i, j) is 1/n when z_i and z_j
+   // are copies of the same component of y (n copies), 0 otherwise: O(n_z²), not the O(n_z³) of
+   // the solve (a task of 1000 skills).
+   layout.projector = Eigen::MatrixXd::Zero(layout.n_z, layout.n_z);
+   for (const auto &q : layout.quantities) {
+      const double share = 1.0 / double(q.channels.size());
+      for (int a : q.channels)
+         for (int b : q.channels)
+            for (int i = 0; i < q.tangent_dim; ++i)
+               layout.projector(layout.channels[a].z_offset + i,
+                                layout.channels[b].z_offset + i) = share;
    }
    return layout;
 }
