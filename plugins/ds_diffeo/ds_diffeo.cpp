@@ -602,7 +602,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
       const nlohmann::json  json = segue::config::Object::parse(text);
       segue::config::Object config(json, "");
       const bool            quaternion = support::unit_quaternion_geometry(config);
-      std::size_t           d = read_dim(config, quaternion);
+      std::size_t           d = support::ds_dim(config, quaternion);
       const auto            bumps = std::size_t(support::integer_in(config, "bumps", 200, 1, 1000));
       const unsigned        seed = unsigned(support::integer_in(config, "seed", 1, 0, 1L << 31));
       bool                  mean_goal = false;
@@ -634,20 +634,6 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
          attractor_[i] = frame.attractor[i];
       target_conj_ = conjugate({attractor_[0], attractor_[1], attractor_[2], attractor_[3]});
       flow_ = Flow(m);
-   }
-
-   static std::size_t read_dim(segue::config::Object &config, bool quaternion) {
-      std::size_t d = quaternion ? 3 : 0;
-      if (config.has("dim")) {
-         const long v = config.integer("dim");
-         if (quaternion ? v != 4 : (v != 2 && v != 3))
-            throw segue::ConfigError(
-                "dim", quaternion ? "a unit quaternion has dim 4, got " + std::to_string(v)
-                                  : "expected 2 or 3, got " + std::to_string(v));
-         if (!quaternion)
-            d = std::size_t(v);
-      }
-      return d;
    }
 
    // Untrained: Phi = identity, xdot = -(x - x*).

@@ -628,7 +628,7 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
       const nlohmann::json  json = segue::config::Object::parse(text);
       segue::config::Object config(json, "");
       const bool            quaternion = support::unit_quaternion_geometry(config);
-      std::size_t           d = read_dim(config, quaternion);
+      std::size_t           d = support::ds_dim(config, quaternion);
       const std::size_t     components =
           std::size_t(support::integer_in(config, "components", 0, 1, 32));
       const unsigned seed = unsigned(support::integer_in(config, "seed", 1, 0, 1L << 31));
@@ -669,21 +669,6 @@ class DsLpv final : public segue::Skill, public segue::Fittable {
          attractor_[i] = frame.attractor[i];
       target_conj_ = conjugate({attractor_[0], attractor_[1], attractor_[2], attractor_[3]});
       flow_ = Flow(m);
-   }
-
-   // "dim": 2 or 3 (euclidean), 4 (unit quaternion); the model-frame dimension (0: not given).
-   static std::size_t read_dim(segue::config::Object &config, bool quaternion) {
-      std::size_t d = quaternion ? 3 : 0;
-      if (config.has("dim")) {
-         const long v = config.integer("dim");
-         if (quaternion ? v != 4 : (v != 2 && v != 3))
-            throw segue::ConfigError(
-                "dim", quaternion ? "a unit quaternion has dim 4, got " + std::to_string(v)
-                                  : "expected 2 or 3, got " + std::to_string(v));
-         if (!quaternion)
-            d = std::size_t(v);
-      }
-      return d;
    }
 
    // Untrained: xdot = -(x - x*) (one component, P = I / d).

@@ -36,6 +36,20 @@ double positive(Object &o, const char *key) {
    return v;
 }
 
+std::size_t ds_dim(Object &o, bool quaternion) {
+   std::size_t d = quaternion ? 3 : 0;
+   if (o.has("dim")) {
+      const long v = o.integer("dim");
+      if (quaternion ? v != 4 : (v != 2 && v != 3))
+         throw segue::ConfigError("dim", quaternion ? "a unit quaternion has dim 4, got " +
+                                                          std::to_string(v)
+                                                    : "expected 2 or 3, got " + std::to_string(v));
+      if (!quaternion)
+         d = std::size_t(v);
+   }
+   return d;
+}
+
 bool unit_quaternion_geometry(Object &o) {
    if (!o.has("geometry"))
       return false;

@@ -27,6 +27,10 @@ bool unit_quaternion_geometry(Object &o);
 // q (w, x, y, z) divided by its norm, which must be 1 to 1e-6; `key` names it in the error.
 void normalize_unit(std::vector<double> &q, const std::string &key);
 
+// "dim" of a DS on positions (2 or 3; 0 when absent) or on unit quaternions (must be 4 when given;
+// the model frame is then the 3-D tangent space: returns 3).
+std::size_t ds_dim(Object &o, bool quaternion);
+
 // `key` as a point of `dim` numbers; a unit quaternion (normalised) when `quaternion`.
 std::vector<double> point(Object &o, const char *key, std::size_t dim, bool quaternion);
 
