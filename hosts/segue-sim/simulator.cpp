@@ -99,6 +99,22 @@ std::string csv_number(double v) {
    return fmt::format("{:.10g}", v);
 }
 
+// The longest stretch [s] of the window [from, to] in which `touching` (one flag per physics step
+// of h seconds) was false: a fall (no contact at all) or a carry (no fixture touched).
+double longest_free_stretch(const std::vector<char> &touching, double from, double to, double h) {
+   double longest = 0.0, run = 0.0;
+   for (std::size_t s = 0; s < touching.size(); ++s) {
+      const double time = double(s + 1) * h;
+      if (time < from - 1e-9 || time > to + 1e-9) {
+         run = 0.0;
+         continue;
+      }
+      run = touching[s] ? 0.0 : run + h;
+      longest = std::max(longest, run);
+   }
+   return longest;
+}
+
 // A free body of the scene: where its pose lives in mjData.
 struct Tracked {
    int         scene = 0; // index into /simulation/bodies
@@ -459,16 +475,7 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
          break;
       }
       case task::SimulationCheckType::object_never_dropped: {
-         double longest = 0.0, run = 0.0;
-         for (std::size_t s = 0; s < touching_any[k].size(); ++s) {
-            const double time = double(s + 1) * h;
-            if (time < c.from - 1e-9 || time > c.to + 1e-9) {
-               run = 0.0;
-               continue;
-            }
-            run = touching_any[k][s] ? 0.0 : run + h;
-            longest = std::max(longest, run);
-         }
+         const double longest = longest_free_stretch(touching_any[k], c.from, c.to, h);
          o.value = longest;
          o.bound = c.max_fall;
          o.pass = longest <= c.max_fall;
@@ -483,16 +490,7 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
       case task::SimulationCheckType::object_off_fixtures: {
          // The longest stretch of the window the object spent touching no fixture (carried,
          // not dragged along a table).
-         double longest = 0.0, run = 0.0;
-         for (std::size_t s = 0; s < touching_fixture[k].size(); ++s) {
-            const double time = double(s + 1) * h;
-            if (time < c.from - 1e-9 || time > c.to + 1e-9) {
-               run = 0.0;
-               continue;
-            }
-            run = touching_fixture[k][s] ? 0.0 : run + h;
-            longest = std::max(longest, run);
-         }
+         const double longest = longest_free_stretch(touching_fixture[k], c.from, c.to, h);
          o.value = longest;
          o.min_bound = c.min_seconds;
          o.pass = longest >= c.min_seconds - 1e-9;
