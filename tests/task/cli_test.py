@@ -730,6 +730,24 @@ def case_demo_line_ends_and_signs():
     expect_bad_input(r, tabs, "line 1", "separated by tabs")
 
 
+def case_messages_name_the_fix():
+    """Messages that pointed the wrong way: `run` without --model says --manual exists; an unknown
+    joint lists the robot's joints; gripper targets of different sizes name both targets (the
+    shorter 'close' blamed 'open')."""
+    m = quick(sample("teacher_diagonal"), 20)
+    r = segue("run", write_json("m.json", m), "-o", os.path.join(WORK, "out"))
+    expect_bad_input(r, "missing --model MODEL", "--manual")
+    j = copy.deepcopy(m)
+    j["quantities"]["gripper.joints"]["robot"]["joints"][0] = "lf9"
+    expect_bad_input(segue("validate", write_json("joint.json", j)), "'lf9' is not a joint",
+                     "joints: arm0, arm1")
+    g = copy.deepcopy(m)
+    gripper = next(s for s in g["skills"] if s["plugin"] == "segue.gripper")
+    gripper["config"]["targets"]["close"] = gripper["config"]["targets"]["close"][:5]
+    expect_bad_input(segue("validate", write_json("grip.json", g)), "'targets.open': has 6 joint values",
+                     "'close' has 5")
+
+
 def train_and_run(name, seed, model_from=None, tag=""):
     """Trains `name` (or reuses model_from) with the sample's settings and runs it; returns
     (checks, model path)."""
