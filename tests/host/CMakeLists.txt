@@ -78,11 +78,19 @@ segue_test_library(segue_rogue_dup_b ${rogue_dir} SOURCES ${tiny}
   DEFINITIONS TINY_ID="org.segue.test.duplicate")
 segue_test_library(segue_rogue_undefined ${rogue_dir} SOURCES ${tiny} ALLOW_UNDEFINED
   DEFINITIONS TINY_UNDEFINED_SYMBOL TINY_ID="org.segue.test.undefined")
+# A library whose dependency is not on the loader's path (no RPATH to it): the loader's own text.
+add_library(segue_test_gone SHARED plugins/gone_dependency.c)
+set_target_properties(segue_test_gone PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                      ${CMAKE_CURRENT_BINARY_DIR}/gone)
+segue_test_library(segue_rogue_gone_dependency ${rogue_dir} SOURCES ${tiny}
+  DEFINITIONS TINY_GONE_DEPENDENCY TINY_ID="org.segue.test.gone_dependency")
+target_link_libraries(segue_rogue_gone_dependency PRIVATE segue_test_gone)
+set_target_properties(segue_rogue_gone_dependency PROPERTIES SKIP_BUILD_RPATH ON)
 file(CONFIGURE OUTPUT ${rogue_dir}/libsegue_rogue_text.so
      CONTENT "This is a text file with a library's name: not a shared library.\n")
 set(test_libraries segue_test_c_spring segue_test_old_minor segue_test_new_minor segue_test_late_writer
     segue_rogue_no_entry segue_rogue_abi_major segue_rogue_bad_descriptor segue_rogue_dup_a
-    segue_rogue_dup_b segue_rogue_undefined)
+    segue_rogue_dup_b segue_rogue_undefined segue_rogue_gone_dependency)
 
 # ---- The host test program (Catch2) ----
 add_executable(test_host test_main.cpp test_loading.cpp test_bundled.cpp test_config.cpp

@@ -57,6 +57,9 @@ TEST_CASE("each rogue library is rejected with its reason, and the good ones sti
        {"bad_descriptor", {"invalid descriptor", "dim 5", "unit_quaternion"}},
        {"dup_b", {"duplicate skill id 'org.segue.test.duplicate'", rogue("dup_a"), rogue("dup_b")}},
        {"undefined", {"load error", "undefined symbol", "segue_test_symbol_that_does_not_exist"}},
+       {"gone_dependency",
+        {"load error: libsegue_test_gone.so: cannot open shared object file: No such file or "
+         "directory; hint: "}},
    };
    for (const auto &[name, fragments] : expected) {
       INFO("library " << rogue(name));

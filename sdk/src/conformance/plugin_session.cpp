@@ -1,5 +1,6 @@
 #include "plugin_session.hpp"
 
+#include <segue/host/plugin_scan.hpp>
 #include <segue/host/skill_info.hpp>
 
 #include <nlohmann/json.hpp>
@@ -73,7 +74,8 @@ Library::Library(const std::string &path) : path_(path) {
    handle_ = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
    if (handle_ == nullptr) {
       const char *why = dlerror();
-      fail(std::string("dlopen(RTLD_NOW | RTLD_LOCAL) failed: ") + (why ? why : "unknown error"));
+      const auto  f = host::explain_loader_failure(why ? why : "unknown error");
+      fail("dlopen(RTLD_NOW | RTLD_LOCAL) failed: " + f.reason, f.hint);
    }
    dlerror();
    entry_ = static_cast<const segue_entry_t *>(dlsym(handle_, SEGUE_ENTRY_SYMBOL));

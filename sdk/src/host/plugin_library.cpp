@@ -31,24 +31,44 @@ void prescreen_elf(const std::string &path) {
                                                  : "unknown")};
 }
 
-// Boost.DLL 1.74 reports "boost::dll::shared_library::load() failed (dlerror system message: X)";
-// keep X, which is what a user can act on.
-std::string dlerror_text(const std::string &what) {
-   const std::string marker = "dlerror system message: ";
-   const auto        pos = what.find(marker);
-   if (pos == std::string::npos)
-      return what;
-   std::string text = what.substr(pos + marker.size());
-   if (!text.empty() && text.back() == ')')
-      text.pop_back();
-   return text;
-}
-
 std::string version_string(const segue_version_t &v) {
    return fmt::format("{}.{}.{}", v.major, v.minor, v.revision);
 }
 
 } // namespace
+
+LoaderFailure explain_loader_failure(std::string_view message) {
+   // Boost.DLL 1.74 reports "boost::dll::shared_library::load() failed (dlerror system message:
+   // X): <errno text>"; X is what a user can act on.
+   std::string                text(message);
+   constexpr std::string_view marker = "dlerror system message: ";
+   if (const auto pos = text.find(marker); pos != std::string::npos) {
+      text.erase(0, pos + marker.size());
+      if (const auto end = text.rfind("): "); end != std::string::npos)
+         text.erase(end);
+      else if (!text.empty() && text.back() == ')')
+         text.pop_back();
+   }
+   LoaderFailure f{text, ""};
+   const auto    has = [&](std::string_view s) { return text.find(s) != std::string::npos; };
+   if (const auto pos = text.find(": cannot open shared object file"); pos != std::string::npos)
+      f.hint = fmt::format("a library it needs, {}, is on no loader path: install it, link it "
+                           "statically, or give the plugin an RPATH to it ('$ORIGIN' when it "
+                           "lies beside the plugin)",
+                           text.substr(0, pos));
+   else if (has("undefined symbol: "))
+      f.hint =
+          "the symbol is defined by no library loaded with the plugin: link with "
+          "-Wl,--no-undefined to catch this at build time (segue_add_skill_plugin does); if it "
+          "was linked that way, a library it needs differs here from the one it was built "
+          "against";
+   else if (has("version `") && has("' not found"))
+      f.hint = "built against a newer library than this machine has: rebuild it on the oldest "
+               "system it must run on";
+   else if (has("wrong ELF class") || has("ELF file data encoding") || has("ELF file OS ABI"))
+      f.hint = "built for another architecture or word size: rebuild it for this machine";
+   return f;
+}
 
 PluginLibrary::PluginLibrary(const std::string &path) : path_(path) {
    prescreen_elf(path_);
@@ -56,7 +76,8 @@ PluginLibrary::PluginLibrary(const std::string &path) : path_(path) {
       library_.load(boost::dll::fs::path(path_),
                     boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
    } catch (const std::exception &e) {
-      throw LoadRejected{"load error: " + dlerror_text(e.what())};
+      const auto f = explain_loader_failure(e.what());
+      throw LoadRejected{"load error: " + f.reason + (f.hint.empty() ? "" : "; hint: " + f.hint)};
    }
    if (!library_.has(SEGUE_ENTRY_SYMBOL))
       throw LoadRejected{"no entry symbol: '" SEGUE_ENTRY_SYMBOL

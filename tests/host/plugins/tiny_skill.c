@@ -8,6 +8,7 @@
  *                          hypothetical 1.9 header
  *   TINY_BAD_DESCRIPTOR    a unit-quaternion channel of dim 5
  *   TINY_UNDEFINED_SYMBOL  references a function no library defines (fails under RTLD_NOW)
+ *   TINY_GONE_DEPENDENCY   calls into a shared library that is not on the loader's path
  *   TINY_NO_ENTRY          exports something, but not segue_entry
  *   TINY_LATE_WRITER       keeps the output pointer of the last evaluate; its extension
  *                          "org.segue.test.late_write/1" (a void (*)(void)) writes NaN through it
@@ -41,6 +42,9 @@
 
 #ifdef TINY_UNDEFINED_SYMBOL
 extern double segue_test_symbol_that_does_not_exist(void);
+#endif
+#ifdef TINY_GONE_DEPENDENCY
+extern double segue_test_gone_value(void);
 #endif
 
 #ifdef TINY_NEW_MINOR
@@ -147,6 +151,9 @@ static segue_status_t SEGUE_ABI tiny_evaluate(const segue_skill_t *self,
 #endif
 #ifdef TINY_UNDEFINED_SYMBOL
    out[0] += segue_test_symbol_that_does_not_exist();
+#endif
+#ifdef TINY_GONE_DEPENDENCY
+   out[0] += segue_test_gone_value();
 #endif
    return SEGUE_OK;
 }

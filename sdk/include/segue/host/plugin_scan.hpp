@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace segue::host {
@@ -27,6 +28,15 @@ void               set_default_scan_options(ScanOptions options);
 // $XDG_CACHE_HOME/segue/plugin-scan.json, or ~/.cache/segue/plugin-scan.json; "" when neither
 // XDG_CACHE_HOME nor HOME is set.
 std::string default_scan_cache_file();
+
+// Why the dynamic loader refused a library, from its message (dlerror's text, bare or wrapped by
+// Boost.DLL): `reason` is the loader's own text, unwrapped; `hint` says what to do about a missing
+// dependency, an undefined symbol, a too-old runtime or a foreign architecture ("" otherwise).
+struct LoaderFailure {
+   std::string reason;
+   std::string hint;
+};
+LoaderFailure explain_loader_failure(std::string_view message);
 
 // The scanner side: loads `library` in this process, reads its descriptors and writes the report
 // (one JSON line) on `result_fd`. Returns the process's exit code (0 once a report is written).
