@@ -15,8 +15,10 @@ struct Expectation {
    const char *rogue;
    const char *check;
    Status      status;
-   const char *reason_contains; // "" = anything
-   const char *also = "";       // earlier checks that may legitimately trip too ("a,b")
+   const char *reason_contains;    // "" = anything
+   const char *also = "";          // earlier checks that may legitimately trip too ("a,b")
+   const char *hint_contains = ""; // "" = anything
+   const char *hint_lacks = "";    // "" = nothing
 };
 
 const Expectation gallery[] = {
@@ -27,7 +29,13 @@ const Expectation gallery[] = {
     {"allocate", "realtime-allocation", Status::failed, "heap allocation"},
     {"wrong_abi_major", "entry-version", Status::failed, "major versions differ"},
     {"duplicate_ids", "descriptor-fields", Status::failed, "duplicate id"},
-    {"hang", "evaluate-phase-sweep", Status::timeout, "did not finish"},
+    {"hang", "evaluate-phase-sweep", Status::timeout, "did not finish", "", "bounded time",
+     "allocate"},
+    {"grow_memory", "evaluate-phase-sweep", Status::timeout, "memory grew", "", "allocate",
+     "bounded time"},
+    {"missing_dependency", "load-rtld-now", Status::failed,
+     "libsegue_test_gone.so: cannot open shared object file", "linked-libraries",
+     "on no loader path", "no-undefined"},
     {"modify_input", "evaluate-output-bounds", Status::failed, "modified the input"},
     {"global_state", "determinism", Status::failed, "differ"},
     {"extra_export", "exports-only-entry", Status::failed, "rogue_helper_function"},
@@ -74,6 +82,10 @@ TEST_CASE("every rogue is caught by its check and never crashes the checker", "[
          INFO(r->check << ": " << status_name(r->status) << " -- " << r->reason);
          CHECK(r->status == e.status);
          CHECK(r->reason.find(e.reason_contains) != std::string::npos);
+         INFO("hint: " << r->hint);
+         CHECK(r->hint.find(e.hint_contains) != std::string::npos);
+         if (*e.hint_lacks != '\0')
+            CHECK(r->hint.find(e.hint_lacks) == std::string::npos);
          if (e.status != Status::warning)
             CHECK_FALSE(report.ok());
          CHECK(report.results.size() == expected_results(report));

@@ -4,7 +4,7 @@
 segue_add_library(conformance
   SOURCES checks.cpp elf_exports.cpp plugin_session.cpp library_checks.cpp skill_checks.cpp
           check_one.cpp runner.cpp report.cpp
-  DEPENDS segue::host nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+  DEPENDS segue::host fmt::fmt nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 
 # The child that runs one check (and the plugin code) in a disposable process.
 add_executable(segue-check-child child_main.cpp)

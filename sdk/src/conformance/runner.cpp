@@ -2,6 +2,7 @@
 #include <segue/conformance/runner.hpp>
 #include <segue/host/child_process.hpp>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
@@ -29,10 +30,28 @@ to_result(const CheckInfo &check, const std::string &skill, const ChildOutcome &
    r.hint = check.hint;
    const std::string output = o.last_output.empty() ? "" : "; last output: " + o.last_output;
    if (o.timed_out) {
+      // A child that grew this large, or was still growing fast, was allocating, not looping.
+      constexpr std::size_t runaway_bytes = std::size_t{1} << 30;
+      constexpr std::size_t growing_bytes = std::size_t{16} << 20;
       r.status = Status::timeout;
       r.reason = "did not finish within " + std::to_string(static_cast<int>(timeout)) +
-                 " s and was killed (an endless loop or a deadlock in the plugin?)" + output;
-      r.hint = "evaluate must run in bounded time; never block on a lock or I/O";
+                 " s and was killed";
+      if (o.peak_rss_bytes >= runaway_bytes || o.late_growth_bytes >= growing_bytes) {
+         r.reason += fmt::format(" while its memory grew ({:.0f} MiB at most, {:.0f} MiB more in "
+                                 "the second half: an allocation without bound?)",
+                                 static_cast<double>(o.peak_rss_bytes) / (1 << 20),
+                                 static_cast<double>(o.late_growth_bytes) / (1 << 20));
+         r.hint = "allocate in create() with a bounded size, never per call; run it under "
+                  "`ulimit -v` to make it fail fast";
+      } else if (check.scope == Scope::library) {
+         r.reason += " (an endless loop or a wait in a static constructor, init() or deinit()?)";
+         r.hint = "static constructors, init() and deinit() must return at once: defer work to "
+                  "create()";
+      } else {
+         r.reason += " (an endless loop or a deadlock in the plugin?)";
+         r.hint = "every call must run in bounded time; never block on a lock or I/O";
+      }
+      r.reason += output;
       return r;
    }
    const bool have_verdict = o.verdict.is_object() && o.verdict.contains("status");

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -95,17 +96,24 @@ ChildOutcome run_child(const std::vector<std::string> &args, const ChildLimits &
    pollfd      fds[2] = {{result_pipe[0], POLLIN, 0}, {output_pipe[0], POLLIN, 0}};
    bool        open_fd[2] = {true, true};
    int         status = 0;
+   rusage      usage{};
    bool        reaped = false;
    const auto  deadline = t0 + std::chrono::duration<double>(timeout);
+   const auto  halfway = t0 + std::chrono::duration<double>(timeout / 2);
+   std::size_t rss_halfway = 0;
    while (open_fd[0] || open_fd[1] || !reaped) {
       const auto now = std::chrono::steady_clock::now();
+      if (!reaped && rss_halfway == 0 && now >= halfway)
+         rss_halfway = resident_bytes(pid);
       if (now >= deadline) {
          outcome.timed_out = true;
+         if (const std::size_t rss = resident_bytes(pid); rss_halfway != 0 && rss > rss_halfway)
+            outcome.late_growth_bytes = rss - rss_halfway;
          kill(-pid, SIGKILL);
          kill(pid, SIGKILL);
          break;
       }
-      if (!reaped && waitpid(pid, &status, WNOHANG) == pid)
+      if (!reaped && wait4(pid, &status, WNOHANG, &usage) == pid)
          reaped = true;
       if (!open_fd[0] && !open_fd[1]) {
          if (!reaped)
@@ -138,7 +146,8 @@ ChildOutcome run_child(const std::vector<std::string> &args, const ChildLimits &
    close(result_pipe[0]);
    close(output_pipe[0]);
    if (!reaped)
-      waitpid(pid, &status, 0);
+      wait4(pid, &status, 0, &usage);
+   outcome.peak_rss_bytes = static_cast<std::size_t>(usage.ru_maxrss) * 1024; // KiB on Linux
    kill(-pid, SIGKILL); // grandchildren, if any
    outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
    if (!outcome.timed_out) {
@@ -159,6 +168,16 @@ ChildOutcome run_child(const std::vector<std::string> &args, const ChildLimits &
    }
    outcome.last_output = last_line(output_text);
    return outcome;
+}
+
+std::size_t resident_bytes(pid_t pid) {
+   std::FILE *f = std::fopen(("/proc/" + std::to_string(pid) + "/statm").c_str(), "r");
+   if (f == nullptr)
+      return 0;
+   unsigned long size = 0, resident = 0;
+   const int     n = std::fscanf(f, "%lu %lu", &size, &resident);
+   std::fclose(f);
+   return n == 2 ? resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE)) : 0;
 }
 
 std::string signal_text(int sig) {

@@ -87,6 +87,24 @@ segue_status_t SEGUE_ABI follow_reset(const segue_skill_t *self, segue_error_t *
 #ifdef ROGUE_HANG
 volatile bool g_forever = true;
 #endif
+#ifdef ROGUE_GROW_MEMORY
+volatile bool g_forever = true;
+// Touches up to 4 GiB in 16 MiB blocks, then spins: a timeout whose cause is memory (a checker
+// kills it long before the end).
+void grow_then_spin() {
+   constexpr std::size_t block = std::size_t{16} << 20;
+   for (int i = 0; i < 256 && g_forever; ++i) {
+      auto *p = static_cast<volatile char *>(std::malloc(block));
+      for (std::size_t k = 0; p != nullptr && k < block; k += 4096)
+         p[k] = 1;
+   }
+   while (g_forever) {
+   }
+}
+#endif
+#ifdef ROGUE_MISSING_DEPENDENCY
+extern "C" double segue_test_gone_value(void); // in a library on no loader path
+#endif
 
 segue_status_t SEGUE_ABI follow_evaluate(const segue_skill_t *self,
                                          const segue_state_t *state,
@@ -124,6 +142,13 @@ segue_status_t SEGUE_ABI follow_evaluate(const segue_skill_t *self,
 #ifdef ROGUE_HANG
    while (g_forever && phase > 0.5) {
    }
+#endif
+#ifdef ROGUE_GROW_MEMORY
+   if (phase > 0.5)
+      grow_then_spin();
+#endif
+#ifdef ROGUE_MISSING_DEPENDENCY
+   out[0] += segue_test_gone_value();
 #endif
 #ifdef ROGUE_ALLOCATE
    double *scratch = new double[kDim];

@@ -6,6 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sys/types.h>
+
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -19,6 +22,8 @@ struct ChildOutcome {
    nlohmann::json verdict;     // the last JSON line the child wrote on fd 3 (or null)
    std::string    last_output; // the last non-empty line of its stdout/stderr
    double         seconds = 0.0;
+   std::size_t    peak_rss_bytes = 0;    // the child's largest resident set (ru_maxrss)
+   std::size_t    late_growth_bytes = 0; // timed out: how much it grew in the second half
 };
 
 struct ChildLimits {
@@ -31,6 +36,9 @@ struct ChildLimits {
 // core dump; kills the whole group after the timeout. Throws std::runtime_error if pipe or fork
 // fails.
 ChildOutcome run_child(const std::vector<std::string> &args, const ChildLimits &limits);
+
+// The resident set of a live process (/proc/PID/statm); 0 when it cannot be read.
+std::size_t resident_bytes(pid_t pid);
 
 // "SIGABRT (Aborted)".
 std::string signal_text(int sig);
