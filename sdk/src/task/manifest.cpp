@@ -1,6 +1,8 @@
 #include "segue/task/manifest.hpp"
 
 #include "manifest_refs.hpp"
+#include "segue/robot/description.hpp"
+#include "segue/robot/task_map.hpp"
 #include "segue/task/checks.hpp"
 #include "segue/task/config_files.hpp"
 #include "segue/task/json_reader.hpp"
@@ -501,6 +503,43 @@ void parse_quantities(const JsonNode &root, Manifest &m) {
       m.quantities.push_back(parse_quantity(*quantities.find(it.key()), it.key()));
 }
 
+// Each quantity's declared geometry and dim against what its robot binding gives, before anything
+// is counted against that dim (a demonstration's columns, a check's points), so that a position
+// of a planar robot declared with dim 3 is named as such. A robot or a binding that does not parse
+// is left to load_task, which reports it.
+void check_against_robot(const JsonNode &root, const Manifest &m) {
+   std::shared_ptr<robot::RobotModel> model;
+   try {
+      model = robot::parse_robot(m.robot, m.robot_file == m.file ? "/robot" : "",
+                                 fs::path(m.robot_file).parent_path().string());
+   } catch (const std::exception &) {
+      return;
+   }
+   const auto quantities = root.at("quantities");
+   for (const auto &q : m.quantities) {
+      robot::QuantityBinding binding;
+      try {
+         binding = robot::parse_binding(q.robot, q.pointer + "/robot");
+      } catch (const std::exception &) {
+         continue;
+      }
+      if (binding.kind == robot::BindingKind::joints) // checked with the quantity
+         continue;
+      const bool position = binding.kind == robot::BindingKind::position;
+      const auto geometry = position ? Geometry::euclidean : model->orientation_geometry();
+      const int  dim = position ? model->workspace_dim() : model->orientation_dim();
+      const auto node = quantities.find(q.spec.name);
+      const auto what = fmt::format("the {} of frame '{}'", to_string(binding.kind), binding.frame);
+      if (q.spec.geometry != geometry)
+         node->at("geometry")
+             .fail(fmt::format("{} of this {}-D robot is {}, not {}", what, model->workspace_dim(),
+                               to_string(geometry), to_string(q.spec.geometry)));
+      if (q.spec.dim != dim)
+         node->at("dim").fail(fmt::format("{} of this {}-D robot has dimension {}, not {}", what,
+                                          model->workspace_dim(), dim, q.spec.dim));
+   }
+}
+
 // /skills, each with its own name; then every quantity must be bound to one of them.
 void parse_skills(const JsonNode &root, Manifest &m) {
    auto skills = root.at("skills");
@@ -548,6 +587,7 @@ void parse_document(const nlohmann::json &document, Manifest &m) {
    m.name = root.get_string("name", fs::path(path).stem().string());
    parse_robot(root, m);
    parse_quantities(root, m);
+   check_against_robot(root, m);
    parse_skills(root, m);
    if (auto weights = root.find("weights"))
       m.weights = parse_weights(*weights);
