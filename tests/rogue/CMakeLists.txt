@@ -1,10 +1,10 @@
 # The host against rogue plugins (docs/robustness.md): libraries whose static constructors throw,
-# abort, print or hang, and a skill whose evaluate() calls exit(0), sleeps or prints, through the
+# abort, print, hang or grow without end, and a skill whose evaluate() calls exit(0), sleeps or prints, through the
 # real `segue`. Label "rogue": they crash children on purpose, and run in the Release build only
 # (.ci/sanitize excludes the label).
 set(rogue_dir ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 set(rogue_targets "")
-foreach(kind ctor_throw ctor_abort ctor_print ctor_hang runtime)
+foreach(kind ctor_throw ctor_abort ctor_print ctor_hang ctor_grow runtime)
   set(target segue_rogue_${kind})
   segue_add_plugin(${target} rogue_skill.cpp)
   target_link_libraries(${target} PRIVATE nlohmann_json::nlohmann_json)

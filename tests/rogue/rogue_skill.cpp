@@ -1,8 +1,9 @@
 // A rogue skill library for the host's own robustness (tests/rogue/test_rogue.py): built once per
 // ROGUE_* macro. The loading rogues misbehave in a static constructor (throw, abort, print to
-// stdout, hang) and provide org.segue.rogue.<kind>; the run-time rogue (ROGUE_RUNTIME) is a linear
-// attractor whose evaluate() misbehaves as its config says ("exit": calls exit(0); "sleep": sleeps
-// 2 s per call; "print": writes to stdout) after `after` good calls.
+// stdout, hang, grow their memory without end) and provide org.segue.rogue.<kind>; the run-time
+// rogue (ROGUE_RUNTIME) is a linear attractor whose evaluate() misbehaves as its config says
+// ("exit": calls exit(0); "sleep": sleeps 2 s per call; "print": writes to stdout) after `after`
+// good calls.
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 
@@ -21,7 +22,7 @@
 namespace {
 
 #if defined(ROGUE_CTOR_THROW) || defined(ROGUE_CTOR_ABORT) || defined(ROGUE_CTOR_PRINT) ||         \
-    defined(ROGUE_CTOR_HANG)
+    defined(ROGUE_CTOR_HANG) || defined(ROGUE_CTOR_GROW)
 struct Constructor {
    Constructor() {
 #if defined(ROGUE_CTOR_THROW)
@@ -32,6 +33,13 @@ struct Constructor {
       std::printf("rogue: printed to stdout by a static constructor\n");
       std::fflush(stdout);
 #elif defined(ROGUE_CTOR_HANG)
+      std::this_thread::sleep_for(std::chrono::hours(1));
+#elif defined(ROGUE_CTOR_GROW)
+      for (int i = 0; i < 256; ++i) { // 16 MiB blocks, touched, up to 4 GiB; then waits
+         auto *block = static_cast<volatile char *>(std::malloc(std::size_t{16} << 20));
+         for (std::size_t k = 0; block != nullptr && k < (std::size_t{16} << 20); k += 4096)
+            block[k] = 1;
+      }
       std::this_thread::sleep_for(std::chrono::hours(1));
 #endif
    }

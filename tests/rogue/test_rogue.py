@@ -31,7 +31,7 @@ def lib(kind):
     return os.path.join(rogues, f"libsegue_rogue_{kind}.so")
 
 
-loading = ["ctor_throw", "ctor_abort", "ctor_print", "ctor_hang"]
+loading = ["ctor_throw", "ctor_abort", "ctor_print", "ctor_hang", "ctor_grow"]
 loading_dir = os.path.join(work, "loading")
 os.makedirs(loading_dir)
 for kind in loading:
@@ -96,6 +96,12 @@ if listing is not None:
           f"an aborting constructor is rejected as aborted: {reasons}")
     check("hung while loading" in reasons.get("libsegue_rogue_ctor_hang.so", ""),
           f"a hanging constructor is rejected as hung: {reasons}")
+    check("endless" not in reasons.get("libsegue_rogue_ctor_hang.so", "x") and
+          "memory grew" not in reasons.get("libsegue_rogue_ctor_hang.so", "x"),
+          f"a hanging constructor's memory did not grow: {reasons}")
+    check("hung while loading" in reasons.get("libsegue_rogue_ctor_grow.so", "") and
+          "memory grew" in reasons.get("libsegue_rogue_ctor_grow.so", ""),
+          f"a constructor that allocates without end is rejected, its memory named: {reasons}")
     ids = [s["id"] for s in listing["skills"]]
     check("org.segue.rogue.ctor_print" in ids, f"a printing constructor's skill is listed: {ids}")
     check(all(r["library"].startswith("/") for r in listing["rejected"]), "rejected paths are absolute")

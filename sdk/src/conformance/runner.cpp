@@ -30,13 +30,10 @@ to_result(const CheckInfo &check, const std::string &skill, const ChildOutcome &
    r.hint = check.hint;
    const std::string output = o.last_output.empty() ? "" : "; last output: " + o.last_output;
    if (o.timed_out) {
-      // A child that grew this large, or was still growing fast, was allocating, not looping.
-      constexpr std::size_t runaway_bytes = std::size_t{1} << 30;
-      constexpr std::size_t growing_bytes = std::size_t{16} << 20;
       r.status = Status::timeout;
       r.reason = "did not finish within " + std::to_string(static_cast<int>(timeout)) +
                  " s and was killed";
-      if (o.peak_rss_bytes >= runaway_bytes || o.late_growth_bytes >= growing_bytes) {
+      if (o.memory_grew()) {
          r.reason += fmt::format(" while its memory grew ({:.0f} MiB at most, {:.0f} MiB more in "
                                  "the second half: an allocation without bound?)",
                                  static_cast<double>(o.peak_rss_bytes) / (1 << 20),

@@ -104,6 +104,11 @@ ScanResult result_from_json(const nlohmann::json &j, const std::string &path) {
 // Why a scanner child gave no report: what killed it, in a user's words.
 std::string failure_text(const ChildOutcome &o, double timeout) {
    const std::string output = o.last_output.empty() ? "" : "; last output: " + o.last_output;
+   if (o.timed_out && o.memory_grew())
+      return fmt::format("hung while loading: no answer within {:g} s (killed) while its memory "
+                         "grew ({:.0f} MiB, {:.0f} MiB more in the second half){}",
+                         timeout, static_cast<double>(o.peak_rss_bytes) / (1 << 20),
+                         static_cast<double>(o.late_growth_bytes) / (1 << 20), output);
    if (o.timed_out)
       return fmt::format("hung while loading: no answer within {:g} s (killed){}", timeout, output);
    if (o.signal != 0)

@@ -24,6 +24,13 @@ struct ChildOutcome {
    double         seconds = 0.0;
    std::size_t    peak_rss_bytes = 0;    // the child's largest resident set (ru_maxrss)
    std::size_t    late_growth_bytes = 0; // timed out: how much it grew in the second half
+
+   // A child that timed out this large (1 GiB), or still growing fast (16 MiB in the second half
+   // of its time), was allocating, not looping or waiting.
+   bool memory_grew() const noexcept {
+      return peak_rss_bytes >= (std::size_t{1} << 30) ||
+             late_growth_bytes >= (std::size_t{16} << 20);
+   }
 };
 
 struct ChildLimits {
