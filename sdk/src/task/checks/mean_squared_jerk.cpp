@@ -37,15 +37,16 @@ class MeanSquaredJerk final : public CheckType {
 } // namespace
 
 std::unique_ptr<CheckType> parse_mean_squared_jerk(const JsonNode &node, const Manifest &m) {
-   // velocity_dips' keys are known here, to say whose they are.
-   node.allow_only({"name", "type", "max", "min", "quantity", "fraction", "skills"});
+   // velocity_dips' keys are named as velocity_dips', before the unknown-key error; the allow list
+   // is the keys the check accepts (tests/docs/check_keys.py compares it with the docs).
+   for (const char *key : {"fraction", "skills"})
+      if (node.has(key))
+         node.at(key).fail(fmt::format("only velocity_dips has '{}'", key));
+   node.allow_only({"name", "type", "max", "min", "quantity"});
    auto c = std::make_unique<MeanSquaredJerk>();
    c->quantity_name = quantity_of(node, "quantity", m);
    if (find_quantity(m.quantities, c->quantity_name)->spec.geometry != Geometry::euclidean)
       node.at("quantity").fail("mean_squared_jerk needs a euclidean quantity");
-   for (const char *key : {"fraction", "skills"})
-      if (node.has(key))
-         node.at(key).fail(fmt::format("only velocity_dips has '{}'", key));
    return c;
 }
 
