@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "process_guard.hpp"
+#include "task_cli.hpp"
 
 #include <segue/host/plugin_registry.hpp>
 #include <segue/task/json_reader.hpp>
@@ -10,6 +11,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <exception>
 #include <string>
 #include <vector>
@@ -59,7 +61,21 @@ int cmd_plugins(int argc, char **argv) {
    if (!parse_command_line(line, argc, argv))
       return 2;
    try {
+      if (verbose()) {
+         host::DiscoverOptions options;
+         options.paths = paths;
+         verbose_line("plugin search path: {}",
+                      fmt::join(host::PluginRegistry::search_path(options), ":"));
+      }
+      const auto start = std::chrono::steady_clock::now();
       const auto registry = host::PluginRegistry::discover(paths);
+      for (const auto &skill : registry.skills())
+         verbose_line("loaded {} {} from {}", skill.id, skill.version, skill.library_path);
+      for (const auto &r : registry.rejected())
+         verbose_line("refused {}: {}", r.library_path, r.reason);
+      verbose_line("search took {:.3f} s: {} skills, {} libraries refused",
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                   registry.skills().size(), registry.rejected().size());
       if (json)
          fmt::print(output(), "{}\n", task::json_text(registry.to_json(), 2));
       else

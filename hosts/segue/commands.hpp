@@ -13,7 +13,8 @@
                 "\n"                                                                               \
                 "example: segue plugins --path build/plugins\n"                                    \
                 "\n"                                                                               \
-                "  --json         machine-readable output\n"                                       \
+                "  --json         machine-readable output: each skill with its channels and\n"     \
+                "                 its config_schema (the plugin's JSON Schema, or null)\n"         \
                 "  --path P       also search P (a library or a directory), before\n"              \
                 "                 SEGUE_PLUGIN_PATH, the install and the build directories\n"      \
                 "\n"                                                                               \

@@ -166,6 +166,8 @@ def schema_locations(src):
             walk(node["items"], location + "/*", depth + 1)
         if isinstance(node.get("additionalProperties"), dict):
             walk(node["additionalProperties"], location + "/*", depth + 1)
+            if "properties" in node:
+                out[location].add("*")  # named keys and any other: {"phase": ..., QUANTITY: ...}
         branches = list(node.get("allOf", []))
         if "if" in node:
             branches.append({"if": node["if"], "then": node.get("then"), "else": node.get("else")})
@@ -310,6 +312,8 @@ def main():
             return mine
         return None
 
+    for location in [l for l, keys in schema.items() if "*" in keys]:
+        del schema[location]  # an open map (quantity -> columns): no key list to compare
     sources = [("the code", code), ("docs/manifest.schema.json", schema), ("the docs", docs)]
     compared = 0
     for a in range(len(sources)):

@@ -121,6 +121,13 @@ segue_cli_test(plugins_reports_rejections_and_exits_0 ARGS plugins CODE 0
   ENV "SEGUE_PLUGIN_PATH=${rogue_dir}")
 segue_cli_test(plugins_json ARGS plugins --json CODE 0 JSON_MIN_SKILLS 3
   STDOUT "\"rejected\"" ENV "SEGUE_PLUGIN_PATH=${rogue_dir}")
+# Each skill's config schema, as the plugin declares it (docs/manifest.md points there).
+segue_cli_test(plugins_json_config_schema ARGS plugins --json CODE 0
+  STDOUT "\"config_schema\": [{]" ENV "SEGUE_PLUGIN_PATH=")
+# --verbose: the search path, each library loaded or refused, on stderr (segue --help).
+segue_cli_test(plugins_verbose ARGS plugins --verbose CODE 0
+  STDERR "plugin search path: .*loaded segue\\.gripper .*refused .*search took"
+  ENV "SEGUE_PLUGIN_PATH=${rogue_dir}")
 segue_cli_test(plugins_extra_path ARGS plugins --path ${test_plugin_dir} CODE 0
   STDOUT "org\\.segue\\.test\\.c_spring.*point +euclidean +dim 3 +velocity" ENV "SEGUE_PLUGIN_PATH=")
 segue_cli_test(help_lists_commands ARGS --help CODE 0 STDOUT "plugins")

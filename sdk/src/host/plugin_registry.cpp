@@ -163,13 +163,21 @@ nlohmann::json PluginRegistry::to_json() const {
                              {"geometry", geometry_name(c.geometry)},
                              {"dim", c.dim == 0 ? nlohmann::json(nullptr) : nlohmann::json(c.dim)},
                              {"level", level_name(c.level)}});
+      // The config's JSON Schema as the plugin declares it (checked to be an object when the
+      // library was scanned), null when it declares none.
+      nlohmann::json schema = nullptr;
+      if (!s.config_schema.empty())
+         schema = nlohmann::json::parse(s.config_schema, nullptr, false);
+      if (schema.is_discarded())
+         schema = nullptr;
       out["skills"].push_back({{"id", s.id},
                                {"name", s.name},
                                {"version", s.version},
                                {"vendor", s.vendor},
                                {"description", s.description},
                                {"library", s.library_path},
-                               {"channels", channels}});
+                               {"channels", channels},
+                               {"config_schema", schema}});
    }
    out["rejected"] = nlohmann::json::array();
    for (const auto &r : rejected_)
