@@ -18,6 +18,10 @@ annotation, an HTML comment on the line right before the fence:
                                                  not fit FILE)
   <!-- doc-test: excerpt file=FILE -->           every line of the block is in FILE (whitespace
                                                  aside): a quotation of a sample
+  <!-- doc-test: cpp-fragment stubs=FILE -->     C++ statements: compiled against the installed SDK
+                                                 inside a function, after the block's #include lines
+                                                 and FILE (declarations of what the fragment leaves
+                                                 to the reader: read_joints(), ...)
   <!-- doc-test: cmake-project dir=DIR -->       a CMake build description: DIR copied, the block
                                                  as its CMakeLists.txt, configured against the
                                                  installed SDK, built; every plugin built must pass
@@ -113,8 +117,8 @@ class Checker:
         self.src = pathlib.Path(args.source_dir).resolve()
         self.build = pathlib.Path(args.build_dir).resolve()
         self.work = pathlib.Path(args.work).resolve()
-        self.segue = args.segue
-        self.segue_sim = args.segue_sim
+        self.segue = str(pathlib.Path(args.segue).resolve())
+        self.segue_sim = str(pathlib.Path(args.segue_sim).resolve()) if args.segue_sim else ""
         self.prefix = None
         self.helps = {}
         self.schema = check_keys.schema_locations(self.src)
@@ -193,6 +197,8 @@ class Checker:
             return "manifest-part", self.manifest_part(block, options_of(rest))
         if kind == "excerpt":
             return "excerpt", self.excerpt(block, options_of(rest))
+        if kind == "cpp-fragment":
+            return "cpp-fragment", self.cpp_fragment(block, options_of(rest))
         if kind == "cmake-project":
             return "cmake-project", self.cmake_project(block, options_of(rest))
         if kind is not None:
@@ -356,6 +362,27 @@ class Checker:
         _, problems = self.cmake_build(d)
         return problems
 
+    def cpp_fragment(self, block, opts):
+        stubs = self.src / opts.get("stubs", "")
+        if "stubs" not in opts or not stubs.is_file():
+            return ["`doc-test: cpp-fragment` needs stubs=FILE, a file of the source tree"]
+        lines = block.text.split("\n")
+        includes = [l for l in lines if l.startswith("#include")]
+        body = [l for l in lines if not l.startswith("#include")]
+        d = self.fresh("fragment")
+        (d / "doc_fragment.cpp").write_text(
+            "\n".join(includes) + f'\n#include "{stubs}"\n\nvoid doc_fragment() {{\n'
+            + "\n".join(body) + "\n}\n")
+        (d / "CMakeLists.txt").write_text(
+            "cmake_minimum_required(VERSION 3.22)\nproject(doc_fragment LANGUAGES CXX)\n"
+            "find_package(segue CONFIG REQUIRED)\n"
+            "add_library(doc_fragment OBJECT doc_fragment.cpp)\n"
+            "target_link_libraries(doc_fragment PRIVATE segue::sdk)\n"
+            "target_compile_features(doc_fragment PRIVATE cxx_std_20)\n"
+            "target_compile_options(doc_fragment PRIVATE -Wall -Wextra -Werror -Wno-unused)\n")
+        _, problems = self.cmake_build(d)
+        return problems
+
     def cmake_project(self, block, opts):
         if "dir" not in opts:
             return ["`doc-test: cmake-project` needs dir=DIR"]
@@ -493,7 +520,7 @@ class Checker:
             if not a.startswith("--") or a in ("--help", "--verbose", "--allow-unsafe-plugins"):
                 continue
             option = a.split("=")[0]
-            if not re.search(r"(^|[\s\[,|])" + re.escape(option) + r"\b(?!-)", help_text):
+            if not re.search(r"(^|[\s\[(,|])" + re.escape(option) + r"\b(?!-)", help_text):
                 problems.append(f"'{program} {command or ''}': option {option} is not in its --help")
         return problems
 
