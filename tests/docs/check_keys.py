@@ -15,6 +15,9 @@
    LOCATION/K/* for an array). `<!-- doc-keys: LOCATION per-type common=a,b -->`: the first column is a
    `type`, the second its keys (the common ones added), each row documenting LOCATION[TYPE].
 
+The same for metrics.json: the keys sdk/src/task/run_output.cpp writes and the values of `mode`
+against the list in docs/manifest.md.
+
 Every location two of these know is compared; any key one has and another lacks fails the test with
 a line naming the key, the location and where it is missing.
 usage: check_keys.py SOURCE_DIR
@@ -285,6 +288,55 @@ def doc_locations(src, errors):
     return out
 
 
+def top_level_names(text):
+    """The backticked names of TEXT outside any {...} or [...] (a documented key list)."""
+    depth, flat = 0, []
+    for ch in text:
+        depth += ch in "{["
+        depth -= ch in "}]"
+        flat.append(ch if depth == 0 or ch in "}]" else " ")
+    return backticked_names("".join(flat))
+
+
+def metrics_keys(src, errors):
+    """metrics.json, as sdk/src/task/run_output.cpp writes it and docs/manifest.md lists it: its
+    top-level keys and the values of `mode` (assigned anywhere in sdk/ and hosts/)."""
+    code_text = (src / "sdk/src/task/run_output.cpp").read_text()
+    body = code_text[code_text.index("metrics_json("):]
+    body = body[:body.index("\n}\n")]
+    code = set(re.findall(r'\bj\["(\w+)"\]', body))
+    modes = set()
+    for path in list(src.glob("sdk/**/*.[ch]pp")) + list(src.glob("hosts/**/*.cpp")):
+        modes |= set(re.findall(r'\bmode\s*=\s*"(\w+)"', path.read_text()))
+    md = (src / "docs/manifest.md").read_text()
+    at = md.find("`DIR/metrics.json`")
+    if at < 0:
+        errors.append("docs/manifest.md: no `DIR/metrics.json` key list")
+        return
+    start = md.index("(", at)
+    depth, end = 0, start
+    for end in range(start, len(md)):
+        depth += md[end] == "("
+        depth -= md[end] == ")"
+        if depth == 0:
+            break
+    listed = md[start + 1:end]
+    line = md.count("\n", 0, start) + 1
+    documented = set(top_level_names(listed))
+    for key in sorted(code - documented):
+        errors.append(f"metrics.json: key '{key}' is written by sdk/src/task/run_output.cpp but not "
+                      f"listed in docs/manifest.md:{line}")
+    for key in sorted(documented - code):
+        errors.append(f"metrics.json: key '{key}' is listed in docs/manifest.md:{line} but not "
+                      "written by sdk/src/task/run_output.cpp")
+    m = re.search(r"`mode` \{([^}]*)\}", listed)
+    documented_modes = {v.strip() for v in m.group(1).split(",")} if m else set()
+    for mode in sorted(modes ^ documented_modes):
+        side = "set in the code" if mode in modes else "documented"
+        errors.append(f"metrics.json: mode '{mode}' is {side} but not "
+                      f"{'documented in docs/manifest.md:' + str(line) if mode in modes else 'set by the code'}")
+
+
 def main():
     src = pathlib.Path(sys.argv[1]).resolve()
     errors = []
@@ -346,6 +398,7 @@ def main():
                                                                "/simulation/perturbations")):
                     continue  # docs/simulation.md describes them in prose, checked via the schema
                 errors.append(f"{location}: read by the code, but no key list for it in {name}")
+    metrics_keys(src, errors)
     print(f"check_keys: {len(code)} code locations, {len(schema)} schema locations, "
           f"{len(docs)} documented locations; {compared} comparisons")
     for e in errors:
