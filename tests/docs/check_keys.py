@@ -204,7 +204,7 @@ def schema_locations(src):
     return fixed
 
 
-ANNOTATION = re.compile(r"<!--\s*doc-keys:\s*(\S+)((?:\s+[\w=,-]+)*)\s*-->")
+ANNOTATION = re.compile(r"^\s*<!--\s*doc-keys:\s*(\S+)((?:\s+[\w=,-]+)*)\s*-->\s*$")
 
 
 def cells(row):
