@@ -39,6 +39,12 @@ Without an annotation:
   ```json that parses as a manifest (skills and quantities): as `manifest` with cwd = the file's folder.
 Anything else (an unannotated fragment, a block that yields nothing to check) fails the test.
 
+Inline code outside the blocks: every `segue ...` / `segue-sim ...` span is checked like a command
+line, every span that is a path of the repository must exist (from the root or the file's folder),
+and every `segue_add_...()` named must be a CMake function of the source tree, and one the installed
+package has unless the line says it is the repository's own (or the file is a folder README of
+plugins/, tests/ or sdk/).
+
 usage: check_doc_blocks.py --segue SEGUE --source-dir SRC --build-dir BUILD --work DIR
          [--segue-sim SEGUE_SIM] [--only FILE[:LINE]]...
 """
@@ -60,6 +66,8 @@ import check_keys  # noqa: E402  (the schema's key table)
 FENCE = re.compile(r"^(\s*)(```+)\s*([\w+-]*)\s*(.*)$")
 ANNOTATION = re.compile(r"^\s*<!--\s*doc-test:\s*(\S+)\s*(.*?)\s*-->\s*$")
 SKIP_DIRS = {".git", "build", "node_modules", "__pycache__"}
+# `segue --scan-library LIB`: the plugin scanner's child mode (docs/robustness.md), not in --help.
+HIDDEN_OPTIONS = {"--scan-library"}
 
 
 class Block:
@@ -123,6 +131,7 @@ class Checker:
         self.helps = {}
         self.schema = check_keys.schema_locations(self.src)
         self.python_names = None
+        self.cmake_functions = None
         self.counter = 0
 
     # ---- shared helpers ----
@@ -149,6 +158,14 @@ class Checker:
                 raise RuntimeError("cmake --install failed:\n" + out)
             self.prefix = prefix
         return self.prefix
+
+    def installed_cmake_functions(self):
+        if not hasattr(self, "_installed_functions"):
+            found = set()
+            for cmake in (self.installed_prefix() / "lib" / "cmake" / "segue").glob("*.cmake"):
+                found |= set(re.findall(r"^\s*(?:function|macro)\((\w+)", cmake.read_text(), re.M))
+            self._installed_functions = found
+        return self._installed_functions
 
     def check_plugin(self, library):
         segue = str(self.installed_prefix() / "bin" / "segue")
@@ -503,6 +520,8 @@ class Checker:
         program = os.path.basename(words[0])
         args = words[1:]
         if program == "segue":
+            if args and args[0].endswith(":"):
+                return []  # a message ("segue train: warning: ..."), not a command line
             if not args or args[0].startswith("-"):
                 command = None
             else:
@@ -515,14 +534,61 @@ class Checker:
         if help_text == "":
             return [f"'{program} {command}': not a command ({program} {command} --help fails)"]
         problems = []
-        for a in args:
-            a = a.strip("[]'\"")
+        options = [o for a in args for o in a.strip("[]()'\",;").split("/")]
+        for a in options:
+            a = a.strip("[]()'\",;")
             if not a.startswith("--") or a in ("--help", "--verbose", "--allow-unsafe-plugins"):
                 continue
             option = a.split("=")[0]
+            if program == "segue" and command is None and option in HIDDEN_OPTIONS:
+                continue
             if not re.search(r"(^|[\s\[(,|])" + re.escape(option) + r"\b(?!-)", help_text):
                 problems.append(f"'{program} {command or ''}': option {option} is not in its --help")
         return problems
+
+
+def prose_checks(checker, path):
+    """Inline code outside the blocks: `segue ...` command lines against their --help, paths of the
+    repository (from the root or the file's folder), and the CMake functions the docs name."""
+    src = checker.src
+    # the blocks blanked out, their lines kept (the line numbers of the messages are the file's)
+    text = re.sub(r"```.*?```", lambda m: "\n" * m.group(0).count("\n"), path.read_text(),
+                  flags=re.S)
+    tops = {p.name for p in src.iterdir() if p.is_dir() and not p.name.startswith((".", "build"))}
+    if checker.cmake_functions is None:
+        checker.cmake_functions = set()
+        for cmake in list(src.glob("**/CMakeLists.txt")) + list(src.glob("**/*.cmake")):
+            if not any(part.startswith(("build", ".")) for part in cmake.relative_to(src).parts):
+                checker.cmake_functions |= set(re.findall(r"^\s*(?:function|macro)\((\w+)",
+                                                          cmake.read_text(), re.M))
+    problems, count = [], 0
+    lines_of_text = text.split("\n")
+    for m in re.finditer(r"`([^`\n]+)`", text):
+        span = m.group(1)
+        words = span.split()
+        if not words:
+            continue
+        line = text.count("\n", 0, m.start()) + 1
+        if words[0] in ("segue", "segue-sim"):
+            count += 1
+            problems += [f"`{span}`: {p}" for p in checker.segue_command(words)]
+        word = words[0].rstrip(".,;:)")
+        if "/" in word and word.split("/")[0] in tops and \
+                not re.search(r"[*<>$\[\]{}]|\.\.\.|[A-Z]{3,}", word):
+            count += 1
+            if not (src / word).exists() and not (path.parent / word).exists():
+                problems.append(f"`{span}`: no such file or folder in the source tree")
+        for name in re.findall(r"\b(segue_add_\w+)\(\)", span):
+            count += 1
+            if name not in checker.cmake_functions:
+                problems.append(f"`{span}`: no CMake function {name} in the source tree")
+            elif name not in checker.installed_cmake_functions() and not re.search(
+                    r"repositor|in-tree|source tree", lines_of_text[line - 1]) and \
+                    not str(path.relative_to(src)).startswith(("plugins/", "tests/", "sdk/")):
+                problems.append(f"`{span}` (line {line}): {name} is not in the installed package "
+                                "(lib/cmake/segue); say it is the repository's own, or name "
+                                "segue_add_skill_plugin()")
+    return count, problems
 
 
 def main():
@@ -557,6 +623,20 @@ def main():
             for p in problems:
                 print("       " + p.replace("\n", "\n       "))
             failures += 1 if problems else 0
+    prose, prose_failed = 0, 0
+    for path in markdown_files(checker.src):
+        if args.only and not any(str(path.relative_to(checker.src)) == o.split(":")[0]
+                                 for o in args.only):
+            continue
+        count, problems = prose_checks(checker, path)
+        prose += count
+        if problems:
+            prose_failed += 1
+            print(f"FAIL {str(path.relative_to(checker.src)):38} inline code")
+            for p in problems:
+                print("       " + p)
+    print(f"inline code: {prose} command lines, paths and CMake functions checked")
+    failures += prose_failed
     summary = ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
     print(f"\n{sum(counts.values())} blocks ({summary}); {failures} failed; "
           f"{time.monotonic() - started:.0f} s")
