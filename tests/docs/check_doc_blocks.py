@@ -49,7 +49,6 @@ usage: check_doc_blocks.py --segue SEGUE --source-dir SRC --build-dir BUILD --wo
          [--segue-sim SEGUE_SIM] [--only FILE[:LINE]]...
 """
 import argparse
-import copy
 import json
 import os
 import pathlib
