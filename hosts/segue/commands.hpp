@@ -114,6 +114,36 @@
        "writes step, s, q_<joint>..., the quantities under the manifest's demonstration\n"         \
        "column names, and w_<skill>... (the ground truth for weight_rmse checks).\n"               \
        "--variables FILE sets the manifest's /variables (the set-up to record in).")               \
+   SEGUE_COMMAND(                                                                                  \
+       demo,                                                                                       \
+       "Make a demonstration from a joint recording: forward kinematics of the quantities.\n"      \
+       "\n"                                                                                        \
+       "usage: segue demo MANIFEST RECORDING.csv -o DEMO.csv [--rate HZ] [--cutoff HZ]\n"          \
+       "         [--demonstration N] [--time-column T] [--joint JOINT=COLUMN]...\n"                \
+       "         [--ignore A,B,...]... [--variables FILE] [--json] [--quiet]\n"                    \
+       "\n"                                                                                        \
+       "example: segue demo samples/pick_and_place/teacher_diagonal.json robot_log.csv \\\n"       \
+       "           -o data/demo_new.csv --rate 100 --cutoff 5\n"                                   \
+       "\n"                                                                                        \
+       "RECORDING.csv: a time column (t or time, seconds, strictly increasing) and one\n"          \
+       "column per robot joint, named JOINT or q_JOINT (radians, metres). Writes t, the\n"         \
+       "phase, q_JOINT... and every quantity of the manifest (positions, orientations,\n"          \
+       "joints) under the column names of its demonstration N (default 0), so the file\n"          \
+       "can be listed in /training/demonstrations as it is; quaternions keep their sign\n"         \
+       "from row to row. Reports the recording's rate, jitter and gaps (steps above\n"             \
+       "twice the median).\n"                                                                      \
+       "\n"                                                                                        \
+       "  --rate HZ      resample the joints linearly to this uniform rate first\n"                \
+       "  --cutoff HZ    zero-phase low-pass of the joints (2nd-order Butterworth run\n"           \
+       "                 forwards and backwards: gain 1/2 at HZ), after --rate\n"                  \
+       "  --joint J=C    column C is joint J\n"                                                    \
+       "  --ignore A,B   columns to leave out; any other column that is no joint is an\n"          \
+       "                 error\n"                                                                  \
+       "  --time-column T  the time column\n"                                                      \
+       "  --json         the report as one JSON object on stdout\n"                                \
+       "\n"                                                                                        \
+       "Warns (stderr) on joints beyond their limits (by 0.05 rad) and on a rate that is\n"        \
+       "not the task's 1/execution.dt. Exit 0 written, 2 bad input (nothing written).")            \
    SEGUE_COMMAND(bench,                                                                            \
                  "Time the control step of a task and count its heap allocations.\n"               \
                  "\n"                                                                              \
