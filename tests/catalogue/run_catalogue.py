@@ -4,7 +4,7 @@
 usage: run_catalogue.py --segue BIN --source-dir DIR --work DIR [--schema SCHEMA] [--record] [NAME...]
 
 Every entry is one bad file: a task manifest, a demonstration CSV, a robot description, a skill's
-network file or a model file. The command that reads it must exit 2 with exactly one line on stderr,
+network file, a model file or a joint recording (`segue demo`). The command that reads it must exit 2 with exactly one line on stderr,
 equal to the entry's "stderr" (or matching its "stderr_regex"), and leave nothing in its output
 folder. Where a manifest is JSON that Python reads, docs/manifest.schema.json (Debian's
 python3-jsonschema, an independent oracle) must agree with the entry's "schema" verdict; text that is
@@ -131,7 +131,7 @@ def make_input(ctx, entry, folder):
         return os.path.join(os.path.dirname(ctx.files), entry["file"])
     how = entry["generate"]
     if how == "missing":
-        return os.path.join(folder, "does_not_exist" + (".csv" if entry["kind"] == "csv" else ".json"))
+        return os.path.join(folder, "does_not_exist" + (".csv" if entry["kind"] in ("csv", "recording") else ".json"))
     if how == "dev_zero":
         return "/dev/zero"
     if how == "directory":
@@ -179,6 +179,8 @@ def run_entry(ctx, entry, validator, failures):
             json.dump(wrapper, f, indent=1)
     if kind == "model":
         argv = ["run", ctx.base_abs, "--model", path, "-o", os.path.join(out, "run")]
+    elif kind == "recording":  # a joint recording made into a demonstration of the base task
+        argv = ["demo", ctx.base_abs, path, "-o", os.path.join(out, "demo.csv")]
     else:
         argv = ["train", manifest, "-o", os.path.join(out, "model.json")]
     code, stdout, stderr = segue(*argv)
