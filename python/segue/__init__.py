@@ -26,6 +26,7 @@ from ._segue import (  # noqa: F401  (the package's API)
     Task,
     TaskFailed,
     __version__,
+    demo_from_joints,
     fit,
     plugins,
 )
@@ -42,6 +43,7 @@ __all__ = [
     "Task",
     "TaskFailed",
     "__version__",
+    "demo_from_joints",
     "fit",
     "plugins",
 ]

@@ -39,6 +39,18 @@ def fit(
     config: Optional[dict] = None,
     plugin_paths: Optional[Iterable[_Path]] = None,
 ) -> Dict[str, Any]: ...
+def demo_from_joints(
+    task: Task,
+    recording: _Path,
+    output: Optional[_Path] = None,
+    *,
+    rate: Optional[float] = None,
+    cutoff: Optional[float] = None,
+    demonstration: int = 0,
+    time_column: Optional[str] = None,
+    joint_columns: Optional[Dict[str, str]] = None,
+    ignore: Optional[Iterable[str]] = None,
+) -> Dict[str, Any]: ...
 
 class Model:
     @staticmethod

@@ -16,6 +16,7 @@
 #include <segue/task/errors.hpp>
 #include <segue/task/json_reader.hpp>
 #include <segue/task/pipeline.hpp>
+#include <segue/task/recording.hpp>
 
 #include <fmt/format.h>
 #include <pybind11/functional.h>
@@ -428,6 +429,51 @@ py::object fit(const std::string &plugin_id,
    return from_json(nlohmann::json::parse(learned));
 }
 
+// segue.demo_from_joints: `segue demo` (task::demo_from_joints); the report of --json, with
+// "values" (rows × columns, the demonstration) and "output" when it was written.
+py::object demo_from_joints(const PyTask     &t,
+                            const py::object &recording,
+                            const py::object &output,
+                            const py::object &rate,
+                            const py::object &cutoff,
+                            int               demonstration,
+                            const py::object &time_column,
+                            const py::object &joint_columns,
+                            const py::object &ignore) {
+   task::RecordingOptions options;
+   if (!rate.is_none())
+      options.rate = rate.cast<double>();
+   if (!cutoff.is_none())
+      options.cutoff = cutoff.cast<double>();
+   options.demonstration = demonstration;
+   if (!time_column.is_none())
+      options.time_column = time_column.cast<std::string>();
+   if (!joint_columns.is_none())
+      options.joint_columns = joint_columns.cast<std::map<std::string, std::string>>();
+   if (!ignore.is_none())
+      options.ignore = paths_of(ignore);
+   const std::string   path = path_of(recording);
+   const std::string   out = output.is_none() ? std::string() : path_of(output);
+   task::Demonstration demo;
+   {
+      py::gil_scoped_release release;
+      demo = task::demo_from_joints(*t.task, task::read_csv(path), options);
+      if (!out.empty())
+         task::write_file_atomically(out, task::demonstration_csv(demo));
+   }
+   auto report = task::report_json(demo);
+   if (!out.empty())
+      report["output"] = out;
+   py::dict            result = from_json(report);
+   const long          rows = demo.rows.rows(), cols = demo.rows.cols();
+   py::array_t<double> values({rows, cols});
+   for (long r = 0; r < rows; ++r)
+      for (long c = 0; c < cols; ++c)
+         values.mutable_at(r, c) = demo.rows(r, c);
+   result["values"] = values;
+   return result;
+}
+
 } // namespace
 } // namespace segue::python
 
@@ -459,6 +505,21 @@ PYBIND11_MODULE(_segue, m) {
          "strictly increasing seconds, values (n, width) with width the skill's channels' size; "
          "`config` the skill's config (a dict). Returns the learned config (a dict) that a "
          "manifest's skill entry takes as its config. Raises InputError, PluginError.");
+
+   m.def("demo_from_joints", &segue::python::demo_from_joints, py::arg("task"),
+         py::arg("recording"), py::arg("output") = py::none(), py::kw_only(),
+         py::arg("rate") = py::none(), py::arg("cutoff") = py::none(), py::arg("demonstration") = 0,
+         py::arg("time_column") = py::none(), py::arg("joint_columns") = py::none(),
+         py::arg("ignore") = py::none(),
+         "A joint recording (CSV: a time column t or time, one column per joint named JOINT or "
+         "q_JOINT) made into a demonstration of `task`, as `segue demo`: forward kinematics of "
+         "every quantity under the column names of /training/demonstrations/N, quaternions "
+         "sign-continuous; `rate` (Hz) resamples the joints linearly, `cutoff` (Hz) low-passes "
+         "them (zero-phase, forward-backward Butterworth 2); `joint_columns` {joint: column}, "
+         "`ignore` columns to leave out. Writes the CSV to `output` (atomically) when given. "
+         "Returns the report of `segue demo --json` (rate_hz, jitter_rms_s, gaps, warnings, "
+         "columns, ...) with 'values', the demonstration as an array (rows, columns). Raises "
+         "InputError.");
 
    py::class_<PyModel>(m, "Model",
                        "A trained weight model W(s) with its task's fingerprint: the content of a "

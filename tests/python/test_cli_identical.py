@@ -95,3 +95,55 @@ def test_catalogue_bad_input_raises_input_error(entry, tmp_path):
         else:
             segue.Task.load(manifest).train(seed=0)
     assert str(caught.value) == expected
+
+
+def joint_recording(path, rows=120, dt=0.01):
+    """The joint columns of the sample's demo_single.csv with a time column t = step * dt."""
+    with open(sample(os.path.join("data", "demo_single.csv"))) as f:
+        lines = f.read().splitlines()
+    header = lines[0].split(",")
+    joints = [i for i, c in enumerate(header) if c.startswith("q_")]
+    with open(path, "w") as f:
+        f.write(",".join(["t"] + [header[i] for i in joints]) + "\n")
+        for k, line in enumerate(lines[1:rows + 1]):
+            fields = line.split(",")
+            f.write(",".join([repr(k * dt)] + [fields[i] for i in joints]) + "\n")
+    return str(path)
+
+
+def test_demo_from_joints_is_the_cli(tmp_path):
+    """segue.demo_from_joints writes `segue demo`'s file byte for byte and returns its --json
+    report, with the demonstration as an array."""
+    recording = joint_recording(tmp_path / "recording.csv")
+    task = segue.Task.load(sample("teacher_diagonal.json"))
+    report = segue.demo_from_joints(task, recording, tmp_path / "py.csv", rate=50, cutoff=5)
+    code, out, err = segue_cli("demo", sample("teacher_diagonal.json"), recording, "-o",
+                               str(tmp_path / "cli.csv"), "--rate", "50", "--cutoff", "5", "--json")
+    assert code == 0, err
+    assert (tmp_path / "py.csv").read_bytes() == (tmp_path / "cli.csv").read_bytes()
+    cli = json.loads(out)
+    values = report.pop("values")
+    assert report.pop("output") == str(tmp_path / "py.csv") and cli.pop("output")
+    assert report == cli
+    assert values.shape == (report["output_rows"], len(report["columns"]))
+    # without an output: nothing written, the same values
+    again = segue.demo_from_joints(task, recording, rate=50, cutoff=5)
+    assert "output" not in again and (again["values"] == values).all()
+
+
+def recording_entries():
+    with open(os.path.join(CATALOGUE, "catalogue.json")) as f:
+        entries = json.load(f)["entries"]
+    return [e for e in entries if e["kind"] == "recording" and "file" in e]
+
+
+@pytest.mark.parametrize("entry", recording_entries(), ids=lambda e: e["name"])
+def test_catalogue_bad_recording_raises_input_error(entry):
+    path = os.path.join(CATALOGUE, entry["file"])
+    expected = entry["stderr"]
+    assert expected.startswith("segue demo: error: ")
+    expected = expected[len("segue demo: error: "):].replace("{file}", path)
+    task = segue.Task.load(sample("teacher_diagonal.json"))
+    with pytest.raises(segue.InputError) as caught:
+        segue.demo_from_joints(task, path)
+    assert str(caught.value) == expected
