@@ -8,7 +8,7 @@
 add_executable(test_task test_main.cpp test_compose.cpp test_json_csv.cpp test_checks.cpp
                          test_checks_motion.cpp test_check_table.cpp test_variables.cpp test_simulation_section.cpp
                          test_config_file.cpp test_config_files.cpp test_weight_settings.cpp
-                         test_controller.cpp test_checks_setup.cpp test_files.cpp)
+                         test_controller.cpp test_checks_setup.cpp test_files.cpp test_recording.cpp)
 target_link_libraries(test_task PRIVATE segue::task Catch2::Catch2)
 # test_check_table.cpp reads docs/ and the sources of the source tree.
 target_compile_definitions(test_task PRIVATE SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

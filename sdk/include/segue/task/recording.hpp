@@ -91,7 +91,8 @@ nlohmann::ordered_json report_json(const Demonstration &demo);
 // a second-order Butterworth (bilinear, prewarped) run forwards then backwards, over the signal
 // extended by odd reflection at both ends and started at rest at its end values. The amplitude
 // gain at frequency f is 1 / (1 + (tan(π f / rate) / tan(π cutoff / rate))⁴): 1/2 at the
-// cutoff, no phase shift, constants and ramps pass unchanged.
+// cutoff, no phase shift; constants pass unchanged, ramps up to the start-up transient that the
+// padding absorbs (below 1e-4 of the ramp's range in tests/task/test_recording.cpp).
 Eigen::VectorXd lowpass_zero_phase(const Eigen::VectorXd &x, double rate, double cutoff);
 
 } // namespace segue::task
