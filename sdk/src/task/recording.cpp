@@ -9,8 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numbers>
-#include <sstream>
 
 namespace segue::task {
 namespace {
@@ -452,14 +452,17 @@ demo_from_joints(const Task &task, const CsvTable &recording, const RecordingOpt
 }
 
 std::string demonstration_csv(const Demonstration &demo) {
-   std::ostringstream csv;
-   csv << fmt::format("{}\n", fmt::join(demo.columns, ","));
+   fmt::memory_buffer csv;
+   fmt::format_to(std::back_inserter(csv), "{}\n", fmt::join(demo.columns, ","));
    for (long r = 0; r < demo.rows.rows(); ++r) {
-      for (long c = 0; c < demo.rows.cols(); ++c)
-         csv << (c == 0 ? "" : ",") << fmt::format("{:.17g}", demo.rows(r, c));
-      csv << '\n';
+      for (long c = 0; c < demo.rows.cols(); ++c) {
+         if (c > 0)
+            csv.push_back(',');
+         fmt::format_to(std::back_inserter(csv), "{:.17g}", demo.rows(r, c));
+      }
+      csv.push_back('\n');
    }
-   return csv.str();
+   return fmt::to_string(csv);
 }
 
 nlohmann::ordered_json report_json(const Demonstration &demo) {
