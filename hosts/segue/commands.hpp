@@ -120,7 +120,8 @@
        "\n"                                                                                        \
        "usage: segue demo MANIFEST RECORDING.csv -o DEMO.csv [--rate HZ] [--cutoff HZ]\n"          \
        "         [--demonstration N] [--time-column T] [--joint JOINT=COLUMN]...\n"                \
-       "         [--ignore A,B,...]... [--variables FILE] [--json] [--quiet]\n"                    \
+       "         [--ignore A,B,...]... [--variables FILE] [--plugin-path P]...\n"                  \
+       "         [--json] [--quiet]\n"                                                             \
        "\n"                                                                                        \
        "example: segue demo samples/pick_and_place/teacher_diagonal.json robot_log.csv \\\n"       \
        "           -o data/demo_new.csv --rate 100 --cutoff 5\n"                                   \

@@ -1,5 +1,6 @@
-// Shared by the task commands (train, run, bench, validate, generate): their options (on the one
-// parser, arguments.hpp), loading the task, --verbose, and guarded() (exit codes: exit_codes.hpp).
+// Shared by the task commands (train, run, bench, validate, generate, demo): their options (on the
+// one parser, arguments.hpp), loading the task, --verbose, and guarded() (exit codes:
+// exit_codes.hpp).
 #pragma once
 
 #include <segue/task/task.hpp>
