@@ -6,7 +6,7 @@ if(NOT SEGUE_TEST_PYTHON3)
 endif()
 
 set(demo_cases
-  roundtrip_pick_and_place roundtrip_pouring quaternion_sign_continuity gaps_and_jitter_reported
+  roundtrip_pick_and_place roundtrip_pouring run_trajectory_as_recording quaternion_sign_continuity gaps_and_jitter_reported
   resampling lowpass_sinusoid lowpass_step bad_arguments joint_limit_warning)
 foreach(case ${demo_cases})
   add_test(NAME "demo: ${case}"

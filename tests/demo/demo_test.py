@@ -180,6 +180,26 @@ def case_roundtrip_pouring():
     expect(report["joint_columns"][0] == "/j1" and report["quaternion_sign_flips"] == 0, f"{report}")
 
 
+def case_run_trajectory_as_recording():
+    """A `segue run` trajectory read as a recording (its `time` and `q_` columns, the others left out
+    with --ignore): the demonstration's quantities are the run's `<quantity>[i]` columns, exactly."""
+    run = os.path.join(WORK, "run")
+    result = segue("run", pick(), "--manual", "-o", run, "--quiet")
+    expect(result.code in (0, 1), f"{result}")  # 1: the manual sequence fails checks
+    trajectory = os.path.join(run, "trajectory.csv")
+    columns, _ = read_table(trajectory)
+    ignored = [c for c in columns if c != "time" and not c.startswith("q_")]
+    out = os.path.join(WORK, "demo.csv")
+    report, _ = demo_json(pick(), trajectory, "-o", out, "--ignore", ",".join(ignored))
+    expect(report["time_column"] == "time", f"{report}")
+    produced, ran = read_table(out), read_table(trajectory)
+    pairs = {"x": "wrist.position[0]", "y": "wrist.position[1]", "ori_x": "wrist.orientation[0]",
+             "ori_y": "wrist.orientation[1]", "q_lf0": "gripper.joints[0]", "q_rf2": "gripper.joints[5]"}
+    for ours, theirs in pairs.items():
+        error = np.max(np.abs(column(produced, ours) - column(ran, theirs)))
+        expect(error < 1e-12, f"{ours} vs {theirs}: off by {error:g}")
+
+
 def case_quaternion_sign_continuity():
     """The WAM's wrist roll swept over 2.2 pi: the tool's rotation passes w = 0, where the forward
     kinematics' quaternion (w >= 0) jumps to its antipode; the demonstration's stays continuous."""
