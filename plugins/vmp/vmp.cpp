@@ -22,8 +22,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -54,12 +57,21 @@ constexpr const char *vmp_schema = R"json({
                              "properties": {"phase": {"type": "number", "minimum": 0, "maximum": 1},
                                             "point": {"type": "array", "items": {"type": "number"}}},
                              "required": ["phase", "point"]}},
+    "phase": {"enum": ["task", "state"], "default": "task",
+              "description": "task: the point at the host's phase; state: the skill's own phase, the measured point projected onto the path (monotone, rate-limited), and the point one step ahead of it"},
+    "phase_rate_limit": {"type": "number", "exclusiveMinimum": 0, "default": 2,
+                         "description": "state phase: at most this many times the nominal rate 1/duration"},
+    "phase_tolerance": {"type": "number", "minimum": 0, "default": 0.001,
+                        "description": "state phase: the path moving less than this (m, or rad) counts as standing still, and the phase passes over it"},
     "model": {"type": "object", "description": "learned model (from segue fit)"}
   },
   "examples": [
     {"dim": 3, "duration": 2.0, "start": [0.0, 0.0, 0.0], "goal": [0.3, 0.1, -0.2],
      "via_points": [{"phase": 0.5, "point": [0.2, 0.2, 0.0]}]},
-    {"geometry": "unit_quaternion", "start": [1.0, 0.0, 0.0, 0.0], "goal": [0.0, 0.0, 0.0, 1.0]}
+    {"geometry": "unit_quaternion", "start": [1.0, 0.0, 0.0, 0.0], "goal": [0.0, 0.0, 0.0, 1.0]},
+    {"dim": 2, "start": [0.0, 0.0], "goal": [1.0, 0.5], "phase": "state", "phase_rate_limit": 3.0},
+    {"geometry": "unit_quaternion", "start": [1.0, 0.0, 0.0, 0.0], "goal": [0.0, 1.0, 0.0, 0.0],
+     "phase": "state"}
   ],
   "additionalProperties": false
 })json";
@@ -93,38 +105,23 @@ class Vmp final : public segue::Skill, public segue::Fittable {
                       static_cast<uint32_t>(dim_));
    }
 
-   segue_status_t evaluate(const segue::State &,
-                           double            phase,
-                           std::span<double> out,
+   segue_status_t evaluate(const segue::State &state,
+                           double              phase,
+                           std::span<double>   out,
                            segue::ErrorSink &) override {
-      const double x = 1.0 - phase;
-      // Basis at x (K <= 200, on the stack-free preallocated buffer).
-      for (std::size_t k = 0; k < kernels_; ++k) {
-         const double d = x - centers_[k];
-         psi_[k] = std::exp(-d * d * inv_two_sigma2_);
-      }
-      // Segment of the sorted virtual via-points (x descending) that holds x.
-      std::size_t a = 0;
-      while (a + 2 < virtual_.size() && x < virtual_[a + 1].x)
-         ++a;
-      const ViaPoint &pa = virtual_[a], &pb = virtual_[a + 1];
-      const double    alpha = std::clamp((pa.x - x) / (pa.x - pb.x), 0.0, 1.0);
-      const double    m = blend(alpha);
-      if (!quaternion_) {
-         for (std::size_t d = 0; d < dim_; ++d) {
-            double f = 0.0;
-            for (std::size_t k = 0; k < kernels_; ++k)
-               f += psi_[k] * mean_[d * kernels_ + k];
-            out[d] = pa.point[d] + m * (pb.point[d] - pa.point[d]) + f;
-         }
+      if (!state_phase_) {
+         point_at(phase, out.data());
          return SEGUE_OK;
       }
-      const Quaternion h = slerp(to_quaternion(pa.point), to_quaternion(pb.point), m);
-      const Quaternion q = normalized(multiply(h, shape_quaternion_from_psi()));
-      for (std::size_t i = 0; i < 4; ++i)
-         out[i] = q[i];
+      // State phase: the host's phase is not used; the skill's own phase follows the measured
+      // point, and the output is the path one nominal step (dt / duration) ahead of it.
+      const double nominal = state.dt > 0.0 && std::isfinite(state.dt) ? state.dt / duration_ : 0.0;
+      follow_state(state.values.data(), rate_limit_ * nominal);
+      point_at(std::min(1.0, phase_ + nominal), out.data());
       return SEGUE_OK;
    }
+
+   void reset() override { projected_ = phase_ = 0.0; }
 
    const void *extension(std::string_view id) const noexcept override {
       return id == SEGUE_FIT_EXTENSION_ID ? segue::fit_extension() : nullptr;
@@ -233,13 +230,9 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          c["goal"] = std::vector<double>(last.begin(), last.end());
          replay.push_back(std::make_unique<Vmp>(c.dump()));
       }
-      const std::size_t width = quaternion_ ? 4 : dim_;
       config["model"]["fit_quality"] = support::trajectory_quality(
-          demos, dim_, quaternion_, 1.0, [&](std::size_t n, double phase, double *out) {
-             segue::ErrorSink sink(nullptr);
-             (void)replay[n]->evaluate(segue::State{{}, 0.0, 0.01}, phase,
-                                       std::span<double>(out, width), sink);
-          });
+          demos, dim_, quaternion_, 1.0,
+          [&](std::size_t n, double phase, double *out) { replay[n]->point_at(phase, out); });
       text = config.dump();
       configure(text);
       config_text_ = text;
@@ -247,11 +240,141 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    }
 
  private:
+   // The path point y(x) at x = 1 - phase (the task-phase output). O(K dim), no allocation.
+   void point_at(double phase, double *out) const noexcept {
+      const double x = 1.0 - phase;
+      // Basis at x (K <= 200, on the stack-free preallocated buffer).
+      for (std::size_t k = 0; k < kernels_; ++k) {
+         const double d = x - centers_[k];
+         psi_[k] = std::exp(-d * d * inv_two_sigma2_);
+      }
+      // Segment of the sorted virtual via-points (x descending) that holds x.
+      std::size_t a = 0;
+      while (a + 2 < virtual_.size() && x < virtual_[a + 1].x)
+         ++a;
+      const ViaPoint &pa = virtual_[a], &pb = virtual_[a + 1];
+      const double    alpha = std::clamp((pa.x - x) / (pa.x - pb.x), 0.0, 1.0);
+      const double    m = blend(alpha);
+      if (!quaternion_) {
+         for (std::size_t d = 0; d < dim_; ++d) {
+            double f = 0.0;
+            for (std::size_t k = 0; k < kernels_; ++k)
+               f += psi_[k] * mean_[d * kernels_ + k];
+            out[d] = pa.point[d] + m * (pb.point[d] - pa.point[d]) + f;
+         }
+         return;
+      }
+      const Quaternion h = slerp(to_quaternion(pa.point), to_quaternion(pb.point), m);
+      const Quaternion q = normalized(multiply(h, shape_quaternion_from_psi()));
+      for (std::size_t i = 0; i < 4; ++i)
+         out[i] = q[i];
+   }
+
+   // Squared distance from the measured point v to the table row j (quaternions: to the nearer of
+   // +-row, the rows being unit).
+   double table_distance2(const double *v, std::size_t j) const noexcept {
+      const std::size_t C = components();
+      const double     *row = &table_[j * C];
+      double            d2 = 0.0;
+      if (!quaternion_) {
+         for (std::size_t c = 0; c < C; ++c)
+            d2 += (v[c] - row[c]) * (v[c] - row[c]);
+         return d2;
+      }
+      double dot = 0.0, vv = 0.0;
+      for (std::size_t c = 0; c < 4; ++c) {
+         dot += v[c] * row[c];
+         vv += v[c] * v[c];
+      }
+      return vv + 1.0 - 2.0 * std::abs(dot);
+   }
+
+   // Projection of v onto the table's segment (j, j + 1): the fraction t in [0, 1] of the nearest
+   // point and its squared distance (the row points linearly interpolated; quaternions: v's sign
+   // aligned with row j first).
+   std::pair<double, double> segment_projection(const double *v, std::size_t j) const noexcept {
+      const std::size_t C = components();
+      const double     *a = &table_[j * C], *b = &table_[(j + 1) * C];
+      double            sign = 1.0;
+      if (quaternion_) {
+         double dot = 0.0;
+         for (std::size_t c = 0; c < 4; ++c)
+            dot += v[c] * a[c];
+         sign = dot < 0.0 ? -1.0 : 1.0;
+      }
+      double num = 0.0, den = 0.0;
+      for (std::size_t c = 0; c < C; ++c) {
+         num += (sign * v[c] - a[c]) * (b[c] - a[c]);
+         den += (b[c] - a[c]) * (b[c] - a[c]);
+      }
+      double t = den > 0.0 ? num / den : 0.0;
+      t = std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : 0.0;
+      double d2 = 0.0;
+      for (std::size_t c = 0; c < C; ++c) {
+         const double e = sign * v[c] - (a[c] + t * (b[c] - a[c]));
+         d2 += e * e;
+      }
+      return {t, d2};
+   }
+
+   // The state phase (docs/skills.md, segue.vmp): the nearest point of the path to v among the
+   // phases [projected_, phase_ + max_step] (the window ahead: monotone, and the phase moves at
+   // most max_step per call); then on across the stretch where the path stays within the tolerance
+   // of that point (it stands still there), within the same limit. Bounded by the table size.
+   void follow_state(const double *v, double max_step) noexcept {
+      const double      limit = std::min(1.0, phase_ + std::max(0.0, max_step));
+      const double      n = double(table_segments_);
+      const std::size_t lo = std::size_t(std::floor(projected_ * n));
+      const std::size_t hi = std::min(table_segments_, std::size_t(std::ceil(limit * n)));
+      // Nearest row in the window, then the nearest point on the segments beside it.
+      std::size_t best = lo;
+      double      best_d2 = table_distance2(v, lo);
+      for (std::size_t j = lo + 1; j <= hi; ++j) {
+         const double d2 = table_distance2(v, j);
+         if (d2 < best_d2) {
+            best_d2 = d2;
+            best = j;
+         }
+      }
+      double u = double(best) / n, u_d2 = std::numeric_limits<double>::infinity();
+      for (std::size_t j = best > lo ? best - 1 : best; j <= best && j < hi; ++j) {
+         const auto [t, d2] = segment_projection(v, j);
+         if (d2 < u_d2) {
+            u_d2 = d2;
+            u = (double(j) + t) / n;
+         }
+      }
+      const double projected = std::clamp(u, projected_, limit);
+      // The stretch after it where the path stands still (rows within the tolerance of the row at
+      // the projection).
+      const std::size_t anchor = std::min(table_segments_, std::size_t(std::lround(projected * n)));
+      double            still = projected;
+      for (std::size_t j = anchor + 1; j <= hi && double(j) / n <= limit; ++j) {
+         if (row_distance2(anchor, j) > tolerance2_)
+            break;
+         still = double(j) / n;
+      }
+      projected_ = projected;
+      phase_ = std::clamp(std::max(still, projected), phase_, limit);
+   }
+
+   // Squared distance between table rows i and j (quaternions: sign-invariant).
+   double row_distance2(std::size_t i, std::size_t j) const noexcept {
+      const std::size_t C = components();
+      const double     *a = &table_[i * C], *b = &table_[j * C];
+      double            minus = 0.0, plus = 0.0;
+      for (std::size_t c = 0; c < C; ++c) {
+         minus += (a[c] - b[c]) * (a[c] - b[c]);
+         plus += (a[c] + b[c]) * (a[c] + b[c]);
+      }
+      return quaternion_ ? std::min(minus, plus) : minus;
+   }
+
    // The geometry and the fit's settings; a learned model fixes dim, kernels and width.
    struct Settings {
-      bool        quaternion = false, minimum_jerk = true;
+      bool        quaternion = false, minimum_jerk = true, state_phase = false;
       std::size_t dim = 0, kernels = 20, samples = 200;
-      double      sigma = 0.05, ridge = 1e-6;
+      double      sigma = 0.05, ridge = 1e-6, rate_limit = 2.0, tolerance = 1e-3;
    };
    // The learned shape (or the untrained one) and the defaults it gives duration, start and goal.
    struct Shape {
@@ -315,6 +438,22 @@ class Vmp final : public segue::Skill, public segue::Fittable {
             throw segue::ConfigError("elementary",
                                      "expected \"minimum_jerk\" or \"linear\", got \"" + e + "\"");
       }
+      if (config.has("phase")) {
+         const std::string p = config.string("phase");
+         if (p == "state")
+            st.state_phase = true;
+         else if (p != "task")
+            throw segue::ConfigError("phase", "expected \"task\" or \"state\", got \"" + p + "\"");
+      }
+      for (const char *key : {"phase_rate_limit", "phase_tolerance"})
+         if (config.has(key) && !st.state_phase)
+            throw segue::ConfigError(key, "only with \"phase\": \"state\"");
+      st.rate_limit = config.number("phase_rate_limit", 2.0);
+      if (!(st.rate_limit > 0.0) || !std::isfinite(st.rate_limit))
+         throw segue::ConfigError("phase_rate_limit", "expected a finite number > 0");
+      st.tolerance = config.number("phase_tolerance", 1e-3);
+      if (!(st.tolerance >= 0.0) || !std::isfinite(st.tolerance))
+         throw segue::ConfigError("phase_tolerance", "expected a finite number >= 0");
       return st;
    }
 
@@ -407,6 +546,14 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       ridge_ = st.ridge;
       samples_ = st.samples;
       minimum_jerk_ = st.minimum_jerk;
+      state_phase_ = st.state_phase;
+      rate_limit_ = st.rate_limit;
+      // Quaternions: the rotation angle theta as the chord 2 sin(theta / 4) between unit
+      // quaternions.
+      const double chord =
+          quaternion_ ? 2.0 * std::sin(std::min(st.tolerance, 2.0 * std::numbers::pi) / 4.0)
+                      : st.tolerance;
+      tolerance2_ = chord * chord;
       centers_ = std::move(shape.centers);
       mean_ = std::move(shape.mean);
       duration_ = shape.duration;
@@ -429,6 +576,15 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       virtual_.clear();
       for (const auto &[x, p] : all)
          virtual_.push_back({x, virtual_point(x, p)});
+      // The state phase's path table: the path at table_segments_ + 1 uniform phases.
+      table_.clear();
+      if (state_phase_) {
+         const std::size_t C = components();
+         table_.resize((table_segments_ + 1) * C);
+         for (std::size_t j = 0; j <= table_segments_; ++j)
+            point_at(double(j) / double(table_segments_), &table_[j * C]);
+      }
+      projected_ = phase_ = 0.0;
    }
 
    double blend(double alpha) const noexcept {
@@ -521,6 +677,13 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    std::vector<double>   centers_, mean_; // mean_: component-major, K per component
    std::vector<ViaPoint> virtual_;        // sorted by x, descending
    mutable std::vector<double> psi_;      // evaluate's basis buffer, sized at configure
+   // The state phase (config "phase": "state"): settings, the path table, and the phase so far.
+   bool                         state_phase_ = false;
+   double                       rate_limit_ = 2.0, tolerance2_ = 1e-6;
+   static constexpr std::size_t table_segments_ = 1024;
+   std::vector<double> table_; // (table_segments_ + 1) x components(), at phases j / segments
+   double              projected_ = 0.0; // the nearest point's phase (monotone)
+   double              phase_ = 0.0;     // the skill's phase: projected_ or past it where still
 };
 
 } // namespace

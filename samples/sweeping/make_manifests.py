@@ -6,6 +6,10 @@ by the manifest's `config_file` (the plugin ignores the weight covariance in it)
 phases of the `transitions` checks are subject 2's (data/transitions.json, the mean of its three
 demonstrations). Usage: make_manifests.py [--check] — with --check, fail if a committed manifest
 differs from what this script would write (run.sh calls it after refitting the skills).
+
+<arm>_<weights>_state.json (diagonal and full W) are the same tasks with every VMP on its state phase
+(`"phase": "state"`, docs/skills.md: each skill's phase is the hand's pose projected onto its path);
+state_phase.sh trains and compares them with the task-phase manifests (docs/results.md).
 """
 import json
 import pathlib
@@ -19,7 +23,7 @@ TRAINING = {"gain": 1.0, "epochs": 1000, "full_epochs": 300, "batch": 100,
             "learning_rate": 0.03, "schedule": "cosine", "seed": 0}
 
 
-def manifest(arm, weights):
+def manifest(arm, weights, state_phase=False):
     names = SKILLS[arm]
     transitions = json.loads((HERE / "data" / "transitions.json").read_text())
     expected = transitions["subject2"][arm]["mean"]
@@ -35,6 +39,9 @@ def manifest(arm, weights):
         skills.append({"name": f"{name}_orientation", "plugin": "segue.vmp",
                        "config_file": f"skills/{arm}_{name}_orientation.json",
                        "bind": {"trajectory": "hand.orientation"}})
+    if state_phase:
+        for skill in skills:
+            skill["config"] = {"phase": "state"}
     checks = []
     for d in range(3):
         checks.append({"name": f"path_rmse_demo{d + 1}", "type": "path_rmse",
@@ -49,10 +56,12 @@ def manifest(arm, weights):
     return {
         "format": "segue.task",
         "version": 1,
-        "name": f"bimanual sweeping, {arm} arm, {weights} W",
+        "name": f"bimanual sweeping, {arm} arm, {weights} W" + (", state phase" if state_phase else ""),
         "description": "Atlas v3 " + arm + " arm; 4 VMP skills on the hand position and 4 on its "
                        "orientation, fitted on subject 1 (skills/); sequencing learned from subject "
-                       "2's 3 demonstrations (data/). Written by make_manifests.py.",
+                       "2's 3 demonstrations (data/). " +
+                       ("Every VMP on its state phase (the hand projected onto its path). "
+                        if state_phase else "") + "Written by make_manifests.py.",
         "robot": f"robots/atlas_{arm}.json",
         "quantities": {
             "hand.position": {"geometry": "euclidean", "dim": 3, "robot": {"position": "hand"}},
@@ -73,10 +82,12 @@ def manifest(arm, weights):
 def main():
     check = "--check" in sys.argv[1:]
     stale = []
+    variants = [(w, False) for w in ("diagonal", "full", "baseline")] + \
+        [(w, True) for w in ("diagonal", "full")]
     for arm in SKILLS:
-        for weights in ("diagonal", "full", "baseline"):
-            path = HERE / f"{arm}_{weights}.json"
-            text = json.dumps(manifest(arm, weights), indent=2) + "\n"
+        for weights, state_phase in variants:
+            path = HERE / f"{arm}_{weights}{'_state' if state_phase else ''}.json"
+            text = json.dumps(manifest(arm, weights, state_phase), indent=2) + "\n"
             if check:
                 if not path.exists() or path.read_text() != text:
                     stale.append(path.name)

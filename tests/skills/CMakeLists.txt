@@ -23,7 +23,7 @@ add_test(NAME abi.ext_fit_h_compiles_as_cxx20
 add_executable(generate_demos generate_demos.cpp)
 segue_strict_warnings(generate_demos)
 
-add_executable(test_skills test_main.cpp test_skills.cpp test_ds_diffeo.cpp)
+add_executable(test_skills test_main.cpp test_skills.cpp test_ds_diffeo.cpp test_vmp_phase.cpp)
 target_link_libraries(test_skills PRIVATE segue::host Catch2::Catch2 nlohmann_json::nlohmann_json
                                           segue_ds_diffeo_learning)
 target_compile_definitions(test_skills PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
