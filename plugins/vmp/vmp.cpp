@@ -61,8 +61,8 @@ constexpr const char *vmp_schema = R"json({
               "description": "task: the point at the host's phase; state: the skill's own phase, the measured point projected onto the path (monotone, rate-limited), and the point one step ahead of it"},
     "phase_rate_limit": {"type": "number", "exclusiveMinimum": 0, "default": 2,
                          "description": "state phase: at most this many times the nominal rate 1/duration"},
-    "phase_tolerance": {"type": "number", "minimum": 0, "default": 0.001,
-                        "description": "state phase: the path moving less than this (m, or rad) counts as standing still, and the phase passes over it"},
+    "phase_still": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.15,
+                    "description": "state phase: where the path moves slower than this fraction of its top speed it counts as standing still, and the phase passes over it"},
     "model": {"type": "object", "description": "learned model (from segue fit)"}
   },
   "examples": [
@@ -319,8 +319,8 @@ class Vmp final : public segue::Skill, public segue::Fittable {
 
    // The state phase (docs/skills.md, segue.vmp): the nearest point of the path to v among the
    // phases [projected_, phase_ + max_step] (the window ahead: monotone, and the phase moves at
-   // most max_step per call); then on across the stretch where the path stays within the tolerance
-   // of that point (it stands still there), within the same limit. Bounded by the table size.
+   // most max_step per call); then on across the stretch after it where the path stands still
+   // (slower than phase_still of its top speed), within the same limit. Bounded by the table size.
    void follow_state(const double *v, double max_step) noexcept {
       const double      limit = std::min(1.0, phase_ + std::max(0.0, max_step));
       const double      n = double(table_segments_);
@@ -345,15 +345,11 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          }
       }
       const double projected = std::clamp(u, projected_, limit);
-      // The stretch after it where the path stands still (rows within the tolerance of the row at
-      // the projection).
-      const std::size_t anchor = std::min(table_segments_, std::size_t(std::lround(projected * n)));
-      double            still = projected;
-      for (std::size_t j = anchor + 1; j <= hi && double(j) / n <= limit; ++j) {
-         if (row_distance2(anchor, j) > tolerance2_)
-            break;
-         still = double(j) / n;
-      }
+      // Then on over the table segments where the path stands still, from the one holding it.
+      double still = projected;
+      for (std::size_t j = std::min(table_segments_ - 1, std::size_t(projected * n));
+           j < hi && still_[j] != 0 && double(j + 1) / n <= limit; ++j)
+         still = std::max(still, double(j + 1) / n);
       projected_ = projected;
       phase_ = std::clamp(std::max(still, projected), phase_, limit);
    }
@@ -374,7 +370,7 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    struct Settings {
       bool        quaternion = false, minimum_jerk = true, state_phase = false;
       std::size_t dim = 0, kernels = 20, samples = 200;
-      double      sigma = 0.05, ridge = 1e-6, rate_limit = 2.0, tolerance = 1e-3;
+      double      sigma = 0.05, ridge = 1e-6, rate_limit = 2.0, still = 0.15;
    };
    // The learned shape (or the untrained one) and the defaults it gives duration, start and goal.
    struct Shape {
@@ -445,15 +441,15 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          else if (p != "task")
             throw segue::ConfigError("phase", "expected \"task\" or \"state\", got \"" + p + "\"");
       }
-      for (const char *key : {"phase_rate_limit", "phase_tolerance"})
+      for (const char *key : {"phase_rate_limit", "phase_still"})
          if (config.has(key) && !st.state_phase)
             throw segue::ConfigError(key, "only with \"phase\": \"state\"");
       st.rate_limit = config.number("phase_rate_limit", 2.0);
       if (!(st.rate_limit > 0.0) || !std::isfinite(st.rate_limit))
          throw segue::ConfigError("phase_rate_limit", "expected a finite number > 0");
-      st.tolerance = config.number("phase_tolerance", 1e-3);
-      if (!(st.tolerance >= 0.0) || !std::isfinite(st.tolerance))
-         throw segue::ConfigError("phase_tolerance", "expected a finite number >= 0");
+      st.still = config.number("phase_still", 0.15);
+      if (!(st.still >= 0.0 && st.still <= 1.0))
+         throw segue::ConfigError("phase_still", "expected a number in [0, 1]");
       return st;
    }
 
@@ -548,12 +544,7 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       minimum_jerk_ = st.minimum_jerk;
       state_phase_ = st.state_phase;
       rate_limit_ = st.rate_limit;
-      // Quaternions: the rotation angle theta as the chord 2 sin(theta / 4) between unit
-      // quaternions.
-      const double chord =
-          quaternion_ ? 2.0 * std::sin(std::min(st.tolerance, 2.0 * std::numbers::pi) / 4.0)
-                      : st.tolerance;
-      tolerance2_ = chord * chord;
+      still_fraction_ = st.still;
       centers_ = std::move(shape.centers);
       mean_ = std::move(shape.mean);
       duration_ = shape.duration;
@@ -583,6 +574,13 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          table_.resize((table_segments_ + 1) * C);
          for (std::size_t j = 0; j <= table_segments_; ++j)
             point_at(double(j) / double(table_segments_), &table_[j * C]);
+         // Where the path stands still: the table segments slower than the fraction of the fastest.
+         double top = 0.0;
+         for (std::size_t j = 0; j < table_segments_; ++j)
+            top = std::max(top, row_distance2(j, j + 1));
+         still_.assign(table_segments_, 0);
+         for (std::size_t j = 0; j < table_segments_; ++j)
+            still_[j] = row_distance2(j, j + 1) <= still_fraction_ * still_fraction_ * top;
       }
       projected_ = phase_ = 0.0;
    }
@@ -679,11 +677,12 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    mutable std::vector<double> psi_;      // evaluate's basis buffer, sized at configure
    // The state phase (config "phase": "state"): settings, the path table, and the phase so far.
    bool                         state_phase_ = false;
-   double                       rate_limit_ = 2.0, tolerance2_ = 1e-6;
+   double                       rate_limit_ = 2.0, still_fraction_ = 0.15;
    static constexpr std::size_t table_segments_ = 1024;
    std::vector<double> table_; // (table_segments_ + 1) x components(), at phases j / segments
-   double              projected_ = 0.0; // the nearest point's phase (monotone)
-   double              phase_ = 0.0;     // the skill's phase: projected_ or past it where still
+   std::vector<unsigned char> still_;           // per table segment: 1 where the path stands still
+   double                     projected_ = 0.0; // the nearest point's phase (monotone)
+   double                     phase_ = 0.0; // the skill's phase: projected_ or past it where still
 };
 
 } // namespace

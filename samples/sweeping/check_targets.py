@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """The sweeping sample's table and targets, from the outputs of run.sh.
 
-Usage: check_targets.py OUT table | reproduction | transitions
+Usage: check_targets.py OUT table | reproduction | transitions | state_phase
   table         print one row per manifest (path RMSE per subject-2 demonstration, transitions,
                 training and control-step time)
   reproduction  exit 1 unless, for each arm, full W's path RMSE is at most half the diagonal
                 model's on every subject-2 demonstration (the paper's claim, issue 8)
   transitions   exit 1 unless, for each arm, full W's weight crossings are within 0.02 of subject
                 2's transitions (the `transitions` check of the manifests)
+  state_phase   print task phase against state phase (the *_state.json manifests, state_phase.sh):
+                path RMSE, both transition measures and each hand-over's phases
 
 Two transition measures: "w-cross", the manifests' `transitions` check (the first phase at which
 skill k+1's weight reaches skill k's, max over the three hand-overs of |that - subject 2's|); and
@@ -71,6 +73,43 @@ def table(out):
           "slowest point near each transition; both max |phase - subject 2's|.")
 
 
+def crossings(out, name, skills):
+    """Each hand-over's phase as the `transitions` check finds it: the first phase, after the previous
+    hand-over, at which skill k+1's weight reaches skill k's."""
+    rows = list(csv.DictReader(open(out / name / "trajectory.csv")))
+    s = [float(r["phase"]) for r in rows]
+    w = [[float(r[f"w_{k}"]) for k in skills] for r in rows]
+    found, t = [], 0
+    for i in range(len(skills) - 1):
+        while t < len(s) and w[t][i + 1] < w[t][i]:
+            t += 1
+        if t == len(s):
+            found.append(float("nan"))
+            break
+        found.append(s[t])
+        t += 1
+    return found
+
+
+def state_phase(out):
+    names = {"left": ["approach", "hold", "place", "retreat"],
+             "right": ["approach", "sweep", "place", "retreat"]}
+    print(f"{'manifest':<20} {'path RMSE [cm] demo 1/2/3':>26} {'w-cross':>8} {'hand-overs (weights)':>22} "
+          f"{'speed-min':>9} {'hand-overs (slowest)':>22}")
+    for arm in ARMS:
+        expected = expected_transitions(arm)
+        for w in ("diagonal", "full"):
+            for suffix in ("", "_state"):
+                name = f"{arm}_{w}{suffix}"
+                c = metrics(out, name)
+                rmse = " / ".join(f"{100 * value(c, f'path_rmse_demo{d}'):.2f}" for d in (1, 2, 3))
+                cross = " ".join(f"{v:.3f}" for v in crossings(out, name, names[arm]))
+                slow, motion = speed_minima(out, name, expected)
+                print(f"{name:<20} {rmse:>26} {value(c, 'transitions'):>8.3f} {cross:>22} "
+                      f"{motion:>9.3f} {' '.join(f'{v:.3f}' for v in slow):>22}")
+        print(f"{'':<20} subject 2's transitions: " + " ".join(f"{b:.3f}" for b in expected))
+
+
 def reproduction(out):
     ok = True
     for arm in ARMS:
@@ -96,13 +135,17 @@ def transitions(out):
 
 
 def main():
-    if len(sys.argv) != 3 or sys.argv[2] not in ("table", "reproduction", "transitions"):
+    if len(sys.argv) != 3 or sys.argv[2] not in ("table", "reproduction", "transitions",
+                                                  "state_phase"):
         print(__doc__, file=sys.stderr)
         return 2
     out = pathlib.Path(sys.argv[1])
     mode = sys.argv[2]
     if mode == "table":
         table(out)
+        return 0
+    if mode == "state_phase":
+        state_phase(out)
         return 0
     return 0 if (reproduction(out) if mode == "reproduction" else transitions(out)) else 1
 

@@ -57,3 +57,10 @@ if(TARGET segue_dmp)
   add_dependencies(test_skill_primitives segue_dmp segue_gripper)
   catch_discover_tests(test_skill_primitives TEST_PREFIX "skills.")
 endif()
+
+# segue.vmp's state phase (issue 19 item 5) under the conformance suite: allocation-free evaluate,
+# reset reproducibility, determinism, with a state-phase config (the schema's examples run in
+# test_conformance's bundled-plugin test).
+add_test(NAME "skills.vmp state phase passes segue check-plugin"
+         COMMAND $<TARGET_FILE:segue> check-plugin $<TARGET_FILE:segue_vmp> --only-failed --config
+                 [[{"dim": 3, "start": [0, 0, 0], "goal": [0.3, 0.1, -0.2], "phase": "state", "via_points": [{"phase": 0.3, "point": [0.3, 0.1, -0.2]}]}]])

@@ -135,6 +135,6 @@ TEST_CASE("vmp state phase: config errors name the field", "[vmp][state_phase][e
        registry().create("segue.vmp", base + R"("phase": "state", "phase_rate_limit": 0})"),
        Catch::Contains("phase_rate_limit"));
    CHECK_THROWS_WITH(
-       registry().create("segue.vmp", base + R"("phase": "state", "phase_tolerance": -1})"),
-       Catch::Contains("phase_tolerance"));
+       registry().create("segue.vmp", base + R"("phase": "state", "phase_still": 1.5})"),
+       Catch::Contains("phase_still"));
 }

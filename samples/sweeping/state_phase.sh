@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The sweeping sample with every VMP on its state phase (issue 19 item 5, docs/results.md "Bimanual
+# sweeping"): trains and runs diagonal and full W per arm with the task-phase manifests
+# (<arm>_<weights>.json, as run.sh) and the state-phase ones (<arm>_<weights>_state.json, written by
+# make_manifests.py), one after the other, and prints both transition measures for each
+# (check_targets.py OUT state_phase).
+# Usage: state_phase.sh [OUTPUT_DIR]; SEGUE=path/to/segue, SEED=N as for run.sh.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+out=$(mkdir -p "${1:-$here/../../build/samples/sweeping_state}" &&
+      cd "${1:-$here/../../build/samples/sweeping_state}" && pwd)
+segue=${SEGUE:-$here/../../build/hosts/segue/segue}
+seed_args=()
+[ -n "${SEED:-}" ] && seed_args=(--seed "$SEED")
+cd "$here"
+python3 make_manifests.py --check
+for arm in left right; do
+  for m in "${arm}_diagonal" "${arm}_full" "${arm}_diagonal_state" "${arm}_full_state"; do
+    "$segue" train "$m.json" -o "$out/$m.model.json" "${seed_args[@]}" --json > "$out/$m.train.json"
+    status=0
+    "$segue" run "$m.json" --model "$out/$m.model.json" -o "$out/$m" --quiet || status=$?
+    if [ "$status" -gt 1 ]; then
+      echo "state_phase.sh: segue run $m.json failed with exit code $status" >&2
+      exit "$status"
+    fi
+  done
+done
+python3 check_targets.py "$out" state_phase
