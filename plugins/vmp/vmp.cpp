@@ -121,7 +121,10 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       return SEGUE_OK;
    }
 
-   void reset() override { projected_ = phase_ = 0.0; }
+   void reset() override {
+      projected_ = phase_ = 0.0;
+      has_previous_ = false;
+   }
 
    const void *extension(std::string_view id) const noexcept override {
       return id == SEGUE_FIT_EXTENSION_ID ? segue::fit_extension() : nullptr;
@@ -344,7 +347,15 @@ class Vmp final : public segue::Skill, public segue::Fittable {
             u = (double(j) + t) / n;
          }
       }
-      const double projected = std::clamp(u, projected_, limit);
+      double projected = std::clamp(u, projected_, limit);
+      // Not while the measured point moves against the path's direction there (a path that
+      // retraces where the hand comes from, e.g. the next skill going back along the current
+      // one's way, would otherwise run ahead of a hand that has not reached it yet).
+      if (projected > projected_ && moves_against(v, projected_, projected))
+         projected = projected_;
+      for (std::size_t c = 0; c < components(); ++c)
+         previous_[c] = v[c];
+      has_previous_ = true;
       // Then on over the table segments where the path stands still, from the one holding it.
       double still = projected;
       for (std::size_t j = std::min(table_segments_ - 1, std::size_t(projected * n));
@@ -352,6 +363,37 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          still = std::max(still, double(j + 1) / n);
       projected_ = projected;
       phase_ = std::clamp(std::max(still, projected), phase_, limit);
+   }
+
+   // The path at phase u, component c (the table rows linearly interpolated).
+   double table_at(double u, std::size_t c) const noexcept {
+      const double      n = double(table_segments_);
+      const std::size_t j = std::min(table_segments_ - 1, std::size_t(u * n));
+      const double      t = u * n - double(j);
+      const std::size_t C = components();
+      return table_[j * C + c] + t * (table_[(j + 1) * C + c] - table_[j * C + c]);
+   }
+
+   // Whether the measured point's step since the previous call, v - previous_, points against the
+   // path's displacement from phase a to phase b (quaternions: both signs aligned with the path).
+   bool moves_against(const double *v, double a, double b) const noexcept {
+      if (!has_previous_)
+         return false;
+      const std::size_t C = components();
+      double            sv = 1.0, sp = 1.0;
+      if (quaternion_) {
+         double dv = 0.0, dp = 0.0;
+         for (std::size_t c = 0; c < 4; ++c) {
+            dv += v[c] * table_at(a, c);
+            dp += previous_[c] * table_at(a, c);
+         }
+         sv = dv < 0.0 ? -1.0 : 1.0;
+         sp = dp < 0.0 ? -1.0 : 1.0;
+      }
+      double dot = 0.0;
+      for (std::size_t c = 0; c < C; ++c)
+         dot += (sv * v[c] - sp * previous_[c]) * (table_at(b, c) - table_at(a, c));
+      return dot < 0.0;
    }
 
    // Squared distance between table rows i and j (quaternions: sign-invariant).
@@ -582,7 +624,9 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          for (std::size_t j = 0; j < table_segments_; ++j)
             still_[j] = row_distance2(j, j + 1) <= still_fraction_ * still_fraction_ * top;
       }
+      previous_.assign(components(), 0.0);
       projected_ = phase_ = 0.0;
+      has_previous_ = false;
    }
 
    double blend(double alpha) const noexcept {
@@ -683,6 +727,8 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    std::vector<unsigned char> still_;           // per table segment: 1 where the path stands still
    double                     projected_ = 0.0; // the nearest point's phase (monotone)
    double                     phase_ = 0.0; // the skill's phase: projected_ or past it where still
+   std::vector<double>        previous_;    // the measured point of the previous call
+   bool                       has_previous_ = false; // (none since create or reset)
 };
 
 } // namespace

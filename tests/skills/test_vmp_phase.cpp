@@ -138,3 +138,20 @@ TEST_CASE("vmp state phase: config errors name the field", "[vmp][state_phase][e
        registry().create("segue.vmp", base + R"("phase": "state", "phase_still": 1.5})"),
        Catch::Contains("phase_still"));
 }
+
+TEST_CASE("vmp state phase: does not run ahead of a hand coming the other way",
+          "[vmp][state_phase]") {
+   // The path runs from x = 5 back to 0 (5 m per phase unit); the hand comes from 0 towards 5, the
+   // way the path goes back (as the next skill's path retraces the current one's): the nearest
+   // point lies ahead on the path, but the hand moves against it, so the phase waits at the start.
+   auto   s = registry().create("segue.vmp", R"({"dim": 2, "start": [5, 0], "goal": [0, 0],
+      "elementary": "linear", "duration": 1.0, "phase": "state"})");
+   double out = 0.0;
+   for (int i = 0; i <= 50; ++i)
+      out = step(*s, {0.1 * i, 0.0});
+   CHECK(out >= 4.8); // the first call's step (no motion known yet), no further
+   // Then the hand goes back along the path: the skill follows, one nominal step (0.05 m) ahead.
+   for (int i = 1; i <= 30; ++i)
+      out = step(*s, {5.0 - 0.1 * i, 0.0});
+   CHECK(out == Approx(2.0 - 0.05).margin(1e-6));
+}
