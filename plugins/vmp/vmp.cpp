@@ -348,11 +348,11 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          }
       }
       double projected = std::clamp(u, projected_, limit);
-      // Not while the measured point moves against the path's direction there (a path that
-      // retraces where the hand comes from, e.g. the next skill going back along the current
-      // one's way, would otherwise run ahead of a hand that has not reached it yet).
-      if (projected > projected_ && moves_against(v, projected_, projected))
-         projected = projected_;
+      // Not past the phase while the measured point moves against the path's direction from the
+      // phase on (a path that retraces where the hand comes from, e.g. the next skill going back
+      // along the current one's way, would otherwise run ahead of a hand that has not reached it).
+      if (projected > phase_ && moves_against(v, phase_, projected))
+         projected = std::max(projected_, phase_);
       for (std::size_t c = 0; c < components(); ++c)
          previous_[c] = v[c];
       has_previous_ = true;

@@ -94,20 +94,20 @@ def crossings(out, name, skills):
 def state_phase(out):
     names = {"left": ["approach", "hold", "place", "retreat"],
              "right": ["approach", "sweep", "place", "retreat"]}
-    print(f"{'manifest':<20} {'path RMSE [cm] demo 1/2/3':>26} {'w-cross':>8} {'hand-overs (weights)':>22} "
+    print(f"{'manifest':<26} {'path RMSE [cm] demo 1/2/3':>26} {'w-cross':>8} {'hand-overs (weights)':>22} "
           f"{'speed-min':>9} {'hand-overs (slowest)':>22}")
     for arm in ARMS:
         expected = expected_transitions(arm)
         for w in ("diagonal", "full"):
-            for suffix in ("", "_state"):
+            for suffix in ("", "_state", "_state_position"):
                 name = f"{arm}_{w}{suffix}"
                 c = metrics(out, name)
                 rmse = " / ".join(f"{100 * value(c, f'path_rmse_demo{d}'):.2f}" for d in (1, 2, 3))
                 cross = " ".join(f"{v:.3f}" for v in crossings(out, name, names[arm]))
                 slow, motion = speed_minima(out, name, expected)
-                print(f"{name:<20} {rmse:>26} {value(c, 'transitions'):>8.3f} {cross:>22} "
+                print(f"{name:<26} {rmse:>26} {value(c, 'transitions'):>8.3f} {cross:>22} "
                       f"{motion:>9.3f} {' '.join(f'{v:.3f}' for v in slow):>22}")
-        print(f"{'':<20} subject 2's transitions: " + " ".join(f"{b:.3f}" for b in expected))
+        print(f"{'':<26} subject 2's transitions: " + " ".join(f"{b:.3f}" for b in expected))
 
 
 def reproduction(out):

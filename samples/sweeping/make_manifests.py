@@ -8,8 +8,10 @@ demonstrations). Usage: make_manifests.py [--check] — with --check, fail if a 
 differs from what this script would write (run.sh calls it after refitting the skills).
 
 <arm>_<weights>_state.json (diagonal and full W) are the same tasks with every VMP on its state phase
-(`"phase": "state"`, docs/skills.md: each skill's phase is the hand's pose projected onto its path);
-state_phase.sh trains and compares them with the task-phase manifests (docs/results.md).
+(`"phase": "state"`, docs/skills.md: each skill's phase is the hand's pose projected onto its path),
+<arm>_<weights>_state_position.json with only the 4 position VMPs on it (the orientation VMPs on the
+task's phase); state_phase.sh trains and compares them with the task-phase manifests
+(docs/results.md).
 """
 import json
 import pathlib
@@ -23,7 +25,7 @@ TRAINING = {"gain": 1.0, "epochs": 1000, "full_epochs": 300, "batch": 100,
             "learning_rate": 0.03, "schedule": "cosine", "seed": 0}
 
 
-def manifest(arm, weights, state_phase=False):
+def manifest(arm, weights, state_phase=""):
     names = SKILLS[arm]
     transitions = json.loads((HERE / "data" / "transitions.json").read_text())
     expected = transitions["subject2"][arm]["mean"]
@@ -39,9 +41,8 @@ def manifest(arm, weights, state_phase=False):
         skills.append({"name": f"{name}_orientation", "plugin": "segue.vmp",
                        "config_file": f"skills/{arm}_{name}_orientation.json",
                        "bind": {"trajectory": "hand.orientation"}})
-    if state_phase:
-        for skill in skills:
-            skill["config"] = {"phase": "state"}
+    for skill in skills[:len(names)] if state_phase == "position" else skills if state_phase else []:
+        skill["config"] = {"phase": "state"}
     checks = []
     for d in range(3):
         checks.append({"name": f"path_rmse_demo{d + 1}", "type": "path_rmse",
@@ -56,12 +57,17 @@ def manifest(arm, weights, state_phase=False):
     return {
         "format": "segue.task",
         "version": 1,
-        "name": f"bimanual sweeping, {arm} arm, {weights} W" + (", state phase" if state_phase else ""),
+        "name": f"bimanual sweeping, {arm} arm, {weights} W" +
+                {"": "", "all": ", state phase",
+                 "position": ", state phase (position skills)"}[state_phase],
         "description": "Atlas v3 " + arm + " arm; 4 VMP skills on the hand position and 4 on its "
                        "orientation, fitted on subject 1 (skills/); sequencing learned from subject "
                        "2's 3 demonstrations (data/). " +
-                       ("Every VMP on its state phase (the hand projected onto its path). "
-                        if state_phase else "") + "Written by make_manifests.py.",
+                       {"": "", "all": "Every VMP on its state phase (the hand projected onto "
+                                       "its path). ",
+                        "position": "The position VMPs on their state phase (the hand projected "
+                                    "onto their path). "}[state_phase] +
+                       "Written by make_manifests.py.",
         "robot": f"robots/atlas_{arm}.json",
         "quantities": {
             "hand.position": {"geometry": "euclidean", "dim": 3, "robot": {"position": "hand"}},
@@ -82,11 +88,12 @@ def manifest(arm, weights, state_phase=False):
 def main():
     check = "--check" in sys.argv[1:]
     stale = []
-    variants = [(w, False) for w in ("diagonal", "full", "baseline")] + \
-        [(w, True) for w in ("diagonal", "full")]
+    suffix = {"": "", "all": "_state", "position": "_state_position"}
+    variants = [(w, "") for w in ("diagonal", "full", "baseline")] + \
+        [(w, v) for v in ("all", "position") for w in ("diagonal", "full")]
     for arm in SKILLS:
         for weights, state_phase in variants:
-            path = HERE / f"{arm}_{weights}{'_state' if state_phase else ''}.json"
+            path = HERE / f"{arm}_{weights}{suffix[state_phase]}.json"
             text = json.dumps(manifest(arm, weights, state_phase), indent=2) + "\n"
             if check:
                 if not path.exists() or path.read_text() != text:

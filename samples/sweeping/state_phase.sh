@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sweeping sample with every VMP on its state phase (issue 19 item 5, docs/results.md "Bimanual
 # sweeping"): trains and runs diagonal and full W per arm with the task-phase manifests
-# (<arm>_<weights>.json, as run.sh) and the state-phase ones (<arm>_<weights>_state.json, written by
+# (<arm>_<weights>.json, as run.sh) and the state-phase ones (<arm>_<weights>_state.json: every VMP;
+# <arm>_<weights>_state_position.json: the position VMPs only; written by
 # make_manifests.py), one after the other, and prints both transition measures for each
 # (check_targets.py OUT state_phase).
 # Usage: state_phase.sh [OUTPUT_DIR]; SEGUE=path/to/segue, SEED=N as for run.sh.
@@ -15,7 +16,7 @@ seed_args=()
 cd "$here"
 python3 make_manifests.py --check
 for arm in left right; do
-  for m in "${arm}_diagonal" "${arm}_full" "${arm}_diagonal_state" "${arm}_full_state"; do
+  for m in "${arm}"_{diagonal,full}{,_state,_state_position}; do
     "$segue" train "$m.json" -o "$out/$m.model.json" "${seed_args[@]}" --json > "$out/$m.train.json"
     status=0
     "$segue" run "$m.json" --model "$out/$m.model.json" -o "$out/$m" --quiet || status=$?
