@@ -7,6 +7,8 @@
 // trajectory goes exactly through the start (x = 1), the goal (x = 0) and every via-point while
 // keeping the learned shape f. Learning: ridge regression of the residual to the demo's own
 // elementary trajectory, a Gaussian N(mean, covariance) over the weights across demonstrations.
+// With "phase": "state" the skill keeps a phase of its own instead, the measured point projected
+// onto the path (follow_state; docs/skills.md), and outputs the path one nominal step ahead of it.
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 #include <segue/plugin/fit.hpp>
@@ -322,8 +324,9 @@ class Vmp final : public segue::Skill, public segue::Fittable {
 
    // The state phase (docs/skills.md, segue.vmp): the nearest point of the path to v among the
    // phases [projected_, phase_ + max_step] (the window ahead: monotone, and the phase moves at
-   // most max_step per call); then on across the stretch after it where the path stands still
-   // (slower than phase_still of its top speed), within the same limit. Bounded by the table size.
+   // most max_step per call), not past phase_ while v moves against the path; then on across the
+   // stretch after it where the path stands still (slower than phase_still of its top speed),
+   // within the same limit. Bounded by the table size.
    void follow_state(const double *v, double max_step) noexcept {
       const double      limit = std::min(1.0, phase_ + std::max(0.0, max_step));
       const double      n = double(table_segments_);
