@@ -7,6 +7,8 @@
 // trajectory goes exactly through the start (x = 1), the goal (x = 0) and every via-point while
 // keeping the learned shape f. Learning: ridge regression of the residual to the demo's own
 // elementary trajectory, a Gaussian N(mean, covariance) over the weights across demonstrations.
+// With "phase": "state" the skill keeps a phase of its own instead, the measured point projected
+// onto the path (follow_state; docs/skills.md), and outputs the path one nominal step ahead of it.
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 #include <segue/plugin/fit.hpp>
@@ -22,8 +24,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -54,12 +59,21 @@ constexpr const char *vmp_schema = R"json({
                              "properties": {"phase": {"type": "number", "minimum": 0, "maximum": 1},
                                             "point": {"type": "array", "items": {"type": "number"}}},
                              "required": ["phase", "point"]}},
+    "phase": {"enum": ["task", "state"], "default": "task",
+              "description": "task: the point at the host's phase; state: the skill's own phase, the measured point projected onto the path (monotone, rate-limited), and the point one step ahead of it"},
+    "phase_rate_limit": {"type": "number", "exclusiveMinimum": 0, "default": 2,
+                         "description": "state phase: at most this many times the nominal rate 1/duration"},
+    "phase_still": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.15,
+                    "description": "state phase: where the path moves slower than this fraction of its top speed it counts as standing still, and the phase passes over it"},
     "model": {"type": "object", "description": "learned model (from segue fit)"}
   },
   "examples": [
     {"dim": 3, "duration": 2.0, "start": [0.0, 0.0, 0.0], "goal": [0.3, 0.1, -0.2],
      "via_points": [{"phase": 0.5, "point": [0.2, 0.2, 0.0]}]},
-    {"geometry": "unit_quaternion", "start": [1.0, 0.0, 0.0, 0.0], "goal": [0.0, 0.0, 0.0, 1.0]}
+    {"geometry": "unit_quaternion", "start": [1.0, 0.0, 0.0, 0.0], "goal": [0.0, 0.0, 0.0, 1.0]},
+    {"dim": 2, "start": [0.0, 0.0], "goal": [1.0, 0.5], "phase": "state", "phase_rate_limit": 3.0},
+    {"geometry": "unit_quaternion", "start": [1.0, 0.0, 0.0, 0.0], "goal": [0.0, 1.0, 0.0, 0.0],
+     "phase": "state"}
   ],
   "additionalProperties": false
 })json";
@@ -93,37 +107,25 @@ class Vmp final : public segue::Skill, public segue::Fittable {
                       static_cast<uint32_t>(dim_));
    }
 
-   segue_status_t evaluate(const segue::State &,
-                           double            phase,
-                           std::span<double> out,
+   segue_status_t evaluate(const segue::State &state,
+                           double              phase,
+                           std::span<double>   out,
                            segue::ErrorSink &) override {
-      const double x = 1.0 - phase;
-      // Basis at x (K <= 200, on the stack-free preallocated buffer).
-      for (std::size_t k = 0; k < kernels_; ++k) {
-         const double d = x - centers_[k];
-         psi_[k] = std::exp(-d * d * inv_two_sigma2_);
-      }
-      // Segment of the sorted virtual via-points (x descending) that holds x.
-      std::size_t a = 0;
-      while (a + 2 < virtual_.size() && x < virtual_[a + 1].x)
-         ++a;
-      const ViaPoint &pa = virtual_[a], &pb = virtual_[a + 1];
-      const double    alpha = std::clamp((pa.x - x) / (pa.x - pb.x), 0.0, 1.0);
-      const double    m = blend(alpha);
-      if (!quaternion_) {
-         for (std::size_t d = 0; d < dim_; ++d) {
-            double f = 0.0;
-            for (std::size_t k = 0; k < kernels_; ++k)
-               f += psi_[k] * mean_[d * kernels_ + k];
-            out[d] = pa.point[d] + m * (pb.point[d] - pa.point[d]) + f;
-         }
+      if (!state_phase_) {
+         point_at(phase, out.data());
          return SEGUE_OK;
       }
-      const Quaternion h = slerp(to_quaternion(pa.point), to_quaternion(pb.point), m);
-      const Quaternion q = normalized(multiply(h, shape_quaternion_from_psi()));
-      for (std::size_t i = 0; i < 4; ++i)
-         out[i] = q[i];
+      // State phase: the host's phase is not used; the skill's own phase follows the measured
+      // point, and the output is the path one nominal step (dt / duration) ahead of it.
+      const double nominal = state.dt > 0.0 && std::isfinite(state.dt) ? state.dt / duration_ : 0.0;
+      follow_state(state.values.data(), rate_limit_ * nominal);
+      point_at(std::min(1.0, phase_ + nominal), out.data());
       return SEGUE_OK;
+   }
+
+   void reset() override {
+      projected_ = phase_ = 0.0;
+      has_previous_ = false;
    }
 
    const void *extension(std::string_view id) const noexcept override {
@@ -233,13 +235,9 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          c["goal"] = std::vector<double>(last.begin(), last.end());
          replay.push_back(std::make_unique<Vmp>(c.dump()));
       }
-      const std::size_t width = quaternion_ ? 4 : dim_;
       config["model"]["fit_quality"] = support::trajectory_quality(
-          demos, dim_, quaternion_, 1.0, [&](std::size_t n, double phase, double *out) {
-             segue::ErrorSink sink(nullptr);
-             (void)replay[n]->evaluate(segue::State{{}, 0.0, 0.01}, phase,
-                                       std::span<double>(out, width), sink);
-          });
+          demos, dim_, quaternion_, 1.0,
+          [&](std::size_t n, double phase, double *out) { replay[n]->point_at(phase, out); });
       text = config.dump();
       configure(text);
       config_text_ = text;
@@ -247,11 +245,177 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    }
 
  private:
+   // The path point y(x) at x = 1 - phase (the task-phase output). O(K dim), no allocation.
+   void point_at(double phase, double *out) const noexcept {
+      const double x = 1.0 - phase;
+      // Basis at x (K <= 200, on the stack-free preallocated buffer).
+      for (std::size_t k = 0; k < kernels_; ++k) {
+         const double d = x - centers_[k];
+         psi_[k] = std::exp(-d * d * inv_two_sigma2_);
+      }
+      // Segment of the sorted virtual via-points (x descending) that holds x.
+      std::size_t a = 0;
+      while (a + 2 < virtual_.size() && x < virtual_[a + 1].x)
+         ++a;
+      const ViaPoint &pa = virtual_[a], &pb = virtual_[a + 1];
+      const double    alpha = std::clamp((pa.x - x) / (pa.x - pb.x), 0.0, 1.0);
+      const double    m = blend(alpha);
+      if (!quaternion_) {
+         for (std::size_t d = 0; d < dim_; ++d) {
+            double f = 0.0;
+            for (std::size_t k = 0; k < kernels_; ++k)
+               f += psi_[k] * mean_[d * kernels_ + k];
+            out[d] = pa.point[d] + m * (pb.point[d] - pa.point[d]) + f;
+         }
+         return;
+      }
+      const Quaternion h = slerp(to_quaternion(pa.point), to_quaternion(pb.point), m);
+      const Quaternion q = normalized(multiply(h, shape_quaternion_from_psi()));
+      for (std::size_t i = 0; i < 4; ++i)
+         out[i] = q[i];
+   }
+
+   // Squared distance from the measured point v to the table row j (quaternions: to the nearer of
+   // +-row, the rows being unit).
+   double table_distance2(const double *v, std::size_t j) const noexcept {
+      const std::size_t C = components();
+      const double     *row = &table_[j * C];
+      double            d2 = 0.0;
+      if (!quaternion_) {
+         for (std::size_t c = 0; c < C; ++c)
+            d2 += (v[c] - row[c]) * (v[c] - row[c]);
+         return d2;
+      }
+      double dot = 0.0, vv = 0.0;
+      for (std::size_t c = 0; c < 4; ++c) {
+         dot += v[c] * row[c];
+         vv += v[c] * v[c];
+      }
+      return vv + 1.0 - 2.0 * std::abs(dot);
+   }
+
+   // Projection of v onto the table's segment (j, j + 1): the fraction t in [0, 1] of the nearest
+   // point and its squared distance (the row points linearly interpolated; quaternions: v's sign
+   // aligned with row j first).
+   std::pair<double, double> segment_projection(const double *v, std::size_t j) const noexcept {
+      const std::size_t C = components();
+      const double     *a = &table_[j * C], *b = &table_[(j + 1) * C];
+      double            sign = 1.0;
+      if (quaternion_) {
+         double dot = 0.0;
+         for (std::size_t c = 0; c < 4; ++c)
+            dot += v[c] * a[c];
+         sign = dot < 0.0 ? -1.0 : 1.0;
+      }
+      double num = 0.0, den = 0.0;
+      for (std::size_t c = 0; c < C; ++c) {
+         num += (sign * v[c] - a[c]) * (b[c] - a[c]);
+         den += (b[c] - a[c]) * (b[c] - a[c]);
+      }
+      double t = den > 0.0 ? num / den : 0.0;
+      t = std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : 0.0;
+      double d2 = 0.0;
+      for (std::size_t c = 0; c < C; ++c) {
+         const double e = sign * v[c] - (a[c] + t * (b[c] - a[c]));
+         d2 += e * e;
+      }
+      return {t, d2};
+   }
+
+   // The state phase (docs/skills.md, segue.vmp): the nearest point of the path to v among the
+   // phases [projected_, phase_ + max_step] (the window ahead: monotone, and the phase moves at
+   // most max_step per call), not past phase_ while v moves against the path; then on across the
+   // stretch after it where the path stands still (slower than phase_still of its top speed),
+   // within the same limit. Bounded by the table size.
+   void follow_state(const double *v, double max_step) noexcept {
+      const double      limit = std::min(1.0, phase_ + std::max(0.0, max_step));
+      const double      n = double(table_segments_);
+      const std::size_t lo = std::size_t(std::floor(projected_ * n));
+      const std::size_t hi = std::min(table_segments_, std::size_t(std::ceil(limit * n)));
+      // Nearest row in the window, then the nearest point on the segments beside it.
+      std::size_t best = lo;
+      double      best_d2 = table_distance2(v, lo);
+      for (std::size_t j = lo + 1; j <= hi; ++j) {
+         const double d2 = table_distance2(v, j);
+         if (d2 < best_d2) {
+            best_d2 = d2;
+            best = j;
+         }
+      }
+      double u = double(best) / n, u_d2 = std::numeric_limits<double>::infinity();
+      for (std::size_t j = best > lo ? best - 1 : best; j <= best && j < hi; ++j) {
+         const auto [t, d2] = segment_projection(v, j);
+         if (d2 < u_d2) {
+            u_d2 = d2;
+            u = (double(j) + t) / n;
+         }
+      }
+      double projected = std::clamp(u, projected_, limit);
+      // Not past the phase while the measured point moves against the path's direction from the
+      // phase on (a path that retraces where the hand comes from, e.g. the next skill going back
+      // along the current one's way, would otherwise run ahead of a hand that has not reached it).
+      if (projected > phase_ && moves_against(v, phase_, projected))
+         projected = std::max(projected_, phase_);
+      for (std::size_t c = 0; c < components(); ++c)
+         previous_[c] = v[c];
+      has_previous_ = true;
+      // Then on over the table segments where the path stands still, from the one holding it.
+      double still = projected;
+      for (std::size_t j = std::min(table_segments_ - 1, std::size_t(projected * n));
+           j < hi && still_[j] != 0 && double(j + 1) / n <= limit; ++j)
+         still = std::max(still, double(j + 1) / n);
+      projected_ = projected;
+      phase_ = std::clamp(std::max(still, projected), phase_, limit);
+   }
+
+   // The path at phase u, component c (the table rows linearly interpolated).
+   double table_at(double u, std::size_t c) const noexcept {
+      const double      n = double(table_segments_);
+      const std::size_t j = std::min(table_segments_ - 1, std::size_t(u * n));
+      const double      t = u * n - double(j);
+      const std::size_t C = components();
+      return table_[j * C + c] + t * (table_[(j + 1) * C + c] - table_[j * C + c]);
+   }
+
+   // Whether the measured point's step since the previous call, v - previous_, points against the
+   // path's displacement from phase a to phase b (quaternions: both signs aligned with the path).
+   bool moves_against(const double *v, double a, double b) const noexcept {
+      if (!has_previous_)
+         return false;
+      const std::size_t C = components();
+      double            sv = 1.0, sp = 1.0;
+      if (quaternion_) {
+         double dv = 0.0, dp = 0.0;
+         for (std::size_t c = 0; c < 4; ++c) {
+            dv += v[c] * table_at(a, c);
+            dp += previous_[c] * table_at(a, c);
+         }
+         sv = dv < 0.0 ? -1.0 : 1.0;
+         sp = dp < 0.0 ? -1.0 : 1.0;
+      }
+      double dot = 0.0;
+      for (std::size_t c = 0; c < C; ++c)
+         dot += (sv * v[c] - sp * previous_[c]) * (table_at(b, c) - table_at(a, c));
+      return dot < 0.0;
+   }
+
+   // Squared distance between table rows i and j (quaternions: sign-invariant).
+   double row_distance2(std::size_t i, std::size_t j) const noexcept {
+      const std::size_t C = components();
+      const double     *a = &table_[i * C], *b = &table_[j * C];
+      double            minus = 0.0, plus = 0.0;
+      for (std::size_t c = 0; c < C; ++c) {
+         minus += (a[c] - b[c]) * (a[c] - b[c]);
+         plus += (a[c] + b[c]) * (a[c] + b[c]);
+      }
+      return quaternion_ ? std::min(minus, plus) : minus;
+   }
+
    // The geometry and the fit's settings; a learned model fixes dim, kernels and width.
    struct Settings {
-      bool        quaternion = false, minimum_jerk = true;
+      bool        quaternion = false, minimum_jerk = true, state_phase = false;
       std::size_t dim = 0, kernels = 20, samples = 200;
-      double      sigma = 0.05, ridge = 1e-6;
+      double      sigma = 0.05, ridge = 1e-6, rate_limit = 2.0, still = 0.15;
    };
    // The learned shape (or the untrained one) and the defaults it gives duration, start and goal.
    struct Shape {
@@ -315,6 +479,22 @@ class Vmp final : public segue::Skill, public segue::Fittable {
             throw segue::ConfigError("elementary",
                                      "expected \"minimum_jerk\" or \"linear\", got \"" + e + "\"");
       }
+      if (config.has("phase")) {
+         const std::string p = config.string("phase");
+         if (p == "state")
+            st.state_phase = true;
+         else if (p != "task")
+            throw segue::ConfigError("phase", "expected \"task\" or \"state\", got \"" + p + "\"");
+      }
+      for (const char *key : {"phase_rate_limit", "phase_still"})
+         if (config.has(key) && !st.state_phase)
+            throw segue::ConfigError(key, "only with \"phase\": \"state\"");
+      st.rate_limit = config.number("phase_rate_limit", 2.0);
+      if (!(st.rate_limit > 0.0) || !std::isfinite(st.rate_limit))
+         throw segue::ConfigError("phase_rate_limit", "expected a finite number > 0");
+      st.still = config.number("phase_still", 0.15);
+      if (!(st.still >= 0.0 && st.still <= 1.0))
+         throw segue::ConfigError("phase_still", "expected a number in [0, 1]");
       return st;
    }
 
@@ -407,6 +587,9 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       ridge_ = st.ridge;
       samples_ = st.samples;
       minimum_jerk_ = st.minimum_jerk;
+      state_phase_ = st.state_phase;
+      rate_limit_ = st.rate_limit;
+      still_fraction_ = st.still;
       centers_ = std::move(shape.centers);
       mean_ = std::move(shape.mean);
       duration_ = shape.duration;
@@ -429,6 +612,24 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       virtual_.clear();
       for (const auto &[x, p] : all)
          virtual_.push_back({x, virtual_point(x, p)});
+      // The state phase's path table: the path at table_segments_ + 1 uniform phases.
+      table_.clear();
+      if (state_phase_) {
+         const std::size_t C = components();
+         table_.resize((table_segments_ + 1) * C);
+         for (std::size_t j = 0; j <= table_segments_; ++j)
+            point_at(double(j) / double(table_segments_), &table_[j * C]);
+         // Where the path stands still: the table segments slower than the fraction of the fastest.
+         double top = 0.0;
+         for (std::size_t j = 0; j < table_segments_; ++j)
+            top = std::max(top, row_distance2(j, j + 1));
+         still_.assign(table_segments_, 0);
+         for (std::size_t j = 0; j < table_segments_; ++j)
+            still_[j] = row_distance2(j, j + 1) <= still_fraction_ * still_fraction_ * top;
+      }
+      previous_.assign(components(), 0.0);
+      projected_ = phase_ = 0.0;
+      has_previous_ = false;
    }
 
    double blend(double alpha) const noexcept {
@@ -521,6 +722,16 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    std::vector<double>   centers_, mean_; // mean_: component-major, K per component
    std::vector<ViaPoint> virtual_;        // sorted by x, descending
    mutable std::vector<double> psi_;      // evaluate's basis buffer, sized at configure
+   // The state phase (config "phase": "state"): settings, the path table, and the phase so far.
+   bool                         state_phase_ = false;
+   double                       rate_limit_ = 2.0, still_fraction_ = 0.15;
+   static constexpr std::size_t table_segments_ = 1024;
+   std::vector<double> table_; // (table_segments_ + 1) x components(), at phases j / segments
+   std::vector<unsigned char> still_;           // per table segment: 1 where the path stands still
+   double                     projected_ = 0.0; // the nearest point's phase (monotone)
+   double                     phase_ = 0.0; // the skill's phase: projected_ or past it where still
+   std::vector<double>        previous_;    // the measured point of the previous call
+   bool                       has_previous_ = false; // (none since create or reset)
 };
 
 } // namespace

@@ -23,7 +23,7 @@ add_test(NAME abi.ext_fit_h_compiles_as_cxx20
 add_executable(generate_demos generate_demos.cpp)
 segue_strict_warnings(generate_demos)
 
-add_executable(test_skills test_main.cpp test_skills.cpp test_ds_diffeo.cpp)
+add_executable(test_skills test_main.cpp test_skills.cpp test_ds_diffeo.cpp test_vmp_phase.cpp)
 target_link_libraries(test_skills PRIVATE segue::host Catch2::Catch2 nlohmann_json::nlohmann_json
                                           segue_ds_diffeo_learning)
 target_compile_definitions(test_skills PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
@@ -57,3 +57,10 @@ if(TARGET segue_dmp)
   add_dependencies(test_skill_primitives segue_dmp segue_gripper)
   catch_discover_tests(test_skill_primitives TEST_PREFIX "skills.")
 endif()
+
+# segue.vmp's state phase (issue 19 item 5) under the conformance suite: allocation-free evaluate,
+# reset reproducibility, determinism, with a state-phase config (the schema's examples run in
+# test_conformance's bundled-plugin test).
+add_test(NAME "skills.vmp state phase passes segue check-plugin"
+         COMMAND $<TARGET_FILE:segue> check-plugin $<TARGET_FILE:segue_vmp> --only-failed --config
+                 [[{"dim": 3, "start": [0, 0, 0], "goal": [0.3, 0.1, -0.2], "phase": "state", "via_points": [{"phase": 0.3, "point": [0.3, 0.1, -0.2]}]}]])
