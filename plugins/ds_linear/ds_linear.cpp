@@ -49,41 +49,42 @@ double gain_in_unit_interval(segue::config::Object &config, const char *key) {
    return g;
 }
 
+double read_max_angle(segue::config::Object &config) {
+   const double a = config.number("max_angle", 0.0);
+   if (!(a >= 0.0) || !std::isfinite(a))
+      throw segue::ConfigError("max_angle", "expected an angle >= 0 [rad] (0: no limit)");
+   return a;
+}
+
+constexpr const char *orientation_schema = R"json({
+  "$schema": "https://json-schema.org/draft/2020-12/schema",
+  "title": "segue.ds_linear_orientation config",
+  "type": "object",
+  "properties": {
+    "orientation": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 4,
+                    "description": "orientation attractor: unit vector (2 or 3) or unit quaternion (w, x, y, z)"},
+    "orientation_gain": {"type": "number", "minimum": 0, "maximum": 1, "default": 1,
+                         "description": "fraction of the angle to the attractor turned per evaluation (1: the desired orientation is the attractor itself, a constant target)"},
+    "max_angle": {"type": "number", "minimum": 0, "default": 0,
+                  "description": "speed saturation: the desired orientation is at most this angle [rad] from the current one (0: no limit)"},
+    "geometry": {"enum": ["unit_quaternion", "unit_vector"],
+                 "description": "orientation geometry; default from the length of orientation (4: unit_quaternion)"}
+  },
+  "examples": [{"orientation": [0.0, -1.0]}, {"orientation": [1.0, 0.0, 0.0, 0.0], "orientation_gain": 0.5, "max_angle": 0.1}],
+  "required": ["orientation"],
+  "additionalProperties": false
+})json";
+
 using segue::quaternion::multiply;
 
-class DsLinear final : public segue::Skill {
+// The orientation attractor shared by both skills: the geodesic step of orientation_gain of the way
+// to the target (at most max_angle), on a unit quaternion, a planar or a 3-D unit vector.
+class OrientationAttractor {
  public:
-   static constexpr segue::SkillMeta meta{
-       "segue.ds_linear",
-       "Linear attractor DS",
-       "1.0.0",
-       "Segue",
-       "Linear attractor dynamical system: desired position = x + gain * (attractor - x); "
-       "desired orientation = the geodesic point orientation_gain of the way to the orientation "
-       "attractor (unit quaternion or unit vector).",
-       ds_linear_schema,
-       ""};
-   static constexpr segue_channel_t channels[] = {
-       segue::channel(
-           "position", SEGUE_GEOMETRY_EUCLIDEAN, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET),
-       segue::channel(
-           "orientation", SEGUE_GEOMETRY_CONFIGURED, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET)};
+   double gain = 1.0, max_angle = 0.0;
 
-   explicit DsLinear(std::string_view config_json) {
-      const nlohmann::json  json = segue::config::Object::parse(config_json);
-      segue::config::Object config(json, "");
-      attractor_ = config.vector("attractor");
-      if (attractor_.empty() || attractor_.size() > 4096)
-         throw segue::ConfigError("attractor", "expected 1 or more numbers");
-      gain_ = gain_in_unit_interval(config, "gain");
-      orientation_gain_ = gain_in_unit_interval(config, "orientation_gain");
-      max_step_ = config.number("max_step", 0.0);
-      if (!(max_step_ >= 0.0) || !std::isfinite(max_step_))
-         throw segue::ConfigError("max_step", "expected a number >= 0 (0: no limit)");
-      max_angle_ = config.number("max_angle", 0.0);
-      if (!(max_angle_ >= 0.0) || !std::isfinite(max_angle_))
-         throw segue::ConfigError("max_angle", "expected an angle >= 0 [rad] (0: no limit)");
-
+   // Reads "orientation" and "geometry" (gain and max_angle are read by the caller, in its order).
+   void read_target(segue::config::Object &config) {
       const std::vector<double> o = config.vector("orientation");
       if (config.has("geometry")) {
          const std::string g = config.string("geometry");
@@ -114,38 +115,26 @@ class DsLinear final : public segue::Skill {
       dim_ = o.size();
       for (std::size_t i = 0; i < dim_; ++i)
          target_[i] = o[i] / norm;
-      config.finish();
-
-      resolve_channel(0, SEGUE_GEOMETRY_EUCLIDEAN, static_cast<uint32_t>(attractor_.size()));
-      resolve_channel(1, geometry_, static_cast<uint32_t>(dim_));
    }
 
-   segue_status_t evaluate(const segue::State &state,
-                           double,
-                           std::span<double> out,
-                           segue::ErrorSink &err) override {
-      const auto x = input(state, 0);
-      auto       p = output(out, 0);
-      double     step2 = 0.0;
-      for (std::size_t i = 0; i < x.size(); ++i)
-         step2 += (attractor_[i] - x[i]) * (attractor_[i] - x[i]);
-      const double step = gain_ * std::sqrt(step2);
-      const double scale = max_step_ > 0.0 && step > max_step_ ? gain_ * max_step_ / step : gain_;
-      for (std::size_t i = 0; i < x.size(); ++i)
-         p[i] = x[i] + scale * (attractor_[i] - x[i]);
+   segue_geometry_t geometry() const noexcept { return geometry_; }
+   std::size_t      dim() const noexcept { return dim_; }
 
-      const auto            in = input(state, 1);
+   // desired orientation o one step from the state `in`; `skill` names the skill in the error.
+   segue_status_t step(std::span<const double> in,
+                       std::span<double>       o,
+                       const char             *skill,
+                       segue::ErrorSink       &err) const {
       std::array<double, 4> q{};
       double                norm = 0.0;
       for (std::size_t i = 0; i < dim_; ++i)
          norm += in[i] * in[i];
       norm = std::sqrt(norm);
       if (!(norm > 1e-9))
-         return err.fail(SEGUE_ERR_INVALID_ARGUMENT,
-                         "segue.ds_linear: the orientation state has zero norm");
+         return err.fail(SEGUE_ERR_INVALID_ARGUMENT, "%s: the orientation state has zero norm",
+                         skill);
       for (std::size_t i = 0; i < dim_; ++i)
          q[i] = in[i] / norm;
-      auto o = output(out, 1);
       if (geometry_ == SEGUE_GEOMETRY_UNIT_QUATERNION)
          step_quaternion(q, o);
       else if (dim_ == 2)
@@ -158,8 +147,8 @@ class DsLinear final : public segue::Skill {
  private:
    // The angle to turn toward the attractor this evaluation, for an error of `angle` >= 0.
    double turn(double angle) const noexcept {
-      const double a = orientation_gain_ * angle;
-      return max_angle_ > 0.0 ? std::min(a, max_angle_) : a;
+      const double a = gain * angle;
+      return max_angle > 0.0 ? std::min(a, max_angle) : a;
    }
 
    // World-frame error r = q* q^-1 on the shortest path, then desired = exp(k log r) q.
@@ -228,13 +217,107 @@ class DsLinear final : public segue::Skill {
          o[i] = v[i] * ca + kxv[i] * sa;
    }
 
-   std::vector<double>   attractor_;
-   double                gain_ = 1.0, orientation_gain_ = 1.0, max_step_ = 0.0, max_angle_ = 0.0;
    segue_geometry_t      geometry_ = SEGUE_GEOMETRY_UNIT_QUATERNION;
    std::size_t           dim_ = 4;
    std::array<double, 4> target_{};
 };
 
+class DsLinear final : public segue::Skill {
+ public:
+   static constexpr segue::SkillMeta meta{
+       "segue.ds_linear",
+       "Linear attractor DS",
+       "1.0.0",
+       "Segue",
+       "Linear attractor dynamical system: desired position = x + gain * (attractor - x); "
+       "desired orientation = the geodesic point orientation_gain of the way to the orientation "
+       "attractor (unit quaternion or unit vector).",
+       ds_linear_schema,
+       ""};
+   static constexpr segue_channel_t channels[] = {
+       segue::channel(
+           "position", SEGUE_GEOMETRY_EUCLIDEAN, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET),
+       segue::channel(
+           "orientation", SEGUE_GEOMETRY_CONFIGURED, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET)};
+
+   explicit DsLinear(std::string_view config_json) {
+      const nlohmann::json  json = segue::config::Object::parse(config_json);
+      segue::config::Object config(json, "");
+      attractor_ = config.vector("attractor");
+      if (attractor_.empty() || attractor_.size() > 4096)
+         throw segue::ConfigError("attractor", "expected 1 or more numbers");
+      gain_ = gain_in_unit_interval(config, "gain");
+      orientation_.gain = gain_in_unit_interval(config, "orientation_gain");
+      max_step_ = config.number("max_step", 0.0);
+      if (!(max_step_ >= 0.0) || !std::isfinite(max_step_))
+         throw segue::ConfigError("max_step", "expected a number >= 0 (0: no limit)");
+      orientation_.max_angle = read_max_angle(config);
+      orientation_.read_target(config);
+      config.finish();
+
+      resolve_channel(0, SEGUE_GEOMETRY_EUCLIDEAN, static_cast<uint32_t>(attractor_.size()));
+      resolve_channel(1, orientation_.geometry(), static_cast<uint32_t>(orientation_.dim()));
+   }
+
+   segue_status_t evaluate(const segue::State &state,
+                           double,
+                           std::span<double> out,
+                           segue::ErrorSink &err) override {
+      const auto x = input(state, 0);
+      auto       p = output(out, 0);
+      double     step2 = 0.0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+         step2 += (attractor_[i] - x[i]) * (attractor_[i] - x[i]);
+      const double step = gain_ * std::sqrt(step2);
+      const double scale = max_step_ > 0.0 && step > max_step_ ? gain_ * max_step_ / step : gain_;
+      for (std::size_t i = 0; i < x.size(); ++i)
+         p[i] = x[i] + scale * (attractor_[i] - x[i]);
+      return orientation_.step(input(state, 1), output(out, 1), "segue.ds_linear", err);
+   }
+
+ private:
+   std::vector<double>  attractor_;
+   double               gain_ = 1.0, max_step_ = 0.0;
+   OrientationAttractor orientation_;
+};
+
+// The orientation part of segue.ds_linear alone: one channel, a linear attractor on an orientation.
+class DsLinearOrientation final : public segue::Skill {
+ public:
+   static constexpr segue::SkillMeta meta{
+       "segue.ds_linear_orientation",
+       "Linear attractor DS on an orientation",
+       "1.0.0",
+       "Segue",
+       "The orientation part of segue.ds_linear alone: desired orientation = the geodesic point "
+       "orientation_gain of the way to the orientation attractor (unit quaternion or unit "
+       "vector); orientation_gain 1 (the default) makes it a constant orientation target.",
+       orientation_schema,
+       ""};
+   static constexpr segue_channel_t channels[] = {segue::channel(
+       "orientation", SEGUE_GEOMETRY_CONFIGURED, SEGUE_DIM_CONFIGURED, SEGUE_LEVEL_TARGET)};
+
+   explicit DsLinearOrientation(std::string_view config_json) {
+      const nlohmann::json  json = segue::config::Object::parse(config_json);
+      segue::config::Object config(json, "");
+      orientation_.gain = gain_in_unit_interval(config, "orientation_gain");
+      orientation_.max_angle = read_max_angle(config);
+      orientation_.read_target(config);
+      config.finish();
+      resolve_channel(0, orientation_.geometry(), static_cast<uint32_t>(orientation_.dim()));
+   }
+
+   segue_status_t evaluate(const segue::State &state,
+                           double,
+                           std::span<double> out,
+                           segue::ErrorSink &err) override {
+      return orientation_.step(input(state, 0), output(out, 0), "segue.ds_linear_orientation", err);
+   }
+
+ private:
+   OrientationAttractor orientation_;
+};
+
 } // namespace
 
-SEGUE_EXPORT_SKILLS(DsLinear);
+SEGUE_EXPORT_SKILLS(DsLinear, DsLinearOrientation);

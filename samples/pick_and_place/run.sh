@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The pick-and-place sample end to end: regenerate the known-answer demonstration, train every model,
-# run every manifest, print a table of the outcomes. Usage: run.sh [OUTPUT_DIR] (default build/samples/...)
+# The pick-and-place sample end to end: regenerate the known-answer demonstration, refit the fitted
+# pick and place DS skills (fit_skills.sh), train every model, run every manifest, print a table of
+# the outcomes. Usage: run.sh [OUTPUT_DIR] (default build/samples/...)
 # SEGUE=path/to/segue overrides the binary; SEED=N trains with that seed instead of the manifests'.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -16,7 +17,11 @@ if ! cmp -s "$out/generated_demo.csv" data/generated_demo.csv; then
   exit 1
 fi
 
-for model in teacher_diagonal teacher_diagonal_paper teacher_full teacher_baseline generated_diagonal; do
+# skills/{pick,place}_ds_diffeo.json (teacher_fitted, student_fitted) are segue fit's output: refit them.
+bash fit_skills.sh "$segue" "$out/fitted"
+
+for model in teacher_diagonal teacher_diagonal_paper teacher_full teacher_baseline generated_diagonal \
+             teacher_fitted; do
   "$segue" train "$model.json" -o "$out/$model.model.json" "${seed_args[@]}" --json > "$out/$model.train.json"
 done
 
@@ -24,7 +29,8 @@ done
 runs=(teacher_diagonal:teacher_diagonal teacher_diagonal_paper:teacher_diagonal_paper
       teacher_full:teacher_full teacher_baseline:teacher_baseline
       student_diagonal:teacher_diagonal generated_diagonal:generated_diagonal
-      generated_student:generated_diagonal)
+      generated_student:generated_diagonal teacher_fitted:teacher_fitted
+      student_fitted:teacher_fitted)
 for pair in "${runs[@]}"; do
   manifest=${pair%%:*} model=${pair##*:}
   status=0

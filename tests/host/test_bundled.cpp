@@ -159,6 +159,60 @@ TEST_CASE("ds_linear: max_step and max_angle saturate the speed, not the converg
    }
 }
 
+TEST_CASE("ds_linear_orientation: ds_linear's orientation channel alone") {
+   // For every geometry, gain and speed cap, the one channel equals ds_linear's orientation output
+   // (whose formulas the cases above check), and gain 1 gives the target itself.
+   struct Case {
+      const char         *orientation;
+      std::vector<double> target;
+   };
+   const std::vector<Case>                cases = {{R"("orientation": [-1, 0])", {-1.0, 0.0}},
+                                                   {R"("orientation": [0, 0, 1])", {0.0, 0.0, 1.0}},
+                                                   {R"("orientation": [0, 0, 0, 1])", {0.0, 0.0, 0.0, 1.0}}};
+   std::mt19937                           rng(3);
+   std::uniform_real_distribution<double> u(-1.0, 1.0);
+   for (const auto &c : cases) {
+      for (const char *extra :
+           {"", R"(, "orientation_gain": 0.3)", R"(, "orientation_gain": 0.5, "max_angle": 0.1)"}) {
+         const std::string rest = std::string("{") + c.orientation + extra + "}";
+         INFO(rest);
+         auto alone = registry().create("segue.ds_linear_orientation", rest);
+         auto both = registry().create("segue.ds_linear",
+                                       std::string(R"({"attractor": [0], )") + (rest.c_str() + 1));
+         REQUIRE(alone->info().channels.size() == 1);
+         CHECK(alone->info().channels[0].name == "orientation");
+         CHECK(alone->info().channels[0].dim == c.target.size());
+         CHECK(alone->info().channels[0].level == SEGUE_LEVEL_TARGET);
+         for (int trial = 0; trial < 20; ++trial) {
+            std::vector<double> q(c.target.size());
+            double              n = 0.0;
+            for (double &v : q) {
+               v = u(rng);
+               n += v * v;
+            }
+            for (double &v : q)
+               v /= std::sqrt(n);
+            std::vector<double> state = {0.5};
+            state.insert(state.end(), q.begin(), q.end());
+            const auto expected = run(*both, state);
+            const auto out = run(*alone, q);
+            for (std::size_t i = 0; i < q.size(); ++i) {
+               CHECK(out[i] == expected[1 + i]);
+               if (*extra == '\0')
+                  CHECK(out[i] == Approx(c.target[i]).margin(1e-12));
+            }
+         }
+      }
+   }
+   auto skill = registry().create("segue.ds_linear_orientation", R"({"orientation": [0, 1]})");
+   std::vector<double>       out(2);
+   const std::vector<double> zero = {0.0, 0.0};
+   CHECK(skill->evaluate(zero.data(), 2, 0.5, 0.0, 0.01, out.data(), 2) ==
+         SEGUE_ERR_INVALID_ARGUMENT);
+   CHECK(skill->last_error().find("segue.ds_linear_orientation: the orientation state has zero "
+                                  "norm") != std::string::npos);
+}
+
 TEST_CASE("ds_mlp: the pick and place networks reproduce the reference outputs to 1e-12") {
    const std::array<std::string, 2> networks = {"pick_ds_mlp.json", "place_ds_mlp.json"};
    const std::array<double, 4>      goals = {-8.5, 2.5, 0.0, -9.5};

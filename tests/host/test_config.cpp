@@ -81,6 +81,14 @@ TEST_CASE("a bad config fails create with a message naming the key") {
        {"segue.ds_linear", R"({"attractor": [0], "orientation": [1, 0], "orientation_gain": -1})",
         "'orientation_gain'"},
        {"segue.ds_linear", R"({"attractor": [0], "orientation": [2, 0]})", "'orientation'"},
+       {"segue.ds_linear_orientation", R"({})", "'orientation'"},
+       {"segue.ds_linear_orientation", R"({"orientation": [0, 1], "attractor": [0, 0]})",
+        "'attractor'"},
+       {"segue.ds_linear_orientation", R"({"orientation": [0, 1], "orientation_gain": 1.5})",
+        "'orientation_gain'"},
+       {"segue.ds_linear_orientation", R"({"orientation": [0, 1], "max_angle": -1})",
+        "'max_angle'"},
+       {"segue.ds_linear_orientation", R"({"orientation": [0, 2]})", "'orientation'"},
    };
    for (const auto &c : cases) {
       INFO(c.skill << " with " << c.config);

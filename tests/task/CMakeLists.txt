@@ -47,12 +47,13 @@ set(task_cli_cases
   checks_in_another_setup
   generate_reproduces_sample
   non_utf8_folder broken_pipe steps_beyond_memory dt_beyond_a_control_period
-  variables_type_error_names_the_file demo_line_ends_and_signs messages_name_the_fix)
+  variables_type_error_names_the_file demo_line_ends_and_signs messages_name_the_fix
+  fitted_skills_one_seed)
 # Known defects: each case fails until its bug is fixed (see the docstring of the case).
 set(task_cli_bug_cases
   demo_line_numbers_after_blank_line model_other_weight_type_names_the_type plugin_throw_at_run_time
   bind_pointer_is_escaped)
-set(task_cli_slow_cases e2e_teacher_diagonal e2e_teacher_full e2e_generated)
+set(task_cli_slow_cases e2e_teacher_diagonal e2e_teacher_full e2e_generated e2e_teacher_fitted)
 
 set(rogue_dir ${CMAKE_BINARY_DIR}/tests/conformance/rogues/lib)
 foreach(case ${task_cli_cases} ${task_cli_bug_cases} ${task_cli_slow_cases})
@@ -78,3 +79,12 @@ foreach(case plugin_nan_at_run_time plugin_throw_at_run_time)
     set_tests_properties("task cli: ${case}" PROPERTIES DISABLED TRUE)
   endif()
 endforeach()
+
+# samples/pick_and_place: data/segments/ and skills/{pick,place}_ds_diffeo.json are segue fit's output
+# (fit_skills.sh); refitting them from the demonstrations gives the committed files byte for byte.
+add_test(NAME "sample pick_and_place: segue fit reproduces the fitted skills"
+         COMMAND bash ${PROJECT_SOURCE_DIR}/samples/pick_and_place/fit_skills.sh $<TARGET_FILE:segue>
+                 ${CMAKE_CURRENT_BINARY_DIR}/pick_and_place_refit)
+set_tests_properties("sample pick_and_place: segue fit reproduces the fitted skills"
+                     PROPERTIES LABELS "sample;regenerate" TIMEOUT 120
+                                ENVIRONMENT "PYTHON=${Python3_EXECUTABLE}")

@@ -95,6 +95,8 @@ def sample(name):
         m["robot"] = absolute(m["robot"], base)
     for skill in m["skills"]:
         absolutize_files(skill.get("config", {}), base)
+        if "config_file" in skill:
+            skill["config_file"] = absolute(skill["config_file"], base)
     for i, demo in enumerate(m.get("training", {}).get("demonstrations", [])):
         if isinstance(demo, str):
             m["training"]["demonstrations"][i] = absolute(demo, base)
@@ -785,6 +787,33 @@ def case_e2e_teacher_diagonal():
     v, _, _ = train_and_run("student_diagonal", 0, model_from=seed0_model)
     at_most(v, "pick_distance", 0.022, "student_diagonal (teacher model, seed 0)")
     at_most(v, "place_distance", 1.47, "student_diagonal (teacher model, seed 0)")
+
+
+def fitted_seed(seed):
+    """teacher_fitted (the pick and place DS fitted by segue fit, samples/pick_and_place/fit_skills.sh)
+    trained with `seed`, then student_fitted with that model: every bounded check of both must pass,
+    grasp_at_pick included (it fails with the reference's networks, case_e2e_teacher_diagonal)."""
+    v, passed, model = train_and_run("teacher_fitted", seed)
+    what = f"teacher_fitted seed {seed}"
+    failed = [k for k, ok in passed.items() if not ok]
+    expect(not failed, f"{what}: {failed} failed: {v}")
+    expect(passed["grasp_at_pick"], f"{what}: grasp_at_pick failed ({v['grasp_at_pick']})")
+    s, passed, _ = train_and_run("student_fitted", seed, model_from=model)
+    what = f"student_fitted (teacher_fitted model, seed {seed})"
+    failed = [k for k, ok in passed.items() if not ok]
+    expect(not failed, f"{what}: {failed} failed: {s}")
+    at_most(s, "pick_distance", 0.05, what)
+    at_most(s, "place_distance", 0.1, what)
+    print(f"seed {seed}: teacher {v}\n        student {s}")
+
+
+def case_fitted_skills_one_seed():
+    fitted_seed(0)
+
+
+def case_e2e_teacher_fitted():
+    for seed in range(5):
+        fitted_seed(seed)
 
 
 def case_e2e_teacher_full():
