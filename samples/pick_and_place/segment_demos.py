@@ -13,9 +13,11 @@ place segments that `fit_skills.sh` fits the pick and place DS skills on, by the
   place    = samples leave - 1 .. release (from the grasp position to the place, until the hand has
              let go)
 
-A segment that does not end within 0.05 of its goal is left out (demo1's and demo7's pick goals and
-demo5's place goal are out of the arm's reach: their wrist stops 0.23, 0.49 and 0.89 away): a DS fit
-takes the segment's end as its attractor.
+A segment that does not end within 0.05 of its goal is left out, since a DS fit takes the segment's
+end as its attractor: demo1's and demo7's pick goals and demo5's place goal are out of the arm's reach
+(the wrist stops 0.23, 0.49 and 0.89 away), and demo2's release completes 0.052 before its place goal.
+fit_skills.sh fits on demo_single's segments only (docs/results.md, "Fitted pick and place skills",
+compares fits on all the kept segments).
 
 Each segment's wrist position (x, y) is written relative to that demonstration's goal (its pick goal
 for the pick segment, its place goal for the place segment; data/demos.json), so that all
