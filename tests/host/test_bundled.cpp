@@ -181,7 +181,7 @@ TEST_CASE("ds_linear_orientation: ds_linear's orientation channel alone") {
                                        std::string(R"({"attractor": [0], )") + (rest.c_str() + 1));
          REQUIRE(alone->info().channels.size() == 1);
          CHECK(alone->info().channels[0].name == "orientation");
-         CHECK(alone->info().channels[0].dim == c.target.size());
+         CHECK(static_cast<std::size_t>(alone->info().channels[0].dim) == c.target.size());
          CHECK(alone->info().channels[0].level == SEGUE_LEVEL_TARGET);
          for (int trial = 0; trial < 20; ++trial) {
             std::vector<double> q(c.target.size());
@@ -196,10 +196,15 @@ TEST_CASE("ds_linear_orientation: ds_linear's orientation channel alone") {
             state.insert(state.end(), q.begin(), q.end());
             const auto expected = run(*both, state);
             const auto out = run(*alone, q);
+            // A quaternion target is reached on the shorter path: q* or -q* (the same rotation).
+            double dot = 0.0;
+            for (std::size_t i = 0; i < q.size(); ++i)
+               dot += out[i] * c.target[i];
+            const double sign = q.size() == 4 && dot < 0.0 ? -1.0 : 1.0;
             for (std::size_t i = 0; i < q.size(); ++i) {
                CHECK(out[i] == expected[1 + i]);
                if (*extra == '\0')
-                  CHECK(out[i] == Approx(c.target[i]).margin(1e-12));
+                  CHECK(out[i] == Approx(sign * c.target[i]).margin(1e-12));
             }
          }
       }
@@ -209,8 +214,9 @@ TEST_CASE("ds_linear_orientation: ds_linear's orientation channel alone") {
    const std::vector<double> zero = {0.0, 0.0};
    CHECK(skill->evaluate(zero.data(), 2, 0.5, 0.0, 0.01, out.data(), 2) ==
          SEGUE_ERR_INVALID_ARGUMENT);
-   CHECK(skill->last_error().find("segue.ds_linear_orientation: the orientation state has zero "
-                                  "norm") != std::string::npos);
+   CHECK(std::string(skill->last_error())
+             .find("segue.ds_linear_orientation: the orientation state has zero "
+                   "norm") != std::string::npos);
 }
 
 TEST_CASE("ds_mlp: the pick and place networks reproduce the reference outputs to 1e-12") {
