@@ -5,6 +5,7 @@
 #include "segue/compose/blend_layout.hpp"
 #include "segue/robot/description.hpp"
 #include "segue/robot/planar_tree.hpp"
+#include "segue/robot/urdf_chain.hpp"
 #include "segue/task/checks.hpp"
 #include "segue/task/csv_table.hpp"
 #include "segue/task/errors.hpp"
@@ -16,9 +17,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 
 namespace segue::report {
 namespace fs = std::filesystem;
@@ -57,6 +61,10 @@ svg.plot line.grid { stroke: #eee; stroke-width: 1; }
 svg.plot text { font: 11px system-ui, "DejaVu Sans", sans-serif; fill: #444; }
 svg.plot text.title { font-size: 13px; font-weight: 600; fill: #222; }
 svg.plot text.label { font-size: 10px; fill: #222; }
+.view3d canvas { border: 1px solid #ccc; display: block; cursor: grab; }
+.view3d-controls { margin: 6px 0; font-size: 13px; }
+.view3d-controls input { width: 640px; vertical-align: middle; }
+.view3d-missing { color: #c62828; }
 )";
 
 std::vector<double> column(const task::CsvTable &table, const std::string &name) {
@@ -383,6 +391,365 @@ std::string quantities_section(const Inputs &in) {
    return out + "</div>\n";
 }
 
+// Every component of every quantity over time, one plot each: what shows a timing error that an x–y
+// path hides. The run at its `time` column; a demonstration's row k at k · dt (/execution/dt), the
+// step-by-step pairing of path_rmse.
+std::string time_section(const Inputs &in) {
+   const auto             time = column(in.run, "time");
+   const double           dt = in.manifest.execution.dt;
+   std::vector<LegendKey> keys{{color(0), "reproduced (solid)"}};
+   for (std::size_t d = 0; d < in.demos.size(); ++d)
+      keys.push_back({color(1 + d), fmt::format("demonstration {} (dashed)", d), true});
+   std::string out = "<h2>Quantities over time: demonstrated vs reproduced</h2>\n" + legend(keys) +
+                     fmt::format("<p class=\"meta\">Time: the run's <code>time</code>; a "
+                                 "demonstration's row k at k · dt = k · {:g} s, the step-by-step "
+                                 "pairing of <code>path_rmse</code>.</p>\n",
+                                 dt) +
+                     "<div class=\"plots\">\n";
+   for (const auto &entry : in.manifest.quantities) {
+      const auto &q = in.layout.quantities[std::size_t(in.layout.quantity_index(entry.spec.name))];
+      const auto  names = run_columns(q);
+      for (int i = 0; i < q.dim; ++i) {
+         SvgPlot plot("time", fmt::format("time-{}-{}", q.name, i), 330, 210);
+         for (std::size_t d = 0; d < in.demos.size(); ++d) {
+            const auto         &cols = in.demos[d].entry->columns.at(q.name);
+            const auto          y = column(in.demos[d].table, cols[std::size_t(i)]);
+            std::vector<double> t(y.size());
+            for (std::size_t k = 0; k < t.size(); ++k)
+               t[k] = double(k) * dt;
+            plot.line(t, y, {color(1 + d), 1.3, "5 3", 0.85});
+         }
+         plot.line(time, column(in.run, names[std::size_t(i)]), {color(0), 1.9, "", 1.0});
+         plot.set_title(names[std::size_t(i)] + " over time");
+         plot.set_labels("time [s]", names[std::size_t(i)]);
+         out += figure(plot, "");
+      }
+   }
+   return out + "</div>\n";
+}
+
+// ---- the 3-D view -----------------------------------------------------------------------------
+
+// Debian's three.js (libjs-three), inlined at report time; SEGUE_THREE_JS names another copy.
+std::string three_js_path() {
+   const char *env = std::getenv("SEGUE_THREE_JS");
+   return env && *env ? env : "/usr/share/javascript/three/three.min.js";
+}
+
+// The file's text, empty when it cannot be read or cannot sit inside a <script>.
+std::string read_script(const std::string &path) {
+   std::ifstream file(path, std::ios::binary);
+   if (!file)
+      return {};
+   std::ostringstream text;
+   text << file.rdbuf();
+   std::string s = text.str();
+   std::string lower = s;
+   std::transform(lower.begin(), lower.end(), lower.begin(),
+                  [](unsigned char c) { return char(std::tolower(c)); });
+   if (lower.find("</script") != std::string::npos || lower.find("<!--") != std::string::npos)
+      return {};
+   return s;
+}
+
+void append_numbers(std::string &out, const std::vector<double> &v, int decimals) {
+   out += '[';
+   for (std::size_t i = 0; i < v.size(); ++i)
+      out += fmt::format("{}{:.{}f}", i ? "," : "", std::isfinite(v[i]) ? v[i] : 0.0, decimals);
+   out += ']';
+}
+
+// A JSON string that cannot close the <script> it sits in.
+std::string json_string(const std::string &s) {
+   std::string out;
+   for (char c : nlohmann::json(s).dump())
+      out += c == '<' ? std::string("\\u003c") : std::string(1, c);
+   return out;
+}
+
+const char *const view3d_script = R"JS(
+(function () {
+  'use strict';
+  var data = JSON.parse(document.getElementById('view3d-data').textContent);
+  var canvas = document.getElementById('view3d-canvas');
+  var slider = document.getElementById('view3d-phase');
+  var readout = document.getElementById('view3d-at');
+  var note = document.getElementById('view3d-note');
+  var probe = document.createElement('canvas');
+  if (!window.THREE || !(probe.getContext('webgl') || probe.getContext('experimental-webgl'))) {
+    note.textContent = 'This browser offers no WebGL: the 3-D view cannot be drawn.';
+    note.className = 'view3d-missing';
+    return;
+  }
+  var palette = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2',
+                 '#7f7f7f', '#bcbd22', '#17becf'];
+  var colour = function (i) { return new THREE.Color(palette[i % palette.length]); };
+  var renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true, preserveDrawingBuffer: true});
+  renderer.setPixelRatio(1);
+  renderer.setSize(canvas.width, canvas.height, false);
+  var scene = new THREE.Scene();
+  scene.background = new THREE.Color(0xffffff);
+  scene.add(new THREE.AmbientLight(0xffffff, 0.6));
+  var sun = new THREE.DirectionalLight(0xffffff, 0.6);
+  sun.position.set(1, -2, 3);
+  scene.add(sun);
+
+  // Everything drawn, to frame the camera.
+  var box = new THREE.Box3();
+  var grow = function (flat) {
+    for (var i = 0; i + 2 < flat.length; i += 3) box.expandByPoint(new THREE.Vector3(flat[i], flat[i + 1], flat[i + 2]));
+  };
+  data.frames.forEach(grow);
+  data.paths.forEach(function (p) { grow(p.run); p.demonstrations.forEach(grow); });
+  data.points.forEach(function (p) { grow(p.at); });
+  var centre = box.getCenter(new THREE.Vector3());
+  var size = Math.max(box.getSize(new THREE.Vector3()).length(), 1e-3);
+
+  var grid = new THREE.GridHelper(2 * size, 20, 0xbbbbbb, 0xe6e6e6);
+  grid.rotation.x = Math.PI / 2; // the base's x–y plane, z up
+  grid.position.set(centre.x, centre.y, box.min.z);
+  scene.add(grid);
+  scene.add(new THREE.AxesHelper(0.15 * size));
+
+  var line = function (flat, c, dashed) {
+    var g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.Float32BufferAttribute(flat, 3));
+    var m = dashed ? new THREE.LineDashedMaterial({color: c, dashSize: 0.02 * size, gapSize: 0.012 * size})
+                   : new THREE.LineBasicMaterial({color: c});
+    var l = new THREE.Line(g, m);
+    if (dashed) l.computeLineDistances();
+    scene.add(l);
+    return l;
+  };
+  var radius = 0.008 * size;
+  var sphere = function (r, c) {
+    var s = new THREE.Mesh(new THREE.SphereGeometry(r, 16, 12), new THREE.MeshLambertMaterial({color: c}));
+    scene.add(s);
+    return s;
+  };
+  var cursors = data.paths.map(function (p) {
+    p.demonstrations.forEach(function (d, i) { line(d, colour(1 + i), true); });
+    line(p.run, colour(0), false);
+    return sphere(1.6 * radius, colour(0));
+  });
+  data.points.forEach(function (p) { sphere(1.3 * radius, 0xd62728).position.set(p.at[0], p.at[1], p.at[2]); });
+
+  // The robot: a cylinder between consecutive joint frames of each chain, a ball at each frame.
+  var unit = new THREE.CylinderGeometry(radius, radius, 1, 12);
+  var linkMaterial = new THREE.MeshLambertMaterial({color: 0x5a6b7d});
+  var links = [], joints = [], seen = {};
+  data.links.forEach(function (chain) {
+    chain.forEach(function (f, i) {
+      if (i > 0) {
+        var mesh = new THREE.Mesh(unit, linkMaterial);
+        scene.add(mesh);
+        links.push({from: chain[i - 1], to: f, mesh: mesh});
+      }
+      if (!seen[f]) {
+        seen[f] = true;
+        joints.push({frame: f, mesh: sphere(1.5 * radius, f === 0 ? 0x222222 : 0x8899aa)});
+      }
+    });
+  });
+
+  var camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, size / 200, size * 50);
+  camera.up.set(0, 0, 1);
+  var orbit = {azimuth: -1.0, elevation: 0.45, distance: 1.7 * size};
+  var draw = function () {
+    var c = Math.cos(orbit.elevation);
+    camera.position.set(centre.x + orbit.distance * c * Math.cos(orbit.azimuth),
+                        centre.y + orbit.distance * c * Math.sin(orbit.azimuth),
+                        centre.z + orbit.distance * Math.sin(orbit.elevation));
+    camera.lookAt(centre);
+    renderer.render(scene, camera);
+  };
+  var Y = new THREE.Vector3(0, 1, 0);
+  var frame = function (k, f) {
+    var p = data.frames[k];
+    return new THREE.Vector3(p[3 * f], p[3 * f + 1], p[3 * f + 2]);
+  };
+  var current = 0;
+  var show = function (k) {
+    current = k;
+    links.forEach(function (l) {
+      var a = frame(k, l.from), b = frame(k, l.to), d = b.clone().sub(a), length = d.length();
+      l.mesh.visible = length > 1e-6;
+      if (!l.mesh.visible) return;
+      l.mesh.position.copy(a).add(b).multiplyScalar(0.5);
+      l.mesh.quaternion.setFromUnitVectors(Y, d.divideScalar(length));
+      l.mesh.scale.set(1, length, 1);
+    });
+    joints.forEach(function (j) { j.mesh.position.copy(frame(k, j.frame)); });
+    data.paths.forEach(function (p, i) { cursors[i].position.set(p.run[3 * k], p.run[3 * k + 1], p.run[3 * k + 2]); });
+    readout.textContent = 'step ' + data.steps[k] + ' · t = ' + data.time[k].toFixed(2) + ' s · s = ' +
+                          data.phase[k].toFixed(3);
+    draw();
+  };
+  slider.addEventListener('input', function () { show(Number(slider.value)); });
+
+  // Orbit: drag with the mouse; zoom: the wheel.
+  var drag = null;
+  canvas.addEventListener('mousedown', function (e) { drag = {x: e.clientX, y: e.clientY}; e.preventDefault(); });
+  window.addEventListener('mousemove', function (e) {
+    if (!drag) return;
+    orbit.azimuth -= 0.01 * (e.clientX - drag.x);
+    orbit.elevation = Math.max(-1.5, Math.min(1.5, orbit.elevation + 0.01 * (e.clientY - drag.y)));
+    drag = {x: e.clientX, y: e.clientY};
+    draw();
+  });
+  window.addEventListener('mouseup', function () { drag = null; });
+  canvas.addEventListener('wheel', function (e) {
+    orbit.distance *= Math.exp(0.001 * e.deltaY);
+    e.preventDefault();
+    draw();
+  }, {passive: false});
+
+  show(Number(slider.value));
+  // For scripts (tests/report): the scene, the joint frames drawn and their distance to a sample's.
+  window.segueView = {
+    renderer: renderer, scene: scene, camera: camera, data: data, show: show,
+    pose: function () {
+      var out = [];
+      joints.forEach(function (j) { out.push(j.mesh.position.x, j.mesh.position.y, j.mesh.position.z); });
+      return out;
+    },
+    poseError: function (k) {
+      var worst = 0;
+      joints.forEach(function (j) { worst = Math.max(worst, j.mesh.position.distanceTo(frame(k, j.frame))); });
+      return worst;
+    }
+  };
+})();
+)JS";
+
+// The robot in 3-D (URDF robots, positions in R³): the joint frames of every sample by the robot
+// model's forward kinematics of the run's q, the run's and the demonstrations' paths of every 3-D
+// position quantity, the check points; three.js inline, a phase slider, our own orbit by mouse.
+std::string view3d_section(const Inputs &in) {
+   if (in.robot->workspace_dim() != 3 || in.run.rows.rows() == 0)
+      return {};
+   std::string       out = "<h2>The robot in 3-D</h2>\n";
+   const std::string three_path = three_js_path();
+   const std::string three = read_script(three_path);
+   if (three.empty())
+      return out + fmt::format("<p class=\"view3d-missing\">The 3-D view is omitted: three.js was "
+                               "not found at <code>{}</code> (Debian: <code>apt-get install "
+                               "libjs-three</code>).</p>\n",
+                               escape_html(three_path));
+
+   // The links: each chain's frames base to tip; another spatial model: its frames in order.
+   std::vector<std::vector<int>> chains;
+   if (const auto *urdf = dynamic_cast<const robot::UrdfChain *>(in.robot.get())) {
+      for (int c = 0; c < urdf->chain_count(); ++c)
+         chains.push_back(urdf->chain_frames(c));
+   } else {
+      chains.emplace_back();
+      for (int f = 0; f < int(in.robot->frame_names().size()); ++f)
+         chains.back().push_back(f);
+   }
+   int frames = 0;
+   for (const auto &chain : chains)
+      for (int f : chain)
+         frames = std::max(frames, f + 1);
+
+   const auto                      &joint_names = in.robot->joint_names();
+   const long                       steps = in.run.rows.rows();
+   std::vector<std::vector<double>> q;
+   for (const auto &name : joint_names)
+      q.push_back(column(in.run, "q_" + name));
+   auto            cache = in.robot->make_cache();
+   Eigen::VectorXd qk(in.robot->dof()), p(3);
+   std::string     data = "{\"frames\":[";
+   for (long k = 0; k < steps; ++k) {
+      for (std::size_t j = 0; j < q.size(); ++j)
+         qk[Eigen::Index(j)] = q[j][std::size_t(k)];
+      in.robot->forward(qk, *cache);
+      std::vector<double> xyz;
+      for (int f = 0; f < frames; ++f) {
+         in.robot->frame_position(*cache, f, p);
+         xyz.insert(xyz.end(), {p[0], p[1], p[2]});
+      }
+      if (k)
+         data += ',';
+      append_numbers(data, xyz, 5);
+   }
+   data += "],\"links\":[";
+   for (std::size_t c = 0; c < chains.size(); ++c)
+      data += fmt::format("{}[{}]", c ? "," : "", fmt::join(chains[c], ","));
+   data += "],\"names\":[";
+   for (int f = 0; f < frames; ++f)
+      data += (f ? "," : "") + json_string(in.robot->frame_names()[std::size_t(f)]);
+   data += "],\"paths\":[";
+   std::string points = "[";
+   int         paths = 0;
+   for (const auto &entry : in.manifest.quantities) {
+      if (!entry.robot.contains("position") || !entry.robot["position"].is_string() ||
+          entry.spec.dim != 3)
+         continue;
+      const int  frame = in.robot->frame_index(entry.robot["position"].get<std::string>());
+      const auto names =
+          run_columns(in.layout.quantities[std::size_t(in.layout.quantity_index(entry.spec.name))]);
+      const auto interleave = [](const task::CsvTable           &table,
+                                 const std::vector<std::string> &cols) {
+         std::vector<double> flat;
+         const auto          x = column(table, cols[0]), y = column(table, cols[1]),
+                    z = column(table, cols[2]);
+         for (std::size_t k = 0; k < x.size(); ++k)
+            flat.insert(flat.end(), {x[k], y[k], z[k]});
+         return flat;
+      };
+      data += fmt::format("{}{{\"quantity\":{},\"frame\":{},\"run\":", paths++ ? "," : "",
+                          json_string(entry.spec.name), frame);
+      append_numbers(data, interleave(in.run, names), 5);
+      data += ",\"demonstrations\":[";
+      for (std::size_t d = 0; d < in.demos.size(); ++d) {
+         if (d)
+            data += ',';
+         append_numbers(
+             data, interleave(in.demos[d].table, in.demos[d].entry->columns.at(entry.spec.name)),
+             5);
+      }
+      data += "]}";
+      for (const auto &c : in.manifest.checks)
+         for (const auto &point : c.parameters->points())
+            if (point.quantity == entry.spec.name && point.point.size() == 3) {
+               points += fmt::format("{}{{\"label\":{},\"at\":", points.size() > 1 ? "," : "",
+                                     json_string(c.name));
+               append_numbers(points, point.point, 5);
+               points += '}';
+            }
+   }
+   data += "],\"points\":" + points + "],\"steps\":";
+   append_numbers(data, column(in.run, "step"), 0);
+   data += ",\"time\":";
+   append_numbers(data, column(in.run, "time"), 4);
+   data += ",\"phase\":";
+   append_numbers(data, column(in.run, "phase"), 4);
+   data += "}";
+
+   std::vector<LegendKey> keys{{"#5a6b7d", "robot (links between joint frames)"},
+                               {color(0), "reproduced path, ball: at the slider's step"}};
+   for (std::size_t d = 0; d < in.demos.size(); ++d)
+      keys.push_back({color(1 + d), fmt::format("demonstration {}", d), true});
+   keys.push_back({"#d62728", "check points"});
+   out += fmt::format(
+       "<div class=\"view3d\">\n<canvas id=\"view3d-canvas\" width=\"900\" "
+       "height=\"560\"></canvas>\n"
+       "<div class=\"view3d-controls\"><label for=\"view3d-phase\">step</label> "
+       "<input type=\"range\" id=\"view3d-phase\" min=\"0\" max=\"{}\" step=\"1\" value=\"0\"> "
+       "<output id=\"view3d-at\" for=\"view3d-phase\"></output></div>\n{}\n"
+       "<p class=\"meta\" id=\"view3d-note\">Drag to orbit, wheel to zoom. The joint frames of "
+       "every "
+       "step: the robot model's forward kinematics of the run's joint values; {} link chain(s), {} "
+       "frames; z up, the grid in the base's x–y plane.</p>\n</div>\n",
+       steps - 1, legend(keys), chains.size(), frames);
+   out += "<script type=\"application/json\" id=\"view3d-data\">" + data + "</script>\n";
+   out +=
+       "<script>/* three.js, from " + escape_html(three_path) + " */\n" + three + "\n</script>\n";
+   out += "<script>" + std::string(view3d_script) + "</script>\n";
+   return out;
+}
+
 std::string arm_section(const Inputs &in) {
    const auto *tree = dynamic_cast<const robot::PlanarTree *>(in.robot.get());
    if (!tree)
@@ -476,10 +843,16 @@ std::string render_report(const std::string &dir, const ReportOptions &options) 
    html += checks_section(in);
    html += weights_section(in);
    html += quantities_section(in);
+   html += time_section(in);
    html += arm_section(in);
+   const std::string view3d = view3d_section(in);
+   html += view3d;
    html += joints_section(in);
-   html += "<p class=\"meta\">Written by <code>segue report</code>. Plots: inline SVG; no "
-           "scripts.</p>\n";
+   html += view3d.find("<script") == std::string::npos
+               ? "<p class=\"meta\">Written by <code>segue report</code>. Plots: inline SVG; no "
+                 "scripts.</p>\n"
+               : "<p class=\"meta\">Written by <code>segue report</code>. Plots: inline SVG; the "
+                 "3-D view: three.js and its data inline, drawn with WebGL.</p>\n";
    return html + "</body>\n</html>\n";
 }
 

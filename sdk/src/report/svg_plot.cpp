@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace segue::report {
 namespace {
 
-constexpr double margin_left = 58, margin_right = 14, margin_top = 28, margin_bottom = 40;
+// The smallest margins; each grows to fit its labels (SvgPlot::render()).
+constexpr double min_margin_left = 58, min_margin_right = 14, margin_top = 28, margin_bottom = 40;
+constexpr double tick_font = 11, title_font = 13, label_font = 10, axis_font = 11;
 
 // Tick positions at 1, 2 or 5 × 10^k covering [lo, hi] with about `target` ticks.
 std::vector<double> nice_ticks(double lo, double hi, int target) {
@@ -31,6 +34,33 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
 
 std::string tick_label(double v) {
    return fmt::format("{:.4g}", v);
+}
+
+double widest(const std::vector<double> &ticks) {
+   double w = 0.0;
+   for (double t : ticks)
+      w = std::max(w, text_width(tick_label(t), tick_font));
+   return w;
+}
+
+// Ticks whose labels, `gap` px apart at least, fit between neighbours `px_per_unit` apart.
+std::vector<double>
+fitting_ticks(double lo, double hi, int target, double px_per_unit, double gap) {
+   std::vector<double> ticks = nice_ticks(lo, hi, target);
+   for (int t = target - 1; t >= 2 && ticks.size() > 1; --t) {
+      const double spacing = (ticks[1] - ticks[0]) * px_per_unit;
+      if (widest(ticks) + gap <= spacing)
+         break;
+      ticks = nice_ticks(lo, hi, t);
+   }
+   return ticks;
+}
+
+// <text> attributes that squeeze it to `room` px when its estimated width exceeds it.
+std::string fit_attributes(const std::string &text, double font, double room, bool bold = false) {
+   if (text_width(text, font, bold) <= room)
+      return {};
+   return fmt::format(R"( textLength="{:.1f}" lengthAdjust="spacingAndGlyphs")", room);
 }
 
 } // namespace
@@ -57,6 +87,35 @@ std::string escape_html(const std::string &text) {
       }
    }
    return out;
+}
+
+double text_width(const std::string &text, double font_px, bool bold) {
+   // Advance widths in em, rounded up from DejaVu Sans (the sans-serif of Debian's browsers), by
+   // class of character; non-ASCII code points count as wide letters.
+   double em = 0.0;
+   for (std::size_t i = 0; i < text.size(); ++i) {
+      const auto c = static_cast<unsigned char>(text[i]);
+      if (c >= 0x80) {
+         if ((c & 0xC0) != 0x80) // the first byte of a UTF-8 sequence
+            em += 0.9;
+         continue;
+      }
+      if (std::strchr(" .,:;'|!ijl/", c))
+         em += 0.36;
+      else if (std::strchr("-()[]{}frt\"`", c))
+         em += 0.44;
+      else if (c == 'm' || c == 'W' || c == '%' || c == '@')
+         em += 1.0;
+      else if (c == 'w' || c == 'M' || c == '&')
+         em += 0.9;
+      else if (std::strchr("+=<>~#^*", c))
+         em += 0.86;
+      else if (c >= 'A' && c <= 'Z')
+         em += 0.8;
+      else
+         em += 0.66; // digits, other lower-case letters, _ ? $
+   }
+   return em * font_px * (bold ? 1.12 : 1.0);
 }
 
 SvgPlot::SvgPlot(std::string kind, std::string id, double width, double height)
@@ -136,10 +195,8 @@ void SvgPlot::marker(
 }
 
 std::string SvgPlot::render() const {
-   const double plot_w = width_ - margin_left - margin_right;
-   const double plot_h = height_ - margin_top - margin_bottom;
-   double       x_lo = x_lo_, x_hi = x_hi_, y_lo = y_lo_, y_hi = y_hi_;
-   const auto   pad = [](double &lo, double &hi) {
+   double     x_lo = x_lo_, x_hi = x_hi_, y_lo = y_lo_, y_hi = y_hi_;
+   const auto pad = [](double &lo, double &hi) {
       double span = hi - lo;
       if (!(span > 1e-12))
          span = std::max(1.0, std::abs(lo));
@@ -156,18 +213,44 @@ std::string SvgPlot::render() const {
       y_hi = has_data_ ? data_y_hi_ : 1.0;
       pad(y_lo, y_hi);
    }
-   if (equal_aspect_) {
-      // Widen the tighter axis so that a data unit has one length in pixels.
-      const double scale = std::max((x_hi - x_lo) / plot_w, (y_hi - y_lo) / plot_h);
-      const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
-      x_lo = cx - 0.5 * scale * plot_w;
-      x_hi = cx + 0.5 * scale * plot_w;
-      y_lo = cy - 0.5 * scale * plot_h;
-      y_hi = cy + 0.5 * scale * plot_h;
+   const double plot_h = height_ - margin_top - margin_bottom;
+   // The margins fit the tick labels: left, the widest y label and the rotated axis label beside
+   // it; right, half the last x label (it is centred on its tick). An equal aspect widens the
+   // ranges, which may change the labels: a few rounds, margins never shrinking, settle it.
+   double              margin_left = min_margin_left, margin_right = min_margin_right;
+   const double        x_lo0 = x_lo, x_hi0 = x_hi, y_lo0 = y_lo, y_hi0 = y_hi;
+   std::vector<double> x_ticks, y_ticks;
+   for (int round = 0; round < 3; ++round) {
+      x_lo = x_lo0, x_hi = x_hi0, y_lo = y_lo0, y_hi = y_hi0;
+      const double plot_w = width_ - margin_left - margin_right;
+      if (equal_aspect_) {
+         // Widen the tighter axis so that a data unit has one length in pixels.
+         const double scale = std::max((x_hi - x_lo) / plot_w, (y_hi - y_lo) / plot_h);
+         const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
+         x_lo = cx - 0.5 * scale * plot_w;
+         x_hi = cx + 0.5 * scale * plot_w;
+         y_lo = cy - 0.5 * scale * plot_h;
+         y_hi = cy + 0.5 * scale * plot_h;
+      }
+      y_ticks = fitting_ticks(y_lo, y_hi, 5, plot_h / (y_hi - y_lo), 2.0);
+      x_ticks = fitting_ticks(x_lo, x_hi, 6, plot_w / (x_hi - x_lo), 10.0);
+      const double left = std::ceil(26.0 + widest(y_ticks));
+      double       right = min_margin_right;
+      if (!x_ticks.empty()) {
+         // the label of the last tick, centred on it, reaches this far past the frame
+         const double last = margin_left + (x_ticks.back() - x_lo) / (x_hi - x_lo) * plot_w;
+         const double half = 0.5 * text_width(tick_label(x_ticks.back()), tick_font);
+         right = std::max(min_margin_right, std::ceil(half + 3.0 - (margin_left + plot_w - last)));
+      }
+      if (left <= margin_left && right <= margin_right)
+         break;
+      margin_left = std::max(margin_left, left);
+      margin_right = std::max(margin_right, right);
    }
-   const auto px = [&](double x) { return margin_left + (x - x_lo) / (x_hi - x_lo) * plot_w; };
-   const auto py = [&](double y) { return margin_top + (y_hi - y) / (y_hi - y_lo) * plot_h; };
-   const auto stroke_attributes = [](const Stroke &s) {
+   const double plot_w = width_ - margin_left - margin_right;
+   const auto   px = [&](double x) { return margin_left + (x - x_lo) / (x_hi - x_lo) * plot_w; };
+   const auto   py = [&](double y) { return margin_top + (y_hi - y) / (y_hi - y_lo) * plot_h; };
+   const auto   stroke_attributes = [](const Stroke &s) {
       std::string a =
           fmt::format(R"( stroke="{}" stroke-width="{:.2f}" fill="none")", s.color, s.width);
       if (!s.dash.empty())
@@ -190,7 +273,7 @@ std::string SvgPlot::render() const {
        fmt::format(R"(<rect class="frame" x="{:.1f}" y="{:.1f}" width="{:.1f}" height="{:.1f}"/>)"
                    "\n",
                    margin_left, margin_top, plot_w, plot_h);
-   for (double t : nice_ticks(x_lo, x_hi, 6)) {
+   for (double t : x_ticks) {
       const double x = px(t);
       out += fmt::format(
           R"(<line class="grid" x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}"/>)"
@@ -198,7 +281,7 @@ std::string SvgPlot::render() const {
           "\n",
           x, margin_top, margin_top + plot_h, margin_top + plot_h + 14, tick_label(t));
    }
-   for (double t : nice_ticks(y_lo, y_hi, 5)) {
+   for (double t : y_ticks) {
       const double y = py(t);
       out +=
           fmt::format(R"(<line class="grid" x1="{0:.1f}" y1="{1:.1f}" x2="{2:.1f}" y2="{1:.1f}"/>)"
@@ -253,26 +336,44 @@ std::string SvgPlot::render() const {
          break;
       case Item::Kind::marker:
          out += fmt::format(
-             R"(<circle cx="{:.1f}" cy="{:.1f}" r="{:.1f}" fill="{}" stroke="#222" stroke-width="0.8"/>)",
+             R"(<circle cx="{:.1f}" cy="{:.1f}" r="{:.1f}" fill="{}" stroke="#222" stroke-width="0.8"/>)"
+             "\n",
              px(item.x[0]), py(item.y[0]), item.value, item.fill);
-         if (!item.label.empty())
-            out += fmt::format(R"(<text class="label" x="{:.1f}" y="{:.1f}">{}</text>)",
-                               px(item.x[0]) + 6, py(item.y[0]) - 6, escape_html(item.label));
-         out += "\n";
          break;
       }
    }
    out += "</g>\n";
-   out += fmt::format(R"(<text class="title" x="{:.1f}" y="17">{}</text>)"
+   // Marker labels outside the clip path, beside their marker on the side where they fit.
+   for (const auto &item : items_) {
+      if (item.kind != Item::Kind::marker || item.label.empty() || !std::isfinite(item.x[0]) ||
+          !std::isfinite(item.y[0]))
+         continue;
+      const double w = text_width(item.label, label_font);
+      const double x = px(item.x[0]), y = std::clamp(py(item.y[0]) - 6, 12.0, height_ - 4);
+      const bool   right = x + 6 + w <= width_ - 2;
+      out += fmt::format(
+          R"(<text class="label" x="{:.1f}" y="{:.1f}"{}{}>{}</text>)"
+          "\n",
+          right ? x + 6 : std::max(2.0 + w, x - 6), y, right ? "" : R"( text-anchor="end")",
+          fit_attributes(item.label, label_font, width_ - 4), escape_html(item.label));
+   }
+   // The title from the frame's left edge, or from the svg's when it is longer; squeezed when it
+   // is longer still.
+   const double title_w = text_width(title_, title_font, true);
+   const double title_x = title_w <= width_ - margin_left - 4 ? margin_left : 4.0;
+   out += fmt::format(R"(<text class="title" x="{:.1f}" y="17"{}>{}</text>)"
                       "\n",
-                      margin_left, escape_html(title_));
-   out += fmt::format(R"(<text class="axis" x="{:.1f}" y="{:.1f}" text-anchor="middle">{}</text>)"
+                      title_x, fit_attributes(title_, title_font, width_ - title_x - 4, true),
+                      escape_html(title_));
+   out += fmt::format(R"(<text class="axis" x="{:.1f}" y="{:.1f}" text-anchor="middle"{}>{}</text>)"
                       "\n",
-                      margin_left + plot_w / 2, height_ - 6, escape_html(x_label_));
+                      margin_left + plot_w / 2, height_ - 6,
+                      fit_attributes(x_label_, axis_font, plot_w), escape_html(x_label_));
    out += fmt::format(
-       R"~(<text class="axis" transform="translate(13,{:.1f}) rotate(-90)" text-anchor="middle">{}</text>)~"
+       R"~(<text class="axis" transform="translate(13,{:.1f}) rotate(-90)" text-anchor="middle"{}>{}</text>)~"
        "\n",
-       margin_top + plot_h / 2, escape_html(y_label_));
+       margin_top + plot_h / 2, fit_attributes(y_label_, axis_font, plot_h + 8),
+       escape_html(y_label_));
    out += "</svg>\n";
    return out;
 }

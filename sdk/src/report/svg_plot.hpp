@@ -1,5 +1,7 @@
 // A small SVG plot: axes with ticks, lines, stacked areas, markers and segments, rendered as one
-// inline <svg> element (no scripts, no external resources). Private to the report library.
+// inline <svg> element (no scripts, no external resources). The margins grow to fit the tick
+// labels, and labels that would still not fit are squeezed (textLength), so that no text is cut off
+// at the edges. Private to the report library.
 #pragma once
 
 #include <string>
@@ -69,5 +71,9 @@ class SvgPlot {
 
 // Escapes &, <, >, " for HTML text and attributes.
 std::string escape_html(const std::string &text);
+
+// An upper estimate of the width [px] of `text` (UTF-8) drawn in the report's sans-serif at
+// `font_px`, with which the plots make room for their labels.
+double text_width(const std::string &text, double font_px, bool bold = false);
 
 } // namespace segue::report

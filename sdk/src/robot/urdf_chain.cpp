@@ -263,6 +263,13 @@ UrdfChain::UrdfChain(const std::string &urdf, const UrdfOptions &options, std::s
                           [&](const Frame &f) { return f.link == link; }))
             frames_.push_back({link, int(c), int(s + 1)});
       }
+      std::vector<int> links{0};
+      for (const auto &joint : path)
+         links.push_back(
+             int(std::find_if(frames_.begin(), frames_.end(),
+                              [&](const Frame &f) { return f.link == joint->child_link_name; }) -
+                 frames_.begin()));
+      chain_frames_.push_back(std::move(links));
       kdl->chains.push_back(std::move(chain));
       chains_.push_back(std::move(q_index));
    }
@@ -320,6 +327,9 @@ std::shared_ptr<UrdfChain> UrdfChain::load(const std::filesystem::path &file,
 
 const std::vector<int> &UrdfChain::chain_joints(int chain) const noexcept {
    return chains_[std::size_t(chain)];
+}
+const std::vector<int> &UrdfChain::chain_frames(int chain) const noexcept {
+   return chain_frames_[std::size_t(chain)];
 }
 int UrdfChain::frame_chain(int frame) const noexcept {
    return frames_[std::size_t(frame)].chain;

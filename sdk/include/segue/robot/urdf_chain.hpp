@@ -82,6 +82,10 @@ class UrdfChain final : public RobotModel {
    int                chain_count() const noexcept { return int(chains_.size()); }
    // The q indices of chain c's moving joints, base to tip.
    const std::vector<int> &chain_joints(int chain) const noexcept;
+   // The frames of chain c's links, base to tip: the base frame (0), then one per URDF link on the
+   // way (a link shared with an earlier chain is that chain's frame). What a drawing of the robot
+   // joins with segments.
+   const std::vector<int> &chain_frames(int chain) const noexcept;
    // The chain a frame is computed on (0 for the base frame), and the URDF link it is.
    int                frame_chain(int frame) const noexcept;
    const std::string &frame_link(int frame) const noexcept;
@@ -121,7 +125,8 @@ class UrdfChain final : public RobotModel {
    std::vector<JointLimits>      limits_;
    std::vector<std::string>      frame_names_;
    std::vector<Frame>            frames_;
-   std::vector<std::vector<int>> chains_; // per chain: q index of each moving joint
+   std::vector<std::vector<int>> chains_;       // per chain: q index of each moving joint
+   std::vector<std::vector<int>> chain_frames_; // per chain: frame index of each link
    std::unique_ptr<const Chains> kdl_;
 };
 
