@@ -21,19 +21,39 @@ add_test(NAME "report: manifest schema agrees with segue validate"
           --work ${CMAKE_CURRENT_BINARY_DIR}/schema
           --plugin-path $<TARGET_FILE:report_reach_skill>)
 
-# The browser the report test renders with; the set-up (.ci/bootstrap) installs Debian's chromium
-# when it is missing, and fails without root or sudo.
+# The browser the report test renders with, and the three.js the 3-D view inlines; the set-up
+# (.ci/bootstrap) installs Debian's chromium and libjs-three when one is missing, and fails without
+# root or sudo.
 add_test(NAME "report: browser set-up"
-  COMMAND sh -c "command -v chromium >/dev/null || ${PROJECT_SOURCE_DIR}/.ci/bootstrap")
+  COMMAND sh -c "{ command -v chromium && test -r /usr/share/javascript/three/three.min.js; } >/dev/null \
+|| ${PROJECT_SOURCE_DIR}/.ci/bootstrap")
 set_tests_properties("report: browser set-up" PROPERTIES FIXTURES_SETUP segue_chromium)
+
+# Plots whose labels are hard to fit (the report's SvgPlot), appended to the pages the browser checks.
+add_executable(report_label_stress label_stress.cpp)
+target_include_directories(report_label_stress PRIVATE ${PROJECT_SOURCE_DIR}/sdk/src/report)
+target_link_libraries(report_label_stress PRIVATE segue::report)
+segue_strict_warnings(report_label_stress)
 
 add_test(NAME "report: renders in headless Chromium"
   COMMAND ${SEGUE_TEST_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py
           --segue $<TARGET_FILE:segue>
           --manifest ${PROJECT_SOURCE_DIR}/samples/pick_and_place/teacher_diagonal.json
           --work ${CMAKE_CURRENT_BINARY_DIR}/render
-          --screenshot ${CMAKE_CURRENT_BINARY_DIR}/report_screenshot.png)
+          --screenshot ${CMAKE_CURRENT_BINARY_DIR}/report_screenshot.png
+          --stress $<TARGET_FILE:report_label_stress>)
 set_tests_properties("report: renders in headless Chromium" PROPERTIES
+  FIXTURES_REQUIRED segue_chromium TIMEOUT 600)
+
+# A URDF robot (the pouring sample's WAM, its manual sequence: no training): the 3-D view drawn with
+# WebGL (SwiftShader), its phase slider and mouse orbit, the joint frames against trajectory.csv.
+add_test(NAME "report: URDF robot's 3-D view in headless Chromium"
+  COMMAND ${SEGUE_TEST_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py
+          --segue $<TARGET_FILE:segue>
+          --manifest ${PROJECT_SOURCE_DIR}/samples/pouring/pouring_diagonal.json --manual
+          --work ${CMAKE_CURRENT_BINARY_DIR}/render_urdf
+          --screenshot ${CMAKE_CURRENT_BINARY_DIR}/report_urdf_screenshot.png)
+set_tests_properties("report: URDF robot's 3-D view in headless Chromium" PROPERTIES
   FIXTURES_REQUIRED segue_chromium TIMEOUT 600)
 
 # Everyday ergonomics: every command's help shows at least one example.

@@ -6,7 +6,8 @@ no label of a plot lies outside its plot or on another label, that the 3-D view 
 that its phase slider moves the robot to the sample's joint frames, and keeps the screenshot.
 
 usage: check_report.py --segue BIN --manifest MANIFEST --work DIR --screenshot PNG [--manual]
-                       [--chromium BIN]"""
+                       [--stress BIN] [--chromium BIN]
+--stress BIN: plots with hard-to-fit labels (tests/report/label_stress.cpp), checked in the page too."""
 import argparse
 import html.parser
 import json
@@ -214,7 +215,7 @@ def render(chromium, page, screenshot, dump=False):
                f"--user-data-dir={profile}", f"--screenshot={screenshot}", "--window-size=1400,3000",
                "--enable-logging=stderr", "--v=0"] + (["--dump-dom"] if dump else []) + \
               ["file://" + os.path.abspath(page)]
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=400)
         return r.returncode, r.stdout, r.stderr
     finally:
         shutil.rmtree(profile, ignore_errors=True)
@@ -275,6 +276,7 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("--screenshot", required=True)
     ap.add_argument("--manual", action="store_true", help="run the manual sequence instead of training")
+    ap.add_argument("--stress", help="a program printing plots with hard-to-fit labels, checked in the page too")
     ap.add_argument("--chromium", default=shutil.which("chromium") or shutil.which("chromium-browser"))
     args = ap.parse_args()
     failures = []
@@ -338,6 +340,15 @@ def main():
             check_view_data(view.json_text, header, rows, failures)
         if any("src" in a for a in view.scripts):
             failures.append("a <script> of the report has a src")
+        # without three.js the report is still written, with a note in place of the view, and no script
+        missing = subprocess.run([args.segue, "report", out, "--quiet"] + again, capture_output=True, text=True,
+                                 env=dict(os.environ, SEGUE_THREE_JS=os.path.join(args.work, "no-three.min.js")))
+        without = ViewData()
+        without.feed(open(page).read())
+        if missing.returncode != 0 or not without.note or without.scripts or "view3d-canvas" in without.ids:
+            failures.append(f"without three.js: exit {missing.returncode} {missing.stderr.strip()}, note "
+                            f"{without.note}, {len(without.scripts)} scripts (expected 0, a note, no canvas)")
+        run([args.segue, "report", out, "--quiet"] + again)
     elif parser.tags & {"script", "canvas"}:
         failures.append("the report of a planar robot has a <script> or <canvas>")
     if parser.external or re.search(r"url\((?!#)|@import", from_run):
@@ -358,8 +369,11 @@ def main():
 
     # the report with the page checks appended (they add one line of text below it)
     checked = os.path.join(out, "report_checked.html")
+    stress = run([args.stress]).stdout if args.stress else ""
+    stress_plots = Plots()
+    stress_plots.feed(stress)
     with open(checked, "w") as f:
-        f.write(from_run.replace("</body>", PAGE_CHECKS + "</body>"))
+        f.write(from_run.replace("</body>", stress + PAGE_CHECKS + "</body>"))
     shot = os.path.join(args.work, "report.png")
     if os.path.exists(shot):
         os.remove(shot)
@@ -375,8 +389,9 @@ def main():
         res = json.loads(html.unescape(found.group(1)))
         print(f"page: {res['plots']} plots, {res['texts']} texts, {len(res['clipped'])} outside their plot, "
               f"{len(res['overlaps'])} overlapping")
-        if res["plots"] != len(parser.plots):
-            failures.append(f"the browser sees {res['plots']} plots, the HTML has {len(parser.plots)}")
+        if res["plots"] != len(parser.plots) + len(stress_plots.plots):
+            failures.append(f"the browser sees {res['plots']} plots, the HTML has {len(parser.plots)} "
+                            f"(and {len(stress_plots.plots)} of --stress)")
         failures += [f"label outside its plot: {c}" for c in res["clipped"]]
         failures += [f"labels overlap: {o}" for o in res["overlaps"]]
         v = res["view"]

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -234,6 +235,24 @@ TEST_CASE("Atlas from the pelvis: the back joints are shared by both hands") {
    CHECK(Jl.rightCols(6).isZero());
    CHECK(Jr.middleCols(3, 6).isZero());
    check_jacobians(*model);
+}
+
+TEST_CASE(
+    "chain_frames: each chain's links base to tip, shared links once, as a drawing joins them") {
+   CHECK(wam()->chain_frames(0) == std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7});
+   const auto  model = atlas("pelvis");
+   const auto &left = model->chain_frames(0), &right = model->chain_frames(1);
+   REQUIRE(left.size() > 4);
+   REQUIRE(right.size() > 4);
+   CHECK(left.front() == 0);
+   CHECK(right.front() == 0);
+   CHECK(model->frame_link(left.back()) == "l_hand");
+   CHECK(model->frame_link(right.back()) == "r_hand");
+   // the back links (before the arms part) are the same frames in both chains
+   CHECK(model->frame_link(right[1]) == model->frame_link(left[1]));
+   CHECK(right[1] == left[1]);
+   for (int f : right)
+      CHECK((f == 0 || model->frame_chain(f) == 1 || std::count(left.begin(), left.end(), f) == 1));
 }
 
 TEST_CASE("a URDF robot from JSON, with a file relative to the description's folder") {

@@ -647,10 +647,7 @@ std::string view3d_section(const Inputs &in) {
       for (int f = 0; f < int(in.robot->frame_names().size()); ++f)
          chains.back().push_back(f);
    }
-   int frames = 0;
-   for (const auto &chain : chains)
-      for (int f : chain)
-         frames = std::max(frames, f + 1);
+   const int frames = int(in.robot->frame_names().size()); // with the aliases, which quantities use
 
    const auto                      &joint_names = in.robot->joint_names();
    const long                       steps = in.run.rows.rows();
