@@ -91,9 +91,11 @@
        "  --manifest M   the task manifest (default: the one metrics.json records)\n"              \
        "  --model MODEL  the model file, named in the report's header\n"                           \
        "\n"                                                                                        \
-       "Plots (inline SVG, no scripts): the skill weights over the phase stacked per\n"            \
-       "softmax group, each quantity demonstrated vs reproduced, joint values against\n"           \
-       "their limits, snapshots of a planar arm, and the checks with pass/fail\n"                  \
+       "Plots (inline SVG): the skill weights over the phase stacked per softmax\n"                \
+       "group, each quantity demonstrated vs reproduced, over the phase and per\n"                 \
+       "component over time, joint values against their limits, snapshots of a planar\n"           \
+       "arm, a 3-D view of a URDF robot with a step slider (Debian's three.js inline,\n"           \
+       "omitted with a note without it), and the checks with pass/fail\n"                          \
        "(docs/reports.md).\n"                                                                      \
        "\n"                                                                                        \
        "example: segue report out/teacher_diagonal\n"                                              \

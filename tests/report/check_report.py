@@ -121,19 +121,24 @@ def console_messages(stderr):
 
 
 # Checks run inside the rendered page (appended to a copy of the report): every <text> of a plot lies
-# inside its <svg> (nothing clipped at the edges) and the tick, axis and title texts do not overlap one
-# another; the 3-D view (window.segueView) drew something on its WebGL canvas, and its phase slider
+# inside its <svg> (nothing clipped at the edges), the tick, axis and title texts do not overlap one
+# another, and no two ticks of an axis read the same; the 3-D view (window.segueView) drew something on its WebGL canvas, and its phase slider
 # moves the robot to the joint frames of the sample and redraws. The result goes into the DOM, which
 # chromium --dump-dom prints.
 PAGE_CHECKS = r"""<script>
 (function () {
-  var res = {plots: 0, texts: 0, clipped: [], overlaps: [], view: null};
+  var res = {plots: 0, texts: 0, clipped: [], overlaps: [], duplicates: [], view: null};
   var round = function (v) { return Math.round(v * 10) / 10; };
   document.querySelectorAll('svg.plot').forEach(function (svg) {
     res.plots++;
-    var box = svg.getBoundingClientRect(), title = svg.querySelector('title').textContent, fixed = [];
+    var box = svg.getBoundingClientRect(), title = svg.querySelector('title').textContent, fixed = [], ticks = {};
     svg.querySelectorAll('text').forEach(function (t) {
       res.texts++;
+      if (t.getAttribute('class') === 'tick') { // two ticks of an axis that read the same
+        var key = t.getAttribute('text-anchor') + ' ' + t.textContent;
+        if (ticks[key]) res.duplicates.push({plot: title, tick: t.textContent});
+        ticks[key] = true;
+      }
       var b = t.getBoundingClientRect();
       if (b.width === 0 && b.height === 0) return;
       var out = [box.left - b.left, b.right - box.right, box.top - b.top, b.bottom - box.bottom];
@@ -394,6 +399,7 @@ def main():
                             f"(and {len(stress_plots.plots)} of --stress)")
         failures += [f"label outside its plot: {c}" for c in res["clipped"]]
         failures += [f"labels overlap: {o}" for o in res["overlaps"]]
+        failures += [f"two ticks of an axis read the same: {d}" for d in res["duplicates"]]
         v = res["view"]
         if urdf and v is None:
             failures.append("the 3-D view did not start (no window.segueView)")

@@ -44,6 +44,13 @@ int main() {
       p.set_labels("a long label of the time axis [s]", "a long label of the value axis [rad]");
       out += p.render();
    }
+   {
+      SvgPlot p("stress", "stress-constant", 240, 180); // a joint that barely moves
+      p.line({0.0, 1.0, 2.0}, {-1.5707963, -1.5707, -1.5707963}, Stroke{});
+      p.set_title("nearly constant");
+      p.set_labels("time [s]", "q [rad]");
+      out += p.render();
+   }
    out += "</div>\n";
    std::fputs(out.c_str(), stdout);
    return 0;

@@ -61,6 +61,7 @@ svg.plot line.grid { stroke: #eee; stroke-width: 1; }
 svg.plot text { font: 11px system-ui, "DejaVu Sans", sans-serif; fill: #444; }
 svg.plot text.title { font-size: 13px; font-weight: 600; fill: #222; }
 svg.plot text.label { font-size: 10px; fill: #222; }
+.view3d { max-width: 902px; }
 .view3d canvas { border: 1px solid #ccc; display: block; cursor: grab; }
 .view3d-controls { margin: 6px 0; font-size: 13px; }
 .view3d-controls input { width: 640px; vertical-align: middle; }

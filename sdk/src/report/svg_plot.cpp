@@ -32,14 +32,27 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
    return ticks;
 }
 
-std::string tick_label(double v) {
-   return fmt::format("{:.4g}", v);
+// The labels of a set of ticks: 4 significant digits, more when two neighbours would read the same
+// (a nearly constant value on a fine scale).
+std::vector<std::string> tick_labels(const std::vector<double> &ticks) {
+   std::vector<std::string> labels;
+   for (int digits = 4; digits <= 12; ++digits) {
+      labels.clear();
+      for (double t : ticks)
+         labels.push_back(fmt::format("{:.{}g}", t, digits));
+      bool distinct = true;
+      for (std::size_t i = 1; i < labels.size(); ++i)
+         distinct = distinct && labels[i] != labels[i - 1];
+      if (distinct)
+         break;
+   }
+   return labels;
 }
 
 double widest(const std::vector<double> &ticks) {
    double w = 0.0;
-   for (double t : ticks)
-      w = std::max(w, text_width(tick_label(t), tick_font));
+   for (const auto &label : tick_labels(ticks))
+      w = std::max(w, text_width(label, tick_font));
    return w;
 }
 
@@ -239,7 +252,7 @@ std::string SvgPlot::render() const {
       if (!x_ticks.empty()) {
          // the label of the last tick, centred on it, reaches this far past the frame
          const double last = margin_left + (x_ticks.back() - x_lo) / (x_hi - x_lo) * plot_w;
-         const double half = 0.5 * text_width(tick_label(x_ticks.back()), tick_font);
+         const double half = 0.5 * text_width(tick_labels(x_ticks).back(), tick_font);
          right = std::max(min_margin_right, std::ceil(half + 3.0 - (margin_left + plot_w - last)));
       }
       if (left <= margin_left && right <= margin_right)
@@ -273,21 +286,22 @@ std::string SvgPlot::render() const {
        fmt::format(R"(<rect class="frame" x="{:.1f}" y="{:.1f}" width="{:.1f}" height="{:.1f}"/>)"
                    "\n",
                    margin_left, margin_top, plot_w, plot_h);
-   for (double t : x_ticks) {
-      const double x = px(t);
+   const auto x_labels = tick_labels(x_ticks), y_labels = tick_labels(y_ticks);
+   for (std::size_t i = 0; i < x_ticks.size(); ++i) {
+      const double x = px(x_ticks[i]);
       out += fmt::format(
           R"(<line class="grid" x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}"/>)"
           R"(<text class="tick" x="{0:.1f}" y="{3:.1f}" text-anchor="middle">{4}</text>)"
           "\n",
-          x, margin_top, margin_top + plot_h, margin_top + plot_h + 14, tick_label(t));
+          x, margin_top, margin_top + plot_h, margin_top + plot_h + 14, x_labels[i]);
    }
-   for (double t : y_ticks) {
-      const double y = py(t);
+   for (std::size_t i = 0; i < y_ticks.size(); ++i) {
+      const double y = py(y_ticks[i]);
       out +=
           fmt::format(R"(<line class="grid" x1="{0:.1f}" y1="{1:.1f}" x2="{2:.1f}" y2="{1:.1f}"/>)"
                       R"(<text class="tick" x="{3:.1f}" y="{4:.1f}" text-anchor="end">{5}</text>)"
                       "\n",
-                      margin_left, y, margin_left + plot_w, margin_left - 5, y + 4, tick_label(t));
+                      margin_left, y, margin_left + plot_w, margin_left - 5, y + 4, y_labels[i]);
    }
    out += fmt::format(R"~(<g clip-path="url(#clip-{})">)~"
                       "\n",

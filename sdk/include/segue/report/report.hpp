@@ -1,8 +1,9 @@
-// The run report: one self-contained HTML file (inline SVG and CSS, no scripts, no external
-// resources) with the plots of a run a user would otherwise make by hand (docs/reports.md): the
-// learned skill weights over the phase stacked per softmax group, each quantity demonstrated vs
-// reproduced, joint values against their limits, snapshots of a planar arm along the run, and the
-// task checks with pass/fail.
+// The run report: one self-contained HTML file (inline SVG and CSS, no external resources) with
+// the plots of a run a user would otherwise make by hand (docs/reports.md): the learned skill
+// weights over the phase stacked per softmax group, each quantity demonstrated vs reproduced over
+// the phase and per component over time, joint values against their limits, snapshots of a planar
+// arm along the run, for a URDF robot a 3-D view (Debian's three.js and the joint frames of every
+// step inline, a step slider), and the task checks with pass/fail.
 #pragma once
 
 #include <string>
