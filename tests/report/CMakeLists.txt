@@ -47,10 +47,11 @@ set_tests_properties("report: renders in headless Chromium" PROPERTIES
 
 # A URDF robot (the pouring sample's WAM, its manual sequence: no training): the 3-D view drawn with
 # WebGL (SwiftShader), its phase slider and mouse orbit, the joint frames against trajectory.csv.
+# (The other test's probe page proves that the console check sees messages; the flags are the same.)
 add_test(NAME "report: URDF robot's 3-D view in headless Chromium"
   COMMAND ${SEGUE_TEST_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py
           --segue $<TARGET_FILE:segue>
-          --manifest ${PROJECT_SOURCE_DIR}/samples/pouring/pouring_diagonal.json --manual
+          --manifest ${PROJECT_SOURCE_DIR}/samples/pouring/pouring_diagonal.json --manual --skip-probe
           --work ${CMAKE_CURRENT_BINARY_DIR}/render_urdf
           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/report_urdf_screenshot.png)
 set_tests_properties("report: URDF robot's 3-D view in headless Chromium" PROPERTIES

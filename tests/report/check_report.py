@@ -6,7 +6,7 @@ no label of a plot lies outside its plot or on another label, that the 3-D view 
 that its phase slider moves the robot to the sample's joint frames, and keeps the screenshot.
 
 usage: check_report.py --segue BIN --manifest MANIFEST --work DIR --screenshot PNG [--manual]
-                       [--stress BIN] [--chromium BIN]
+                       [--stress BIN] [--skip-probe] [--chromium BIN]
 --stress BIN: plots with hard-to-fit labels (tests/report/label_stress.cpp), checked in the page too."""
 import argparse
 import html.parser
@@ -202,6 +202,7 @@ PAGE_CHECKS = r"""<script>
   }
   var pre = document.createElement('pre');
   pre.id = 'segue-page-checks';
+  pre.style.whiteSpace = 'pre-wrap';
   pre.textContent = JSON.stringify(res);
   document.body.appendChild(pre);
 })();
@@ -281,6 +282,8 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("--screenshot", required=True)
     ap.add_argument("--manual", action="store_true", help="run the manual sequence instead of training")
+    ap.add_argument("--skip-probe", action="store_true",
+                    help="skip the probe page that proves the console check sees messages (another test runs it)")
     ap.add_argument("--stress", help="a program printing plots with hard-to-fit labels, checked in the page too")
     ap.add_argument("--chromium", default=shutil.which("chromium") or shutil.which("chromium-browser"))
     args = ap.parse_args()
@@ -365,12 +368,13 @@ def main():
     if not args.chromium:
         sys.exit("check_report: chromium not found (Debian: apt-get install chromium, or run .ci/bootstrap)")
     # the console check must be able to fail: a page with a missing image and a console.error
-    probe = os.path.join(args.work, "probe.html")
-    with open(probe, "w") as f:
-        f.write('<!DOCTYPE html><img src="missing.png"><script>console.error("segue probe")</script>')
-    _, _, probe_log = render(args.chromium, probe, os.path.join(args.work, "probe.png"))
-    if not console_messages(probe_log):
-        failures.append("the console check does not see the probe page's errors; is --enable-logging working?")
+    if not args.skip_probe:
+        probe = os.path.join(args.work, "probe.html")
+        with open(probe, "w") as f:
+            f.write('<!DOCTYPE html><img src="missing.png"><script>console.error("segue probe")</script>')
+        _, _, probe_log = render(args.chromium, probe, os.path.join(args.work, "probe.png"))
+        if not console_messages(probe_log):
+            failures.append("the console check does not see the probe page's errors; is --enable-logging working?")
 
     # the report with the page checks appended (they add one line of text below it)
     checked = os.path.join(out, "report_checked.html")
@@ -387,7 +391,7 @@ def main():
     if code != 0:
         failures.append(f"chromium exited {code}")
     failures += [f"console: {m}" for m in messages]
-    found = re.search(r'<pre id="segue-page-checks">(.*?)</pre>', dom, re.S)
+    found = re.search(r'<pre id="segue-page-checks"[^>]*>(.*?)</pre>', dom, re.S)
     if not found:
         failures.append("the page checks did not run (no #segue-page-checks in the DOM)")
     else:
