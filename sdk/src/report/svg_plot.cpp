@@ -233,7 +233,7 @@ std::string SvgPlot::render() const {
    double              margin_left = min_margin_left, margin_right = min_margin_right;
    const double        x_lo0 = x_lo, x_hi0 = x_hi, y_lo0 = y_lo, y_hi0 = y_hi;
    std::vector<double> x_ticks, y_ticks;
-   for (int round = 0; round < 3; ++round) {
+   for (int round = 0;; ++round) {
       x_lo = x_lo0, x_hi = x_hi0, y_lo = y_lo0, y_hi = y_hi0;
       const double plot_w = width_ - margin_left - margin_right;
       if (equal_aspect_) {
@@ -255,8 +255,8 @@ std::string SvgPlot::render() const {
          const double half = 0.5 * text_width(tick_labels(x_ticks).back(), tick_font);
          right = std::max(min_margin_right, std::ceil(half + 3.0 - (margin_left + plot_w - last)));
       }
-      if (left <= margin_left && right <= margin_right)
-         break;
+      if ((left <= margin_left && right <= margin_right) || round == 3)
+         break; // the ranges and ticks are those of the final margins
       margin_left = std::max(margin_left, left);
       margin_right = std::max(margin_right, right);
    }
