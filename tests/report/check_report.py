@@ -377,7 +377,8 @@ def main():
             failures.append("the console check does not see the probe page's errors; is --enable-logging working?")
 
     # the report with the page checks appended (they add one line of text below it)
-    checked = os.path.join(out, "report_checked.html")
+    # (next to the run folder: segue run refuses to replace a folder holding files it does not write)
+    checked = os.path.join(args.work, "report_checked.html")
     stress = run([args.stress]).stdout if args.stress else ""
     stress_plots = Plots()
     stress_plots.feed(stress)
