@@ -3,6 +3,7 @@
 #include "svg_plot.hpp"
 
 #include "segue/compose/blend_layout.hpp"
+#include "segue/files/files.hpp"
 #include "segue/robot/description.hpp"
 #include "segue/robot/planar_tree.hpp"
 #include "segue/robot/urdf_chain.hpp"
@@ -437,19 +438,23 @@ std::string three_js_path() {
    return env && *env ? env : "/usr/share/javascript/three/three.min.js";
 }
 
-// The file's text, empty when it cannot be read or cannot sit inside a <script>.
-std::string read_script(const std::string &path) {
-   std::ifstream file(path, std::ios::binary);
-   if (!file)
+// The file's text; empty, with `why`, when it cannot be read (files::read_input: a regular file
+// within the input limit) or cannot sit inside a <script>.
+std::string read_script(const std::string &path, std::string &why) {
+   std::string s;
+   try {
+      s = files::read_input(path, "three.js");
+   } catch (const std::exception &e) {
+      why = std::filesystem::exists(path) ? e.what() : "not found";
       return {};
-   std::ostringstream text;
-   text << file.rdbuf();
-   std::string s = text.str();
+   }
    std::string lower = s;
    std::transform(lower.begin(), lower.end(), lower.begin(),
                   [](unsigned char c) { return char(std::tolower(c)); });
-   if (lower.find("</script") != std::string::npos || lower.find("<!--") != std::string::npos)
+   if (lower.find("</script") != std::string::npos || lower.find("<!--") != std::string::npos) {
+      why = "it holds '</script' or '<!--', which cannot be inlined";
       return {};
+   }
    return s;
 }
 
@@ -631,12 +636,13 @@ std::string view3d_section(const Inputs &in) {
       return {};
    std::string       out = "<h2>The robot in 3-D</h2>\n";
    const std::string three_path = three_js_path();
-   const std::string three = read_script(three_path);
+   std::string       why;
+   const std::string three = read_script(three_path, why);
    if (three.empty())
-      return out + fmt::format("<p class=\"view3d-missing\">The 3-D view is omitted: three.js was "
-                               "not found at <code>{}</code> (Debian: <code>apt-get install "
+      return out + fmt::format("<p class=\"view3d-missing\">The 3-D view is omitted: three.js "
+                               "<code>{}</code>: {} (Debian: <code>apt-get install "
                                "libjs-three</code>).</p>\n",
-                               escape_html(three_path));
+                               escape_html(three_path), escape_html(why.empty() ? "empty" : why));
 
    // The links: each chain's frames base to tip; another spatial model: its frames in order.
    std::vector<std::vector<int>> chains;
