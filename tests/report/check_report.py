@@ -121,7 +121,7 @@ def console_messages(stderr):
 
 
 # Checks run inside the rendered page (appended to a copy of the report): every <text> of a plot lies
-# inside its <svg> (nothing clipped at the edges), the tick, axis and title texts do not overlap one
+# inside its <svg> and outside the clip path of its plot area (nothing clipped at the edges), the tick, axis and title texts do not overlap one
 # another, and no two ticks of an axis read the same; the 3-D view (window.segueView) drew something on its WebGL canvas, and its phase slider
 # moves the robot to the joint frames of the sample and redraws. The result goes into the DOM, which
 # chromium --dump-dom prints.
@@ -145,6 +145,8 @@ PAGE_CHECKS = r"""<script>
       if (Math.max.apply(null, out) > 0.5)
         res.clipped.push({plot: title, text: t.textContent, beyond_left_right_top_bottom: out.map(round)});
       if (t.getAttribute('class') !== 'label') fixed.push({t: t.textContent, b: b});
+      if (t.closest('[clip-path]')) // cut off at the frame of the plot
+        res.clipped.push({plot: title, text: t.textContent, inside: 'the clip path of the plot area'});
     });
     for (var i = 0; i < fixed.length; i++)
       for (var j = 0; j < i; j++) {
