@@ -125,7 +125,7 @@ segue_cli_test(plugins_lists_bundled_skills ARGS plugins CODE 0
   STDOUT "segue\\.ds_linear.*position.*segue\\.ds_mlp.*orientation.*segue\\.gripper.*joints"
   ENV "SEGUE_PLUGIN_PATH=")
 segue_cli_test(plugins_reports_rejections_and_exits_0 ARGS plugins CODE 0
-  STDOUT "segue\\.gripper.*Rejected libraries \\(6\\).*ABI major mismatch"
+  STDOUT "segue\\.gripper.*Rejected libraries \\(7\\).*ABI major mismatch"
   ENV "SEGUE_PLUGIN_PATH=${rogue_dir}")
 segue_cli_test(plugins_json ARGS plugins --json CODE 0 JSON_MIN_SKILLS 3
   STDOUT "\"rejected\"" ENV "SEGUE_PLUGIN_PATH=${rogue_dir}")
