@@ -15,52 +15,20 @@ import json
 import math
 import os
 import shutil
-import subprocess
 import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import cli_case  # noqa: E402
+from cli_case import Failure, expect, expect_bad_input, expect_code  # noqa: E402
 
 ARGS = None
 WORK = None
 
 
-class Failure(Exception):
-    pass
-
-
-def expect(condition, what):
-    if not condition:
-        raise Failure(what)
-
-
-class Result:
-    def __init__(self, argv, proc):
-        self.argv, self.code, self.stdout, self.stderr = argv, proc.returncode, proc.stdout, proc.stderr
-
-    def __str__(self):
-        return (f"$ {' '.join(self.argv)}\nexit {self.code}\n--- stdout\n{self.stdout[-2000:]}"
-                f"\n--- stderr\n{self.stderr[-2000:]}")
-
-
 def segue(*argv):
-    full = [ARGS.segue, *map(str, argv)]
-    env = dict(os.environ)
-    env.pop("SEGUE_PLUGIN_PATH", None)
-    return Result(full, subprocess.run(full, capture_output=True, text=True, env=env, timeout=120))
-
-
-def expect_code(result, code):
-    expect(result.code == code, f"expected exit {code}\n{result}")
-
-
-def expect_bad_input(result, *needles, out_dir):
-    expect_code(result, 2)
-    lines = result.stderr.splitlines()
-    expect(len(lines) == 1, f"expected exactly one line on stderr\n{result}")
-    for needle in needles:
-        expect(needle in lines[0], f"stderr does not name {needle!r}\n{result}")
-    left = sorted(os.listdir(out_dir))
-    expect(not left, f"output written despite the error: {left}\n{result}")
+    return cli_case.run(ARGS.segue, argv, timeout=120)
 
 
 def pick(name="teacher_diagonal.json"):

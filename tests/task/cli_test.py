@@ -17,54 +17,16 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import cli_case  # noqa: E402
+from cli_case import Failure, expect, expect_bad_input, expect_code  # noqa: E402
+
 ARGS = None
 WORK = None
 
 
-class Failure(Exception):
-    pass
-
-
-def expect(condition, what):
-    if not condition:
-        raise Failure(what)
-
-
-# ---- running segue -------------------------------------------------------------------------------
-
-class Result:
-    def __init__(self, argv, proc):
-        self.argv, self.code, self.stdout, self.stderr = argv, proc.returncode, proc.stdout, proc.stderr
-
-    def __str__(self):
-        return (f"$ {' '.join(self.argv)}\nexit {self.code}\n--- stdout\n{self.stdout[-2000:]}"
-                f"\n--- stderr\n{self.stderr[-2000:]}")
-
-
 def segue(*argv, env=None):
-    full = [ARGS.segue, *map(str, argv)]
-    run_env = dict(os.environ)
-    run_env.pop("SEGUE_PLUGIN_PATH", None)  # only the bundled plugins unless a case says otherwise
-    run_env.update(env or {})
-    proc = subprocess.run(full, capture_output=True, text=True, env=run_env, timeout=300)
-    return Result(full, proc)
-
-
-def expect_code(result, code):
-    expect(result.code == code, f"expected exit {code}\n{result}")
-
-
-def expect_bad_input(result, *needles, out_dir=None):
-    """Exit 2, exactly one line on stderr containing every needle, and nothing written in out_dir."""
-    expect_code(result, 2)
-    lines = result.stderr.splitlines()
-    expect(len(lines) == 1 and result.stderr.endswith("\n"),
-           f"expected exactly one line on stderr\n{result}")
-    for needle in needles:
-        expect(needle in lines[0], f"stderr does not name {needle!r}\n{result}")
-    if out_dir is not None:
-        left = sorted(os.listdir(out_dir))
-        expect(not left, f"output written despite the error: {left}\n{result}")
+    return cli_case.run(ARGS.segue, argv, env)
 
 
 # ---- manifests -----------------------------------------------------------------------------------
