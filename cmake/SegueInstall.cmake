@@ -6,7 +6,8 @@
 #                                         dependency), segueTargets.cmake (component sdk: the rest)
 #   lib/pkgconfig/segue.pc, segue-abi.pc  pkg-config (relocatable: paths relative to the .pc file)
 #   bin/segue                             the command line tool
-#   libexec/segue/                        segue-check-child + libsegue_alloc_counter.so (check-plugin)
+#   libexec/segue/                        segue-check-child + libsegue_alloc_counter.so (check-plugin),
+#                                         segue-skill-host (isolated skills)
 #   lib/segue/plugins/                    the bundled skill plugins
 include(CMakePackageConfigHelpers)
 
@@ -43,7 +44,7 @@ install(EXPORT segueTargets NAMESPACE segue:: DESTINATION ${SEGUE_INSTALL_CMAKED
 
 # ---- programs ----
 install(TARGETS segue RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS segue-check-child RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/segue)
+install(TARGETS segue-check-child segue-skill-host RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/segue)
 install(TARGETS segue_alloc_counter LIBRARY DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/segue)
 
 # ---- bundled plugins: every MODULE library defined under plugins/ ----

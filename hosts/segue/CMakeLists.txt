@@ -5,4 +5,4 @@ add_executable(segue main.cpp arguments.cpp exit_codes.cpp process_guard.cpp tas
 target_link_libraries(segue PRIVATE segue::sdk fmt::fmt nlohmann_json::nlohmann_json)
 segue_strict_warnings(segue)
 # `segue check-plugin` runs each check in the helper segue-check-child (sdk/src/conformance).
-add_dependencies(segue segue-check-child)
+add_dependencies(segue segue-check-child segue-skill-host)

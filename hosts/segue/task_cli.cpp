@@ -142,15 +142,6 @@ double seconds_since(Clock::time_point start) {
    return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// The watchdog's limit for one skill call (docs/robustness.md): 100 control periods, within
-// [0.5 s, 1.5 s] (a floor for a loaded machine, a ceiling so a hung call ends soon); at least twice
-// execution.skill_time_budget_us when the manifest sets one (the executor excludes a skill that
-// overruns that budget once the call returns).
-double skill_call_limit(const task::ExecutionEntry &execution) {
-   const double by_period = std::clamp(100.0 * execution.dt, 0.5, 1.5);
-   return std::max(by_period, 2e-6 * execution.skill_time_budget_us);
-}
-
 } // namespace
 
 void set_verbose(bool on) {
@@ -176,7 +167,7 @@ task::Task load_task(const TaskArguments &args) {
                                args.variables.empty() ? task::Variables{}
                                                       : task::read_variables_file(args.variables),
                                args.variables);
-   arm_watchdog(skill_call_limit(task.manifest.execution));
+   arm_watchdog(task::skill_call_limit(task.manifest.execution));
    if (verbose_on) {
       for (const auto &skill : task.registry->skills())
          verbose_line("loaded {} {} from {}", skill.id, skill.version, skill.library_path);

@@ -94,7 +94,7 @@ set(test_libraries segue_test_c_spring segue_test_old_minor segue_test_new_minor
 
 # ---- The host test program (Catch2) ----
 add_executable(test_host test_main.cpp test_loading.cpp test_bundled.cpp test_config.cpp
-                          test_policy.cpp test_in_process.cpp)
+                          test_policy.cpp test_in_process.cpp test_isolation.cpp)
 target_link_libraries(test_host PRIVATE segue::host Catch2::Catch2 nlohmann_json::nlohmann_json
                                         segue_test_allocator)
 # Exported so that its heap counter also serves the dlopen'ed plugins.
@@ -107,7 +107,7 @@ target_compile_definitions(test_host PRIVATE
   SEGUE_INSTALL_PLUGIN_DIR="${SEGUE_INSTALL_PLUGIN_DIR}"
   SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
 segue_strict_warnings(test_host)
-add_dependencies(test_host segue_gripper segue_ds_mlp segue_ds_linear ${test_libraries})
+add_dependencies(test_host segue_gripper segue_ds_mlp segue_ds_linear segue-skill-host ${test_libraries})
 catch_discover_tests(test_host TEST_PREFIX "host.")
 
 # ---- The `segue plugins` command and the dispatcher ----

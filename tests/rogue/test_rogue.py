@@ -187,5 +187,64 @@ try:
 except ValueError:
     check(False, f"bench --json stays JSON with a printing skill: {out!r}")
 
+# ---- Isolated skills ("isolation": "process"): a crash, a hang or an exit costs that skill only ----
+def isolated(fault):
+    m = manifest(fault)
+    m["skills"][-1]["isolation"] = "process"
+    return m
+
+
+def trajectory(out_dir):
+    path = os.path.join(out_dir, "trajectory.csv")
+    return open(path).read() if os.path.isfile(path) else None
+
+
+# No fault: the same run as in the host's process, byte for byte.
+runs = {}
+for name, m in (("inprocess_none", manifest("none")), ("isolated_none", isolated("none"))):
+    runs[name] = os.path.join(work, f"run_{name}")
+    code, out, err = run("run", write(f"{name}.json", m), "--model", model, "-o", runs[name], "--quiet",
+                         path=path_both, timeout=60)
+    check(code in (0, 1), f"{name}: the run completes: exit {code}: {err}")
+check(trajectory(runs["isolated_none"]) is not None and
+      trajectory(runs["isolated_none"]) == trajectory(runs["inprocess_none"]),
+      "an isolated skill runs exactly as in the host's process (trajectory.csv identical)")
+
+planned = len((trajectory(runs["inprocess_none"]) or "").splitlines())
+for fault in ("abort", "segv", "double_free", "exit", "sleep"):
+    out_dir = os.path.join(work, f"run_isolated_{fault}")
+    t0 = time.perf_counter()
+    code, out, err = run("run", write(f"isolated_{fault}.json", isolated(fault)), "--model", model, "-o",
+                         out_dir, "--quiet", path=path_both, timeout=60)
+    seconds = time.perf_counter() - t0
+    check(code == 3, f"isolated {fault}: exit 3 expected (the host survives), got {code}: {err}")
+    check("skill 'rogue' excluded" in err, f"isolated {fault}: the skill is excluded, named: {err!r}")
+    check(os.path.isfile(os.path.join(out_dir, "metrics.json")) and trajectory(out_dir) is not None,
+          f"isolated {fault}: the run's outputs are written")
+    if os.path.isfile(os.path.join(out_dir, "metrics.json")):
+        completed = len(trajectory(out_dir).splitlines())
+        check(completed == planned, f"isolated {fault}: the others finish the run ({completed}/{planned} rows)")
+    expected = {"abort": "SIGABRT (Aborted)", "segv": "SIGSEGV (Segmentation fault)", "double_free": "SIGABRT (Aborted)",
+                "exit": "ended with status 0", "sleep": "did not return from evaluate"}[fault]
+    check(expected in err, f"isolated {fault}: the message says how its process ended ({expected!r}): {err!r}")
+    if fault == "sleep":
+        check(seconds < 20, f"isolated sleep: the hung skill is stopped in time ({seconds:.1f} s)")
+
+# The same crash in the host's own process ends the host: what isolation is for.
+code, out, err = run("run", write("inprocess_abort.json", manifest("abort")), "--model", model, "-o",
+                     os.path.join(work, "run_inprocess_abort"), "--quiet", path=path_both, timeout=60)
+check(code not in (0, 1, 2, 3), f"abort in the host's process ends the host (exit {code})")
+check(not os.path.exists(os.path.join(work, "run_inprocess_abort")), "and leaves no output folder")
+
+# A skill that cannot be created in its process: the reason, exit 2 for a bad config.
+bad = isolated("none")
+bad["skills"][-1]["config"]["attractor"] = "not a list"
+code, out, err = run("validate", write("isolated_bad_config.json", bad), path=path_both)
+check(code == 2 and "/skills/4/config" in err, f"isolated bad config: exit 2 naming the config: exit {code}: {err}")
+bad = isolated("none")
+bad["skills"][-1]["isolation"] = "thread"
+code, out, err = run("validate", write("isolated_bad_mode.json", bad), path=path_both)
+check(code == 2 and "/skills/4/isolation" in err, f"isolation 'thread': exit 2 naming the field: exit {code}: {err}")
+
 print(f"{len(failures)} failed" if failures else "all rogue checks passed")
 sys.exit(1 if failures else 0)

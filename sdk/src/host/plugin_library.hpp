@@ -65,6 +65,12 @@ struct ScanResult {
    std::vector<std::string> ids;       // of a rejected library, when known
 };
 
+// A skill's descriptor as JSON (the scan's report and cache, an isolated skill's report), and
+// back; skill_from_json throws nlohmann::json::exception on a malformed one (a corrupt cache, a
+// child that lied) and sets library_path to `path`.
+nlohmann::json skill_to_json(const SkillInfo &s);
+SkillInfo      skill_from_json(const nlohmann::json &j, const std::string &path);
+
 // Loads `path` in this process and reads its descriptors; `keep` receives the loaded library when
 // the scan succeeds (nullptr to unload it at once).
 ScanResult scan_in_process(const std::string &path, std::shared_ptr<const PluginLibrary> *keep);

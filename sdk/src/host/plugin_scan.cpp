@@ -39,47 +39,6 @@ std::string cache_stamp() {
                       SEGUE_ABI_VERSION_MINOR);
 }
 
-nlohmann::json skill_to_json(const SkillInfo &s) {
-   nlohmann::json channels = nlohmann::json::array();
-   for (const auto &c : s.channels)
-      channels.push_back({{"name", c.name},
-                          {"geometry", static_cast<int>(c.geometry)},
-                          {"dim", c.dim},
-                          {"level", static_cast<int>(c.level)}});
-   return {{"id", s.id},
-           {"name", s.name},
-           {"version", s.version},
-           {"vendor", s.vendor},
-           {"description", s.description},
-           {"config_schema", s.config_schema},
-           {"url", s.url},
-           {"keywords", s.keywords},
-           {"channels", channels}};
-}
-
-// Throws nlohmann::json::exception on a malformed report (a corrupt cache, a scanner that lied).
-SkillInfo skill_from_json(const nlohmann::json &j, const std::string &path) {
-   SkillInfo s;
-   s.id = j.at("id").get<std::string>();
-   s.name = j.at("name").get<std::string>();
-   s.version = j.at("version").get<std::string>();
-   s.vendor = j.at("vendor").get<std::string>();
-   s.description = j.at("description").get<std::string>();
-   s.config_schema = j.at("config_schema").get<std::string>();
-   s.url = j.at("url").get<std::string>();
-   s.keywords = j.at("keywords").get<std::vector<std::string>>();
-   for (const auto &c : j.at("channels")) {
-      ChannelInfo info;
-      info.name = c.at("name").get<std::string>();
-      info.geometry = static_cast<segue_geometry_t>(c.at("geometry").get<int>());
-      info.dim = c.at("dim").get<int>();
-      info.level = static_cast<segue_level_t>(c.at("level").get<int>());
-      s.channels.push_back(std::move(info));
-   }
-   s.library_path = path;
-   return s;
-}
-
 nlohmann::json result_to_json(const ScanResult &r) {
    if (!r.rejection.empty())
       return {{"rejected", r.rejection}, {"ids", r.ids}};
@@ -134,6 +93,46 @@ nlohmann::json file_identity(const std::string &path) {
 }
 
 } // namespace
+
+nlohmann::json skill_to_json(const SkillInfo &s) {
+   nlohmann::json channels = nlohmann::json::array();
+   for (const auto &c : s.channels)
+      channels.push_back({{"name", c.name},
+                          {"geometry", static_cast<int>(c.geometry)},
+                          {"dim", c.dim},
+                          {"level", static_cast<int>(c.level)}});
+   return {{"id", s.id},
+           {"name", s.name},
+           {"version", s.version},
+           {"vendor", s.vendor},
+           {"description", s.description},
+           {"config_schema", s.config_schema},
+           {"url", s.url},
+           {"keywords", s.keywords},
+           {"channels", channels}};
+}
+
+SkillInfo skill_from_json(const nlohmann::json &j, const std::string &path) {
+   SkillInfo s;
+   s.id = j.at("id").get<std::string>();
+   s.name = j.at("name").get<std::string>();
+   s.version = j.at("version").get<std::string>();
+   s.vendor = j.at("vendor").get<std::string>();
+   s.description = j.at("description").get<std::string>();
+   s.config_schema = j.at("config_schema").get<std::string>();
+   s.url = j.at("url").get<std::string>();
+   s.keywords = j.at("keywords").get<std::vector<std::string>>();
+   for (const auto &c : j.at("channels")) {
+      ChannelInfo info;
+      info.name = c.at("name").get<std::string>();
+      info.geometry = static_cast<segue_geometry_t>(c.at("geometry").get<int>());
+      info.dim = c.at("dim").get<int>();
+      info.level = static_cast<segue_level_t>(c.at("level").get<int>());
+      s.channels.push_back(std::move(info));
+   }
+   s.library_path = path;
+   return s;
+}
 
 const ScanOptions &default_scan_options() {
    return default_options();

@@ -202,7 +202,7 @@ QuantityEntry parse_quantity(const JsonNode &node, const std::string &name) {
 }
 
 SkillEntry parse_skill(const JsonNode &node, const Manifest &m) {
-   node.allow_only({"name", "plugin", "config", "config_file", "bind", "group"});
+   node.allow_only({"name", "plugin", "config", "config_file", "bind", "group", "isolation"});
    SkillEntry s;
    s.pointer = node.pointer();
    s.name = node.get_string("name");
@@ -239,6 +239,13 @@ SkillEntry parse_skill(const JsonNode &node, const Manifest &m) {
       s.bind[it.key()] = channel.as_string();
    }
    s.group = node.get_int("group", -1);
+   if (auto isolation = node.find("isolation")) {
+      const std::string mode = isolation->as_string();
+      if (mode != "none" && mode != "process")
+         isolation->fail("expected 'none' (in the host's process) or 'process' (a child process of "
+                         "its own)");
+      s.isolated = mode == "process";
+   }
    return s;
 }
 

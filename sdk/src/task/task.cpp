@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace segue::task {
@@ -24,6 +25,11 @@ Geometry to_geometry(segue_geometry_t geometry) {
    }
 }
 
+double skill_call_limit(const ExecutionEntry &execution) {
+   const double by_period = std::clamp(100.0 * execution.dt, 0.5, 1.5);
+   return std::max(by_period, 2e-6 * execution.skill_time_budget_us);
+}
+
 std::unique_ptr<host::SkillInstance>
 create_skill(const Task &task, const Manifest &m, const SkillEntry &entry) {
    // A plugin reads its "_file" values itself: /dev/zero or a FIFO there would make it read
@@ -37,8 +43,18 @@ create_skill(const Task &task, const Manifest &m, const SkillEntry &entry) {
    });
    try {
       const auto &in_process = task.options.in_process_skills;
-      if (auto it = in_process.find(entry.plugin); it != in_process.end())
+      if (auto it = in_process.find(entry.plugin); it != in_process.end()) {
+         if (entry.isolated)
+            throw InputError(fmt::format("{}: {}/isolation: '{}' is made in this process, not by a "
+                                         "plugin library, and cannot run in a process of its own",
+                                         m.file, entry.pointer, entry.plugin));
          return it->second(entry.config);
+      }
+      if (entry.isolated) {
+         host::IsolationOptions isolation;
+         isolation.call_timeout_seconds = 0.5 * skill_call_limit(m.execution);
+         return task.registry->create_isolated(entry.plugin, entry.config.dump(), isolation);
+      }
       return task.registry->create(entry.plugin, entry.config.dump());
    } catch (const host::SkillNotFoundError &e) {
       throw InputError(fmt::format("{}: {}/plugin: {}", m.file, entry.pointer, e.what()));

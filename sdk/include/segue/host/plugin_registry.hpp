@@ -6,6 +6,7 @@
 #pragma once
 
 #include <segue/host/errors.hpp>
+#include <segue/host/isolation.hpp>
 #include <segue/host/plugin_scan.hpp>
 #include <segue/host/skill_info.hpp>
 #include <segue/host/skill_instance.hpp>
@@ -86,6 +87,12 @@ class PluginRegistry {
    // Throws SkillNotFoundError (unknown id, with a suggestion), ConfigError (the plugin's message,
    // naming the key) or PluginError (the plugin failed otherwise or broke the ABI).
    std::unique_ptr<SkillInstance> create(std::string_view id, const std::string &config_json) const;
+   // The same skill created in a child process of its own (isolation.hpp): the library is never
+   // loaded into this process. Throws as create() does; a child that dies, hangs or lies while
+   // creating the skill is a PluginError naming how it ended.
+   std::unique_ptr<SkillInstance> create_isolated(std::string_view        id,
+                                                  const std::string      &config_json,
+                                                  const IsolationOptions &options = {}) const;
 
  private:
    PluginRegistry();

@@ -31,7 +31,8 @@ struct SkillEntry {
    nlohmann::json config; // with *_file strings resolved against the manifest folder
    std::map<std::string, std::string> bind; // channel name → quantity name
    int                                group = -1;
-   std::string                        pointer; // /skills/N
+   bool isolated = false; // "isolation": "process": run in a child process (host/isolation.hpp)
+   std::string pointer;   // /skills/N
 };
 
 struct WeightsEntry {

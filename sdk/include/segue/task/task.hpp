@@ -61,6 +61,14 @@ Task load_task(Manifest manifest, const TaskOptions &options);
 std::unique_ptr<host::SkillInstance>
 create_skill(const Task &task, const Manifest &m, const SkillEntry &entry);
 
+// How long one skill call (evaluate, reset) may take before the host gives up on it
+// (docs/robustness.md): 100 control periods, within [0.5 s, 1.5 s] (a floor for a loaded machine, a
+// ceiling so a hung call ends soon); at least twice execution.skill_time_budget_us when the
+// manifest sets one (the executor excludes a skill that overruns that budget once the call
+// returns). The `segue` CLI's watchdog ends the command after it; an isolated skill's process is
+// stopped after half of it, so that the skill alone is excluded.
+double skill_call_limit(const ExecutionEntry &execution);
+
 // Geometry of an ABI channel as the SDK's enum.
 Geometry to_geometry(segue_geometry_t geometry);
 

@@ -1,0 +1,94 @@
+// What process isolation costs per control step (docs/performance.md, "Isolated skills"): the
+// sample's ds_mlp skills (the pick-and-place teacher's pick and place networks) evaluated in the
+// host's process and in a process of their own (segue/host/isolation.hpp), one call per step, with
+// the per-call time of every call kept. Rounds alternate the cases so that the machine's load
+// drifts equally over them; the report gives medians and p99 over all calls, and the overhead as
+// the difference of medians within this one run.
+//
+// usage: bench_isolation [CALLS_PER_ROUND [ROUNDS]]   (default 2000 × 10)
+#include <segue/host/plugin_registry.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+using namespace segue;
+
+namespace {
+
+std::string config(const char *network, double gx, double gy, double ox, double oy) {
+   char text[512];
+   std::snprintf(text, sizeof text,
+                 R"({"network_file": "%s/samples/pick_and_place/skills/%s", "goal": [%g, %g], )"
+                 R"("orientation": [%g, %g]})",
+                 SEGUE_SOURCE_DIR, network, gx, gy, ox, oy);
+   return text;
+}
+
+struct Case {
+   const char                                       *name;
+   std::vector<std::unique_ptr<host::SkillInstance>> skills;
+   std::vector<double>                               ns; // per step: all of the case's skills
+};
+
+double percentile(std::vector<double> v, double p) {
+   std::sort(v.begin(), v.end());
+   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * double(v.size())))];
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+   const int             calls = argc > 1 ? std::atoi(argv[1]) : 2000;
+   const int             rounds = argc > 2 ? std::atoi(argv[2]) : 10;
+   host::DiscoverOptions o;
+   o.paths = {SEGUE_BUILD_PLUGIN_DIR};
+   o.use_env = o.use_install_dir = o.use_build_dir = false;
+   const auto        registry = host::PluginRegistry::discover(o);
+   const std::string pick = config("pick_ds_mlp.json", -8.5, 2.5, -1, 0);
+   const std::string place = config("place_ds_mlp.json", 0.0, -9.5, 0, -1);
+
+   std::vector<Case> cases(4);
+   cases[0].name = "in process, 1 skill";
+   cases[0].skills.push_back(registry.create("segue.ds_mlp", pick));
+   cases[1].name = "isolated, 1 skill";
+   cases[1].skills.push_back(registry.create_isolated("segue.ds_mlp", pick));
+   cases[2].name = "in process, 2 skills";
+   cases[2].skills.push_back(registry.create("segue.ds_mlp", pick));
+   cases[2].skills.push_back(registry.create("segue.ds_mlp", place));
+   cases[3].name = "isolated, 2 skills";
+   cases[3].skills.push_back(registry.create_isolated("segue.ds_mlp", pick));
+   cases[3].skills.push_back(registry.create_isolated("segue.ds_mlp", place));
+
+   double state[4] = {-3.0, 6.0, 0.0, 1.0}, out[4];
+   int    failures = 0;
+   for (int round = 0; round < rounds; ++round)
+      for (auto &c : cases)
+         for (int i = 0; i < calls; ++i) {
+            const double s = double(i) / calls;
+            state[0] = -3.0 - 5.0 * s; // the wrist moves along, so the network sees new inputs
+            const auto t0 = std::chrono::steady_clock::now();
+            for (auto &skill : c.skills)
+               failures += skill->evaluate(state, 4, s, s * 4.0, 0.01, out, 4) != SEGUE_OK;
+            c.ns.push_back(
+                std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
+                    .count());
+         }
+   if (failures != 0) {
+      std::fprintf(stderr, "bench_isolation: %d calls failed\n", failures);
+      return 1;
+   }
+   std::printf("| case | median [µs] | p99 [µs] | calls |\n|---|---|---|---|\n");
+   for (const auto &c : cases)
+      std::printf("| %s | %.2f | %.2f | %zu |\n", c.name, percentile(c.ns, 0.5) * 1e-3,
+                  percentile(c.ns, 0.99) * 1e-3, c.ns.size());
+   const double one = (percentile(cases[1].ns, 0.5) - percentile(cases[0].ns, 0.5)) * 1e-3;
+   const double two = (percentile(cases[3].ns, 0.5) - percentile(cases[2].ns, 0.5)) * 1e-3;
+   std::printf("\noverhead of isolation (difference of medians): %.2f µs for one skill, %.2f µs "
+               "for two (%.2f µs per skill)\n",
+               one, two, two / 2);
+   return 0;
+}
