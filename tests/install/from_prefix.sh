@@ -7,7 +7,7 @@ build_dir=$2
 source_dir=$3
 segue=$work/prefix/bin/segue
 step() { printf '\n== %s\n' "$*"; }
-unset SEGUE_PLUGIN_PATH SEGUE_CHECK_CHILD SEGUE_ALLOC_COUNTER
+unset SEGUE_PLUGIN_PATH SEGUE_CHECK_CHILD SEGUE_ALLOC_COUNTER SEGUE_SKILL_HOST
 
 step "segue plugins from $work/prefix"
 "$segue" plugins > "$work/plugins.txt" || { cat "$work/plugins.txt"; exit 1; }
@@ -30,6 +30,20 @@ cd "$work/task"
 status=0 # 1: a check of the sample failed (docs/results.md), not a failure of the install
 "$segue" run teacher_diagonal.json --model "$work/model.json" -o "$work/run" --quiet || status=$?
 [ "$status" -le 1 ] && test -f "$work/run/metrics.json" || { echo "FAIL: segue run: exit $status"; exit 1; }
+
+step "the same run with the pick skill isolated (segue-skill-host from $work/prefix/libexec)"
+python3 - "$work" << 'PYEOF'
+import json, sys
+work = sys.argv[1]
+m = json.load(open(f"{work}/task/teacher_diagonal.json"))
+m["skills"][0]["isolation"] = "process"
+json.dump(m, open(f"{work}/task/teacher_isolated.json", "w"))
+PYEOF
+status=0
+"$segue" run teacher_isolated.json --model "$work/model.json" -o "$work/run_isolated" --quiet || status=$?
+[ "$status" -le 1 ] || { echo "FAIL: segue run with an isolated skill: exit $status"; exit 1; }
+cmp "$work/run/trajectory.csv" "$work/run_isolated/trajectory.csv" ||
+   { echo "FAIL: the isolated skill's run differs from the in-process one"; exit 1; }
 
 step "segue check-plugin (children from $work/prefix/libexec)"
 "$segue" check-plugin "$work/prefix/lib/segue/plugins/libsegue_gripper.so" --only-failed

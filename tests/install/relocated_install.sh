@@ -5,7 +5,7 @@
 #      needs root, as in CI; otherwise the test is skipped, exit 77);
 #   3. from P alone: `segue plugins` finds every bundled skill in P/lib/segue/plugins and searches
 #      neither tree; a copy of the pick-and-place task trains and runs; `segue check-plugin` runs
-#      its children from P/libexec; an out-of-tree program built with find_package(segue) from P
+#      its children from P/libexec, and so does an isolated skill (segue-skill-host); an out-of-tree program built with find_package(segue) from P
 #      loads the same task and model and ends on the same joint values as `segue run`;
 #   4. samples/embedding (segue::Controller in a 1 kHz loop) builds against P and runs the task.
 # usage: relocated_install.sh BUILD_DIR SOURCE_DIR

@@ -15,10 +15,12 @@ target_compile_definitions(segue_host
           SEGUE_VERSION_STRING="${PROJECT_VERSION}")
 
 # The child that runs one isolated skill (isolation.hpp): in the build tree here, installed to
-# libexec/segue, found from the program's folder.
+# libexec/segue, found from the install prefix's plugin folder (the program's, or the Python module's).
 add_executable(segue-skill-host skill_host_main.cpp)
 target_link_libraries(segue-skill-host PRIVATE segue::host)
 segue_strict_warnings(segue-skill-host)
+file(RELATIVE_PATH segue_skill_host_from_plugin_dir ${SEGUE_INSTALL_PLUGIN_DIR}
+     ${CMAKE_INSTALL_FULL_LIBEXECDIR}/segue)
 target_compile_definitions(segue_host PRIVATE
-  SEGUE_INSTALL_LIBEXECDIR="${CMAKE_INSTALL_LIBEXECDIR}"
+  SEGUE_SKILL_HOST_FROM_PLUGIN_DIR="${segue_skill_host_from_plugin_dir}"
   SEGUE_SKILL_HOST_BUILD_PATH="${CMAKE_CURRENT_BINARY_DIR}/segue-skill-host")

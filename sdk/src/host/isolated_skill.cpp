@@ -44,8 +44,8 @@
 #ifndef SEGUE_SKILL_HOST_BUILD_PATH
 #define SEGUE_SKILL_HOST_BUILD_PATH ""
 #endif
-#ifndef SEGUE_INSTALL_LIBEXECDIR
-#define SEGUE_INSTALL_LIBEXECDIR "libexec"
+#ifndef SEGUE_SKILL_HOST_FROM_PLUGIN_DIR
+#define SEGUE_SKILL_HOST_FROM_PLUGIN_DIR "../../../libexec/segue"
 #endif
 
 namespace fs = std::filesystem;
@@ -364,12 +364,10 @@ std::string find_skill_host() {
    if (const char *env = std::getenv("SEGUE_SKILL_HOST"); env != nullptr && *env != '\0')
       return fs::is_regular_file(env, ec) ? fs::absolute(env).string() : "";
    std::vector<fs::path> candidates;
-   const fs::path        self = fs::read_symlink("/proc/self/exe", ec);
-   if (!ec) {
-      candidates.push_back(self.parent_path() / ".." / SEGUE_INSTALL_LIBEXECDIR / "segue" /
-                           "segue-skill-host");
+   if (const fs::path plugins = installed_plugin_dir(); !plugins.empty())
+      candidates.push_back(plugins / SEGUE_SKILL_HOST_FROM_PLUGIN_DIR / "segue-skill-host");
+   if (const fs::path self = fs::read_symlink("/proc/self/exe", ec); !ec)
       candidates.push_back(self.parent_path() / "segue-skill-host");
-   }
    if (*SEGUE_SKILL_HOST_BUILD_PATH != '\0')
       candidates.emplace_back(SEGUE_SKILL_HOST_BUILD_PATH);
    for (const auto &c : candidates)

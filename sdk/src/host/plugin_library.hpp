@@ -10,6 +10,7 @@
 #include <boost/dll/shared_library.hpp>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
@@ -64,6 +65,10 @@ struct ScanResult {
    std::string              rejection; // "" when usable
    std::vector<std::string> ids;       // of a rejected library, when known
 };
+
+// The bundled plugins' folder of the running host code's install prefix (the program's, or the
+// file set_code_location() named): where an installed prefix keeps them, wherever it was moved.
+std::filesystem::path installed_plugin_dir();
 
 // A skill's descriptor as JSON (the scan's report and cache, an isolated skill's report), and
 // back; skill_from_json throws nlohmann::json::exception on a malformed one (a corrupt cache, a

@@ -148,6 +148,12 @@ bool is_inside(const fs::path &file, const fs::path &folder) {
 
 } // namespace
 
+fs::path installed_plugin_dir() {
+   const fs::path program = running_program();
+   return program.empty() ? fs::path()
+                          : (program.parent_path() / plugin_dir_from_program()).lexically_normal();
+}
+
 void set_code_location(CodeLocation location) {
    code_location() = std::move(location);
 }

@@ -23,9 +23,10 @@ struct IsolationOptions {
    double create_timeout_seconds = 10.0;
 };
 
-// The segue-skill-host program: SEGUE_SKILL_HOST when set; else <the program's folder>/../
-// libexec/segue/segue-skill-host (an installed prefix, wherever it is moved), the program's own
-// folder, and the build tree's. "" if none exists.
+// The segue-skill-host program: SEGUE_SKILL_HOST when set; else <prefix>/libexec/segue/ of the
+// install prefix the running host code is in (the program's, or the library set_code_location()
+// named: the Python module's), wherever it was moved; the program's own folder; the build tree's.
+// "" if none exists.
 std::string find_skill_host();
 
 // The child's side (segue-skill-host's main): loads `library`, creates skill `id` with the config
