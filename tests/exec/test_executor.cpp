@@ -285,3 +285,42 @@ TEST_CASE("executor construction rejects mismatched skills, bindings and options
        Catch::Contains("dt must be"));
    CHECK_THROWS_AS(FixedWeights(task.layout, {1, -1, 1, 1}), std::invalid_argument);
 }
+
+TEST_CASE("a quantity bound holds when the blended target lies beyond it; unreached, it changes "
+          "nothing") {
+   // place's goal (−5.5, −8.5) is below a floor y ≥ −6: the wrist must stop on the floor and
+   // slide along it to the goal's x (the weighted least-squares point on the floor).
+   const std::vector<double> w{1e-9, 1.0, 1.0, 1e-9};
+   Rig                       free(robot::paper_teacher(), w);
+   const Trajectory          unbounded = run(free.executor, test::teacher_q0(), {600, 0});
+   REQUIRE(unbounded.status.ok());
+   REQUIRE(unbounded.values(0, 1) > -6.0);
+   REQUIRE(unbounded.values.col(1).minCoeff() < -8.0); // without the floor it goes through
+
+   ExecutorOptions floor;
+   floor.quantity_bounds.push_back({0, 1, -6.0, std::numeric_limits<double>::infinity()});
+   Rig              bounded(robot::paper_teacher(), w, floor);
+   const Trajectory out = run(bounded.executor, test::teacher_q0(), {600, 0});
+   REQUIRE(out.status.ok());
+   // Linearised rows: the step's second-order error is the only violation, far below the step.
+   CHECK(out.values.col(1).minCoeff() >= -6.0 - 1e-3);
+   const Eigen::VectorXd last = out.values.bottomRows(1).transpose();
+   CHECK(last[1] == Approx(-6.0).margin(1e-3));
+   CHECK(last[0] == Approx(-5.5).margin(1e-2));
+
+   // A bound the run never reaches (and an infinite side) gives the same trajectory bit for bit.
+   ExecutorOptions far;
+   far.quantity_bounds.push_back({0, 1, -50.0, 50.0});
+   Rig              loose(robot::paper_teacher(), w, far);
+   const Trajectory same = run(loose.executor, test::teacher_q0(), {600, 0});
+   REQUIRE(same.status.ok());
+   CHECK(same.q == unbounded.q);
+
+   // Bad bounds are rejected at construction.
+   for (const QuantityBound &b : {QuantityBound{1, 0, -1.0, 1.0}, QuantityBound{0, 2, -1.0, 1.0},
+                                  QuantityBound{0, 0, 1.0, -1.0}, QuantityBound{7, 0, 0.0, 1.0}}) {
+      ExecutorOptions bad;
+      bad.quantity_bounds.push_back(b);
+      CHECK_THROWS_AS(Rig(robot::paper_teacher(), w, bad), std::invalid_argument);
+   }
+}

@@ -1,5 +1,6 @@
 # Tests of segue::weights and segue::train (weight models, Adam, the KKT-loss trainer).
-add_executable(test_learn test_main.cpp test_mlp.cpp test_weights.cpp test_train.cpp test_names.cpp)
+add_executable(test_learn test_main.cpp test_mlp.cpp test_weights.cpp test_train.cpp test_names.cpp
+                          test_bounds.cpp)
 target_link_libraries(test_learn PRIVATE segue::train segue::weights Catch2::Catch2)
 target_compile_definitions(test_learn PRIVATE SEGUE_LEARN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 segue_strict_warnings(test_learn)

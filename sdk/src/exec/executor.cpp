@@ -92,6 +92,31 @@ Executor::Executor(const BlendLayout                         &layout,
       throw std::invalid_argument("Executor: limit_tolerance must be ≥ 0");
    if (!(options_.skill_time_budget >= 0.0))
       throw std::invalid_argument("Executor: skill_time_budget must be ≥ 0 (0: no budget)");
+   for (const auto &b : options_.quantity_bounds) {
+      if (b.quantity < 0 || b.quantity >= int(layout_.quantities.size()))
+         throw std::invalid_argument("Executor: a quantity bound names quantity " +
+                                     std::to_string(b.quantity) + " of " +
+                                     std::to_string(layout_.quantities.size()));
+      const auto &q = layout_.quantities[std::size_t(b.quantity)];
+      if (q.geometry != Geometry::euclidean || b.component < 0 || b.component >= q.dim)
+         throw std::invalid_argument("Executor: quantity '" + q.name +
+                                     "': bounds need a Euclidean quantity and a component below "
+                                     "its dim (component " +
+                                     std::to_string(b.component) + ")");
+      if (std::isnan(b.lower) || std::isnan(b.upper) || b.lower > b.upper ||
+          b.lower == std::numeric_limits<double>::infinity() ||
+          b.upper == -std::numeric_limits<double>::infinity())
+         throw std::invalid_argument("Executor: quantity '" + q.name + "' component " +
+                                     std::to_string(b.component) +
+                                     ": the bound needs lower ≤ upper (NaN is no bound)");
+   }
+}
+
+int Executor::bound_rows() const noexcept {
+   int rows = 0;
+   for (const auto &b : options_.quantity_bounds)
+      rows += int(std::isfinite(b.lower)) + int(std::isfinite(b.upper));
+   return rows;
 }
 
 Executor::~Executor() = default;
@@ -112,10 +137,11 @@ void Executor::prepare() {
    J_ = Eigen::MatrixXd::Zero(n_z, n);
    W_ = Eigen::MatrixXd::Zero(n_z, n_z);
    WJ_ = Eigen::MatrixXd::Zero(n_z, n);
-   const qp::Sizes sizes{n, 0, 0, true};
+   const int       rows = bound_rows();
+   const qp::Sizes sizes{n, 0, rows, true};
    problem_.resize(sizes);
    solver_.prepare(sizes, options_.qp);
-   warm_.assign(std::size_t(2 * n), 0);
+   warm_.assign(std::size_t(2 * n + rows), 0);
    record_.q = Eigen::VectorXd::Zero(n);
    record_.qdot = Eigen::VectorXd::Zero(n);
    record_.values = Eigen::VectorXd::Zero(task_.value_size());
@@ -380,6 +406,20 @@ StepStatus Executor::step(const Eigen::Ref<const Eigen::VectorXd> &q,
       // Clamping keeps lb ≤ ub when q overshoots a limit within the tolerance: the step moves back.
       problem_.lb[j] = std::clamp(lo, -v, v);
       problem_.ub[j] = std::clamp(hi, -v, v);
+   }
+   // Skill-space bounds, linearised: lower ≤ x + J Δq ≤ upper per bounded component.
+   int row = 0;
+   for (const auto &b : options_.quantity_bounds) {
+      const double x = task_.value(b.quantity)[b.component];
+      const auto   J = task_.jacobian(b.quantity).row(b.component);
+      if (std::isfinite(b.lower)) { // −J Δq ≤ x − lower
+         problem_.G.row(row) = -J;
+         problem_.h[row++] = x - b.lower;
+      }
+      if (std::isfinite(b.upper)) { // J Δq ≤ upper − x
+         problem_.G.row(row) = J;
+         problem_.h[row++] = b.upper - x;
+      }
    }
    const qp::Status qp_status =
        solver_.solve(problem_, std::span<const int>(warm_.data(), std::size_t(warm_count_)));

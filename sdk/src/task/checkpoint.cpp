@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace segue::task {
 namespace {
 
@@ -132,6 +134,10 @@ training_settings(const Manifest &m, std::uint64_t seed, std::size_t samples, Se
       settings["solver"] = train::to_string(t.solver);
    if (t.init_from_phase_table && type != weights::WeightType::phase_table)
       settings["init"] = {{"from", "phase_table"}, {"epochs", t.init_epochs}};
+   // Only for tasks with bounds: the files of every other task stay as they were.
+   if (std::any_of(m.quantities.begin(), m.quantities.end(),
+                   [](const QuantityEntry &q) { return !q.lower.empty(); }))
+      settings["bounds"] = t.bounds;
    if (t.restarts > 1) // only then: the files of a single initialisation stay as they were
       settings["restarts"] = {{"count", t.restarts}, {"epochs", t.restart_epochs}};
    return settings;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace segue::task {
 
@@ -104,8 +105,13 @@ std::vector<std::unique_ptr<host::SkillInstance>> skills_of_setup(Task          
 
 std::vector<train::Sample> to_samples(const Dataset &data) {
    std::vector<train::Sample> samples(data.phase.size());
-   for (std::size_t i = 0; i < samples.size(); ++i)
-      samples[i] = {data.phase[i], data.z_hat.col(long(i)), data.z_tilde.col(long(i))};
+   for (std::size_t i = 0; i < samples.size(); ++i) {
+      samples[i] = {data.phase[i], data.z_hat.col(long(i)), data.z_tilde.col(long(i)), {}, {}};
+      if (data.y_lower.cols() > 0) {
+         samples[i].y_lower = data.y_lower.col(long(i));
+         samples[i].y_upper = data.y_upper.col(long(i));
+      }
+   }
    return samples;
 }
 
@@ -126,6 +132,13 @@ Dataset build_dataset(Task &task) {
    data.z_hat.resize(layout.n_z, total);
    data.z_tilde.resize(layout.n_z, total);
    data.phase.reserve(std::size_t(total));
+   const bool bounded =
+       training.bounds && std::any_of(m.quantities.begin(), m.quantities.end(),
+                                      [](const QuantityEntry &q) { return !q.lower.empty(); });
+   if (bounded) {
+      data.y_lower.setConstant(layout.n_y, total, -std::numeric_limits<double>::infinity());
+      data.y_upper.setConstant(layout.n_y, total, std::numeric_limits<double>::infinity());
+   }
 
    const double                 dt = m.execution.dt;
    std::vector<Eigen::VectorXd> previous(layout.quantities.size()),
@@ -157,6 +170,14 @@ Dataset build_dataset(Task &task) {
             for (int c : q.channels)
                data.z_tilde.col(sample).segment(layout.channels[c].z_offset, q.tangent_dim) =
                    step_tangent;
+            const auto &entry = m.quantities[std::size_t(m.quantity_index(q.name))];
+            if (bounded && !entry.lower.empty())
+               for (int i = 0; i < q.dim; ++i) { // euclidean: value index = tangent index
+                  data.y_lower(q.y_offset + i, sample) =
+                      entry.lower[std::size_t(i)] - previous[qi][i];
+                  data.y_upper(q.y_offset + i, sample) =
+                      entry.upper[std::size_t(i)] - previous[qi][i];
+               }
          }
          for (std::size_t k = 0; k < layout.skills.size(); ++k) {
             const auto     &skill = layout.skills[k];

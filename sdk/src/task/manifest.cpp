@@ -11,8 +11,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
+#include <utility>
 
 namespace segue::task {
 namespace fs = std::filesystem;
@@ -168,8 +171,43 @@ void expect_quantity(const JsonNode &node, const std::vector<QuantityEntry> &qua
 
 namespace {
 
+// /quantities/<name>/bounds: {"lower": [...], "upper": [...]}, one number or null per component.
+void parse_bounds(const JsonNode &node, QuantityEntry &q) {
+   node.expect_object();
+   node.allow_only({"lower", "upper"});
+   if (q.spec.geometry != Geometry::euclidean)
+      node.fail(fmt::format("bounds are per component of a euclidean quantity; this one is {}",
+                            to_string(q.spec.geometry)));
+   if (node.size() == 0)
+      node.fail("expected \"lower\" and/or \"upper\"");
+   constexpr double infinity = std::numeric_limits<double>::infinity();
+   q.lower.assign(std::size_t(q.spec.dim), -infinity);
+   q.upper.assign(std::size_t(q.spec.dim), infinity);
+   for (const auto &[key, into] : {std::pair{"lower", &q.lower}, std::pair{"upper", &q.upper}}) {
+      const auto side = node.find(key);
+      if (!side)
+         continue;
+      side->expect_array();
+      if (int(side->size()) != q.spec.dim)
+         side->fail(fmt::format("expected {} entries (one per component, null: no bound), found {}",
+                                q.spec.dim, side->size()));
+      for (std::size_t i = 0; i < side->size(); ++i) {
+         const auto entry = (*side)[i];
+         if (entry.value().is_null())
+            continue;
+         if (!entry.value().is_number() || !std::isfinite(entry.value().get<double>()))
+            entry.fail("expected a finite number or null (no bound)");
+         (*into)[i] = entry.value().get<double>();
+      }
+   }
+   for (std::size_t i = 0; i < q.lower.size(); ++i)
+      if (q.lower[i] > q.upper[i])
+         node.fail(fmt::format("component {}: lower bound {} is above upper bound {}", i,
+                               q.lower[i], q.upper[i]));
+}
+
 QuantityEntry parse_quantity(const JsonNode &node, const std::string &name) {
-   node.allow_only({"geometry", "dim", "robot"});
+   node.allow_only({"geometry", "dim", "robot", "bounds"});
    QuantityEntry q;
    q.spec.name = name;
    q.pointer = node.pointer();
@@ -198,6 +236,8 @@ QuantityEntry parse_quantity(const JsonNode &node, const std::string &name) {
       robot.at(robot.has("position") ? "position" : "orientation").as_string();
    }
    q.robot = robot.value();
+   if (const auto bounds = node.find("bounds"))
+      parse_bounds(*bounds, q);
    return q;
 }
 
@@ -314,7 +354,7 @@ parse_demonstration(const JsonNode &node, const Manifest &m, const JsonNode *sha
 TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
    node.allow_only({"demonstrations", "columns", "gain", "loss", "epochs", "full_epochs", "batch",
                     "learning_rate", "schedule", "seed", "solver", "restarts", "restart_epochs",
-                    "init", "init_epochs"});
+                    "init", "init_epochs", "bounds"});
    TrainingEntry t;
    const auto    shared = node.find("columns");
    auto          demos = node.at("demonstrations");
@@ -364,6 +404,12 @@ TrainingEntry parse_training(const JsonNode &node, const Manifest &m) {
       node.at("restart_epochs").fail("expected a positive number of epochs");
    t.solver = parsed(node, "solver", train::solver_path_from_string, t.solver,
                      "expected 'auto', 'closed_form' or 'qp'");
+   t.bounds = node.get_bool("bounds", t.bounds);
+   const bool bounded = std::any_of(m.quantities.begin(), m.quantities.end(),
+                                    [](const QuantityEntry &q) { return !q.lower.empty(); });
+   if (bounded && t.bounds && t.solver == train::SolverPath::closed_form)
+      node.at("solver").fail("the quantities' bounds make the blend a QP with no closed form; "
+                             "use 'auto' or 'qp' (or \"bounds\": false)");
    return t;
 }
 

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <string>
@@ -59,6 +60,11 @@ std::unique_ptr<Execution> make_execution(Task &task, std::unique_ptr<exec::Weig
    options.quantity_weight_floor = task.manifest.execution.quantity_weight_floor;
    options.skill_time_budget = task.manifest.execution.skill_time_budget_us * 1e-6;
    options.exclude_faulty_skills = task.manifest.execution.exclude_faulty_skills;
+   for (const auto &q : task.manifest.quantities)
+      for (std::size_t i = 0; i < q.lower.size(); ++i)
+         if (std::isfinite(q.lower[i]) || std::isfinite(q.upper[i]))
+            options.quantity_bounds.push_back(
+                {task.layout.quantity_index(q.spec.name), int(i), q.lower[i], q.upper[i]});
    run->executor = std::make_unique<exec::Executor>(task.layout, task.robot, task.bindings, skills,
                                                     *run->weights, options);
    run->executor->prepare();

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace segue::train {
 
@@ -33,6 +35,28 @@ KktLoss::KktLoss(const BlendLayout      &layout,
       phases_[i] = s.phase;
    }
    d_ = z_tilde_ - z_hat_;
+   bounded_ = has_bounds(samples);
+   if (bounded_) {
+      constexpr double infinity = std::numeric_limits<double>::infinity();
+      y_lower_.setConstant(n_y_, N, -infinity);
+      y_upper_.setConstant(n_y_, N, infinity);
+      for (int i = 0; i < N; ++i) {
+         const auto &s = samples[i];
+         for (const auto &[given, into] :
+              {std::pair{&s.y_lower, &y_lower_}, std::pair{&s.y_upper, &y_upper_}}) {
+            if (given->size() == 0)
+               continue;
+            if (given->size() != n_y_ || given->hasNaN())
+               throw std::invalid_argument(fmt::format(
+                   "sample {}: bounds have {} entries (NaN: none allowed); the layout has n_y = {}",
+                   i, given->size(), n_y_));
+            into->col(i) = *given;
+         }
+         if ((y_lower_.col(i).array() > y_upper_.col(i).array()).any())
+            throw std::invalid_argument(
+                fmt::format("sample {}: a lower bound is above its upper bound", i));
+      }
+   }
    batch_phases_.resize(capacity);
    y_of_z_.assign(n_z_, 0);
    for (int i = 0; i < n_z_; ++i)
@@ -66,13 +90,28 @@ KktLoss::KktLoss(const BlendLayout      &layout,
    ybar_.resize(n_y_);
    Wd_ = Eigen::MatrixXd::Zero(n_z_, n_z_);
    dW_scratch_ = Eigen::MatrixXd::Zero(n_z_, n_z_);
+   if (bounded_ && path_ != SolverPath::qp)
+      throw std::invalid_argument("bounded samples need the QP path");
    if (path_ == SolverPath::qp) {
-      const qp::Sizes sizes{n_z_, int(P_.rows()), 0, false};
-      solver_.prepare(sizes);
+      const qp::Sizes sizes{n_z_, int(P_.rows()), 0, bounded_};
+      qp::Options     options;
+      // Round-off multipliers of a bound that is just reached must not count as active.
+      options.active_tol = 1e-9;
+      solver_.prepare(sizes, bounded_ ? options : qp::Options{});
       problem_.resize(sizes);
       problem_.A = P_;
       problem_.b.setZero();
       blend_grad_.resize(n_z_);
+      // One z entry per y component carries its bound; the equalities P z = 0 carry it to the
+      // others (bounding every copy would only add dependent rows).
+      first_z_of_y_.assign(n_y_, -1);
+      for (int a = 0; a < n_z_; ++a)
+         if (first_z_of_y_[y_of_z_[a]] < 0)
+            first_z_of_y_[y_of_z_[a]] = a;
+      if (bounded_) {
+         problem_.lb.setConstant(-std::numeric_limits<double>::infinity());
+         problem_.ub.setConstant(std::numeric_limits<double>::infinity());
+      }
    }
 }
 
@@ -237,6 +276,11 @@ double KktLoss::sample_closed_reference_diag(const Eigen::Ref<const Eigen::Vecto
 double KktLoss::sample_qp(const Eigen::MatrixXd &W, int i, Eigen::MatrixXd &dW, int position) {
    problem_.Q = W;
    problem_.c.noalias() = -W * z_hat_.col(i);
+   if (bounded_)
+      for (int j = 0; j < n_y_; ++j) {
+         problem_.lb[first_z_of_y_[j]] = y_lower_(j, i);
+         problem_.ub[first_z_of_y_[j]] = y_upper_(j, i);
+      }
    const qp::Status status = solver_.solve(problem_);
    if (status != qp::Status::optimal)
       throw std::runtime_error(fmt::format(

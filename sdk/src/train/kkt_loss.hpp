@@ -60,6 +60,9 @@ class KktLoss {
    Eigen::MatrixXd     E_, y_tilde_; // n_z × n_y; n_y × N (ỹ: z̃'s first entry per component)
    Eigen::VectorXd     inv_sigma2_;  // n_y: 1/σ² of the component's quantity (solution loss)
    Eigen::VectorXd     channels_of_y_; // n_y: how many z entries share each y entry
+   bool                bounded_ = false;
+   Eigen::MatrixXd     y_lower_, y_upper_; // n_y × N when bounded_ (±infinity: none)
+   std::vector<int>    first_z_of_y_;      // the z entry that carries y entry j's bound
    // scratch
    Eigen::VectorXd              u_, r_, e_, g_, ysum_, ynum_, ystar_, ybar_, gy_, by_;
    Eigen::MatrixXd              Wd_, dW_scratch_, WE_, M_;

@@ -52,7 +52,23 @@ std::optional<SolverPath> solver_path_from_string(std::string_view name) noexcep
    return std::nullopt;
 }
 
-SolverPath resolve_solver(SolverPath requested, Loss loss, const weights::WeightModel &model) {
+bool has_bounds(std::span<const Sample> samples) noexcept {
+   for (const auto &s : samples)
+      for (const auto *v : {&s.y_lower, &s.y_upper})
+         for (Eigen::Index j = 0; j < v->size(); ++j)
+            if (std::isfinite((*v)[j]))
+               return true;
+   return false;
+}
+
+SolverPath
+resolve_solver(SolverPath requested, Loss loss, const weights::WeightModel &model, bool bounded) {
+   if (bounded) {
+      if (requested == SolverPath::closed_form)
+         throw std::invalid_argument("solver closed_form: with quantity bounds the blend has no "
+                                     "closed form; use auto or qp");
+      return SolverPath::qp;
+   }
    const bool closed_exists = loss != Loss::reference || model.is_diagonal();
    if (requested == SolverPath::closed_form && !closed_exists)
       throw std::invalid_argument("solver closed_form: the reference loss with a full W has no "
@@ -105,7 +121,7 @@ double loss_over_all(const weights::WeightModel &model,
                      SolverPath                  solver,
                      Eigen::VectorXd            *grad) {
    check(model, layout, samples);
-   const SolverPath path = resolve_solver(solver, loss, model);
+   const SolverPath path = resolve_solver(solver, loss, model, has_bounds(samples));
    const int        N = int(samples.size()), capacity = std::min(N, 256);
    KktLoss          kkt(layout, samples, loss, path, model.is_diagonal(), capacity);
    auto             ws = model.make_workspace(capacity);
@@ -206,7 +222,7 @@ TrainReport train(weights::WeightModel   &model,
           fmt::format("epochs = {}, batch_size = {}: need epochs ≥ 0 and batch_size ≥ 1",
                       options.epochs, options.batch_size));
    TrainReport report;
-   report.solver = resolve_solver(options.solver, options.loss, model);
+   report.solver = resolve_solver(options.solver, options.loss, model, has_bounds(samples));
 
    const int N = int(samples.size());
    const int B = std::min(options.batch_size, N);

@@ -34,6 +34,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <span>
 #include <vector>
@@ -68,6 +69,14 @@ struct StepStatus {
    bool        ok() const noexcept { return fault == Fault::none; }
 };
 
+// A bound on one component of a Euclidean task quantity (a floor, a wall), in its units.
+struct QuantityBound {
+   int    quantity = -1; // index into the layout's quantities
+   int    component = 0; // 0 ≤ component < the quantity's dim
+   double lower = -std::numeric_limits<double>::infinity();
+   double upper = std::numeric_limits<double>::infinity();
+};
+
 struct ExecutorOptions {
    double dt = 0.01;   // [s] control period: velocity-level skills, velocity limits, q̇ = Δq/dt
    double gain = 0.05; // K: fraction of a target-level error removed per step (data: gain_K)
@@ -89,8 +98,13 @@ struct ExecutorOptions {
    // first skill fault latches a zero command.
    bool exclude_faulty_skills = true;
    // [s] longest evaluate() accepted, measured when the call returns; 0: no budget.
-   double      skill_time_budget = 0.0;
-   qp::Options qp;
+   double skill_time_budget = 0.0;
+   // Skill-space bounds (docs/execution.md, "Quantity bounds"): one entry per bounded component of
+   // a Euclidean quantity, lower ≤ x_i + J_i Δq ≤ upper (x the quantity's value at the measured
+   // q, J its Jacobian), linearised rows G Δq ≤ h of the per-step QP beside the joint bounds.
+   // ±infinity: no bound on that side. Empty: no rows, the QP of eq. (5) with joint bounds only.
+   std::vector<QuantityBound> quantity_bounds;
+   qp::Options                qp;
 };
 
 // A skill taken out of the blend, and why. Preallocated: at most one per skill.
@@ -169,6 +183,7 @@ class Executor {
    // excluded.
    void renormalise_weights() noexcept;
    void floor_quantity_weights() noexcept;
+   int  bound_rows() const noexcept; // inequality rows of options_.quantity_bounds
 
    BlendLayout                   layout_;
    robot::TaskMap                task_;

@@ -14,9 +14,13 @@
 namespace segue::task {
 
 struct Dataset {
-   std::vector<double> phase;    // N samples
-   Eigen::MatrixXd     z_hat;    // n_z × N: every skill's desired displacement per step (tangent)
-   Eigen::MatrixXd     z_tilde;  // n_z × N: the demonstrated displacement of each block's quantity
+   std::vector<double> phase;   // N samples
+   Eigen::MatrixXd     z_hat;   // n_z × N: every skill's desired displacement per step (tangent)
+   Eigen::MatrixXd     z_tilde; // n_z × N: the demonstrated displacement of each block's quantity
+   // n_y × N when the training problem has bounds (/quantities/*/bounds, /training/bounds): the
+   // bounds on each step's displacement, bound − value at the step's start; ±infinity: none.
+   // Empty otherwise.
+   Eigen::MatrixXd       y_lower, y_upper;
    std::vector<CsvTable> tables; // the demonstrations as read, manifest order
 };
 

@@ -23,6 +23,10 @@ struct QuantityEntry {
    nlohmann::json robot; // how the robot realises it: {"position": frame}, {"orientation": frame},
                          // {"joints": [...]}
    std::string pointer;  // e.g. /quantities/wrist.position
+   // /quantities/<name>/bounds (Euclidean quantities only): per component, ±infinity where the
+   // manifest has null; both empty when the quantity has no bounds. Enforced by the executor and,
+   // unless /training/bounds is false, by the training problem.
+   std::vector<double> lower, upper;
 };
 
 struct SkillEntry {
@@ -71,6 +75,9 @@ struct TrainingEntry {
    // (train::imitate, init_epochs epochs) before training; "random": from the seeded init only.
    bool init_from_phase_table = true;
    int  init_epochs = 300;
+   // /training/bounds: the quantities' bounds constrain the training problem (the blend QP with
+   // inequalities); false trains as if there were none (they still hold at run time).
+   bool bounds = true;
 };
 
 struct ExecutionEntry {

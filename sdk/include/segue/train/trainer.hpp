@@ -40,7 +40,16 @@ struct Sample {
    double          phase = 0.0; // s ∈ [0, 1]
    Eigen::VectorXd z_hat;       // n_z: every skill's desired displacement, tangent coordinates
    Eigen::VectorXd z_tilde; // n_z: the demonstrated displacement, E·ỹ (replicated per skill block)
+   // Skill-space bounds on this step's solution, y_lower ≤ y* ≤ y_upper (n_y, ±infinity: none;
+   // both empty: no bounds): a bound b on a quantity's value x is b − x at the step's start. With
+   // bounds the blend is the QP min ½(Ey − ẑ)ᵀW(Ey − ẑ) s.t. the bounds, which has no closed form:
+   // the trainer solves it with qp::Solver and differentiates it through its active set.
+   Eigen::VectorXd y_lower;
+   Eigen::VectorXd y_upper;
 };
+
+// True when some sample has a finite bound.
+bool has_bounds(std::span<const Sample> samples) noexcept;
 
 enum class Loss { solution, paper, reference };
 enum class SolverPath { automatic, closed_form, qp };
@@ -92,9 +101,12 @@ struct TrainReport {
 };
 
 // The path `requested` resolves to for this model and loss (automatic → closed form when one
-// exists). Throws std::invalid_argument when closed_form is requested but none exists (reference
-// loss, full W).
-SolverPath resolve_solver(SolverPath requested, Loss loss, const weights::WeightModel &model);
+// exists; with bounds, the QP). Throws std::invalid_argument when closed_form is requested but none
+// exists (reference loss with a full W, or bounded samples).
+SolverPath resolve_solver(SolverPath                  requested,
+                          Loss                        loss,
+                          const weights::WeightModel &model,
+                          bool                        bounded = false);
 
 // Trains `model` in place. Throws std::invalid_argument on inconsistent sizes (naming the sample),
 // or a `resume` state that does not fit the model and options, and std::runtime_error if the QP
