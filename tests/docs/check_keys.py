@@ -33,6 +33,7 @@ SITES = {
     "task/manifest.cpp:parse_document#1": "/",
     "task/manifest.cpp:parse_quantity#1": "/quantities/*",
     "task/manifest.cpp:parse_quantity#2": "/quantities/*/robot",
+    "task/manifest.cpp:parse_bounds#1": "/quantities/*/bounds",
     "task/manifest.cpp:parse_skill#1": "/skills/*",
     "task/manifest.cpp:parse_weights#1": "/weights",
     "task/manifest.cpp:parse_demonstration#1": "/training/demonstrations/*",

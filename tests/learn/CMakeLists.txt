@@ -35,3 +35,10 @@ add_test(NAME learn.late_handover_is_learnt
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/late_handover.py $<TARGET_FILE:segue>
                  ${CMAKE_CURRENT_BINARY_DIR}/late_handover)
 set_tests_properties(learn.late_handover_is_learnt PROPERTIES LABELS "learn;cli")
+
+# The floor sample on one seed (samples/pick_and_place/floor.sh; the 5-seed table is in
+# docs/results.md): trained through the bounded QP it follows the floor, trained without the bound
+# its path along the floor is worse by more than the (here zero) seed spread; the floor holds.
+add_test(NAME learn.floor_bound_earns_its_place
+         COMMAND bash -c "SEEDS=0 CHECK=1 SEGUE='$<TARGET_FILE:segue>' bash '${PROJECT_SOURCE_DIR}/samples/pick_and_place/floor.sh' '${CMAKE_CURRENT_BINARY_DIR}/floor'")
+set_tests_properties(learn.floor_bound_earns_its_place PROPERTIES LABELS "learn;cli;sample" TIMEOUT 120)

@@ -48,7 +48,7 @@ set(task_cli_cases
   generate_reproduces_sample
   non_utf8_folder broken_pipe steps_beyond_memory dt_beyond_a_control_period
   variables_type_error_names_the_file demo_line_ends_and_signs messages_name_the_fix
-  fitted_skills_one_seed)
+  fitted_skills_one_seed bounds_errors_name_the_field)
 # Known defects: each case fails until its bug is fixed (see the docstring of the case).
 set(task_cli_bug_cases
   demo_line_numbers_after_blank_line model_other_weight_type_names_the_type plugin_throw_at_run_time

@@ -292,6 +292,32 @@ def case_channel_geometry_mismatch():
                             "wrist.position")
 
 
+def case_bounds_errors_name_the_field():
+    """/quantities/*/bounds: a wrong entry count, a non-number, lower above upper, a manifold quantity,
+    an unknown key, and the closed form asked for a bounded training problem: one line each, exit 2."""
+    def bounds(value, quantity="wrist.position"):
+        return lambda m: m["quantities"][quantity].update(bounds=value)
+    cases = [
+        (bounds({"lower": [None]}), "/quantities/wrist.position/bounds/lower", "expected 2 entries"),
+        (bounds({"lower": [None, "low"]}), "/quantities/wrist.position/bounds/lower/1",
+         "a finite number or null"),
+        (bounds({"lower": [0, 2], "upper": [None, 1]}), "/quantities/wrist.position/bounds",
+         "component 1: lower bound 2 is above upper bound 1"),
+        (bounds({"lower": [0, 0]}, "wrist.orientation"), "/quantities/wrist.orientation/bounds",
+         "euclidean", "unit_vector"),
+        (bounds({"lowr": [0, 0]}), "/quantities/wrist.position/bounds", "did you mean 'lower'"),
+        (bounds({}), "/quantities/wrist.position/bounds", "lower"),
+    ]
+    for i, (mutate, *needles) in enumerate(cases):
+        manifest = mutated(mutate, f"bounds{i}.json")
+        expect_manifest_refused(manifest, manifest, *needles)
+    def closed(m):
+        m["quantities"]["wrist.position"]["bounds"] = {"lower": [None, -6.0]}
+        m["training"]["solver"] = "closed_form"
+    manifest = mutated(closed, "bounds_closed.json")
+    expect_manifest_refused(manifest, manifest, "/training/solver", "no closed form")
+
+
 def case_unknown_channel():
     def mutate(m):
         m["skills"][0]["bind"]["positon"] = m["skills"][0]["bind"].pop("position")
