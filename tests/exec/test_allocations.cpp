@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 #include "realtime.hpp"
 
 using segue::test::CountingScope;
@@ -15,13 +17,16 @@ using namespace segue;
 
 namespace {
 
-long allocations_over_steps(std::shared_ptr<robot::PlanarTree> robot, const Eigen::VectorXd &q0) {
+long allocations_over_steps(std::shared_ptr<robot::PlanarTree> robot,
+                            const Eigen::VectorXd             &q0,
+                            exec::ExecutorOptions              options = {},
+                            Eigen::VectorXd                   *wrist = nullptr) {
    test::PaperTask     task = test::paper_task();
    test::PoseAttractor pick({-8.5, 8.5}, test::pi), place({-5.5, -8.5}, -test::pi / 2);
    test::JointTarget   close(test::gripper_close), open(test::gripper_open);
    exec::FixedWeights  weights(task.layout, {0.7, 0.3, 0.4, 0.6});
    exec::Executor      executor(task.layout, robot, task.bindings, {&pick, &place, &close, &open},
-                                weights);
+                                weights, options);
    executor.prepare();
    Eigen::VectorXd q = q0, qdot(q0.size());
    RealtimeScope   realtime;
@@ -32,6 +37,10 @@ long allocations_over_steps(std::shared_ptr<robot::PlanarTree> robot, const Eige
    }
    const long seen = realtime.count();
    REQUIRE(ok);
+   if (wrist != nullptr) {
+      *wrist = Eigen::VectorXd(executor.task_map().value_size());
+      executor.quantity_values(q, *wrist);
+   }
    return seen;
 }
 
@@ -46,6 +55,18 @@ TEST_CASE("the interposer sees allocations") {
 
 TEST_CASE("a control step of the teacher allocates nothing") {
    CHECK(allocations_over_steps(robot::paper_teacher(), test::teacher_q0()) == 0);
+}
+
+TEST_CASE("a control step with quantity bounds (a floor the run reaches) allocates nothing") {
+   Eigen::VectorXd free, bounded;
+   allocations_over_steps(robot::paper_teacher(), test::teacher_q0(), {}, &free);
+   // The blend ends at y ≈ 3.4: a ceiling 1 below the unbounded end is reached.
+   exec::ExecutorOptions options;
+   options.quantity_bounds.push_back({0, 1, -50.0, free[1] - 1.0});
+   options.quantity_bounds.push_back({0, 0, -50.0, std::numeric_limits<double>::infinity()});
+   CHECK(allocations_over_steps(robot::paper_teacher(), test::teacher_q0(), options, &bounded) ==
+         0);
+   CHECK(bounded[1] == Approx(free[1] - 1.0).margin(1e-3));
 }
 
 TEST_CASE("a control step of the student allocates nothing") {
