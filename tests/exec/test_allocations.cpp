@@ -20,7 +20,8 @@ namespace {
 long allocations_over_steps(std::shared_ptr<robot::PlanarTree> robot,
                             const Eigen::VectorXd             &q0,
                             exec::ExecutorOptions              options = {},
-                            Eigen::VectorXd                   *wrist = nullptr) {
+                            Eigen::VectorXd                   *wrist = nullptr,
+                            Eigen::VectorXd                   *first = nullptr) {
    test::PaperTask     task = test::paper_task();
    test::PoseAttractor pick({-8.5, 8.5}, test::pi), place({-5.5, -8.5}, -test::pi / 2);
    test::JointTarget   close(test::gripper_close), open(test::gripper_open);
@@ -28,6 +29,10 @@ long allocations_over_steps(std::shared_ptr<robot::PlanarTree> robot,
    exec::Executor      executor(task.layout, robot, task.bindings, {&pick, &place, &close, &open},
                                 weights, options);
    executor.prepare();
+   if (first != nullptr) {
+      *first = Eigen::VectorXd(executor.task_map().value_size());
+      executor.quantity_values(q0, *first);
+   }
    Eigen::VectorXd q = q0, qdot(q0.size());
    RealtimeScope   realtime;
    bool            ok = true;
@@ -58,15 +63,18 @@ TEST_CASE("a control step of the teacher allocates nothing") {
 }
 
 TEST_CASE("a control step with quantity bounds (a floor the run reaches) allocates nothing") {
-   Eigen::VectorXd free, bounded;
-   allocations_over_steps(robot::paper_teacher(), test::teacher_q0(), {}, &free);
-   // The blend ends at y ≈ 3.4: a ceiling 1 below the unbounded end is reached.
+   Eigen::VectorXd free, start, bounded;
+   allocations_over_steps(robot::paper_teacher(), test::teacher_q0(), {}, &free, &start);
+   // A bound halfway along the unbounded run's wrist height: reached, then held.
+   const double          middle = 0.5 * (start[1] + free[1]);
+   const bool            down = free[1] < start[1];
    exec::ExecutorOptions options;
-   options.quantity_bounds.push_back({0, 1, -50.0, free[1] - 1.0});
-   options.quantity_bounds.push_back({0, 0, -50.0, std::numeric_limits<double>::infinity()});
+   constexpr double      inf = std::numeric_limits<double>::infinity();
+   options.quantity_bounds.push_back({0, 1, down ? middle : -inf, down ? inf : middle});
+   options.quantity_bounds.push_back({0, 0, -50.0, 50.0});
    CHECK(allocations_over_steps(robot::paper_teacher(), test::teacher_q0(), options, &bounded) ==
          0);
-   CHECK(bounded[1] == Approx(free[1] - 1.0).margin(1e-3));
+   CHECK(bounded[1] == Approx(middle).margin(1e-3));
 }
 
 TEST_CASE("a control step of the student allocates nothing") {
