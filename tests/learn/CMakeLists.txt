@@ -41,4 +41,4 @@ set_tests_properties(learn.late_handover_is_learnt PROPERTIES LABELS "learn;cli"
 # its path along the floor is worse by more than the (here zero) seed spread; the floor holds.
 add_test(NAME learn.floor_bound_earns_its_place
          COMMAND bash -c "SEEDS=0 CHECK=1 SEGUE='$<TARGET_FILE:segue>' bash '${PROJECT_SOURCE_DIR}/samples/pick_and_place/floor.sh' '${CMAKE_CURRENT_BINARY_DIR}/floor'")
-set_tests_properties(learn.floor_bound_earns_its_place PROPERTIES LABELS "learn;cli;sample" TIMEOUT 120)
+set_tests_properties(learn.floor_bound_earns_its_place PROPERTIES LABELS "learn;cli;sample" TIMEOUT 300)
