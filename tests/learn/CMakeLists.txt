@@ -1,5 +1,6 @@
 # Tests of segue::weights and segue::train (weight models, Adam, the KKT-loss trainer).
-add_executable(test_learn test_main.cpp test_mlp.cpp test_weights.cpp test_train.cpp test_names.cpp)
+add_executable(test_learn test_main.cpp test_mlp.cpp test_weights.cpp test_train.cpp test_names.cpp
+                          test_bounds.cpp)
 target_link_libraries(test_learn PRIVATE segue::train segue::weights Catch2::Catch2)
 target_compile_definitions(test_learn PRIVATE SEGUE_LEARN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 segue_strict_warnings(test_learn)
@@ -34,3 +35,10 @@ add_test(NAME learn.late_handover_is_learnt
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/late_handover.py $<TARGET_FILE:segue>
                  ${CMAKE_CURRENT_BINARY_DIR}/late_handover)
 set_tests_properties(learn.late_handover_is_learnt PROPERTIES LABELS "learn;cli")
+
+# The floor sample on one seed (samples/pick_and_place/floor.sh; the 5-seed table is in
+# docs/results.md): trained through the bounded QP it follows the floor, trained without the bound
+# its path along the floor is worse by more than the (here zero) seed spread; the floor holds.
+add_test(NAME learn.floor_bound_earns_its_place
+         COMMAND bash -c "SEEDS=0 CHECK=1 SEGUE='$<TARGET_FILE:segue>' bash '${PROJECT_SOURCE_DIR}/samples/pick_and_place/floor.sh' '${CMAKE_CURRENT_BINARY_DIR}/floor'")
+set_tests_properties(learn.floor_bound_earns_its_place PROPERTIES LABELS "learn;cli;sample" TIMEOUT 300)
