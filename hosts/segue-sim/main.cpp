@@ -3,6 +3,7 @@
 // check passes, 1 a check failed or the run stopped (a fault, an unstable simulation), 2 bad input
 // (manifest, model, an MJCF MuJoCo does not compile, overlapping bodies, an object out of reach),
 // 3 a skill misbehaved.
+#include "render.hpp"
 #include "simulator.hpp"
 
 #include "../segue/process_guard.hpp"
@@ -24,14 +25,16 @@ namespace {
 
 constexpr const char *usage =
     "usage: segue-sim MANIFEST (--model MODEL | --manual) -o DIR [--variables FILE]\n"
-    "                 [--plugin-path P]... [--json] [--quiet]\n"
+    "                 [--plugin-path P]... [--json] [--quiet] [--no-frames]\n"
     "\n"
     "Runs the task with physics in the loop: each control step reads the joints from\n"
     "MuJoCo, calls segue::Controller and applies the joint-velocity command through\n"
     "the generated model's servos (docs/simulation.md). Writes DIR/trajectory.csv\n"
     "(measured joints), DIR/metrics.json (the checks, /simulation/checks and the\n"
     "simulation's measures), DIR/objects.csv (object poses and contacts) and\n"
-    "DIR/model.xml (the generated MJCF).\n"
+    "DIR/model.xml (the generated MJCF) and DIR/frame_*.png (frames rendered\n"
+    "offscreen at the phases of /simulation/render; needs a display: xvfb-run -a).\n"
+    "  --no-frames    render no frames (no display needed)\n"
     "  --model-xml    print the generated MJCF on stdout and exit (no run, no -o)\n"
     "Exit 0 all checks pass, 1 a check failed or the run stopped, 2 bad input, 3 a\n"
     "skill failed.\n";
@@ -72,6 +75,7 @@ int run(int argc, char **argv) {
    }
    const bool               manual = take("--manual");
    const bool               model_xml = take("--model-xml");
+   const bool               no_frames = take("--no-frames");
    std::vector<std::string> allowed{"--json", "--quiet", "--plugin-path", "--variables"};
    if (!model_xml)
       allowed.emplace_back("-o");
@@ -95,7 +99,37 @@ int run(int argc, char **argv) {
       std::shared_ptr<const weights::WeightModel> model;
       if (!manual)
          model = task::load_model_file(args->model, *task);
-      const auto out = sim::simulate(task, model);
+      // The frames need an OpenGL context (a display): opened before the run, so that frames the
+      // manifest asks for (/simulation/render) are refused at once (exit 2, no output) without one;
+      // with the default frames, the run goes on without them after a one-line warning.
+      std::unique_ptr<sim::GlContext> gl;
+      std::string                     frames_skipped;
+      if (no_frames) {
+         frames_skipped = "--no-frames";
+      } else {
+         try {
+            gl = std::make_unique<sim::GlContext>();
+         } catch (const sim::RenderUnavailable &e) {
+            const auto &render = task->manifest.simulation->render;
+            if (render.given)
+               throw task::InputError(fmt::format(
+                   "{}: {}: cannot render the frames asked for: {}; run under xvfb-run -a, or "
+                   "pass --no-frames",
+                   task->manifest.file, render.pointer, e.what()));
+            frames_skipped = fmt::format("no display: {}", e.what());
+            fmt::print(stderr,
+                       "segue-sim: warning: frames skipped ({}); run under xvfb-run -a for "
+                       "them, or pass --no-frames\n",
+                       frames_skipped);
+         }
+      }
+      auto out = sim::simulate(task, model);
+      out.frames_skipped = frames_skipped;
+      if (gl) {
+         sim::render_frames(*gl, *task, out);
+         out.states.clear();
+         gl.reset();
+      }
       sim::write_simulation(args->output, *task, out);
       const int code = sim::exit_code(out);
       if (args->json) {
@@ -119,9 +153,10 @@ int run(int argc, char **argv) {
          if (out.measures["real_time_factor"].is_number())
             fmt::print(cli::output(), "  real-time factor {:.1f}\n",
                        out.measures["real_time_factor"].get<double>());
-         fmt::print(cli::output(),
-                    "wrote {}/trajectory.csv, metrics.json, objects.csv, model.xml\n",
-                    args->output);
+         fmt::print(
+             cli::output(), "wrote {}/trajectory.csv, metrics.json, objects.csv, model.xml{}\n",
+             args->output,
+             out.frames.empty() ? std::string() : fmt::format(", {} frames", out.frames.size()));
       }
       for (const auto &e : out.run.trajectory.exclusions)
          fmt::print(stderr, "segue-sim: skill '{}' excluded at step {}: {}\n",

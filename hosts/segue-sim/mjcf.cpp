@@ -286,6 +286,10 @@ std::string generate_mjcf(const robot::RobotModel     &robot,
    xml << "    <joint damping=\"" << num(o.damping) << "\" armature=\"" << num(o.armature)
        << "\"/>\n";
    xml << "  </default>\n";
+   // For the frames only (render.hpp): a light grey background instead of OpenGL's black.
+   xml << "  <asset>\n    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" "
+          "rgb1=\"0.92 0.94 0.97\" rgb2=\"0.78 0.82 0.88\" width=\"32\" height=\"32\"/>\n"
+          "  </asset>\n";
    xml << "  <worldbody>\n";
    xml << "    <light pos=\"0 0 3\" dir=\"0 0 -1\"/>\n";
    if (tree)

@@ -321,6 +321,9 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
       }
    };
    record_pose(0);
+   // The states the frames are rendered from: reserved before the run (no allocation per step).
+   out.states.assign(std::size_t(steps) + 1, std::vector<double>(std::size_t(m->nq)));
+   std::copy(d->qpos, d->qpos + m->nq, out.states[0].begin());
 
    Eigen::VectorXd     q(dof), qdot(dof), q_ref = q0;
    const auto         &limits = task.robot->limits();
@@ -396,6 +399,7 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
          break;
       }
       record_pose(t + 1);
+      std::copy(d->qpos, d->qpos + m->nq, out.states[std::size_t(t) + 1].begin());
       for (int j = 0; j < dof; ++j)
          q[j] = d->qpos[qpos_adr[std::size_t(j)]];
       traj.q.row(t + 1) = q.transpose();
@@ -403,6 +407,7 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
       traj.values.row(t + 1) = map.values().transpose();
    }
    traj.completed = t;
+   out.states.resize(std::size_t(t) + 1);
    traj.status.message = traj.message.c_str();
    for (const auto &e : controller.exclusions())
       traj.exclusions.push_back(e);
@@ -564,6 +569,18 @@ nlohmann::ordered_json simulation_metrics(const task::Task &task, const Simulati
          metrics["checks"][c.name]["min"] = *c.min_bound;
    }
    metrics["simulation"] = out.measures;
+   auto frames = nlohmann::ordered_json::array();
+   for (const auto &f : out.frames)
+      frames.push_back({{"file", f.file},
+                        {"at", f.at},
+                        {"requested", f.requested},
+                        {"step", f.step},
+                        {"time", f.time},
+                        {"phase", f.phase}});
+   metrics["simulation"]["frames"] = frames;
+   metrics["simulation"]["frames_skipped"] = out.frames_skipped.empty()
+                                                 ? nlohmann::ordered_json()
+                                                 : nlohmann::ordered_json(out.frames_skipped);
    return metrics;
 }
 
@@ -577,6 +594,8 @@ void write_simulation(const std::string       &dir,
       folder.write("metrics.json", metrics.dump(1) + "\n");
       folder.write("objects.csv", out.objects_csv);
       folder.write("model.xml", out.mjcf);
+      for (const auto &f : out.frames)
+         folder.write(f.file, f.png);
       folder.commit();
    } catch (const files::FileError &e) {
       throw task::InputError(e.what());

@@ -32,6 +32,17 @@ using ModelPointer = std::unique_ptr<mjModel_, ModelDeleter>;
 // task::InputError "<where>: MuJoCo cannot compile the simulation model: <MuJoCo's error>".
 ModelPointer compile_mjcf(const std::string &xml, const std::string &where);
 
+// A rendered frame of the run (docs/simulation.md, "Pictures").
+struct Frame {
+   std::string file;          // frame_phase_0.50.png, frame_time_1.20s.png
+   std::string at;            // "phase" or "time": what was asked for
+   double      requested = 0; // the phase or the time [s] asked for
+   int         step = 0;      // the state after `step` control steps (0: the initial state)
+   double      time = 0.0;    // step × dt [s]
+   double      phase = 0.0;   // the controller's phase at that step
+   std::string png;
+};
+
 struct SimulationOutcome {
    task::RunOutcome                run;      // measured trajectory, the manifest's /checks
    std::vector<task::CheckOutcome> checks;   // /simulation/checks
@@ -39,6 +50,11 @@ struct SimulationOutcome {
    std::string objects_csv; // per control step: time, each free body's pose, contacts
    std::string mjcf;        // the generated model
    bool        unstable = false;
+   // MuJoCo's qpos after each completed control step (row 0: the initial state), for the frames.
+   std::vector<std::vector<double>> states;
+   std::vector<Frame>               frames;         // rendered after the run (render.hpp)
+   std::string                      frames_skipped; // why there are none, when rendering was off
+   bool                             frames_wanted = true;
 };
 
 // The model MuJoCo compiles for `task` (its /simulation section; an empty one when absent).
@@ -57,7 +73,7 @@ nlohmann::ordered_json simulation_metrics(const task::Task &task, const Simulati
 // The run folder: trajectory.csv, metrics.json, objects.csv, model.xml, committed as a whole.
 void write_simulation(const std::string &dir, const task::Task &task, const SimulationOutcome &out);
 inline const std::vector<std::string> simulation_folder_files{
-    "trajectory.csv", "metrics.json", "objects.csv", "model.xml", "report.html"};
+    "trajectory.csv", "metrics.json", "objects.csv", "model.xml", "report.html", "frame_*.png"};
 
 // The outcome's exit code as `segue run`'s: 0 all checks pass, 1 a check failed or the run
 // stopped, 3 a skill was excluded or failed.

@@ -17,3 +17,13 @@ foreach(case pick_and_place_one_seed mjcf_does_not_compile overlapping_bodies ou
                    ${PROJECT_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/work ${case})
   set_tests_properties("sim: ${case}" PROPERTIES LABELS "sim;cli" TIMEOUT 300)
 endforeach()
+
+# One frame rendered offscreen with MuJoCo's segmentation rendering, under a virtual X server
+# (xvfb-run, Debian's xvfb): the robot's geoms and the box inside their projected bounding boxes.
+find_package(ZLIB REQUIRED)
+add_executable(test_sim_render test_render.cpp)
+target_link_libraries(test_sim_render PRIVATE segue_sim_core Catch2::Catch2 ZLIB::ZLIB)
+target_compile_definitions(test_sim_render PRIVATE SEGUE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
+segue_strict_warnings(test_sim_render)
+add_test(NAME "sim: render segmentation" COMMAND xvfb-run -a $<TARGET_FILE:test_sim_render>)
+set_tests_properties("sim: render segmentation" PROPERTIES LABELS sim TIMEOUT 120)

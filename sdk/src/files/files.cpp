@@ -176,8 +176,16 @@ void check_output_folder(const std::string &path, const std::vector<std::string>
    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
       const std::string name = it->path().filename().string();
       const auto        status = it->symlink_status(ec);
-      if (std::find(names.begin(), names.end(), name) == names.end() ||
-          !fs::is_regular_file(status))
+      // A name with one '*' stands for the names with its prefix and suffix ("frame_*.png").
+      const auto matches = [&](const std::string &pattern) {
+         const auto star = pattern.find('*');
+         if (star == std::string::npos)
+            return pattern == name;
+         const std::string_view prefix(pattern.data(), star), suffix(pattern.data() + star + 1);
+         return name.size() >= prefix.size() + suffix.size() && name.starts_with(prefix) &&
+                name.ends_with(suffix);
+      };
+      if (std::none_of(names.begin(), names.end(), matches) || !fs::is_regular_file(status))
          fail(dir, fmt::format("holds '{}', which this command does not write: refusing to replace "
                                "the folder (choose a new or empty folder)",
                                name));

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -173,6 +174,68 @@ SimulationCheck parse_sim_check(const JsonNode &node, const SimulationEntry &s) 
    return c;
 }
 
+SimulationRender parse_render(const JsonNode &node) {
+   node.expect_object();
+   node.allow_only({"phases", "times", "width", "height", "camera"});
+   SimulationRender r;
+   r.given = true;
+   r.pointer = node.pointer();
+   if (const auto phases = node.find("phases")) {
+      r.phases = phases->as_numbers();
+      for (double p : r.phases)
+         if (!(p >= 0.0 && p <= 1.0))
+            phases->fail("expected phases in [0, 1]");
+   }
+   if (const auto times = node.find("times")) {
+      r.times = times->as_numbers();
+      for (double t : r.times)
+         if (!(t >= 0.0) || !std::isfinite(t))
+            times->fail("expected times [s] >= 0");
+   }
+   for (auto *list : {&r.phases, &r.times}) {
+      std::sort(list->begin(), list->end());
+      if (std::adjacent_find(list->begin(), list->end()) != list->end())
+         node.at(list == &r.phases ? "phases" : "times").fail("a value listed twice");
+   }
+   if (r.phases.size() + r.times.size() > 100)
+      node.fail("at most 100 frames (phases and times)");
+   const auto pixels = [&](std::string_view key, int fallback) {
+      const auto value = node.find(key);
+      if (!value)
+         return fallback;
+      const double v = value->as_number();
+      if (!(v >= 16.0 && v <= 4096.0) || v != std::floor(v))
+         value->fail("expected a whole number of pixels in [16, 4096]");
+      return int(v);
+   };
+   r.width = pixels("width", r.width);
+   r.height = pixels("height", r.height);
+   if (const auto camera = node.find("camera")) {
+      camera->expect_object();
+      camera->allow_only({"lookat", "distance", "azimuth", "elevation", "fovy"});
+      auto &c = r.camera;
+      if (const auto lookat = camera->find("lookat"))
+         c.lookat = point3(*lookat);
+      if (camera->has("distance"))
+         c.distance = positive(*camera, "distance", 1.0);
+      const auto degrees = [&](std::string_view key, double lo, double hi) {
+         std::optional<double> out;
+         if (const auto value = camera->find(key)) {
+            const double v = value->as_number();
+            if (!(v >= lo && v <= hi))
+               value->fail(fmt::format("expected degrees in [{:g}, {:g}]", lo, hi));
+            out = v;
+         }
+         return out;
+      };
+      c.azimuth = degrees("azimuth", -360.0, 360.0);
+      c.elevation = degrees("elevation", -90.0, 90.0);
+      if (const auto fovy = degrees("fovy", 1.0, 170.0))
+         c.fovy = *fovy;
+   }
+   return r;
+}
+
 } // namespace
 
 std::string to_string(BodyShape shape) {
@@ -198,7 +261,7 @@ int SimulationEntry::body_index(const std::string &name) const noexcept {
 
 SimulationEntry parse_simulation(const JsonNode &node, double dt) {
    node.expect_object();
-   node.allow_only({"timestep", "robot", "bodies", "checks", "perturbations"});
+   node.allow_only({"timestep", "robot", "bodies", "checks", "perturbations", "render"});
    SimulationEntry s;
    s.pointer = node.pointer();
    s.timestep = positive(node, "timestep", s.timestep);
@@ -210,6 +273,8 @@ SimulationEntry parse_simulation(const JsonNode &node, double dt) {
               "the physics step must divide the control period /execution/dt = {:g} s", dt));
    if (const auto robot = node.find("robot"))
       s.robot = parse_robot_options(*robot);
+   if (const auto render = node.find("render"))
+      s.render = parse_render(*render);
    std::set<std::string> names;
    if (const auto bodies = node.find("bodies")) {
       bodies->expect_array();

@@ -54,8 +54,8 @@ void check_output_folder(const std::string &dir, const std::vector<std::string> 
 // existing one with renameat2(RENAME_EXCHANGE) (where a file system lacks it: `dir` renamed aside,
 // the new folder renamed in), after which the previous folder is removed. A reader sees the old
 // folder or the new one, never a mix. An existing `dir` is replaced only if it is a folder holding
-// nothing but files named in `replaceable` (a previous output of the same kind); anything else is
-// refused. Not committed (an exception, a return): the destructor removes the temporary folder.
+// nothing but files named in `replaceable` (a previous output of the same kind; a name with one '*'
+// matches any text in its place: "frame_*.png"); anything else is refused. Not committed (an exception, a return): the destructor removes the temporary folder.
 class OutputFolder {
  public:
    OutputFolder(std::string dir, std::vector<std::string> replaceable);

@@ -85,6 +85,26 @@ struct SimulationPerturbation {
    std::string           pointer;
 };
 
+// /simulation/render/camera: MuJoCo's free camera (docs/simulation.md, "Pictures"). An absent field
+// takes the default that frames the robot's reach and the scene's bodies.
+struct SimulationCamera {
+   std::optional<std::array<double, 3>> lookat;      // [m] the point looked at (world frame)
+   std::optional<double>                distance;    // [m] from `lookat`
+   std::optional<double>                azimuth;     // [deg] about the world's z axis
+   std::optional<double>                elevation;   // [deg] above the x-y plane (−90: from +z)
+   double                               fovy = 45.0; // [deg] vertical field of view
+};
+
+// /simulation/render: frames rendered offscreen at chosen phases (or times) of the run.
+struct SimulationRender {
+   std::vector<double> phases{0.0, 0.25, 0.5, 0.75, 1.0}; // in [0, 1]
+   std::vector<double> times;                             // [s], besides the phases
+   int                 width = 480, height = 360;         // [px]
+   SimulationCamera    camera;
+   bool                given = false; // the manifest holds /simulation/render (frames required)
+   std::string         pointer = "/simulation/render";
+};
+
 struct SimulationEntry {
    double                       timestep = 0.002; // [s] physics step; /execution/dt a multiple
    int                          substeps = 5;     // dt / timestep
@@ -92,6 +112,7 @@ struct SimulationEntry {
    std::vector<SimulationBody>  bodies;
    std::vector<SimulationCheck> checks;
    std::vector<SimulationPerturbation> perturbations;
+   SimulationRender                    render;
    std::string                         pointer = "/simulation";
    int body_index(const std::string &name) const noexcept; // −1 when absent
 };
