@@ -67,6 +67,8 @@ svg.plot text.label { font-size: 10px; fill: #222; }
 .view3d-controls { margin: 6px 0; font-size: 13px; }
 .view3d-controls input { width: 640px; vertical-align: middle; }
 .view3d-missing { color: #c62828; }
+.filmstrip { display: flex; gap: 10px; overflow-x: auto; padding-bottom: 6px; }
+.filmstrip img { max-height: 170px; border: 1px solid #ccc; display: block; }
 )";
 
 std::vector<double> column(const task::CsvTable &table, const std::string &name) {
@@ -251,6 +253,107 @@ std::string checks_section(const Inputs &in) {
           escape_html(result));
    }
    return out + "</table>\n";
+}
+
+const char *sim_check_type(task::SimulationCheckType t) {
+   switch (t) {
+   case task::SimulationCheckType::object_at_end:
+      return "object_at_end";
+   case task::SimulationCheckType::object_lifted:
+      return "object_lifted";
+   case task::SimulationCheckType::object_never_dropped:
+      return "object_never_dropped";
+   case task::SimulationCheckType::object_off_fixtures:
+      return "object_off_fixtures";
+   case task::SimulationCheckType::object_contact_force:
+      return "object_contact_force";
+   }
+   return "?";
+}
+
+std::string base64(const std::string &bytes) {
+   static const char *const digits =
+       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+   std::string out;
+   out.reserve((bytes.size() + 2) / 3 * 4);
+   for (std::size_t i = 0; i < bytes.size(); i += 3) {
+      const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+      std::uint32_t     v = 0;
+      for (std::size_t k = 0; k < 3; ++k)
+         v = (v << 8) | (k < n ? std::uint8_t(bytes[i + k]) : 0u);
+      for (std::size_t k = 0; k < 4; ++k)
+         out.push_back(k <= n ? digits[(v >> (18 - 6 * k)) & 63u] : '=');
+   }
+   return out;
+}
+
+// A `segue-sim` run (metrics.json's "simulation"): the simulation checks and the frames rendered
+// along the run, a filmstrip in step order, each PNG inline.
+std::string simulation_section(const Inputs &in) {
+   if (!in.metrics.contains("simulation") || !in.metrics["simulation"].is_object())
+      return {};
+   const auto &sim = in.metrics["simulation"];
+   std::string out = "<h2>Simulation checks</h2>\n";
+   const auto &checks = in.metrics.value("checks", nlohmann::json::object());
+   if (!in.manifest.simulation || in.manifest.simulation->checks.empty()) {
+      out += "<p>The manifest declares no simulation checks.</p>\n";
+   } else {
+      out += "<table class=\"checks\">\n<tr><th>check</th><th>type</th><th>body</th><th>value</"
+             "th><th>bound</th><th>result</th></tr>\n";
+      const auto &s = *in.manifest.simulation;
+      for (const auto &c : s.checks) {
+         const auto  it = checks.find(c.name);
+         std::string value = "—", bound = "—", result = "missing", css = "fail";
+         if (it != checks.end()) {
+            value = number((*it)["value"]);
+            const auto &max = (*it)["bound"];
+            const auto  min = it->value("min", nlohmann::json());
+            bound = min.is_null() ? "≤ " + number(max) : "≥ " + number(min);
+            const bool pass = (*it)["pass"].get<bool>();
+            result = pass ? "pass" : "FAIL";
+            css = pass ? "pass" : "fail";
+         }
+         out += fmt::format(
+             R"(<tr><td>{}</td><td>{}</td><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="{}">{}</td></tr>)"
+             "\n",
+             escape_html(c.name), sim_check_type(c.type),
+             escape_html(s.bodies[std::size_t(c.body)].name), value, bound, css,
+             escape_html(result));
+      }
+      out += "</table>\n";
+   }
+   if (sim.contains("real_time_factor") && sim["real_time_factor"].is_number())
+      out += fmt::format("<p class=\"meta\">{} · real-time factor {:.1f}</p>\n",
+                         escape_html(sim.value("engine", std::string("MuJoCo"))),
+                         sim["real_time_factor"].get<double>());
+   out += "<h2>The run in pictures</h2>\n";
+   const auto frames = sim.value("frames", nlohmann::json::array());
+   if (frames.empty()) {
+      const auto why = sim.value("frames_skipped", nlohmann::json());
+      return out + fmt::format("<p>No frames were rendered{}.</p>\n",
+                               why.is_string() ? " (" + escape_html(why.get<std::string>()) + ")"
+                                               : std::string());
+   }
+   out += "<div class=\"filmstrip\">\n";
+   for (const auto &f : frames) {
+      const std::string name = f.value("file", std::string());
+      if (name.empty() || name.find('/') != std::string::npos)
+         throw task::InputError(
+             fmt::format("{}: /simulation/frames: a frame without a plain file name",
+                         (fs::path(in.dir) / "metrics.json").string()));
+      std::string png;
+      try {
+         png = files::read_input((fs::path(in.dir) / name).string(), "a frame (PNG)");
+      } catch (const files::FileError &e) {
+         throw task::InputError(e.what());
+      }
+      out += fmt::format(
+          R"(<figure><img alt="{}" src="data:image/png;base64,{}"><figcaption>phase {:.2f} · t = {:.2f} s · step {}</figcaption></figure>)"
+          "\n",
+          escape_html(name), base64(png), f.value("phase", 0.0), f.value("time", 0.0),
+          f.value("step", 0));
+   }
+   return out + "</div>\n";
 }
 
 // The teacher's weights when a check (weight_rmse) names demonstration columns for every skill of
@@ -845,6 +948,7 @@ std::string render_report(const std::string &dir, const ReportOptions &options) 
                        escape_html(in.manifest.name), style);
    html += header_section(in);
    html += checks_section(in);
+   html += simulation_section(in);
    html += weights_section(in);
    html += quantities_section(in);
    html += time_section(in);
