@@ -43,6 +43,8 @@ SITES = {
     "task/simulation.cpp:parse_simulation#2": "/simulation/perturbations/*",
     "task/simulation.cpp:parse_robot_options#1": "/simulation/robot",
     "task/simulation.cpp:parse_body#1": "/simulation/bodies/*",
+    "task/simulation.cpp:parse_render#1": "/simulation/render",
+    "task/simulation.cpp:parse_render#2": "/simulation/render/camera",
     "robot/description.cpp:parse_robot#1": "/robot[planar]",
     "robot/description.cpp:entry#1": "/robot[planar]/joints/*[chain]",
     "robot/description.cpp:entry#2": "/robot[planar]/joints/*[joint]",

@@ -4,7 +4,9 @@
 # start, an object out of reach, a physics step that does not divide dt, an unknown key (exit 2, one
 # line naming the file and JSON pointer, no output folder), a simulation that becomes unstable
 # (exit 1 naming the step, the folder written whole, zero command), a push on an unknown body; a push on
-# the wrist the blended skills recover from, and one on the box that tears it out of the grasp.
+# the wrist the blended skills recover from, and one on the box that tears it out of the grasp;
+# frames rendered under xvfb-run (listed in metrics.json, a filmstrip in `segue report`) and, without a
+# display, refused (asked for) or skipped with a warning (the default).
 #
 # usage: sim_test.sh SEGUE SEGUE_SIM SAMPLES_DIR WORK_DIR CASE
 set -uo pipefail
@@ -143,6 +145,62 @@ for r in rows:
     for k, v in r.items():
         assert v not in ("nan", "-nan", "inf"), (k, v)
 PY
+  ;;
+frames)
+  # Frames at the phases /simulation/render asks for (under xvfb-run -a), listed in metrics.json in
+  # step order, each a PNG of the asked size; `segue report` shows them as a filmstrip (inline) with
+  # the simulation checks. The manual sequence: no training needed.
+  variant 'm["simulation"]["render"] = {"phases": [0.5, 0.0, 1.0], "times": [1.25], "width": 160, "height": 120}'
+  code=0
+  xvfb-run -a "$sim" "$work/m.json" --manual -o "$work/out" --quiet 2> "$work/err.txt" || code=$?
+  [ "$code" = 0 ] || [ "$code" = 1 ] || fail "segue-sim exit $code: $(cat "$work/err.txt")"
+  [ ! -s "$work/err.txt" ] || fail "stderr: $(cat "$work/err.txt")"
+  "$segue" report "$work/out" --quiet || fail "segue report"
+  "$py" - "$work/out" <<'PY' || fail "frames"
+import json, re, struct, sys
+d = sys.argv[1]
+m = json.load(open(f"{d}/metrics.json"))
+frames = m["simulation"]["frames"]
+assert [f["file"] for f in frames] == ["frame_phase_0.00.png", "frame_time_1.25s.png",
+                                       "frame_phase_0.50.png", "frame_phase_1.00.png"], frames
+assert [f["step"] for f in frames] == sorted(f["step"] for f in frames), frames
+assert frames[0]["step"] == 0 and frames[1]["step"] == 125 and abs(frames[1]["time"] - 1.25) < 1e-9
+assert abs(frames[2]["phase"] - 0.5) < 0.01 and frames[3]["phase"] == 1.0, frames
+assert m["simulation"]["frames_skipped"] is None
+sizes = set()
+for f in frames:
+    png = open(f"{d}/{f['file']}", "rb").read()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and png[12:16] == b"IHDR", f
+    assert struct.unpack(">II", png[16:24]) == (160, 120), f
+    sizes.add(png)
+assert len(sizes) == len(frames), "two frames are the same picture"
+html = open(f"{d}/report.html").read()
+assert "<h2>Simulation checks</h2>" in html and "<h2>The run in pictures</h2>" in html
+assert len(re.findall(r'<img alt="frame_[^"]*" src="data:image/png;base64,', html)) == 4
+for c in ("box_at_place", "box_off_the_tables", "box_never_dropped"):
+    assert f"<td>{c}</td><td>object_" in html, c
+assert "phase 0.50 · t = 2.00 s · step 200" in html
+PY
+  # Run again into the same folder (its frames are ours to replace), then with --no-frames.
+  xvfb-run -a "$sim" "$work/m.json" --manual -o "$work/out" --quiet --no-frames 2> "$work/err.txt"
+  [ ! -s "$work/err.txt" ] || fail "stderr: $(cat "$work/err.txt")"
+  ls "$work/out" | grep -q '^frame_' && fail "--no-frames: frames written"
+  "$py" -c "import json,sys; s=json.load(open(sys.argv[1]))['simulation']; assert s['frames']==[] and s['frames_skipped']=='--no-frames', s" "$work/out/metrics.json" || fail "--no-frames metrics"
+  ;;
+frames_no_display)
+  # No display: frames the manifest asks for are refused before the run (exit 2, one line naming
+  # /simulation/render, no output); the default frames are skipped with a one-line warning.
+  variant 'm["simulation"]["render"] = {"phases": [0.5]}'
+  expect_refused 2 "/simulation/render" env -u DISPLAY -u WAYLAND_DISPLAY "$sim" "$work/m.json" --manual -o "$work/out"
+  variant 'pass'
+  code=0
+  env -u DISPLAY -u WAYLAND_DISPLAY "$sim" "$work/m.json" --manual -o "$work/out" --quiet 2> "$work/err.txt" || code=$?
+  [ "$code" = 0 ] || [ "$code" = 1 ] || fail "exit $code: $(cat "$work/err.txt")"
+  [ "$(wc -l < "$work/err.txt")" = 1 ] && grep -q "warning: frames skipped" "$work/err.txt" || fail "no one-line warning: $(cat "$work/err.txt")"
+  ls "$work/out" | grep -q '^frame_' && fail "frames written without a display"
+  "$py" -c "import json,sys; s=json.load(open(sys.argv[1]))['simulation']; assert s['frames']==[] and 'no display' in s['frames_skipped'], s" "$work/out/metrics.json" || fail "metrics"
+  "$segue" report "$work/out" --quiet || fail "segue report"
+  grep -q "No frames were rendered (no display" "$work/out/report.html" || fail "the report does not say why there are no frames"
   ;;
 *) fail "unknown case $case" ;;
 esac
