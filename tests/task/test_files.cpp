@@ -81,6 +81,31 @@ TEST_CASE("files: a commit replaces a previous output as a whole, and refuses a 
        Catch::Contains("holds 'notes.txt'"));
 }
 
+TEST_CASE("files: a replaceable name with '*' matches its prefix and suffix only") {
+   TempDir    dir;
+   const auto run = (dir.path() / "run").string();
+   {
+      segue::files::OutputFolder folder(run, {"m.json", "frame_*.png"});
+      folder.write("m.json", "{}");
+      folder.write("frame_phase_0.50.png", "x");
+      folder.write("frame_.png", "y");
+      folder.commit();
+   }
+   { // other frames replace them
+      segue::files::OutputFolder folder(run, {"m.json", "frame_*.png"});
+      folder.write("frame_time_1.00s.png", "z");
+      folder.commit();
+   }
+   CHECK(names_in(run) == std::vector<std::string>{"frame_time_1.00s.png"});
+   for (const char *foreign : {"frame_1.jpg", "xframe_1.png", "frame.png"}) {
+      fs::remove_all(run);
+      fs::create_directory(run);
+      dir.write(std::string("run/") + foreign, "x");
+      CHECK_THAT(message_of([&] { segue::files::check_output_folder(run, {"frame_*.png"}); }),
+                 Catch::Contains(std::string("holds '") + foreign + "'"));
+   }
+}
+
 TEST_CASE("files: read_input refuses FIFOs and files above the limit without reading them") {
    TempDir    dir;
    const auto fifo = (dir.path() / "fifo").string();

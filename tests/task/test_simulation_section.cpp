@@ -142,3 +142,37 @@ TEST_CASE("a bad simulation section is a one-line error naming its JSON pointer"
    CHECK(error_of("kp", {{"robot", {{"kp", -1}}}}) ==
          "/simulation/robot/kp: expected a positive number");
 }
+
+TEST_CASE("/simulation/render: its defaults, the frames asked for, bad values") {
+   const auto none = load_manifest(write_manifest("no_render", json::object()).string());
+   CHECK_FALSE(none.simulation->render.given);
+   CHECK(none.simulation->render.phases == std::vector<double>{0.0, 0.25, 0.5, 0.75, 1.0});
+   CHECK(none.simulation->render.width == 480);
+   const auto m = load_manifest(
+       write_manifest("render", {{"render",
+                                  {{"phases", {1.0, 0.5}},
+                                   {"times", {2.5}},
+                                   {"width", 64},
+                                   {"camera", {{"elevation", -30}, {"lookat", {0, 0.1, 0}}}}}}})
+           .string());
+   const auto &r = m.simulation->render;
+   CHECK(r.given);
+   CHECK(r.phases == std::vector<double>{0.5, 1.0}); // sorted
+   CHECK(r.times == std::vector<double>{2.5});
+   CHECK(r.width == 64);
+   CHECK(r.height == 360);
+   CHECK(r.camera.elevation == -30.0);
+   CHECK_FALSE(r.camera.azimuth);
+   CHECK((*r.camera.lookat)[1] == 0.1);
+   CHECK(r.camera.fovy == 45.0);
+   CHECK(error_of("phase", {{"render", {{"phases", {0.5, 1.5}}}}}) ==
+         "/simulation/render/phases: expected phases in [0, 1]");
+   CHECK(error_of("twice", {{"render", {{"phases", {0.5, 0.5}}}}}) ==
+         "/simulation/render/phases: a value listed twice");
+   CHECK(error_of("width", {{"render", {{"width", 100.5}}}}) ==
+         "/simulation/render/width: expected a whole number of pixels in [16, 4096]");
+   CHECK(error_of("camera", {{"render", {{"camera", {{"azimut", 10}}}}}}) ==
+         "/simulation/render/camera/azimut: unknown key 'azimut' (did you mean 'azimuth'?)");
+   CHECK(error_of("elevation", {{"render", {{"camera", {{"elevation", 95}}}}}}) ==
+         "/simulation/render/camera/elevation: expected degrees in [-90, 90]");
+}
