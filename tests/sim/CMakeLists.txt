@@ -17,6 +17,8 @@ foreach(case pick_and_place_one_seed mjcf_does_not_compile overlapping_bodies ou
                    ${PROJECT_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/work ${case})
   set_tests_properties("sim: ${case}" PROPERTIES LABELS "sim;cli" TIMEOUT 300)
 endforeach()
+# Two `xvfb-run -a` started at once may pick the same display number: one at a time.
+set_tests_properties("sim: frames" PROPERTIES RESOURCE_LOCK xvfb)
 
 # One frame rendered offscreen with MuJoCo's segmentation rendering, under a virtual X server
 # (xvfb-run, Debian's xvfb): the robot's geoms and the box inside their projected bounding boxes.
@@ -26,4 +28,4 @@ target_link_libraries(test_sim_render PRIVATE segue_sim_core Catch2::Catch2 ZLIB
 target_compile_definitions(test_sim_render PRIVATE SEGUE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
 segue_strict_warnings(test_sim_render)
 add_test(NAME "sim: render segmentation" COMMAND xvfb-run -a $<TARGET_FILE:test_sim_render>)
-set_tests_properties("sim: render segmentation" PROPERTIES LABELS sim TIMEOUT 120)
+set_tests_properties("sim: render segmentation" PROPERTIES LABELS sim TIMEOUT 120 RESOURCE_LOCK xvfb)
