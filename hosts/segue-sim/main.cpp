@@ -117,13 +117,14 @@ int run(int argc, char **argv) {
                    "pass --no-frames",
                    task->manifest.file, render.pointer, e.what()));
             frames_skipped = fmt::format("no display: {}", e.what());
-            fmt::print(stderr,
-                       "segue-sim: warning: frames skipped ({}); run under xvfb-run -a for "
-                       "them, or pass --no-frames\n",
-                       frames_skipped);
          }
       }
       auto out = sim::simulate(task, model);
+      if (!no_frames && !gl) // after the run: bad input found by simulate() is its one line
+         fmt::print(stderr,
+                    "segue-sim: warning: frames skipped ({}); run under xvfb-run -a for them, or "
+                    "pass --no-frames\n",
+                    frames_skipped);
       out.frames_skipped = frames_skipped;
       if (gl) {
          sim::render_frames(*gl, *task, out);
