@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <string_view>
@@ -104,11 +105,15 @@ int run(int argc, char **argv) {
       // with the default frames, the run goes on without them after a one-line warning.
       std::unique_ptr<sim::GlContext> gl;
       std::string                     frames_skipped;
+      double                          context_seconds = 0.0;
       if (no_frames) {
          frames_skipped = "--no-frames";
       } else {
          try {
+            const auto start = std::chrono::steady_clock::now();
             gl = std::make_unique<sim::GlContext>();
+            context_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
          } catch (const sim::RenderUnavailable &e) {
             const auto &render = task->manifest.simulation->render;
             if (render.given)
@@ -127,7 +132,13 @@ int run(int argc, char **argv) {
                     frames_skipped);
       out.frames_skipped = frames_skipped;
       if (gl) {
+         const auto start = std::chrono::steady_clock::now();
          sim::render_frames(*gl, *task, out);
+         // Wall seconds: the OpenGL window, then MuJoCo's context, the frames and their PNGs.
+         out.measures["frames_seconds"] = {
+             {"window", context_seconds},
+             {"render",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
          out.states.clear();
          gl.reset();
       }

@@ -195,6 +195,9 @@ Renderer::Renderer(const GlContext &, mjModel *model, int width, int height, int
    model->vis.global.offwidth = width;
    model->vis.global.offheight = height;
    model->vis.quality.offsamples = multisamples;
+   // No shadows: MuJoCo's 4096² shadow map per light costs most of a software-rendered frame
+   // (Mesa's llvmpipe under Xvfb) and shows little in a head-on view.
+   model->vis.quality.shadowsize = 0;
    mjv_defaultScene(&state_->scene);
    mjv_defaultOption(&state_->option);
    mjv_defaultCamera(&state_->camera);
@@ -230,6 +233,7 @@ Renderer::render(mjData *data, const CameraPose &pose, bool segmentation) {
    s.camera.azimuth = pose.azimuth;
    s.camera.elevation = pose.elevation;
    mjv_updateScene(model_, data, &s.option, nullptr, &s.camera, mjCAT_ALL, &s.scene);
+   s.scene.flags[mjRND_SHADOW] = 0;
    s.scene.flags[mjRND_SEGMENT] = segmentation ? 1 : 0;
    s.scene.flags[mjRND_IDCOLOR] = segmentation ? 1 : 0;
    const mjrRect viewport{0, 0, width_, height_};
