@@ -106,6 +106,15 @@ int run(int argc, char **argv) {
       std::unique_ptr<sim::GlContext> gl;
       std::string                     frames_skipped;
       double                          context_seconds = 0.0;
+      // Frames the manifest asks for (/simulation/render) cannot be skipped: exit 2.
+      const auto unavailable = [&](const char *why) {
+         const auto &render = task->manifest.simulation->render;
+         if (render.given)
+            throw task::InputError(fmt::format(
+                "{}: {}: cannot render the frames asked for: {}; run under xvfb-run -a, or "
+                "pass --no-frames",
+                task->manifest.file, render.pointer, why));
+      };
       if (no_frames) {
          frames_skipped = "--no-frames";
       } else {
@@ -115,33 +124,34 @@ int run(int argc, char **argv) {
             context_seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
          } catch (const sim::RenderUnavailable &e) {
-            const auto &render = task->manifest.simulation->render;
-            if (render.given)
-               throw task::InputError(fmt::format(
-                   "{}: {}: cannot render the frames asked for: {}; run under xvfb-run -a, or "
-                   "pass --no-frames",
-                   task->manifest.file, render.pointer, e.what()));
+            unavailable(e.what());
             frames_skipped = fmt::format("no display: {}", e.what());
          }
       }
       auto out = sim::simulate(task, model);
-      if (!no_frames && !gl) // after the run: bad input found by simulate() is its one line
+      if (gl) {
+         try {
+            const auto start = std::chrono::steady_clock::now();
+            sim::render_frames(*gl, *task, out);
+            // Wall seconds: the OpenGL window, then MuJoCo's context, the frames and their PNGs.
+            out.measures["frames_seconds"] = {
+                {"window", context_seconds},
+                {"render",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+         } catch (const sim::RenderUnavailable &e) { // an OpenGL without offscreen buffers
+            unavailable(e.what());
+            frames_skipped = e.what();
+            out.frames.clear();
+         }
+         out.states.clear();
+         gl.reset();
+      }
+      if (!frames_skipped.empty() && !no_frames) // after the run: bad input stays one line
          fmt::print(stderr,
                     "segue-sim: warning: frames skipped ({}); run under xvfb-run -a for them, or "
                     "pass --no-frames\n",
                     frames_skipped);
       out.frames_skipped = frames_skipped;
-      if (gl) {
-         const auto start = std::chrono::steady_clock::now();
-         sim::render_frames(*gl, *task, out);
-         // Wall seconds: the OpenGL window, then MuJoCo's context, the frames and their PNGs.
-         out.measures["frames_seconds"] = {
-             {"window", context_seconds},
-             {"render",
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
-         out.states.clear();
-         gl.reset();
-      }
       sim::write_simulation(args->output, *task, out);
       const int code = sim::exit_code(out);
       if (args->json) {

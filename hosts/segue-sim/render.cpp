@@ -207,8 +207,11 @@ Renderer::Renderer(const GlContext &, mjModel *model, int width, int height, int
    mjr_makeContext(model, &state_->context, mjFONTSCALE_100);
    state_->context_made = true;
    mjr_setBuffer(mjFB_OFFSCREEN, &state_->context);
-   if (state_->context.currentBuffer != mjFB_OFFSCREEN)
+   if (state_->context.currentBuffer != mjFB_OFFSCREEN) {
+      mjr_freeContext(&state_->context); // no destructor for a half-made object
+      mjv_freeScene(&state_->scene);
       throw RenderUnavailable("MuJoCo's offscreen buffer is not available in this OpenGL context");
+   }
 }
 
 Renderer::~Renderer() {
