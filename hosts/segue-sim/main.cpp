@@ -3,6 +3,7 @@
 // check passes, 1 a check failed or the run stopped (a fault, an unstable simulation), 2 bad input
 // (manifest, model, an MJCF MuJoCo does not compile, overlapping bodies, an object out of reach),
 // 3 a skill misbehaved.
+#include "render.hpp"
 #include "simulator.hpp"
 
 #include "../segue/process_guard.hpp"
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <string_view>
@@ -24,14 +26,16 @@ namespace {
 
 constexpr const char *usage =
     "usage: segue-sim MANIFEST (--model MODEL | --manual) -o DIR [--variables FILE]\n"
-    "                 [--plugin-path P]... [--json] [--quiet]\n"
+    "                 [--plugin-path P]... [--json] [--quiet] [--no-frames]\n"
     "\n"
     "Runs the task with physics in the loop: each control step reads the joints from\n"
     "MuJoCo, calls segue::Controller and applies the joint-velocity command through\n"
     "the generated model's servos (docs/simulation.md). Writes DIR/trajectory.csv\n"
     "(measured joints), DIR/metrics.json (the checks, /simulation/checks and the\n"
     "simulation's measures), DIR/objects.csv (object poses and contacts) and\n"
-    "DIR/model.xml (the generated MJCF).\n"
+    "DIR/model.xml (the generated MJCF) and DIR/frame_*.png (frames rendered\n"
+    "offscreen at the phases of /simulation/render; needs a display: xvfb-run -a).\n"
+    "  --no-frames    render no frames (no display needed)\n"
     "  --model-xml    print the generated MJCF on stdout and exit (no run, no -o)\n"
     "Exit 0 all checks pass, 1 a check failed or the run stopped, 2 bad input, 3 a\n"
     "skill failed.\n";
@@ -72,6 +76,7 @@ int run(int argc, char **argv) {
    }
    const bool               manual = take("--manual");
    const bool               model_xml = take("--model-xml");
+   const bool               no_frames = take("--no-frames");
    std::vector<std::string> allowed{"--json", "--quiet", "--plugin-path", "--variables"};
    if (!model_xml)
       allowed.emplace_back("-o");
@@ -95,7 +100,58 @@ int run(int argc, char **argv) {
       std::shared_ptr<const weights::WeightModel> model;
       if (!manual)
          model = task::load_model_file(args->model, *task);
-      const auto out = sim::simulate(task, model);
+      // The frames need an OpenGL context (a display): opened before the run, so that frames the
+      // manifest asks for (/simulation/render) are refused at once (exit 2, no output) without one;
+      // with the default frames, the run goes on without them after a one-line warning.
+      std::unique_ptr<sim::GlContext> gl;
+      std::string                     frames_skipped;
+      double                          context_seconds = 0.0;
+      // Frames the manifest asks for (/simulation/render) cannot be skipped: exit 2.
+      const auto unavailable = [&](const char *why) {
+         const auto &render = task->manifest.simulation->render;
+         if (render.given)
+            throw task::InputError(fmt::format(
+                "{}: {}: cannot render the frames asked for: {}; run under xvfb-run -a, or "
+                "pass --no-frames",
+                task->manifest.file, render.pointer, why));
+      };
+      if (no_frames) {
+         frames_skipped = "--no-frames";
+      } else {
+         try {
+            const auto start = std::chrono::steady_clock::now();
+            gl = std::make_unique<sim::GlContext>();
+            context_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+         } catch (const sim::RenderUnavailable &e) {
+            unavailable(e.what());
+            frames_skipped = fmt::format("no display: {}", e.what());
+         }
+      }
+      auto out = sim::simulate(task, model);
+      if (gl) {
+         try {
+            const auto start = std::chrono::steady_clock::now();
+            sim::render_frames(*gl, *task, out);
+            // Wall seconds: the OpenGL window, then MuJoCo's context, the frames and their PNGs.
+            out.measures["frames_seconds"] = {
+                {"window", context_seconds},
+                {"render",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+         } catch (const sim::RenderUnavailable &e) { // an OpenGL without offscreen buffers
+            unavailable(e.what());
+            frames_skipped = e.what();
+            out.frames.clear();
+         }
+         out.states.clear();
+         gl.reset();
+      }
+      if (!frames_skipped.empty() && !no_frames) // after the run: bad input stays one line
+         fmt::print(stderr,
+                    "segue-sim: warning: frames skipped ({}); run under xvfb-run -a for them, or "
+                    "pass --no-frames\n",
+                    frames_skipped);
+      out.frames_skipped = frames_skipped;
       sim::write_simulation(args->output, *task, out);
       const int code = sim::exit_code(out);
       if (args->json) {
@@ -119,9 +175,10 @@ int run(int argc, char **argv) {
          if (out.measures["real_time_factor"].is_number())
             fmt::print(cli::output(), "  real-time factor {:.1f}\n",
                        out.measures["real_time_factor"].get<double>());
-         fmt::print(cli::output(),
-                    "wrote {}/trajectory.csv, metrics.json, objects.csv, model.xml\n",
-                    args->output);
+         fmt::print(
+             cli::output(), "wrote {}/trajectory.csv, metrics.json, objects.csv, model.xml{}\n",
+             args->output,
+             out.frames.empty() ? std::string() : fmt::format(", {} frames", out.frames.size()));
       }
       for (const auto &e : out.run.trajectory.exclusions)
          fmt::print(stderr, "segue-sim: skill '{}' excluded at step {}: {}\n",
