@@ -8,7 +8,8 @@
 // keeping the learned shape f. Learning: ridge regression of the residual to the demo's own
 // elementary trajectory, a Gaussian N(mean, covariance) over the weights across demonstrations.
 // With "phase": "state" the skill keeps a phase of its own instead, the measured point projected
-// onto the path (follow_state; docs/skills.md), and outputs the path one nominal step ahead of it.
+// onto the path (follow_state; docs/skills.md), and outputs the path ahead of it: on its own clock,
+// at least one nominal step and at most phase_lead ahead (lead_target).
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 #include <segue/plugin/fit.hpp>
@@ -63,6 +64,8 @@ constexpr const char *vmp_schema = R"json({
               "description": "task: the point at the host's phase; state: the skill's own phase, the measured point projected onto the path (monotone, rate-limited), and the point one step ahead of it"},
     "phase_rate_limit": {"type": "number", "exclusiveMinimum": 0, "default": 2,
                          "description": "state phase: at most this many times the nominal rate 1/duration"},
+    "phase_lead": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.1,
+                   "description": "state phase: the output's phase runs on at the nominal rate while the hand lags, up to this far (in phase, units of duration) ahead of the hand's projection; at least one nominal step; 0: always one step"},
     "phase_still": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.15,
                     "description": "state phase: where the path moves slower than this fraction of its top speed it counts as standing still, and the phase passes over it"},
     "model": {"type": "object", "description": "learned model (from segue fit)"}
@@ -116,15 +119,16 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          return SEGUE_OK;
       }
       // State phase: the host's phase is not used; the skill's own phase follows the measured
-      // point, and the output is the path one nominal step (dt / duration) ahead of it.
+      // point, and the output is the path ahead of it (lead_target).
       const double nominal = state.dt > 0.0 && std::isfinite(state.dt) ? state.dt / duration_ : 0.0;
       follow_state(state.values.data(), rate_limit_ * nominal);
-      point_at(std::min(1.0, phase_ + nominal), out.data());
+      lead_target(nominal);
+      point_at(std::min(1.0, target_), out.data());
       return SEGUE_OK;
    }
 
    void reset() override {
-      projected_ = phase_ = 0.0;
+      projected_ = phase_ = target_ = 0.0;
       has_previous_ = false;
    }
 
@@ -368,6 +372,16 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       phase_ = std::clamp(std::max(still, projected), phase_, limit);
    }
 
+   // The output's phase (docs/skills.md, segue.vmp, "State phase"): it runs on at the nominal rate
+   // (one step per call) while it stays within [one step, phase_lead] ahead of the skill's phase.
+   // A hand that keeps up keeps it one step ahead; a hand held back (by another skill's pull, say)
+   // lets it run ahead, so this skill's pull grows until it moves the hand (up to phase_lead: a
+   // hand held harder than that is waited for); a hand ahead pushes it on at the rate limit.
+   // Monotone. phase_lead 0: always one step ahead of the skill's phase.
+   void lead_target(double nominal) noexcept {
+      target_ = std::clamp(target_ + nominal, phase_ + nominal, phase_ + std::max(nominal, lead_));
+   }
+
    // The path at phase u, component c (the table rows linearly interpolated).
    double table_at(double u, std::size_t c) const noexcept {
       const double      n = double(table_segments_);
@@ -415,7 +429,7 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    struct Settings {
       bool        quaternion = false, minimum_jerk = true, state_phase = false;
       std::size_t dim = 0, kernels = 20, samples = 200;
-      double      sigma = 0.05, ridge = 1e-6, rate_limit = 2.0, still = 0.15;
+      double      sigma = 0.05, ridge = 1e-6, rate_limit = 2.0, still = 0.15, lead = 0.1;
    };
    // The learned shape (or the untrained one) and the defaults it gives duration, start and goal.
    struct Shape {
@@ -486,12 +500,15 @@ class Vmp final : public segue::Skill, public segue::Fittable {
          else if (p != "task")
             throw segue::ConfigError("phase", "expected \"task\" or \"state\", got \"" + p + "\"");
       }
-      for (const char *key : {"phase_rate_limit", "phase_still"})
+      for (const char *key : {"phase_rate_limit", "phase_still", "phase_lead"})
          if (config.has(key) && !st.state_phase)
             throw segue::ConfigError(key, "only with \"phase\": \"state\"");
       st.rate_limit = config.number("phase_rate_limit", 2.0);
       if (!(st.rate_limit > 0.0) || !std::isfinite(st.rate_limit))
          throw segue::ConfigError("phase_rate_limit", "expected a finite number > 0");
+      st.lead = config.number("phase_lead", 0.1);
+      if (!(st.lead >= 0.0 && st.lead <= 1.0))
+         throw segue::ConfigError("phase_lead", "expected a number in [0, 1] (a phase)");
       st.still = config.number("phase_still", 0.15);
       if (!(st.still >= 0.0 && st.still <= 1.0))
          throw segue::ConfigError("phase_still", "expected a number in [0, 1]");
@@ -590,6 +607,7 @@ class Vmp final : public segue::Skill, public segue::Fittable {
       state_phase_ = st.state_phase;
       rate_limit_ = st.rate_limit;
       still_fraction_ = st.still;
+      lead_ = st.lead;
       centers_ = std::move(shape.centers);
       mean_ = std::move(shape.mean);
       duration_ = shape.duration;
@@ -628,7 +646,7 @@ class Vmp final : public segue::Skill, public segue::Fittable {
             still_[j] = row_distance2(j, j + 1) <= still_fraction_ * still_fraction_ * top;
       }
       previous_.assign(components(), 0.0);
-      projected_ = phase_ = 0.0;
+      projected_ = phase_ = target_ = 0.0;
       has_previous_ = false;
    }
 
@@ -724,13 +742,14 @@ class Vmp final : public segue::Skill, public segue::Fittable {
    mutable std::vector<double> psi_;      // evaluate's basis buffer, sized at configure
    // The state phase (config "phase": "state"): settings, the path table, and the phase so far.
    bool                         state_phase_ = false;
-   double                       rate_limit_ = 2.0, still_fraction_ = 0.15;
+   double                       rate_limit_ = 2.0, still_fraction_ = 0.15, lead_ = 0.1;
    static constexpr std::size_t table_segments_ = 1024;
    std::vector<double> table_; // (table_segments_ + 1) x components(), at phases j / segments
    std::vector<unsigned char> still_;           // per table segment: 1 where the path stands still
    double                     projected_ = 0.0; // the nearest point's phase (monotone)
-   double                     phase_ = 0.0; // the skill's phase: projected_ or past it where still
-   std::vector<double>        previous_;    // the measured point of the previous call
+   double                     phase_ = 0.0;  // the skill's phase: projected_ or past it where still
+   double                     target_ = 0.0; // the output's phase: phase_ plus the lead
+   std::vector<double>        previous_;     // the measured point of the previous call
    bool                       has_previous_ = false; // (none since create or reset)
 };
 
