@@ -21,6 +21,14 @@ if(SEGUE_BUILD_TESTS AND Python3_Interpreter_FOUND)
                    ${CMAKE_CURRENT_BINARY_DIR}/refitted)
   set_tests_properties("sample sweeping: segue fit reproduces skills/"
                        PROPERTIES LABELS "sample;regenerate")
+  # The VMPs' state phase on the right arm with diagonal W reproduces subject 2 about as well as the
+  # task phase (it stalled before the output's lead, docs/results.md "With the state phase"): 3
+  # diagonal trainings, ~20 s.
+  add_test(NAME "sample sweeping: the state phase does not stall (right arm, diagonal W)"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/state_phase.sh
+                   ${CMAKE_CURRENT_BINARY_DIR}/state_stall --check-stall)
+  set_tests_properties("sample sweeping: the state phase does not stall (right arm, diagonal W)"
+                       PROPERTIES LABELS "sample" TIMEOUT 300 ENVIRONMENT "SEGUE=$<TARGET_FILE:segue>")
   # run.sh trains and runs both arms' models (diagonal, full, baseline W) once; two tests check it.
   set(sweeping_run ${CMAKE_CURRENT_BINARY_DIR}/run)
   add_test(NAME "sample sweeping: full W reproduces subject 2 2x better than diagonal W"

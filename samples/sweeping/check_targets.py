@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The sweeping sample's table and targets, from the outputs of run.sh.
 
-Usage: check_targets.py OUT table | reproduction | transitions | state_phase
+Usage: check_targets.py OUT table | reproduction | transitions | state_phase | state_stall
   table         print one row per manifest (path RMSE per subject-2 demonstration, transitions,
                 training and control-step time)
   reproduction  exit 1 unless, for each arm, full W's path RMSE is at most half the diagonal
@@ -10,6 +10,10 @@ Usage: check_targets.py OUT table | reproduction | transitions | state_phase
                 2's transitions (the `transitions` check of the manifests)
   state_phase   print task phase against state phase (the *_state.json manifests, state_phase.sh):
                 path RMSE, both transition measures and each hand-over's phases
+  state_stall   exit 1 unless the right arm's diagonal-W state-phase models (every VMP, and the
+                position VMPs only) reproduce subject 2 within 1.1x the task phase's worst path RMSE
+                on every demonstration: a stalled skill (docs/results.md, "With the state phase")
+                left them at 7.9-15.7 cm against 4.1-4.3 cm (state_phase.sh --check-stall)
 
 Two transition measures: "w-cross", the manifests' `transitions` check (the first phase at which
 skill k+1's weight reaches skill k's, max over the three hand-overs of |that - subject 2's|); and
@@ -110,6 +114,20 @@ def state_phase(out):
         print(f"{'':<26} subject 2's transitions: " + " ".join(f"{b:.3f}" for b in expected))
 
 
+def state_stall(out):
+    task = metrics(out, "right_diagonal")
+    bound = 1.1 * max(value(task, f"path_rmse_demo{d}") for d in (1, 2, 3))
+    ok = True
+    for name in ("right_diagonal_state", "right_diagonal_state_position"):
+        c = metrics(out, name)
+        worst = max(value(c, f"path_rmse_demo{d}") for d in (1, 2, 3))
+        good = worst <= bound
+        ok &= good
+        print(f"{name}: worst path RMSE {100 * worst:.2f} cm, task phase's x 1.1 {100 * bound:.2f} cm "
+              f"({'ok' if good else 'FAILS: the state phase stalls'})")
+    return ok
+
+
 def reproduction(out):
     ok = True
     for arm in ARMS:
@@ -136,7 +154,7 @@ def transitions(out):
 
 def main():
     if len(sys.argv) != 3 or sys.argv[2] not in ("table", "reproduction", "transitions",
-                                                  "state_phase"):
+                                                  "state_phase", "state_stall"):
         print(__doc__, file=sys.stderr)
         return 2
     out = pathlib.Path(sys.argv[1])
@@ -147,7 +165,8 @@ def main():
     if mode == "state_phase":
         state_phase(out)
         return 0
-    return 0 if (reproduction(out) if mode == "reproduction" else transitions(out)) else 1
+    check = {"reproduction": reproduction, "transitions": transitions, "state_stall": state_stall}
+    return 0 if check[mode](out) else 1
 
 
 if __name__ == "__main__":
