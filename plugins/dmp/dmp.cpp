@@ -15,6 +15,9 @@
 // with the same closed-form canonical phase x(u) (so a position and an orientation DMP evaluated
 // at the same host phase share x exactly), integrated by symplectic Euler on the same grid; the
 // table holds q, eta and eta', interpolated as q = Exp(r(u)) (x) q_i with r quintic Hermite.
+// Opt-in "phase_stopping" (Ijspeert 2013's phase stopping, as a time scaling): the DMP keeps its own
+// time u, advanced by (dt / tau) / (1 + phase_stopping e^2) per call with e the tracking error, and
+// ignores the host's phase (own_clock).
 #include <segue/plugin.hpp>
 #include <segue/plugin/config.hpp>
 #include <segue/plugin/fit.hpp>
@@ -64,6 +67,8 @@ constexpr const char *dmp_schema = R"json({
               "description": "y0 (default: the model's mean start, or zeros)"},
     "goal": {"type": "array", "items": {"type": "number"},
              "description": "g (default: the model's mean goal, or zeros)"},
+    "phase_stopping": {"type": "number", "exclusiveMinimum": 0,
+                       "description": "opt-in: the DMP runs on its own clock, slowed by the tracking error e (the measured point's distance from the previous output; quaternions: the angle): du = (dt / tau) / (1 + phase_stopping * e^2); the host's phase is ignored"},
     "model": {"type": "object", "description": "learned model (from segue fit)"}
   },
   "examples": [
@@ -97,12 +102,47 @@ class Dmp final : public segue::Skill, public segue::Fittable {
                       static_cast<uint32_t>(dim_));
    }
 
-   segue_status_t evaluate(const segue::State &,
-                           double            phase,
-                           std::span<double> out,
+   segue_status_t evaluate(const segue::State &state,
+                           double              phase,
+                           std::span<double>   out,
                            segue::ErrorSink &) override {
-      // Row i of the table is u = i * du_; the quintic Hermite basis on s in [0, 1].
-      const double u = std::clamp(phase, 0.0, 1.0) * horizon_;
+      const double u = stopping_ > 0.0 ? own_clock(state) : std::clamp(phase, 0.0, 1.0) * horizon_;
+      at(u, out);
+      if (stopping_ > 0.0) {
+         std::copy(out.begin(), out.begin() + std::ptrdiff_t(previous_.size()), previous_.begin());
+         has_previous_ = true;
+      }
+      return SEGUE_OK;
+   }
+
+   // Phase stopping (docs/skills.md, segue.dmp): the DMP's time u (in units of tau) advances by
+   // (dt / tau) / (1 + phase_stopping e^2) per call, e the distance from the measured point to the
+   // previous output (quaternions: the rotation angle between them); 0 on the first call after
+   // create or reset. The whole system is slowed (its time scaled): the path stays the rollout's.
+   double own_clock(const segue::State &state) noexcept {
+      double e2 = 0.0;
+      if (has_previous_ && state.values.size() >= previous_.size()) {
+         if (!quaternion_) {
+            for (std::size_t k = 0; k < previous_.size(); ++k) {
+               const double d = state.values[k] - previous_[k];
+               e2 += d * d;
+            }
+         } else {
+            double d = 0.0;
+            for (std::size_t k = 0; k < 4; ++k)
+               d += state.values[k] * previous_[k];
+            const double angle = 2.0 * std::acos(std::min(1.0, std::abs(d)));
+            e2 = angle * angle;
+         }
+      }
+      const double dt = state.dt > 0.0 && std::isfinite(state.dt) ? state.dt : 0.0;
+      const double step = dt / tau_ / (1.0 + stopping_ * (std::isfinite(e2) ? e2 : 1e300));
+      clock_ = std::min(horizon_, clock_ + step);
+      return clock_;
+   }
+
+   // The rollout table at u: row i is u = i * du_; the quintic Hermite basis on s in [0, 1].
+   void at(double u, std::span<double> out) const noexcept {
       const double cell = u / du_;
       std::size_t  i = std::min(std::size_t(cell), rows_ - 2);
       const double s = std::clamp(cell - double(i), 0.0, 1.0);
@@ -119,7 +159,7 @@ class Dmp final : public segue::Skill, public segue::Fittable {
          for (std::size_t k = 0; k < F; ++k)
             out[k] = h0 * a[k] + c1 * a[F + k] + c2 * a[2 * F + k] + h3 * b[k] + c4 * b[F + k] +
                      c5 * b[2 * F + k];
-         return SEGUE_OK;
+         return;
       }
       // Row: q (4), eta (3), deta/du (3), r = 2 log(q_{i+1} (x) q_i^-1) (3).
       std::array<double, 3> r{};
@@ -127,10 +167,13 @@ class Dmp final : public segue::Skill, public segue::Fittable {
          r[k] = c1 * a[4 + k] + c2 * a[7 + k] + h3 * a[10 + k] + c4 * b[4 + k] + c5 * b[7 + k];
       const Quaternion q = normalized(multiply(rotation_exp(r), {a[0], a[1], a[2], a[3]}));
       std::copy(q.begin(), q.end(), out.begin());
-      return SEGUE_OK;
    }
 
-   void reset() override {} // stateless: the output is a function of the phase
+   // Without phase_stopping the output is a function of the phase; with it, the clock restarts.
+   void reset() override {
+      clock_ = 0.0;
+      has_previous_ = false;
+   }
 
    const void *extension(std::string_view id) const noexcept override {
       return id == SEGUE_FIT_EXTENSION_ID ? segue::fit_extension() : nullptr;
@@ -281,6 +324,7 @@ class Dmp final : public segue::Skill, public segue::Fittable {
          c["start"] = std::vector<double>(first.begin(), first.end());
          c["goal"] = std::vector<double>(last.begin(), last.end());
          c["duration"] = demo.duration();
+         c.erase("phase_stopping"); // the fit quality is the rollout's, on the demo's clock
          replay.push_back(std::make_unique<Dmp>(c.dump()));
       }
       const std::size_t width = quaternion_ ? 4 : dim_;
@@ -304,7 +348,7 @@ class Dmp final : public segue::Skill, public segue::Fittable {
    struct Settings {
       bool        quaternion = false;
       std::size_t dim = 0, samples = 200, smoothing = 3;
-      double      horizon = 1.0, substep = 0.002, ridge = 1e-6;
+      double      horizon = 1.0, substep = 0.002, ridge = 1e-6, stopping = 0.0;
       Scaling     scaling = Scaling::hoffmann;
    };
    // The learned system (or the untrained one): gains, kernels, weights, tau, y0 and g.
@@ -356,6 +400,12 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       st.ridge = support::number_in(config, "ridge", 1e-6, 0.0, 1e300);
       st.samples = std::size_t(support::integer_in(config, "samples", 200, 10, 100000));
       st.smoothing = std::size_t(support::integer_in(config, "smoothing", 3, 0, 50));
+      if (config.has("phase_stopping")) {
+         st.stopping = config.number("phase_stopping");
+         if (!(st.stopping > 0.0) || !std::isfinite(st.stopping))
+            throw segue::ConfigError("phase_stopping",
+                                     "expected a finite number > 0 (1 / squared distance)");
+      }
       // Default hoffmann: g - y0 scaling is ill-posed where a dimension's g - y0 is near zero
       // (docs/skills.md, "scaling").
       if (config.has("scaling")) {
@@ -459,6 +509,10 @@ class Dmp final : public segue::Skill, public segue::Fittable {
       alpha_x_ = sys.alpha_x;
       tau_ = sys.tau;
       horizon_ = st.horizon;
+      stopping_ = st.stopping;
+      previous_.assign(st.dim, 0.0);
+      clock_ = 0.0;
+      has_previous_ = false;
       h_ = st.substep;
       ridge_ = st.ridge;
       samples_ = st.samples;
@@ -710,6 +764,11 @@ class Dmp final : public segue::Skill, public segue::Fittable {
    std::size_t         rows_ = 0, row_width_ = 0;
    double              du_ = 1.0;
    std::vector<double> y_, z_, k_y_, k_z_, y_mid_, z_mid_, forcing_;
+   // Phase stopping (config "phase_stopping"): the coefficient (0: off), the DMP's own time u and
+   // the previous output.
+   double              stopping_ = 0.0, clock_ = 0.0;
+   std::vector<double> previous_;
+   bool                has_previous_ = false;
 };
 
 } // namespace

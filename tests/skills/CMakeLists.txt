@@ -64,3 +64,9 @@ endif()
 add_test(NAME "skills.vmp state phase passes segue check-plugin"
          COMMAND $<TARGET_FILE:segue> check-plugin $<TARGET_FILE:segue_vmp> --only-failed --config
                  [[{"dim": 3, "start": [0, 0, 0], "goal": [0.3, 0.1, -0.2], "phase": "state", "via_points": [{"phase": 0.3, "point": [0.3, 0.1, -0.2]}]}]])
+# segue.dmp's phase stopping (its own clock slowed by the tracking error) likewise.
+if(TARGET segue_dmp)
+  add_test(NAME "skills.dmp phase stopping passes segue check-plugin"
+           COMMAND $<TARGET_FILE:segue> check-plugin $<TARGET_FILE:segue_dmp> --only-failed --config
+                   [[{"dim": 3, "start": [0, 0, 0], "goal": [0.3, 0.1, -0.2], "horizon": 3, "phase_stopping": 400}]])
+endif()

@@ -3,7 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <numbers>
 
 using namespace segue::skills_test;
 using segue::host::DemonstrationError;
@@ -193,4 +195,78 @@ TEST_CASE("dmp: demonstrations that do not start or end at rest get a warning", 
               Catch::Contains("demos[1]") && Catch::Contains("does not start at rest"));
    // the model with its warnings is a valid config
    CHECK_NOTHROW(registry().create("segue.dmp", f.config.dump()));
+}
+
+namespace {
+
+std::unique_ptr<segue::host::SkillInstance> dmp_line(const std::string &extra) {
+   return registry().create("segue.dmp", R"({"dim": 2, "start": [0, 0], "goal": [1, 0.5],
+      "duration": 2.0, "horizon": 3)" + extra +
+                                             "}");
+}
+
+} // namespace
+
+TEST_CASE("dmp phase stopping: the clock slows with the tracking error", "[dmp][phase_stopping]") {
+   // tau 2 s, horizon 3, dt 0.01: a nominal step of 0.005 in u (t / tau), 1/600 of the host phase.
+   const double alpha = 400.0; // half speed at 5 cm of tracking error
+   auto         stopping = dmp_line(R"(, "phase_stopping": 400)");
+   auto         clock = dmp_line(""); // the task-phase DMP: the same rollout at the host's phase
+   // A hand that follows the output exactly: no error, the nominal clock (the host's phase, here
+   // deliberately wrong, is ignored).
+   std::vector<double> y = eval(*stopping, {0.0, 0.0}, 0.9, 0.0, 0.01);
+   for (int i = 2; i <= 40; ++i) {
+      const std::vector<double> hand = y;
+      y = eval(*stopping, hand, 0.9, 0.0, 0.01);
+      const std::vector<double> expected = eval(*clock, {0.0, 0.0}, i * 0.005 / 3.0, 0.0, 0.01);
+      CHECK(y[0] == Approx(expected[0]).margin(1e-12));
+      CHECK(y[1] == Approx(expected[1]).margin(1e-12));
+   }
+   // The hand held where it is: the error grows as the output moves on, and each step is the
+   // nominal one over 1 + alpha e^2 (the output at that accumulated time, to 1e-12).
+   const std::vector<double> held = y;
+   double                    u = 40 * 0.005;
+   for (int i = 0; i < 300; ++i) {
+      const double e2 = (y[0] - held[0]) * (y[0] - held[0]) + (y[1] - held[1]) * (y[1] - held[1]);
+      u += 0.005 / (1.0 + alpha * e2);
+      y = eval(*stopping, held, 0.1, 0.0, 0.01);
+      const std::vector<double> expected = eval(*clock, {0.0, 0.0}, u / 3.0, 0.0, 0.01);
+      CHECK(y[0] == Approx(expected[0]).margin(1e-12));
+      CHECK(y[1] == Approx(expected[1]).margin(1e-12));
+   }
+   // Held from u = 0.2, mid-motion: it slowed down (300 nominal steps would have reached u = 1.7;
+   // 0.31 here) but did not stop: it waits for the hand without waiting for good.
+   std::printf("dmp phase stopping: held for 300 steps from u = 0.2: u = %.3f (nominal 1.7)\n", u);
+   CHECK(u < 40 * 0.005 + 0.5 * 300 * 0.005);
+   CHECK(u > 40 * 0.005 + 0.05 * 300 * 0.005);
+   // reset(): back to the start, the first call has no error.
+   stopping->reset();
+   y = eval(*stopping, {5.0, 5.0}, 0.5, 0.0, 0.01);
+   const std::vector<double> first = eval(*clock, {0.0, 0.0}, 0.005 / 3.0, 0.0, 0.01);
+   CHECK(y[0] == Approx(first[0]).margin(1e-12));
+}
+
+TEST_CASE("dmp phase stopping: unit quaternions and config errors", "[dmp][phase_stopping]") {
+   auto q = registry().create("segue.dmp", R"({"geometry": "unit_quaternion", "duration": 1.0,
+      "start": [1, 0, 0, 0], "goal": [0.7071067811865476, 0, 0, 0.7071067811865476],
+      "phase_stopping": 100})");
+   // Held at the start (the identity, given with the other sign): the output moves, slower and
+   // slower, but stays a unit quaternion and keeps turning towards the goal.
+   double previous = 0.0;
+   for (int i = 0; i < 100; ++i) {
+      const std::vector<double> out = eval(*q, {-1.0, 0.0, 0.0, 0.0}, 0.0, 0.0, 0.01);
+      CHECK(out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3] ==
+            Approx(1.0).margin(1e-9));
+      const double angle = 2.0 * std::atan2(out[3], out[0]);
+      CHECK(angle >= previous - 1e-12);
+      previous = angle;
+   }
+   std::printf("dmp phase stopping, quaternion held at the start for 1 s = tau: %.3f rad of %.3f\n",
+               previous, std::numbers::pi / 2);
+   CHECK(previous > 0.0);
+   CHECK(previous < 0.5 * std::numbers::pi / 2);
+   for (const char *bad :
+        {R"("phase_stopping": 0)", R"("phase_stopping": -1)", R"("phase_stopping": "yes")"})
+      CHECK_THROWS_WITH(registry().create("segue.dmp", std::string(R"({"dim": 1, )") + bad + "}"),
+                        Catch::Contains("phase_stopping"));
 }
