@@ -61,7 +61,7 @@ constexpr const char *vmp_schema = R"json({
                                             "point": {"type": "array", "items": {"type": "number"}}},
                              "required": ["phase", "point"]}},
     "phase": {"enum": ["task", "state"], "default": "task",
-              "description": "task: the point at the host's phase; state: the skill's own phase, the measured point projected onto the path (monotone, rate-limited), and the point one step ahead of it"},
+              "description": "task: the point at the host's phase; state: the skill's own phase, the measured point projected onto the path (monotone, rate-limited), and the path ahead of it (one step, up to phase_lead while the hand lags)"},
     "phase_rate_limit": {"type": "number", "exclusiveMinimum": 0, "default": 2,
                          "description": "state phase: at most this many times the nominal rate 1/duration"},
     "phase_lead": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.1,
