@@ -8,7 +8,7 @@ segue_strict_warnings(segue_test_fail_io)
 foreach(case symlink_at_temporary symlink_at_output device_at_output fifo_at_output
              foreign_folder_at_output concurrent_runs kill_between_renames no_rename_exchange dot_output
              rename_fails full_disk
-             free_space signal_mid_write fifo_input huge_input)
+             free_space signal_mid_write fifo_input huge_input many_skills)
   add_test(NAME "files: ${case}"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/files_test.sh $<TARGET_FILE:segue>
                    $<TARGET_FILE:segue_test_fail_io> ${PROJECT_SOURCE_DIR}/samples

@@ -221,6 +221,18 @@ huge_input)
    [ "$sanitized" = 1 ] && limit=""
    expect_refused "validate /dev/zero" /dev/zero timeout 20 bash -c "$limit exec '$segue' validate /dev/zero"
    ;;
+many_skills)
+   # validate of 2000 copies of the gripper skill (tools/many_skills.py, docs/robustness.md "Many
+   # skills"): the layout once held Π and P as dense n_z × n_z matrices (2.35 GB at n_z ≈ 12 000);
+   # in a 1.5 GB address space a layout quadratic in the skills cannot be built.
+   /usr/bin/python3 "$samples/../tools/many_skills.py" 2000 "$work/many.json" || fail "tools/many_skills.py failed"
+   limit="ulimit -v 1500000;"
+   [ "$sanitized" = 1 ] && limit=""
+   code=0
+   timeout 120 bash -c "$limit exec '$segue' validate '$work/many.json' --json" > "$work/out.txt" 2> "$work/err.txt" || code=$?
+   [ "$code" = 0 ] || fail "validate of 2000 skills: exit $code ($(head -c 300 "$work/err.txt"))"
+   grep -qF '"skills":2003' "$work/out.txt" || fail "validate of 2000 skills: $(head -c 300 "$work/out.txt")"
+   ;;
 *) echo "unknown case $case"; exit 2 ;;
 esac
 [ "$failures" = 0 ] && echo "ok: $case"

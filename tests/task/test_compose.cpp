@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <set>
 
@@ -199,6 +201,26 @@ TEST_CASE("compose: an explicitly grouped skill does not split the others' compo
    const BlendLayout l = segue::compose({{"q", Geometry::euclidean, 1}},
                                         {{"x", {q}, 0}, {"b", {q}, -1}, {"c", {q}, -1}});
    CHECK(as_sets(l.groups) == std::set<std::set<int>>{{0}, {1, 2}});
+}
+
+// The many-skills task of docs/robustness.md: 2000 gripper skills on one quantity (n_z = 12 000).
+// The layout once held Π and P as dense n_z × n_z matrices: 2.3 GB here. Its structure (E, P, Π) is
+// linear in n_z now: what the layout holds on the heap is measured (glibc's mallinfo2; ASan's
+// allocator does not report it).
+TEST_CASE("compose: the layout of 2000 skills on one quantity holds memory linear in n_z") {
+   const ChannelSpec      grip{"joints", Geometry::euclidean, 6, Level::target, "grip"};
+   std::vector<SkillSpec> many;
+   for (int k = 0; k < 2000; ++k)
+      many.push_back({"open" + std::to_string(k), {grip}, -1});
+   const std::vector<QuantitySpec> q{{"grip", Geometry::euclidean, 6}};
+   const auto                      before = mallinfo2();
+   const BlendLayout               l = segue::compose(q, many);
+   const auto                      after = mallinfo2();
+   REQUIRE(l.n_z == 12000);
+   const double held =
+       double(after.uordblks + after.hblkhd) - double(before.uordblks + before.hblkhd);
+   // 12 000 entries of a few index and value arrays, 2000 skills and channels: well under 8 MB
+   CHECK(held < 8e6);
 }
 
 TEST_CASE("compose: errors name the skill, channel and quantity at fault") {
