@@ -96,18 +96,22 @@ TEST_CASE("compose: z stacks every skill's channels in skill order, in tangent c
 }
 
 TEST_CASE("compose: E maps each quantity's y block onto every channel bound to it") {
-   const BlendLayout l = segue::compose(quantities(), skills());
-   REQUIRE(l.E.rows() == l.n_z);
-   REQUIRE(l.E.cols() == l.n_y);
-   // every z entry copies exactly one y entry
+   const BlendLayout     l = segue::compose(quantities(), skills());
+   const Eigen::MatrixXd E(l.E);
+   REQUIRE(E.rows() == l.n_z);
+   REQUIRE(E.cols() == l.n_y);
+   CHECK(l.E.nonZeros() == l.n_z);
+   REQUIRE(l.y_of_z.size() == std::size_t(l.n_z));
+   // every z entry copies exactly one y entry, the one y_of_z names
    for (int r = 0; r < l.n_z; ++r) {
-      CHECK(l.E.row(r).sum() == 1.0);
-      CHECK(l.E.row(r).cwiseAbs().maxCoeff() == 1.0);
+      CHECK(E.row(r).sum() == 1.0);
+      CHECK(E.row(r).cwiseAbs().maxCoeff() == 1.0);
+      CHECK(E(r, l.y_of_z[std::size_t(r)]) == 1.0);
    }
    for (const auto &ch : l.channels) {
       const auto &q = l.quantities[std::size_t(ch.quantity)];
       for (int i = 0; i < q.tangent_dim; ++i)
-         CHECK(l.E(ch.z_offset + i, q.y_offset + i) == 1.0);
+         CHECK(E(ch.z_offset + i, q.y_offset + i) == 1.0);
    }
    // y offsets are consecutive in quantity order
    int y = 0;
@@ -118,28 +122,34 @@ TEST_CASE("compose: E maps each quantity's y block onto every channel bound to i
 }
 
 TEST_CASE("compose: P's rows are exactly the consistency conditions z = E y") {
-   const BlendLayout l = segue::compose(quantities(), skills());
-   REQUIRE(l.P.rows() == l.n_z - l.n_y);
-   REQUIRE(l.P.cols() == l.n_z);
+   const BlendLayout     l = segue::compose(quantities(), skills());
+   const Eigen::MatrixXd P(l.P), E(l.E);
+   REQUIRE(P.rows() == l.n_z - l.n_y);
+   REQUIRE(P.cols() == l.n_z);
+   CHECK(l.P.nonZeros() == 2 * P.rows());
    // every z = E y satisfies P z = 0 ...
-   CHECK((l.P * l.E).cwiseAbs().maxCoeff() == 0.0);
+   CHECK((P * E).cwiseAbs().maxCoeff() == 0.0);
    // ... and nothing else does: P has full row rank, so its null space is range(E) (dim n_y)
-   Eigen::FullPivLU<Eigen::MatrixXd> lu(l.P);
-   CHECK(lu.rank() == l.P.rows());
-   Eigen::FullPivLU<Eigen::MatrixXd> lu_e(l.E);
+   Eigen::FullPivLU<Eigen::MatrixXd> lu(P);
+   CHECK(lu.rank() == P.rows());
+   Eigen::FullPivLU<Eigen::MatrixXd> lu_e(E);
    CHECK(lu_e.rank() == l.n_y);
 }
 
 TEST_CASE("compose: the projector is the orthogonal projector onto P's null space (eq. 6)") {
-   const BlendLayout      l = segue::compose(quantities(), skills());
-   const Eigen::MatrixXd &Pi = l.projector;
+   const BlendLayout     l = segue::compose(quantities(), skills());
+   const Eigen::MatrixXd Pi = l.dense_projector(), P(l.P), E(l.E);
    REQUIRE(Pi.rows() == l.n_z);
    REQUIRE(Pi.cols() == l.n_z);
    CHECK((Pi * Pi - Pi).cwiseAbs().maxCoeff() < 1e-12);
    CHECK((Pi - Pi.transpose()).cwiseAbs().maxCoeff() < 1e-12);
-   CHECK((Pi * l.P.transpose()).cwiseAbs().maxCoeff() < 1e-12);
-   CHECK((Pi * l.E - l.E).cwiseAbs().maxCoeff() < 1e-12); // leaves consistent z alone
-   CHECK(std::abs(Pi.trace() - double(l.n_y)) < 1e-9);    // rank n_y
+   CHECK((Pi * P.transpose()).cwiseAbs().maxCoeff() < 1e-12);
+   CHECK((Pi * E - E).cwiseAbs().maxCoeff() < 1e-12);  // leaves consistent z alone
+   CHECK(std::abs(Pi.trace() - double(l.n_y)) < 1e-9); // rank n_y
+   // Π = I − Pᵀ(PPᵀ)⁻¹P, the definition (eq. 6), by a dense solve
+   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(l.n_z, l.n_z);
+   const Eigen::MatrixXd by_solve = I - P.transpose() * (P * P.transpose()).ldlt().solve(P);
+   CHECK((Pi - by_solve).cwiseAbs().maxCoeff() < 1e-12);
    // the two channels on pos (pick's and place's) are averaged: Π z replaces both by their mean
    Eigen::VectorXd zv = Eigen::VectorXd::Zero(l.n_z);
    const auto     &pick_pos = l.channels[std::size_t(l.skills[0].channels[0])];
@@ -151,6 +161,21 @@ TEST_CASE("compose: the projector is the orthogonal projector onto P's null spac
    CHECK(projected[place_pos.z_offset] == Approx(2.0));
 }
 
+TEST_CASE("compose: project() applies Π without forming it, in place too") {
+   const BlendLayout     l = segue::compose(quantities(), skills());
+   const Eigen::MatrixXd Pi = l.dense_projector();
+   for (unsigned seed = 1; seed <= 5; ++seed) {
+      std::srand(seed);
+      const Eigen::VectorXd u = Eigen::VectorXd::Random(l.n_z);
+      Eigen::VectorXd       r(l.n_z);
+      l.project(u, r);
+      CHECK((r - Pi * u).cwiseAbs().maxCoeff() < 1e-15);
+      Eigen::VectorXd in_place = u;
+      l.project(in_place, in_place);
+      CHECK(in_place == r);
+   }
+}
+
 TEST_CASE("compose: a task where no quantity is shared has P empty and Π = I") {
    const BlendLayout l =
        segue::compose({{"a", Geometry::euclidean, 3}, {"b", Geometry::unit_vector, 3}},
@@ -158,7 +183,7 @@ TEST_CASE("compose: a task where no quantity is shared has P empty and Π = I") 
                        {"B", {{"y", Geometry::unit_vector, 3, Level::velocity, "b"}}, -1}});
    CHECK(l.P.rows() == 0);
    CHECK(l.n_z == l.n_y);
-   CHECK(l.projector.isIdentity(0.0));
+   CHECK(l.dense_projector().isIdentity(0.0));
    CHECK(as_sets(l.groups) == std::set<std::set<int>>{{0}, {1}});
 }
 

@@ -6,6 +6,7 @@
 
 #include <map>
 #include <numeric>
+#include <unordered_map>
 
 namespace segue {
 
@@ -21,6 +22,33 @@ int BlendLayout::skill_index(const std::string &name) const {
       if (skills[i].name == name)
          return int(i);
    return -1;
+}
+
+void BlendLayout::project(const Eigen::Ref<const Eigen::VectorXd> &u,
+                          Eigen::Ref<Eigen::VectorXd>              out) const noexcept {
+   for (const auto &q : quantities) {
+      const double share = 1.0 / double(q.channels.size());
+      for (int i = 0; i < q.tangent_dim; ++i) {
+         double mean = 0.0;
+         for (int c : q.channels)
+            mean += share * u[channels[std::size_t(c)].z_offset + i];
+         for (int c : q.channels)
+            out[channels[std::size_t(c)].z_offset + i] = mean;
+      }
+   }
+}
+
+Eigen::MatrixXd BlendLayout::dense_projector() const {
+   Eigen::MatrixXd Pi = Eigen::MatrixXd::Zero(n_z, n_z);
+   for (const auto &q : quantities) {
+      const double share = 1.0 / double(q.channels.size());
+      for (int a : q.channels)
+         for (int b : q.channels)
+            for (int i = 0; i < q.tangent_dim; ++i)
+               Pi(channels[std::size_t(a)].z_offset + i, channels[std::size_t(b)].z_offset + i) =
+                   share;
+   }
+   return Pi;
 }
 
 int output_size(Geometry geometry, int dim, Level level) noexcept {
@@ -57,12 +85,14 @@ BlendLayout compose(const std::vector<QuantitySpec> &quantities,
    BlendLayout layout;
    if (skills.empty())
       throw CompositionError("the task has no skill");
+   // Names → indices: the look-ups below are per skill and channel (linear searches were O(N²)).
+   std::unordered_map<std::string, int> quantity_of, skill_of;
    for (const auto &q : quantities) {
       if (!valid_dimension(q.geometry, q.dim))
          throw CompositionError(
              fmt::format("quantity '{}': dimension {} is not valid for geometry {}", q.name, q.dim,
                          to_string(q.geometry)));
-      if (layout.quantity_index(q.name) >= 0)
+      if (!quantity_of.emplace(q.name, int(layout.quantities.size())).second)
          throw CompositionError(fmt::format("quantity '{}' is declared twice", q.name));
       layout.quantities.push_back(
           {q.name, q.geometry, q.dim, tangent_dim(q.geometry, q.dim), 0, {}});
@@ -79,11 +109,12 @@ BlendLayout compose(const std::vector<QuantitySpec> &quantities,
       const auto &spec = skills[k];
       if (spec.channels.empty())
          throw CompositionError(fmt::format("skill '{}' has no bound channel", spec.name));
-      if (layout.skill_index(spec.name) >= 0)
+      if (!skill_of.emplace(spec.name, int(k)).second)
          throw CompositionError(fmt::format("skill name '{}' is used twice", spec.name));
       BlendLayout::Skill skill{spec.name, z, 0, spec.group, 0, 0, {}};
       for (const auto &c : spec.channels) {
-         const int qi = layout.quantity_index(c.quantity);
+         const auto found = quantity_of.find(c.quantity);
+         const int  qi = found == quantity_of.end() ? -1 : found->second;
          if (qi < 0)
             throw CompositionError(
                 fmt::format("skill '{}' channel '{}' is bound to undeclared quantity '{}'",
@@ -153,37 +184,33 @@ BlendLayout compose(const std::vector<QuantitySpec> &quantities,
       layout.groups[it->second].push_back(k);
    }
 
-   // Shared-variable merge z = E y and the equivalent equality rows P (eq. 4).
-   layout.E = Eigen::MatrixXd::Zero(layout.n_z, layout.n_y);
-   layout.P = Eigen::MatrixXd::Zero(layout.n_z - layout.n_y, layout.n_z);
+   // Shared-variable merge z = E y and the equivalent equality rows P (eq. 4), sparse: one entry
+   // per row of E, two per row of P. Π is applied by project() and never formed.
+   std::vector<Eigen::Triplet<double>> e_entries, p_entries;
+   e_entries.reserve(std::size_t(layout.n_z));
+   p_entries.reserve(2 * std::size_t(layout.n_z - layout.n_y));
+   layout.y_of_z.assign(std::size_t(layout.n_z), 0);
    int row = 0;
    for (const auto &q : layout.quantities) {
-      const auto &first = layout.channels[q.channels.front()];
+      const auto &first = layout.channels[std::size_t(q.channels.front())];
       for (int c : q.channels) {
-         const auto &ch = layout.channels[c];
-         for (int i = 0; i < q.tangent_dim; ++i)
-            layout.E(ch.z_offset + i, q.y_offset + i) = 1.0;
+         const auto &ch = layout.channels[std::size_t(c)];
+         for (int i = 0; i < q.tangent_dim; ++i) {
+            e_entries.emplace_back(ch.z_offset + i, q.y_offset + i, 1.0);
+            layout.y_of_z[std::size_t(ch.z_offset + i)] = q.y_offset + i;
+         }
          if (c == q.channels.front())
             continue;
          for (int i = 0; i < q.tangent_dim; ++i, ++row) {
-            layout.P(row, ch.z_offset + i) = 1.0;
-            layout.P(row, first.z_offset + i) = -1.0;
+            p_entries.emplace_back(row, ch.z_offset + i, 1.0);
+            p_entries.emplace_back(row, first.z_offset + i, -1.0);
          }
       }
    }
-   // Π = I − Pᵀ(PPᵀ)⁻¹P projects onto the null space of P, which is the range of E: Π = E(EᵀE)⁻¹Eᵀ,
-   // EᵀE diagonal (the number of channels of each component). Entry (i, j) is 1/n when z_i and z_j
-   // are copies of the same component of y (n copies), 0 otherwise: O(n_z²), not the O(n_z³) of
-   // the solve (a task of 1000 skills).
-   layout.projector = Eigen::MatrixXd::Zero(layout.n_z, layout.n_z);
-   for (const auto &q : layout.quantities) {
-      const double share = 1.0 / double(q.channels.size());
-      for (int a : q.channels)
-         for (int b : q.channels)
-            for (int i = 0; i < q.tangent_dim; ++i)
-               layout.projector(layout.channels[a].z_offset + i,
-                                layout.channels[b].z_offset + i) = share;
-   }
+   layout.E.resize(layout.n_z, layout.n_y);
+   layout.E.setFromTriplets(e_entries.begin(), e_entries.end());
+   layout.P.resize(layout.n_z - layout.n_y, layout.n_z);
+   layout.P.setFromTriplets(p_entries.begin(), p_entries.end());
    return layout;
 }
 

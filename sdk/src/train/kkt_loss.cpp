@@ -14,7 +14,7 @@ KktLoss::KktLoss(const BlendLayout      &layout,
                  bool                    diagonal_model,
                  int                     capacity)
     : Loss_(loss), path_(path), diagonal_(diagonal_model), n_z_(layout.n_z), n_y_(layout.n_y),
-      Pi_(layout.projector), P_(layout.P), E_(layout.E), ldlt_(layout.n_y) {
+      Pi_(layout.dense_projector()), P_(layout.P), E_(layout.E), ldlt_(layout.n_y) {
    const int N = int(samples.size());
    z_hat_.resize(n_z_, N);
    z_tilde_.resize(n_z_, N);
@@ -34,11 +34,7 @@ KktLoss::KktLoss(const BlendLayout      &layout,
    }
    d_ = z_tilde_ - z_hat_;
    batch_phases_.resize(capacity);
-   y_of_z_.assign(n_z_, 0);
-   for (int i = 0; i < n_z_; ++i)
-      for (int j = 0; j < n_y_; ++j)
-         if (layout.E(i, j) != 0.0)
-            y_of_z_[i] = j;
+   y_of_z_ = layout.y_of_z;
    y_tilde_.resize(n_y_, N);
    channels_of_y_ = Eigen::VectorXd::Zero(n_y_);
    for (int a = n_z_ - 1; a >= 0; --a) {

@@ -6,11 +6,15 @@
 //   y  has one decision variable block per quantity (the shared-variable merge, eq. 4): z = E y;
 //   P  holds the equivalent equality rows z_a − z_first = 0 for every extra channel on a quantity;
 //   Π  = I − Pᵀ(PPᵀ)⁻¹P is the projector of the KKT loss (eq. 6).
+// E and P are sparse (one and two entries per row); Π is never stored: Π = E(EᵀE)⁻¹Eᵀ replaces each
+// z entry by the mean of the entries that copy the same component of y (project()). Everything the
+// layout holds is linear in n_z (a task of thousands of skills on one quantity).
 #pragma once
 
 #include "segue/geometry/manifold.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 #include <stdexcept>
 #include <string>
@@ -83,12 +87,21 @@ struct BlendLayout {
    std::vector<std::vector<int>> groups; // skill indices of each softmax group
    int                           n_z = 0;
    int                           n_y = 0;
-   Eigen::MatrixXd               E;         // n_z × n_y, 0/1
-   Eigen::MatrixXd               P;         // (n_z − n_y) × n_z
-   Eigen::MatrixXd               projector; // n_z × n_z
+   std::vector<int>              y_of_z; // n_z: the component of y that each z entry copies
+   Eigen::SparseMatrix<double>   E;      // n_z × n_y, one 1 per row
+   Eigen::SparseMatrix<double>   P;      // (n_z − n_y) × n_z, a 1 and a −1 per row
 
    int quantity_index(const std::string &name) const; // −1 when absent
    int skill_index(const std::string &name) const;    // −1 when absent
+
+   // out = Π u in O(n_z), without allocating: each z entry becomes the mean (Σ u_b / n, summed in z
+   // order) of the n entries that copy its component of y. out may alias u. [realtime]
+   void project(const Eigen::Ref<const Eigen::VectorXd> &u,
+                Eigen::Ref<Eigen::VectorXd>              out) const noexcept;
+   // Π as a dense n_z × n_z matrix (entry (a, b) = 1/n when z_a and z_b copy one component of y, n
+   // copies; 0 otherwise), for code that multiplies by it on small tasks (the trainer): quadratic
+   // in n_z, never built by compose().
+   Eigen::MatrixXd dense_projector() const;
 };
 
 // Size of a velocity-level channel's output: the tangent dimension of its geometry.
