@@ -8,6 +8,8 @@
 #include <segue/host/errors.hpp>
 
 #include <chrono>
+#include <memory>
+#include <thread>
 #include <vector>
 
 #include <dirent.h>
@@ -102,4 +104,14 @@ TEST_CASE("a killed skill process fails the skill's calls, and only those") {
    skill.reset();
    other.reset();
    CHECK(children().empty()); // both reaped
+}
+
+TEST_CASE("an isolated skill made on a thread that has ended still works") {
+   std::unique_ptr<segue::host::SkillInstance> skill;
+   std::thread([&] { skill = registry().create_isolated("segue.ds_linear", ds_linear); }).join();
+   REQUIRE(skill != nullptr);
+   const int           n = skill->info().state_size(), m = skill->info().output_size();
+   std::vector<double> x(static_cast<std::size_t>(n), 0.0), out(static_cast<std::size_t>(m));
+   x[3] = 1.0;
+   CHECK(skill->evaluate(x.data(), n, 0.5, 0.0, 0.01, out.data(), m) == SEGUE_OK);
 }

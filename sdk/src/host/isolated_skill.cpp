@@ -34,7 +34,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/mman.h>
-#include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
@@ -86,11 +86,12 @@ void wake(std::atomic<std::uint32_t> &word) {
    futex(word, FUTEX_WAKE, 1, nullptr);
 }
 
-// Writes all of `text`; false on an error.
+// Writes all of `text` to the socket `fd`; false on an error.
 bool write_all(int fd, const std::string &text) {
    std::size_t done = 0;
    while (done < text.size()) {
-      const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+      // send, not write: a peer that is gone is EPIPE, never the caller's SIGPIPE.
+      const ssize_t n = ::send(fd, text.data() + done, text.size() - done, MSG_NOSIGNAL);
       if (n < 0 && errno == EINTR)
          continue;
       if (n <= 0)
@@ -148,10 +149,10 @@ class IsolatedSkill {
    IsolatedSkill &operator=(const IsolatedSkill &) = delete;
 
    ~IsolatedSkill() {
-      if (!ended_) {
+      if (!ended_)
          call(Op::destroy, 1.0, nullptr);
-         reap(1.0);
-      }
+      reap(1.0); // also the group a killed child's plugin may have left
+
       ::munmap(block_, bytes_);
       ::close(memory_fd_);
    }
@@ -256,13 +257,21 @@ class IsolatedSkill {
    bool ended_by_itself() {
       int         status = 0;
       const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+      if (r < 0 && errno == ECHILD) { // reaped by someone else (SIGCHLD ignored, a reaper)
+         ended_ = reaped_ = true;
+         std::snprintf(end_, sizeof end_, "its isolated process (pid %d) ended (reaped elsewhere)",
+                       static_cast<int>(pid_));
+         return true;
+      }
       if (r != pid_)
          return false;
-      ended_ = true;
+      ended_ = reaped_ = true;
       if (WIFSIGNALED(status))
-         std::snprintf(end_, sizeof end_, "its isolated process (pid %d) was killed by SIG%s (%s)",
-                       static_cast<int>(pid_), ::sigabbrev_np(WTERMSIG(status)),
-                       ::strsignal(WTERMSIG(status)));
+         std::snprintf(
+             end_, sizeof end_, "its isolated process (pid %d) was killed by SIG%s (%s)",
+             static_cast<int>(pid_),
+             ::sigabbrev_np(WTERMSIG(status)) != nullptr ? ::sigabbrev_np(WTERMSIG(status)) : "?",
+             ::strsignal(WTERMSIG(status)));
       else
          std::snprintf(end_, sizeof end_,
                        "its isolated process (pid %d) ended with status %d (it called exit()?)",
@@ -272,16 +281,20 @@ class IsolatedSkill {
 
    void stop(const char *why) {
       std::snprintf(end_, sizeof end_, "%s", why);
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-      ended_ = true;
+      if (!reaped_) {
+         ::kill(-pid_, SIGKILL); // its process group: what the plugin started too
+         ::kill(pid_, SIGKILL);
+         ::waitpid(pid_, nullptr, 0);
+      }
+      ended_ = reaped_ = true;
    }
 
    // Waits up to `seconds` for the child to exit after a destroy, then kills it.
    void reap(double seconds) {
       const auto start = std::chrono::steady_clock::now();
-      while (::waitpid(pid_, nullptr, WNOHANG) == 0) {
+      while (!reaped_ && ::waitpid(pid_, nullptr, WNOHANG) == 0) {
          if (std::chrono::steady_clock::now() - start > std::chrono::duration<double>(seconds)) {
+            ::kill(-pid_, SIGKILL);
             ::kill(pid_, SIGKILL);
             ::waitpid(pid_, nullptr, 0);
             break;
@@ -304,6 +317,7 @@ class IsolatedSkill {
    int                                  state_size_ = 0, output_size_ = 0;
    std::uint32_t                        sequence_ = 0;
    bool                                 ended_ = false;
+   bool                                 reaped_ = false; // waited for (or by someone else)
    char                                 end_[SEGUE_ERROR_MESSAGE_SIZE] = {};
    char                                 buffer_[SEGUE_ERROR_MESSAGE_SIZE] = {};
 };
@@ -399,11 +413,11 @@ std::unique_ptr<SkillInstance> PluginRegistry::create_isolated(
       throw PluginError(fmt::format("{}: memfd_create: {}", id_string, std::strerror(errno)));
    }
    // Everything the child needs is prepared before fork (only async-signal-safe calls after).
-   std::vector<char *> argv{const_cast<char *>(program.c_str()),
-                            const_cast<char *>(library.c_str()),
-                            const_cast<char *>(id_string.c_str()), nullptr};
-   const pid_t         parent = ::getpid();
-   const pid_t         pid = ::fork();
+   const std::string   host_pid = std::to_string(::getpid());
+   std::vector<char *> argv{
+       const_cast<char *>(program.c_str()), const_cast<char *>(library.c_str()),
+       const_cast<char *>(id_string.c_str()), const_cast<char *>(host_pid.c_str()), nullptr};
+   const pid_t pid = ::fork();
    if (pid < 0) {
       ::close(sockets[0]);
       ::close(sockets[1]);
@@ -411,15 +425,22 @@ std::unique_ptr<SkillInstance> PluginRegistry::create_isolated(
       throw PluginError(fmt::format("{}: fork: {}", id_string, std::strerror(errno)));
    }
    if (pid == 0) {
-      // Ends with the host; its own process group, so the terminal's Ctrl-C goes to the host
-      // (which then ends it); plugin output on stdout goes to the host's stderr.
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent)
-         ::_exit(127);
+      // Its own process group, so the terminal's Ctrl-C goes to the host (which then ends it);
+      // plugin output on stdout goes to the host's stderr. It ends when the host does
+      // (skill_host_main watches its parent: PR_SET_PDEATHSIG would fire when the creating thread
+      // ends, not the host).
       ::setpgid(0, 0);
-      const int null = ::open("/dev/null", O_RDONLY);
-      if (null < 0 || ::dup2(null, 0) < 0 || ::dup2(2, 1) < 0 || ::dup2(sockets[1], 3) < 0 ||
-          ::dup2(memory_fd, 4) < 0)
+      const rlimit no_core{0, 0}; // a crash is reported at once, not after a core dump
+      ::setrlimit(RLIMIT_CORE, &no_core);
+      // Copies above the standard descriptors first: the host may have started with 0-2 closed,
+      // so that the socket or the memfd is one of them.
+      const int  control_copy = ::fcntl(sockets[1], F_DUPFD, 10);
+      const int  memory_copy = ::fcntl(memory_fd, F_DUPFD, 10);
+      const int  null = ::open("/dev/null", O_RDWR);
+      const bool stderr_is_ours = sockets[0] == 2 || sockets[1] == 2 || memory_fd == 2;
+      if (control_copy < 0 || memory_copy < 0 || null < 0 || ::dup2(null, 0) < 0 ||
+          ::dup2(stderr_is_ours ? null : 2, 1) < 0 || ::dup2(control_copy, 3) < 0 ||
+          ::dup2(memory_copy, 4) < 0)
          ::_exit(127);
       ::close_range(5, ~0U, 0);
       ::execv(argv[0], argv.data());
@@ -429,6 +450,7 @@ std::unique_ptr<SkillInstance> PluginRegistry::create_isolated(
    const int control = sockets[0];
    // Stops the child and frees what was made for it, before an error is thrown.
    auto give_up = [&] {
+      ::kill(-pid, SIGKILL);
       ::kill(pid, SIGKILL);
       ::waitpid(pid, nullptr, 0);
       ::close(control);
@@ -465,6 +487,8 @@ std::unique_ptr<SkillInstance> PluginRegistry::create_isolated(
          error_message = report.at("message").get<std::string>();
       } else {
          info = skill_from_json(report.at("skill"), library);
+         if (report.at("block").get<std::size_t>() != sizeof(Block))
+            error_kind = "protocol";
       }
    } catch (const nlohmann::json::exception &) {
       error_kind = "report";
@@ -473,10 +497,15 @@ std::unique_ptr<SkillInstance> PluginRegistry::create_isolated(
       give_up();
       if (error_kind == "config")
          throw ConfigError(error_message);
+      if (error_kind == "protocol")
+         throw PluginError(
+             fmt::format("{}: isolated: {} is from another build of Segue (its shared "
+                         "block differs)",
+                         id_string, program));
       if (error_kind == "report")
          throw PluginError(fmt::format("{} ({}): isolated: its process sent a malformed report",
                                        id_string, library));
-      throw PluginError(fmt::format("{} ({}): {}", id_string, library, error_message));
+      throw PluginError(error_message); // the child's registry named the skill and library
    }
    // The instance must honour the ABI as an in-process one must (PluginRegistry::create).
    if (const auto problems = instance_problems(info, *factory_info); !problems.empty()) {
@@ -486,34 +515,43 @@ std::unique_ptr<SkillInstance> PluginRegistry::create_isolated(
    }
    const std::size_t bytes = block_bytes(info.state_size(), info.output_size());
    struct stat       st {};
-   if (::fstat(memory_fd, &st) != 0 || std::size_t(st.st_size) != bytes ||
-       ::fcntl(memory_fd, F_ADD_SEALS, F_SEAL_SHRINK | F_SEAL_GROW | F_SEAL_SEAL) != 0) {
+   // Sealed before its size is read: the child can no longer shrink it under the host's mapping.
+   if (::fcntl(memory_fd, F_ADD_SEALS, F_SEAL_SHRINK | F_SEAL_GROW | F_SEAL_SEAL) != 0 ||
+       ::fstat(memory_fd, &st) != 0 || std::size_t(st.st_size) != bytes) {
       give_up();
       throw PluginError(fmt::format("{} ({}): isolated: the shared memory block has the wrong size",
                                     id_string, library));
    }
-   void *memory = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, memory_fd, 0);
+   void *memory =
+       ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_POPULATE, memory_fd, 0);
    if (memory == MAP_FAILED) {
       give_up();
       throw PluginError(fmt::format("{}: mmap: {}", id_string, std::strerror(errno)));
    }
    ::close(control);
-   auto *proxy = new IsolatedSkill(std::move(info), pid, memory_fd, static_cast<Block *>(memory),
-                                   bytes, options.call_timeout_seconds);
-   if (std::string why = check_descriptor(proxy->table.descriptor, true); !why.empty()) {
-      delete proxy;
+   auto proxy = std::make_unique<IsolatedSkill>(std::move(info), pid, memory_fd,
+                                                static_cast<Block *>(memory), bytes,
+                                                options.call_timeout_seconds);
+   if (std::string why = check_descriptor(proxy->table.descriptor, true); !why.empty())
       throw PluginError(
           fmt::format("{} ({}): created an invalid instance: {}", id_string, library, why));
-   }
    SkillInfo copy = proxy->info();
-   return std::unique_ptr<SkillInstance>(
-       new SkillInstance(nullptr, &proxy->table, std::move(copy)));
+   auto      instance =
+       std::unique_ptr<SkillInstance>(new SkillInstance(nullptr, &proxy->table, std::move(copy)));
+   proxy.release(); // owned by the instance now: its destroy() deletes it
+   return instance;
 }
 
 // ------------------------------------------------------------------------------------------------
 // The child's side.
 
-int skill_host_main(const char *library, const char *id, int control_fd, int memory_fd) {
+int skill_host_main(
+    const char *library, const char *id, long host_pid, int control_fd, int memory_fd) {
+   if (::getppid() != host_pid)
+      return 3; // the host is gone already
+   // Not inherited by what the plugin may start (which would hold the host's socket open).
+   ::fcntl(control_fd, F_SETFD, FD_CLOEXEC);
+   ::fcntl(memory_fd, F_SETFD, FD_CLOEXEC);
    std::string config;
    char        chunk[4096];
    for (;;) {
@@ -561,7 +599,7 @@ int skill_host_main(const char *library, const char *id, int control_fd, int mem
    if (memory == MAP_FAILED)
       return 2;
    auto *block = new (memory) Block{};
-   if (!report({{"skill", skill_to_json(skill->info())}}))
+   if (!report({{"skill", skill_to_json(skill->info())}, {"block", sizeof(Block)}}))
       return 2;
    ::close(control_fd);
 
@@ -570,7 +608,11 @@ int skill_host_main(const char *library, const char *id, int control_fd, int mem
    for (;;) {
       const std::uint32_t n = block->request.load(std::memory_order_acquire);
       if (n == served) {
-         futex(block->request, FUTEX_WAIT, served, nullptr);
+         // Wakes once a second to see whether the host is still there (a new parent: it ended).
+         const timespec second{1, 0};
+         futex(block->request, FUTEX_WAIT, served, &second);
+         if (::getppid() != host_pid)
+            return 3;
          continue;
       }
       served = n;

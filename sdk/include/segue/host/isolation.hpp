@@ -31,7 +31,9 @@ std::string find_skill_host();
 
 // The child's side (segue-skill-host's main): loads `library`, creates skill `id` with the config
 // read from `control_fd`, reports on `control_fd`, then serves calls through the memory block
-// `memory_fd` until the host asks it to destroy the skill. Returns the process's exit code.
-int skill_host_main(const char *library, const char *id, int control_fd, int memory_fd);
+// `memory_fd` until the host asks it to destroy the skill, or the host (`host_pid`, its parent)
+// ends: it looks once a second. Returns the process's exit code.
+int skill_host_main(
+    const char *library, const char *id, long host_pid, int control_fd, int memory_fd);
 
 } // namespace segue::host
