@@ -11,8 +11,6 @@
 #include <segue/host/isolation.hpp>
 #include <segue/host/plugin_registry.hpp>
 
-#include <segue/host/child_process.hpp>
-
 #include "plugin_library.hpp"
 
 #include <fmt/format.h>
@@ -99,6 +97,19 @@ bool write_all(int fd, const std::string &text) {
       done += std::size_t(n);
    }
    return true;
+}
+
+// How a child ended, from its wait status: "killed by SIGABRT (Aborted)", "ended with status 0 (it
+// called exit()?)". No allocation: also called on a failing evaluate.
+void describe_end(int status, char *out, std::size_t size) noexcept {
+   if (WIFSIGNALED(status)) {
+      const char *name = ::sigabbrev_np(WTERMSIG(status));
+      std::snprintf(out, size, "was killed by SIG%s (%s)", name != nullptr ? name : "?",
+                    ::strsignal(WTERMSIG(status)));
+   } else {
+      std::snprintf(out, size, "ended with status %d (it called exit()?)",
+                    WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+   }
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -266,16 +277,10 @@ class IsolatedSkill {
       if (r != pid_)
          return false;
       ended_ = reaped_ = true;
-      if (WIFSIGNALED(status))
-         std::snprintf(
-             end_, sizeof end_, "its isolated process (pid %d) was killed by SIG%s (%s)",
-             static_cast<int>(pid_),
-             ::sigabbrev_np(WTERMSIG(status)) != nullptr ? ::sigabbrev_np(WTERMSIG(status)) : "?",
-             ::strsignal(WTERMSIG(status)));
-      else
-         std::snprintf(end_, sizeof end_,
-                       "its isolated process (pid %d) ended with status %d (it called exit()?)",
-                       static_cast<int>(pid_), WEXITSTATUS(status));
+      char how[128];
+      describe_end(status, how, sizeof how);
+      std::snprintf(end_, sizeof end_, "its isolated process (pid %d) %s", static_cast<int>(pid_),
+                    how);
       return true;
    }
 
@@ -364,11 +369,11 @@ std::string how_it_ended(pid_t pid) {
       ::kill(pid, SIGKILL);
       ::waitpid(pid, &status, 0);
    }
-   if (WIFSIGNALED(status))
-      return "killed by " + signal_text(WTERMSIG(status));
    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-      return "could not execute the skill host";
-   return fmt::format("ended with status {}", WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+      return "could not execute the skill host"; // execv failed (or a plugin called exit(127))
+   char how[128];
+   describe_end(status, how, sizeof how);
+   return how;
 }
 
 } // namespace
