@@ -167,7 +167,7 @@ TEST_CASE("/simulation/render: its defaults, the frames asked for, bad values") 
    CHECK(r.camera.fovy == 45.0);
    CHECK(error_of("phase", {{"render", {{"phases", {0.5, 1.5}}}}}) ==
          "/simulation/render/phases: expected phases in [0, 1]");
-   CHECK(error_of("twice", {{"render", {{"phases", {0.5, 0.5}}}}}) ==
+   CHECK(error_of("render_twice", {{"render", {{"phases", {0.5, 0.5}}}}}) ==
          "/simulation/render/phases: a value listed twice");
    CHECK(error_of("width", {{"render", {{"width", 100.5}}}}) ==
          "/simulation/render/width: expected a whole number of pixels in [16, 4096]");

@@ -216,6 +216,37 @@ std::string header_section(const Inputs &in) {
    return out;
 }
 
+// One row of a checks table (check, type, what it is on, value, bound, result) from the check's
+// entry in metrics.json's `checks`; "missing" when the run has none.
+std::string check_row(const nlohmann::json &checks,
+                      const std::string    &name,
+                      const std::string    &type,
+                      const std::string    &on) {
+   const auto  it = checks.find(name);
+   std::string value = "—", bound = "—", result = "missing", css = "fail";
+   if (it != checks.end()) {
+      value = number((*it)["value"]);
+      const auto &max = (*it)["bound"];
+      const auto  min = it->value("min", nlohmann::json());
+      const bool  reported = max.is_null() && min.is_null();
+      bound = reported        ? "(reported)"
+              : min.is_null() ? "≤ " + number(max)
+              : max.is_null() ? "≥ " + number(min)
+                              : "[" + number(min) + ", " + number(max) + "]";
+      const bool pass = (*it)["pass"].get<bool>();
+      const auto skipped = it->value("skipped", std::string()); // another set-up's check
+      result = !skipped.empty() ? "skipped: " + skipped
+               : reported       ? "reported"
+                                : (pass ? "pass" : "FAIL");
+      css = reported || !skipped.empty() ? "reported" : (pass ? "pass" : "fail");
+   }
+   return fmt::format(
+       R"(<tr><td>{}</td><td>{}</td><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="{}">{}</td></tr>)"
+       "\n",
+       escape_html(name), escape_html(type), escape_html(on), value, bound, css,
+       escape_html(result));
+}
+
 std::string checks_section(const Inputs &in) {
    std::string out = "<h2>Task checks</h2>\n";
    if (in.manifest.checks.empty())
@@ -226,31 +257,8 @@ std::string checks_section(const Inputs &in) {
        "<th>result</th></tr>\n";
    const auto &checks = in.metrics.value("checks", nlohmann::json::object());
    for (const auto &c : in.manifest.checks) {
-      const auto  quantity = c.parameters->quantity();
-      const auto  it = checks.find(c.name);
-      std::string value = "—", bound = "—", result = "missing", css = "fail";
-      if (it != checks.end()) {
-         value = number((*it)["value"]);
-         const auto &max = (*it)["bound"];
-         const auto  min = it->value("min", nlohmann::json());
-         const bool  reported = max.is_null() && min.is_null();
-         bound = reported        ? "(reported)"
-                 : min.is_null() ? "≤ " + number(max)
-                 : max.is_null() ? "≥ " + number(min)
-                                 : "[" + number(min) + ", " + number(max) + "]";
-         const bool pass = (*it)["pass"].get<bool>();
-         const auto skipped = it->value("skipped", std::string()); // another set-up's check
-         result = !skipped.empty() ? "skipped: " + skipped
-                  : reported       ? "reported"
-                                   : (pass ? "pass" : "FAIL");
-         css = reported || !skipped.empty() ? "reported" : (pass ? "pass" : "fail");
-      }
-      out += fmt::format(
-          R"(<tr><td>{}</td><td>{}</td><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="{}">{}</td></tr>)"
-          "\n",
-          escape_html(c.name), escape_html(c.type),
-          escape_html(quantity.empty() ? "weights" : quantity), value, bound, css,
-          escape_html(result));
+      const auto quantity = c.parameters->quantity();
+      out += check_row(checks, c.name, c.type, quantity.empty() ? "weights" : quantity);
    }
    return out + "</table>\n";
 }
@@ -301,25 +309,9 @@ std::string simulation_section(const Inputs &in) {
       out += "<table class=\"checks\">\n<tr><th>check</th><th>type</th><th>body</th><th>value</"
              "th><th>bound</th><th>result</th></tr>\n";
       const auto &s = *in.manifest.simulation;
-      for (const auto &c : s.checks) {
-         const auto  it = checks.find(c.name);
-         std::string value = "—", bound = "—", result = "missing", css = "fail";
-         if (it != checks.end()) {
-            value = number((*it)["value"]);
-            const auto &max = (*it)["bound"];
-            const auto  min = it->value("min", nlohmann::json());
-            bound = min.is_null() ? "≤ " + number(max) : "≥ " + number(min);
-            const bool pass = (*it)["pass"].get<bool>();
-            result = pass ? "pass" : "FAIL";
-            css = pass ? "pass" : "fail";
-         }
-         out += fmt::format(
-             R"(<tr><td>{}</td><td>{}</td><td>{}</td><td class="num">{}</td><td class="num">{}</td><td class="{}">{}</td></tr>)"
-             "\n",
-             escape_html(c.name), sim_check_type(c.type),
-             escape_html(s.bodies[std::size_t(c.body)].name), value, bound, css,
-             escape_html(result));
-      }
+      for (const auto &c : s.checks)
+         out +=
+             check_row(checks, c.name, sim_check_type(c.type), s.bodies[std::size_t(c.body)].name);
       out += "</table>\n";
    }
    if (sim.contains("real_time_factor") && sim["real_time_factor"].is_number())
