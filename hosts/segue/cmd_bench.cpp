@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -60,11 +62,54 @@ unsigned long allocation_count(const conformance::AllocCounter *counter) {
    return counter != nullptr ? counter->allocations() : 0;
 }
 
+// Step times in bounded memory, whatever the number of steps: a histogram of log-spaced bins,
+// `per_decade` of them per factor 10 from 1 ns to 1000 s (each bin 0.5 % wide), plus the exact
+// largest time. A percentile is the geometric centre of its bin: within 0.25 % of the exact order
+// statistic.
+class StepHistogram {
+ public:
+   void add(double micros) {
+      largest_ = std::max(largest_, micros);
+      ++counts_[bin(micros)];
+      ++count_;
+   }
+   // The time below which a fraction `f` of the steps lie (as the sorted vector's element
+   // floor(f · count)).
+   double percentile(double f) const {
+      const std::uint64_t rank = std::min(count_ - 1, std::uint64_t(f * double(count_)));
+      std::uint64_t       seen = 0;
+      for (std::size_t b = 0; b < counts_.size(); ++b) {
+         seen += counts_[b];
+         if (seen > rank)
+            return std::min(largest_, centre(b));
+      }
+      return largest_;
+   }
+   double largest() const { return largest_; }
+
+ private:
+   static constexpr double      per_decade = 460.0; // bins per factor 10: 10^(1/460) = 1.005
+   static constexpr double      smallest = 1e-3;    // [µs]
+   static constexpr std::size_t bins = 12 * 460;    // up to 10^9 µs
+   static std::size_t           bin(double micros) {
+                if (!(micros > smallest))
+         return 0;
+      const double b = std::log10(micros / smallest) * per_decade;
+                return std::min(bins - 1, std::size_t(b));
+   }
+   static double centre(std::size_t b) {
+      return smallest * std::pow(10.0, (double(b) + 0.5) / per_decade);
+   }
+   std::vector<std::uint64_t> counts_ = std::vector<std::uint64_t>(bins, 0);
+   std::uint64_t              count_ = 0;
+   double                     largest_ = 0.0;
+};
+
 // What the timed control steps measured.
 struct StepTimes {
-   std::vector<double> micros; // per step
-   std::uint64_t       allocations = 0;
-   int                 faults = 0; // steps whose status was not ok
+   StepHistogram micros; // per step
+   std::uint64_t allocations = 0;
+   int           faults = 0; // steps whose status was not ok
 };
 
 // Runs `steps` control steps (each one executor step and its integration) and times each, replaying
@@ -80,7 +125,6 @@ StepTimes time_control_steps(task::Task                      &task,
    const Eigen::VectorXd q0 = q;
    Eigen::VectorXd       qdot(q.size());
    StepTimes             times;
-   times.micros.resize(static_cast<std::size_t>(steps));
    for (int i = 0; i < steps; ++i) {
       const int t = i % per_run;
       if (t == 0) { // replay the task from the start, outside the timed region
@@ -98,7 +142,7 @@ StepTimes time_control_steps(task::Task                      &task,
       times.allocations += allocation_count(counter) - before;
       if (!status.ok())
          ++times.faults;
-      times.micros[std::size_t(i)] = std::chrono::duration<double, std::micro>(end - start).count();
+      times.micros.add(std::chrono::duration<double, std::micro>(end - start).count());
    }
    return times;
 }
@@ -115,24 +159,20 @@ int cmd_bench(int argc, char **argv) {
    if (counter != nullptr)
       counter->enable(1);
    return guarded("bench", [&] {
-      auto                task = load_task(*args);
-      const auto          model = task::load_model_file(args->model, task);
-      auto                execution = task::make_execution(task, *model);
-      const auto         &m = task.manifest;
-      const int           steps = args->steps > 0 ? args->steps : 20000;
-      const auto          times = time_control_steps(task, *execution->executor, steps, counter);
-      const std::uint64_t allocations = times.allocations;
-      const int           faults = times.faults;
-      std::vector<double> sorted = times.micros;
-      std::sort(sorted.begin(), sorted.end());
-      const auto at = [&](double f) {
-         return sorted[std::min(sorted.size() - 1, std::size_t(f * double(sorted.size())))];
-      };
+      auto                   task = load_task(*args);
+      const auto             model = task::load_model_file(args->model, task);
+      auto                   execution = task::make_execution(task, *model);
+      const auto            &m = task.manifest;
+      const int              steps = args->steps > 0 ? args->steps : 20000;
+      const auto             times = time_control_steps(task, *execution->executor, steps, counter);
+      const std::uint64_t    allocations = times.allocations;
+      const int              faults = times.faults;
+      const auto             at = [&](double f) { return times.micros.percentile(f); };
       nlohmann::ordered_json j;
       j["steps"] = steps;
       j["step_us_median"] = at(0.5);
       j["step_us_p99"] = at(0.99);
-      j["step_us_max"] = sorted.back();
+      j["step_us_max"] = times.micros.largest();
       j["allocations_per_step"] = double(allocations) / double(steps);
       j["faulted_steps"] = faults;
       if (args->json) {
@@ -144,7 +184,7 @@ int cmd_bench(int argc, char **argv) {
              m.name, steps);
          fmt::print(output(),
                     "  median {:.2f} us   p99 {:.2f} us   max {:.2f} us   allocations/step {:g}\n",
-                    at(0.5), at(0.99), sorted.back(), double(allocations) / double(steps));
+                    at(0.5), at(0.99), times.micros.largest(), double(allocations) / double(steps));
       }
       return faults ? 1 : 0;
    });

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <utility>
 
 namespace segue::cli {
@@ -56,11 +57,11 @@ std::vector<Option> task_options(TaskArguments &args) {
        {{"--steps"},
         "--steps needs a positive integer",
         [&args](const char *v) {
-           // `segue bench` keeps every step's time (8 bytes) for its percentiles: bounded.
-           constexpr int max_steps = 10'000'000;
-           int           steps = 0;
-           if (!read_integer(v, 1, steps) || steps > max_steps)
-              return fmt::format("--steps needs a positive integer, at most {}", max_steps);
+           // `segue bench` keeps a histogram of the step times: any count fits in memory.
+           int steps = 0;
+           if (!read_integer(v, 1, steps))
+              return fmt::format("--steps needs a positive integer, at most {}",
+                                 std::numeric_limits<int>::max());
            args.steps = steps;
            return std::string();
         }},

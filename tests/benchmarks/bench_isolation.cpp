@@ -51,17 +51,26 @@ int main(int argc, char **argv) {
    const std::string pick = config("pick_ds_mlp.json", -8.5, 2.5, -1, 0);
    const std::string place = config("place_ds_mlp.json", 0.0, -9.5, 0, -1);
 
-   std::vector<Case> cases(4);
+   host::IsolationOptions sleeping; // no watching: the host sleeps at once
+   sleeping.spin_seconds = 0.0;
+   const host::IsolationOptions watching; // the default
+
+   std::vector<Case> cases(6);
    cases[0].name = "in process, 1 skill";
    cases[0].skills.push_back(registry.create("segue.ds_mlp", pick));
-   cases[1].name = "isolated, 1 skill";
-   cases[1].skills.push_back(registry.create_isolated("segue.ds_mlp", pick));
-   cases[2].name = "in process, 2 skills";
-   cases[2].skills.push_back(registry.create("segue.ds_mlp", pick));
-   cases[2].skills.push_back(registry.create("segue.ds_mlp", place));
-   cases[3].name = "isolated, 2 skills";
-   cases[3].skills.push_back(registry.create_isolated("segue.ds_mlp", pick));
-   cases[3].skills.push_back(registry.create_isolated("segue.ds_mlp", place));
+   cases[1].name = "isolated, 1 skill, spin_seconds 0";
+   cases[1].skills.push_back(registry.create_isolated("segue.ds_mlp", pick, sleeping));
+   cases[2].name = "isolated, 1 skill, default spin_seconds";
+   cases[2].skills.push_back(registry.create_isolated("segue.ds_mlp", pick, watching));
+   cases[3].name = "in process, 2 skills";
+   cases[3].skills.push_back(registry.create("segue.ds_mlp", pick));
+   cases[3].skills.push_back(registry.create("segue.ds_mlp", place));
+   cases[4].name = "isolated, 2 skills, spin_seconds 0";
+   cases[4].skills.push_back(registry.create_isolated("segue.ds_mlp", pick, sleeping));
+   cases[4].skills.push_back(registry.create_isolated("segue.ds_mlp", place, sleeping));
+   cases[5].name = "isolated, 2 skills, default spin_seconds";
+   cases[5].skills.push_back(registry.create_isolated("segue.ds_mlp", pick, watching));
+   cases[5].skills.push_back(registry.create_isolated("segue.ds_mlp", place, watching));
 
    double state[4] = {-3.0, 6.0, 0.0, 1.0}, out[4];
    int    failures = 0;
@@ -85,10 +94,12 @@ int main(int argc, char **argv) {
    for (const auto &c : cases)
       std::printf("| %s | %.2f | %.2f | %zu |\n", c.name, percentile(c.ns, 0.5) * 1e-3,
                   percentile(c.ns, 0.99) * 1e-3, c.ns.size());
-   const double one = (percentile(cases[1].ns, 0.5) - percentile(cases[0].ns, 0.5)) * 1e-3;
-   const double two = (percentile(cases[3].ns, 0.5) - percentile(cases[2].ns, 0.5)) * 1e-3;
-   std::printf("\noverhead of isolation (difference of medians): %.2f µs for one skill, %.2f µs "
-               "for two (%.2f µs per skill)\n",
-               one, two, two / 2);
+   const auto overhead = [&](int isolated, int in_process, int skills) {
+      return (percentile(cases[isolated].ns, 0.5) - percentile(cases[in_process].ns, 0.5)) * 1e-3 /
+             skills;
+   };
+   std::printf("\noverhead of isolation per skill (difference of medians): one skill %.2f µs "
+               "(spin_seconds 0: %.2f µs); two skills %.2f µs (spin_seconds 0: %.2f µs)\n",
+               overhead(2, 0, 1), overhead(1, 0, 1), overhead(5, 3, 2), overhead(4, 3, 2));
    return 0;
 }

@@ -653,7 +653,8 @@ def case_broken_pipe():
 
 def case_steps_beyond_memory():
     """10^9 steps cannot be held in memory: refused before the run with exit 2 naming
-    /execution/steps (it was bad_alloc, exit 1); `segue bench --steps` is bounded the same way."""
+    /execution/steps (it was bad_alloc, exit 1); `segue bench --steps 10^9` grew its memory without
+    bound (every step's time was kept): its memory no longer grows with the steps."""
     m = quick(sample("teacher_diagonal"), 20)
     model = teacher_model(20)
     m["execution"]["steps"] = 10**9
@@ -662,9 +663,25 @@ def case_steps_beyond_memory():
     r = segue("run", manifest, "--model", model, "-o", out)
     expect_bad_input(r, "/execution/steps", "memory")
     expect(not os.path.exists(out), "run folder written")
-    r = segue("bench", write_json("bench.json", quick(sample("teacher_diagonal"), 20)), "--model",
-              model, "--steps", str(10**9))
+    bench = write_json("bench.json", quick(sample("teacher_diagonal"), 20))
+    r = segue("bench", bench, "--model", model, "--steps", str(10**10))
     expect_bad_input(r, "--steps", "at most")
+    # `segue bench` keeps a histogram of the step times, not every time: 30x the steps, the same
+    # memory (it kept 8 bytes per step, twice: 9.6 MB more for 600 000 steps).
+    peak = {}
+    for steps in (20000, 600000):
+        # A fresh process per count, whose only child is the bench: its peak is the bench's.
+        proc = subprocess.run([sys.executable, "-c",
+                               "import resource, subprocess, sys\n"
+                               "code = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL).returncode\n"
+                               "print(code, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)",
+                               ARGS.segue, "bench", bench, "--model", model, "--steps", str(steps)],
+                              capture_output=True, text=True, timeout=600)
+        code, kib = proc.stdout.split()
+        expect(code == "0", f"bench --steps {steps}: exit {code}\n{proc.stderr[-2000:]}")
+        peak[steps] = int(kib)
+    grew = peak[600000] - peak[20000]
+    expect(grew < 4096, f"bench's peak memory grew by {grew} KiB from 20 000 to 600 000 steps")
 
 
 def case_dt_beyond_a_control_period():

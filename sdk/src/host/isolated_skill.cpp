@@ -30,6 +30,7 @@
 #include <fcntl.h>
 #include <linux/futex.h>
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -124,9 +125,11 @@ class IsolatedSkill {
                  int         memory_fd,
                  Block      *block,
                  std::size_t bytes,
-                 double      call_timeout)
+                 double      call_timeout,
+                 double      spin_seconds)
        : info_(std::move(info)), pid_(pid), memory_fd_(memory_fd), block_(block), bytes_(bytes),
-         call_timeout_(call_timeout) {
+         call_timeout_(call_timeout), spin_(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                          std::chrono::duration<double>(spin_seconds))) {
       state_size_ = info_.state_size();
       output_size_ = info_.output_size();
       for (const auto &c : info_.channels)
@@ -224,6 +227,11 @@ class IsolatedSkill {
       wake(block_->request);
       const auto start = std::chrono::steady_clock::now();
       const auto limit = std::chrono::duration<double>(timeout_seconds);
+      // Watching first: a reply within spin_ costs the host no wake-up. sched_yield hands the CPU
+      // to the child when both share one.
+      while (block_->reply.load(std::memory_order_acquire) != n &&
+             std::chrono::steady_clock::now() - start < spin_)
+         ::sched_yield();
       for (;;) {
          const std::uint32_t seen = block_->reply.load(std::memory_order_acquire);
          if (seen == n)
@@ -319,6 +327,7 @@ class IsolatedSkill {
    Block                               *block_;
    std::size_t                          bytes_;
    double                               call_timeout_;
+   std::chrono::nanoseconds             spin_; // IsolationOptions::spin_seconds
    int                                  state_size_ = 0, output_size_ = 0;
    std::uint32_t                        sequence_ = 0;
    bool                                 ended_ = false;
@@ -536,7 +545,7 @@ std::unique_ptr<SkillInstance> PluginRegistry::create_isolated(
    ::close(control);
    auto proxy = std::make_unique<IsolatedSkill>(std::move(info), pid, memory_fd,
                                                 static_cast<Block *>(memory), bytes,
-                                                options.call_timeout_seconds);
+                                                options.call_timeout_seconds, options.spin_seconds);
    if (std::string why = check_descriptor(proxy->table.descriptor, true); !why.empty())
       throw PluginError(
           fmt::format("{} ({}): created an invalid instance: {}", id_string, library, why));

@@ -4,10 +4,11 @@
 // or an exit() there costs that skill only: its calls fail with SEGUE_ERR_INTERNAL and the host
 // goes on, as for any run-time fault of a skill. Created by PluginRegistry::create_isolated().
 //
-// Per call, the host writes the state into the shared block, wakes the child with a futex and
-// sleeps on another futex until the child's reply (no spin-waiting: both processes sleep in the
-// kernel while the other works). Extensions (get_extension) are not forwarded: an isolated skill
-// has none.
+// Per call, the host writes the state into the shared block, wakes the child with a futex, watches
+// the reply word for at most IsolationOptions::spin_seconds (yielding its CPU between looks, so a
+// child on the same CPU runs at once), then sleeps on the reply futex until the child's reply. The
+// child sleeps in the kernel between calls: nothing spins while the skill is not being called.
+// Extensions (get_extension) are not forwarded: an isolated skill has none.
 #pragma once
 
 #include <string>
@@ -21,6 +22,10 @@ struct IsolationOptions {
    // fails; so do later calls. Creating the skill may take up to create_timeout_seconds.
    double call_timeout_seconds = 1.0;
    double create_timeout_seconds = 10.0;
+   // How long the host watches for the reply before it sleeps [s]: a reply within it needs no
+   // wake-up of the host (on a VM, an inter-processor interrupt and a hypervisor exit). 0: sleep
+   // at once. The host waits for the call either way; this only decides how.
+   double spin_seconds = 20e-6;
 };
 
 // The segue-skill-host program: SEGUE_SKILL_HOST when set; else <prefix>/libexec/segue/ of the
