@@ -246,5 +246,35 @@ bad["skills"][-1]["isolation"] = "thread"
 code, out, err = run("validate", write("isolated_bad_mode.json", bad), path=path_both)
 check(code == 2 and "/skills/4/isolation" in err, f"isolation 'thread': exit 2 naming the field: exit {code}: {err}")
 
+# Faults outside evaluate: in the skill's constructor (creation), reset() (the run's start) and the
+# destructor (after the run). Creation: exit 3 naming the skill and how its process ended, no
+# output folder (no run). Reset: a run-time fault at step 0 (the skill excluded, the others run,
+# exit 3, outputs written). The destructor: the run is done, its outputs are kept, the exit code
+# is the run's own.
+for fault, where in (("abort", "create"), ("segv", "reset"), ("exit", "reset"), ("abort", "destroy"),
+                     ("double_free", "destroy")):
+    m = isolated(fault)
+    m["skills"][-1]["config"]["in"] = where
+    out_dir = os.path.join(work, f"run_isolated_{fault}_in_{where}")
+    code, out, err = run("run", write(f"isolated_{fault}_in_{where}.json", m), "--model", model, "-o",
+                         out_dir, "--quiet", path=path_both, timeout=60)
+    what = f"isolated {fault} in {where}"
+    if where == "destroy":
+        check(code == 0 or code == 1, f"{what}: the run's own exit code (0 or 1), got {code}: {err}")
+        check(trajectory(out_dir) is not None and
+              trajectory(out_dir) == trajectory(runs["isolated_none"]),
+              f"{what}: the run's outputs are written, as without the fault")
+        continue
+    check(code == 3, f"{what}: exit 3 expected, got {code}: {err}")
+    check("rogue" in err, f"{what}: the message names the skill: {err!r}")
+    ended = {"abort": "SIGABRT", "segv": "SIGSEGV", "exit": "status 0"}[fault]
+    check(ended in err, f"{what}: the message says how its process ended ({ended!r}): {err!r}")
+    if where == "create":
+        check(not os.path.exists(out_dir), f"{what}: no output folder")
+        continue
+    check("skill 'rogue' excluded" in err, f"{what}: the skill is excluded, named: {err!r}")
+    rows = len((trajectory(out_dir) or "").splitlines())
+    check(rows == planned, f"{what}: the others finish the run ({rows}/{planned} rows)")
+
 print(f"{len(failures)} failed" if failures else "all rogue checks passed")
 sys.exit(1 if failures else 0)
