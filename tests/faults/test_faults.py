@@ -30,7 +30,7 @@ def manifest(fault, after=50, budget_us=0, only_faulty_on_fingers=False):
     m["weights"] = {"type": "baseline"}
     faulty = {"name": "faulty", "plugin": "org.segue.test.faulty",
               "config": {"attractor": [-4.0, 0.0], "gain": 1.0, "fault": fault, "after": after,
-                         "busy_us": 3000},
+                         "busy_us": 150000},
               "bind": {"position": "wrist.position"}}
     if only_faulty_on_fingers:
         m["skills"] = [s for s in m["skills"] if s["name"] not in ("open", "close")]
@@ -75,7 +75,9 @@ check(json.load(open(os.path.join(work, "clean", "metrics.json")))["excluded"] =
 # The host turns a non-finite output into an error before the executor sees it (SkillInstance checks
 # every output), so a NaN arrives as skill_error with the reason in the message.
 for fault, budget, expected in (("error", 0, "skill_error"), ("nan", 0, "skill_error"),
-                                ("slow", 2000, "skill_overrun")):  # busy 3000 us; margin for preemption
+                                ("slow", 100000, "skill_overrun")):
+    # busy 150 ms against a 100 ms budget: a well-behaved call preempted on a loaded machine (a few
+    # time slices, milliseconds) stays far inside the budget; it was 2 ms, which preemption crossed.
     path = write(f"{fault}.json", manifest(fault, budget_us=budget))
     out_dir = os.path.join(work, fault)
     code, out, err = run("run", path, "--model", os.path.join(work, "model.json"), "-o", out_dir,
