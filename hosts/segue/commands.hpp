@@ -157,9 +157,11 @@
                  "example: segue bench samples/pick_and_place/teacher_diagonal.json --model "      \
                  "teacher.model.json\n"                                                            \
                  "\n"                                                                              \
-                 "Replays the task N times (default 20000 steps) and reports the median, p99\n"    \
-                 "and max step time (skills through the plugin ABI, W(s), QP, integration) and\n"  \
-                 "the heap allocations per step. --json: step_us_median, step_us_p99,\n"           \
+                 "Runs N control steps (default 20000), replaying the task from its start\n"       \
+                 "each execution.steps, and reports the median, p99 and max step time (skills\n"   \
+                 "through the plugin ABI, W(s), QP, integration) and the heap allocations per\n"   \
+                 "step. Median and p99 come from a histogram of 0.5 % bins (within 0.25 %),\n"     \
+                 "so any N runs in constant memory. --json: step_us_median, step_us_p99,\n"        \
                  "step_us_max, allocations_per_step. --variables FILE sets the manifest's\n"       \
                  "/variables.")                                                                    \
    SEGUE_COMMAND(check_plugin,                                                                     \
