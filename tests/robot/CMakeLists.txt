@@ -18,3 +18,11 @@ target_compile_definitions(test_urdf_allocations PRIVATE
   SEGUE_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/samples/robots")
 segue_strict_warnings(test_urdf_allocations)
 catch_discover_tests(test_urdf_allocations TEST_PREFIX "urdf alloc: ")
+
+# Inverse kinematics: random poses recovered on the WAM and planar chains, limits, unreachable targets.
+add_executable(test_inverse_kinematics test_inverse_kinematics.cpp $<TARGET_OBJECTS:segue_robot_test_main>)
+target_link_libraries(test_inverse_kinematics PRIVATE segue::robot Catch2::Catch2)
+target_compile_definitions(test_inverse_kinematics PRIVATE
+  SEGUE_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/samples/robots")
+segue_strict_warnings(test_inverse_kinematics)
+catch_discover_tests(test_inverse_kinematics TEST_PREFIX "ik: ")

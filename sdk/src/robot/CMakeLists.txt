@@ -7,5 +7,6 @@ find_package(urdfdom REQUIRED CONFIG)
 
 segue_add_library(robot
   SOURCES model.cpp planar_tree.cpp paper_robots.cpp task_map.cpp description.cpp urdf_chain.cpp
+          inverse_kinematics.cpp
   DEPENDS segue::files segue::geometry nlohmann_json::nlohmann_json fmt::fmt)
 target_link_libraries(segue_robot PRIVATE PkgConfig::segue_kdl urdfdom::urdfdom_model)
