@@ -320,6 +320,28 @@ TEST_CASE("joint subset, warm starts, several goals") {
    }
 }
 
+TEST_CASE("joint weights: the same pose, reached moving the heavy joints less") {
+   // The teacher's wrist position (2 rows) with 4 arm joints: redundant.
+   const auto      model = paper_teacher();
+   const int       wrist = model->frame_index("wrist");
+   Eigen::VectorXd q = Eigen::VectorXd::Zero(model->dof());
+   q.head(4) << 0.3, 0.4, -0.5, 0.2;
+   Eigen::VectorXd target = pose(*model, q, wrist).position;
+   target[1] += 0.5;
+   IkOptions heavy_base;
+   heavy_base.joint_weights.assign(std::size_t(model->dof()), 1.0);
+   heavy_base.joint_weights[0] = 100.0;
+   const IkResult plain = InverseKinematics(model).solve(IkGoal{wrist, target, {}}, q);
+   const IkResult weighted =
+       InverseKinematics(model, heavy_base).solve(IkGoal{wrist, target, {}}, q);
+   CHECK(plain.converged);
+   CHECK(weighted.converged);
+   CHECK(weighted.position_error <= 1e-8);
+   CHECK(std::abs(weighted.q[0] - q[0]) < 0.3 * std::abs(plain.q[0] - q[0]));
+   heavy_base.joint_weights[0] = 0.0;
+   CHECK_THROWS_AS(InverseKinematics(model, heavy_base), std::invalid_argument);
+}
+
 TEST_CASE("malformed goals and options throw std::invalid_argument; out of reach does not") {
    const auto            model = wam();
    const int             tool = model->frame_index("tool");

@@ -25,6 +25,7 @@ struct InverseKinematics::Scratch {
    std::unique_ptr<KinematicsCache> cache;
    Eigen::VectorXd                  lower, upper; // the limits minus the margin, per q index
    std::vector<int>                 active;       // q indices the solver moves
+   Eigen::VectorXd                  scale;        // per active joint: 1 / sqrt(its weight)
    Eigen::VectorXd                  value, tangent;
    Eigen::MatrixXd                  frame_jacobian;
 };
@@ -69,6 +70,17 @@ InverseKinematics::InverseKinematics(std::shared_ptr<const RobotModel> model, Ik
                 fmt::format("inverse kinematics: joint index {} listed twice", j));
          s.active.push_back(j);
       }
+   }
+   if (!o.joint_weights.empty() && int(o.joint_weights.size()) != n)
+      throw std::invalid_argument(fmt::format("inverse kinematics: {} joint weights for {} joints",
+                                              o.joint_weights.size(), n));
+   s.scale.resize(Eigen::Index(s.active.size()));
+   for (std::size_t a = 0; a < s.active.size(); ++a) {
+      const double w = o.joint_weights.empty() ? 1.0 : o.joint_weights[std::size_t(s.active[a])];
+      if (!(w > 0.0) || !std::isfinite(w))
+         throw std::invalid_argument(
+             fmt::format("inverse kinematics: joint weight {} is not a positive number", w));
+      s.scale[Eigen::Index(a)] = 1.0 / std::sqrt(w);
    }
    s.value.resize(std::max(model_->workspace_dim(), model_->orientation_dim()));
    s.tangent.resize(3);
@@ -180,7 +192,8 @@ IkResult InverseKinematics::solve(std::span<const IkGoal>                  goals
    for (const int j : s.active)
       result.q[j] = std::clamp(result.q[j], s.lower[j], s.upper[j]);
    Evaluation       now, next;
-   Eigen::VectorXd  candidate(n), gradient(na), delta(na);
+   Eigen::VectorXd  candidate(n), gradient(na), delta(na), scale(na);
+   Eigen::MatrixXd  Js(rows, na);
    Eigen::MatrixXd  H(na, na);
    std::vector<int> free;
    evaluate(result.q, now);
@@ -191,8 +204,24 @@ IkResult InverseKinematics::solve(std::span<const IkGoal>                  goals
          result.status = IkStatus::converged;
          break;
       }
-      // The free set: a joint on a limit whose descent direction points outward stays there.
+      // The step's metric: the joint weights, and near a limit the limit-avoidance weight when the
+      // descent direction moves the joint toward it.
       gradient.noalias() = now.J.transpose() * now.r; // −∇cost: the descent direction
+      for (int a = 0; a < na; ++a) {
+         scale[a] = s.scale[a];
+         const int j = s.active[std::size_t(a)];
+         if (options_.limit_avoidance && s.upper[j] > s.lower[j]) {
+            const double l = s.lower[j], u = s.upper[j], x = result.q[j];
+            const bool   toward = (gradient[a] > 0.0) == (2.0 * x > u + l);
+            if (toward) {
+               const double d = std::max((u - x) * (x - l), 1e-300);
+               const double dH = (u - l) * (u - l) * std::abs(2.0 * x - u - l) / (4.0 * d * d);
+               scale[a] /= std::sqrt(std::min(1.0 + dH, 1e12));
+            }
+         }
+         Js.col(a) = scale[a] * now.J.col(a);
+      }
+      // The free set: a joint on a limit whose descent direction points outward stays there.
       free.clear();
       double projected = 0.0;
       for (int a = 0; a < na; ++a) {
@@ -215,9 +244,9 @@ IkResult InverseKinematics::solve(std::span<const IkGoal>                  goals
       H.resize(nf, nf);
       Eigen::VectorXd b(nf);
       for (int u = 0; u < nf; ++u) {
-         b[u] = gradient[free[std::size_t(u)]];
+         b[u] = scale[free[std::size_t(u)]] * gradient[free[std::size_t(u)]];
          for (int v = 0; v <= u; ++v) {
-            const double h = now.J.col(free[std::size_t(u)]).dot(now.J.col(free[std::size_t(v)]));
+            const double h = Js.col(free[std::size_t(u)]).dot(Js.col(free[std::size_t(v)]));
             H(u, v) = H(v, u) = h;
          }
       }
@@ -226,7 +255,8 @@ IkResult InverseKinematics::solve(std::span<const IkGoal>                  goals
       candidate = result.q;
       for (int u = 0; u < nf; ++u) {
          const int j = s.active[std::size_t(free[std::size_t(u)])];
-         candidate[j] = std::clamp(result.q[j] + delta[u], s.lower[j], s.upper[j]);
+         candidate[j] = std::clamp(result.q[j] + scale[free[std::size_t(u)]] * delta[u], s.lower[j],
+                                   s.upper[j]);
       }
       evaluate(candidate, next);
       if (next.cost < now.cost) {

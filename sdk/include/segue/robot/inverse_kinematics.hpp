@@ -50,6 +50,16 @@ struct IkOptions {
    double limit_margin = 0.0;  // [rad or m] keep q this far inside each limit (≥ 0)
    // The joints the solver may move (q indices); empty: every joint. The others keep their start.
    std::vector<int> joints{};
+   // The metric of the joint steps, one positive weight per q index (empty: all 1): the solver
+   // minimises |r|² + λ δᵀ diag(w) δ, so on a redundant robot a joint of higher weight moves less
+   // (e.g. w_j = 1 / velocity_limit_j², the least time-scaled motion). Converged poses are the
+   // same; which of the poses a redundant robot reaches, and how, follows the metric.
+   std::vector<double> joint_weights{};
+   // Limit avoidance (weighted least norm, Chan & Dubey 1995): a joint's weight grows by
+   // |∂H/∂q_j|, H = Σ (u − l)² / (4 (u − q)(q − l)), while the step moves it toward its nearer
+   // limit, so a redundant robot turns its other joints rather than run into a limit. Off: only
+   // the projection and the active set keep q within the limits.
+   bool limit_avoidance = false;
 };
 
 enum class IkStatus {
