@@ -342,7 +342,7 @@ TEST_CASE("joint weights: the same pose, reached moving the heavy joints less") 
    CHECK_THROWS_AS(InverseKinematics(model, heavy_base), std::invalid_argument);
 }
 
-TEST_CASE("malformed goals and options throw std::invalid_argument; out of reach does not") {
+TEST_CASE("malformed goals and options throw std::invalid_argument, out of reach does not") {
    const auto            model = wam();
    const int             tool = model->frame_index("tool");
    InverseKinematics     ik(model);
