@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -70,6 +71,34 @@ void check_fingers(const robot::RobotModel     &robot,
          throw task::InputError(
              fmt::format("{}: {}/robot/fingers/{}: '{}' is not a joint of the robot", manifest_file,
                          simulation.pointer, i, fingers[i]));
+   const auto &tools = simulation.robot.tools;
+   for (std::size_t i = 0; i < tools.size(); ++i)
+      if (robot.frame_index(tools[i].frame) < 0)
+         throw task::InputError(fmt::format("{}: {}/frame: '{}' is not a frame of the robot",
+                                            manifest_file, tools[i].pointer, tools[i].frame));
+}
+
+// The tools (/simulation/robot/tools) mounted on `frame`, whose site sits at `origin` in its
+// body: one geom each, in the robot's collision class, with its own mass.
+void tool_geoms(const task::SimulationEntry &simulation,
+                const std::string           &frame,
+                const std::array<double, 3> &origin,
+                const std::string           &pad,
+                std::ostringstream          &xml) {
+   for (const auto &t : simulation.robot.tools) {
+      if (t.frame != frame)
+         continue;
+      const auto &p = t.position;
+      const auto &q = t.quaternion;
+      xml << pad << "<geom name=\"" << xml_escape("tool:" + t.name) << "\" type=\""
+          << task::to_string(t.shape) << "\" size=\"";
+      for (std::size_t i = 0; i < t.size.size(); ++i)
+         xml << (i ? " " : "") << num(t.size[i]);
+      xml << "\" pos=\"" << num(origin[0] + p[0]) << ' ' << num(origin[1] + p[1]) << ' '
+          << num(origin[2] + p[2]) << "\" quat=\"" << num(q[0]) << ' ' << num(q[1]) << ' '
+          << num(q[2]) << ' ' << num(q[3]) << "\" mass=\"" << num(t.mass) << "\" " << robot_class
+          << " rgba=\"0.85 0.55 0.2 1\"/>\n";
+   }
 }
 
 void planar_bodies(const robot::PlanarTree     &tree,
@@ -108,9 +137,12 @@ void planar_bodies(const robot::PlanarTree     &tree,
              << num(length) << " 0 0\" size=\"" << num(radius) << "\" " << robot_class << "/>\n";
       xml << pad << "  <site name=\"" << xml_escape(frame_site(joint.name)) << "\" pos=\""
           << num(length) << " 0 0\"/>\n";
-      for (const auto &alias : aliases[std::size_t(j)])
+      tool_geoms(simulation, joint.name, {length, 0.0, 0.0}, pad + "  ", xml);
+      for (const auto &alias : aliases[std::size_t(j)]) {
          xml << pad << "  <site name=\"" << xml_escape(frame_site(alias)) << "\" pos=\""
              << num(length) << " 0 0\"/>\n";
+         tool_geoms(simulation, alias, {length, 0.0, 0.0}, pad + "  ", xml);
+      }
       for (int child : children[std::size_t(j + 1)])
          body(child, depth + 1);
       xml << pad << "</body>\n";
@@ -166,8 +198,10 @@ void urdf_bodies(const robot::UrdfChain      &chain,
       }
       if (!any)
          xml << pad << "<geom type=\"sphere\" size=\"0.02\" " << robot_class << "/>\n";
-      for (const auto &frame : sites[link])
+      for (const auto &frame : sites[link]) {
          xml << pad << "<site name=\"" << xml_escape(frame_site(frame)) << "\"/>\n";
+         tool_geoms(simulation, frame, {0.0, 0.0, 0.0}, pad, xml);
+      }
    };
    std::function<void(const std::string &, int)> body = [&](const std::string &link, int depth) {
       const std::string pad(std::size_t(depth) * 2, ' ');

@@ -501,6 +501,25 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
          o.pass = longest >= c.min_seconds - 1e-9;
          break;
       }
+      case task::SimulationCheckType::objects_in_region: {
+         // The fraction of the listed bodies whose centre ends inside the box [lower, upper].
+         int inside = 0;
+         for (const int body : c.bodies) {
+            std::size_t b = 0;
+            while (b < nt && tracked[b].scene != body)
+               ++b;
+            bool in = b < nt;
+            for (int i = 0; i < 3 && in; ++i) {
+               const double x = poses(completed, long(7 * b) + i);
+               in = x >= c.lower[std::size_t(i)] && x <= c.upper[std::size_t(i)];
+            }
+            inside += in ? 1 : 0;
+         }
+         o.value = double(inside) / double(c.bodies.size());
+         o.min_bound = c.min_fraction;
+         o.pass = o.value >= c.min_fraction - 1e-12;
+         break;
+      }
       }
       if (out.unstable || completed < steps)
          o.pass = false; // a run that stopped has no outcome to trust

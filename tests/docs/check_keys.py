@@ -44,6 +44,7 @@ SITES = {
     "task/simulation.cpp:parse_simulation#2": "/simulation/perturbations/*",
     "task/simulation.cpp:parse_robot_options#1": "/simulation/robot",
     "task/simulation.cpp:parse_body#1": "/simulation/bodies/*",
+    "task/simulation.cpp:parse_tool#1": "/simulation/robot/tools/*",
     "task/simulation.cpp:parse_render#1": "/simulation/render",
     "task/simulation.cpp:parse_render#2": "/simulation/render/camera",
     "robot/description.cpp:parse_robot#1": "/robot[planar]",
@@ -397,7 +398,7 @@ def main():
             if location not in table and base not in table:
                 if name == "the docs" and location.startswith("/robot"):
                     continue  # docs/execution.md describes robots in prose, checked via the schema
-                if name == "the docs" and location.startswith(("/simulation/bodies", "/simulation/checks",
+                if name == "the docs" and location.startswith(("/simulation/bodies", "/simulation/checks", "/simulation/robot/tools",
                                                                "/simulation/perturbations")):
                     continue  # docs/simulation.md describes them in prose, checked via the schema
                 errors.append(f"{location}: read by the code, but no key list for it in {name}")

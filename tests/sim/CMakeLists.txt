@@ -11,7 +11,8 @@ catch_discover_tests(test_sim_mjcf TEST_PREFIX "sim mjcf: " PROPERTIES LABELS si
 
 foreach(case pick_and_place_one_seed mjcf_does_not_compile overlapping_bodies out_of_reach
              timestep_not_divisor unknown_key friction_above_one unstable push_unknown_body
-             pushed_wrist_recovers frames frames_no_display)
+             pushed_wrist_recovers frames frames_no_display
+             sweeping_one_seed tool_unknown_frame region_bad_input)
   add_test(NAME "sim: ${case}"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_test.sh $<TARGET_FILE:segue> $<TARGET_FILE:segue-sim>
                    ${PROJECT_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/work ${case})

@@ -33,6 +33,21 @@ exec(code)
 json.dump(m, open(out, "w"), indent=1)
 PY
 }
+# The same for the sweeping sample's sim_right_diagonal.json.
+sweep=$samples/sweeping
+sweep_variant() {
+  "$py" - "$sweep" "$work/m.json" "$1" <<'PY'
+import json, os, sys
+here, out, code = sys.argv[1:]
+m = json.load(open(os.path.join(here, "sim_right_diagonal.json")))
+m["robot"] = os.path.join(here, m["robot"])
+m["training"]["demonstrations"] = [os.path.join(here, d) for d in m["training"]["demonstrations"]]
+for s in m["skills"]:
+    s["config_file"] = os.path.join(here, s["config_file"])
+exec(code)
+json.dump(m, open(out, "w"), indent=1)
+PY
+}
 # exit $1, one line on stderr naming $2, and no output folder.
 expect_refused() {
   local expected=$1 name=$2 code=0
@@ -201,6 +216,52 @@ frames_no_display)
   "$py" -c "import json,sys; s=json.load(open(sys.argv[1]))['simulation']; assert s['frames']==[] and 'no display' in s['frames_skipped'], s" "$work/out/metrics.json" || fail "metrics"
   "$segue" report "$work/out" --quiet || fail "segue report"
   grep -q "No frames were rendered (no display" "$work/out/report.html" || fail "the report does not say why there are no frames"
+  ;;
+sweeping_one_seed)
+  # The sweeping sample's right arm (sim_right_full.json), full W trained with seed 0: the brush on
+  # the hand sweeps at least 80 % of the 12 boxes from the table into the tray; the same run without
+  # the brush (the hand's 2 cm sphere only) and the manual sequence move none into it.
+  (cd "$sweep" && "$segue" train right_full.json -o "$work/model.json" --quiet) || fail "train"
+  code=0
+  (cd "$sweep" && "$sim" sim_right_full.json --model "$work/model.json" -o "$work/out" --quiet --no-frames) || code=$?
+  [ "$code" = 0 ] || fail "segue-sim exit $code: $(head -c 2000 "$work/out/metrics.json" 2>/dev/null)"
+  sweep_variant 'm["simulation"]["robot"]["tools"] = []'
+  code=0
+  "$sim" "$work/m.json" --model "$work/model.json" -o "$work/no_brush" --quiet --no-frames || code=$?
+  [ "$code" = 1 ] || fail "without the brush: exit $code, expected 1"
+  "$py" - "$work/out" "$work/no_brush" <<'PY' || fail "outputs"
+import json, math, sys
+m = json.load(open(f"{sys.argv[1]}/metrics.json"))
+c = m["checks"]["boxes_in_container"]
+assert c["pass"] and c["value"] >= 0.8 and c["min"] == 0.8, c
+assert m["steps"] == m["planned_steps"] and m["status"]["ok"], m["status"]
+objects = m["simulation"]["objects"]
+assert len(objects) == 12, objects.keys()
+inside = sum(1 for o in objects.values() if o["final_position"][1] > -0.055)
+assert abs(inside / 12 - c["value"]) < 1e-12, (inside, c)
+n = json.load(open(f"{sys.argv[2]}/metrics.json"))
+assert n["checks"]["boxes_in_container"]["value"] == 0.0, n["checks"]["boxes_in_container"]
+PY
+  ;;
+tool_unknown_frame)
+  sweep_variant 'm["simulation"]["robot"]["tools"][0]["frame"] = "palm"'
+  expect_refused 2 "m.json: /simulation/robot/tools/0/frame: 'palm' is not a frame of the robot" "$sim" "$work/m.json" --manual -o "$work/out"
+  sweep_variant 'm["simulation"]["robot"]["tools"][0]["size"] = [0.04, 0.06]'
+  expect_refused 2 "m.json: /simulation/robot/tools/0/size: a box has 3 half sizes" "$sim" "$work/m.json" --manual -o "$work/out"
+  sweep_variant 'm["simulation"]["robot"]["tools"][0]["colour"] = "red"'
+  expect_refused 2 "m.json: /simulation/robot/tools/0" "$segue" validate "$work/m.json"
+  ;;
+region_bad_input)
+  sweep_variant 'm["simulation"]["checks"][0]["bodies"][3] = "table"'
+  expect_refused 2 "m.json: /simulation/checks/0/bodies/3: a fixed body does not move" "$sim" "$work/m.json" --manual -o "$work/out"
+  sweep_variant 'm["simulation"]["checks"][0]["bodies"][3] = "box0"'
+  expect_refused 2 "m.json: /simulation/checks/0/bodies/3: body listed twice" "$sim" "$work/m.json" --manual -o "$work/out"
+  sweep_variant 'm["simulation"]["checks"][0]["upper"][2] = -0.3'
+  expect_refused 2 "m.json: /simulation/checks/0/upper: expected each coordinate above" "$sim" "$work/m.json" --manual -o "$work/out"
+  sweep_variant 'm["simulation"]["checks"][0]["min_fraction"] = 1.5'
+  expect_refused 2 "m.json: /simulation/checks/0/min_fraction: expected a fraction in [0, 1]" "$segue" validate "$work/m.json"
+  sweep_variant 'm["simulation"]["checks"][0]["body"] = "box0"'
+  expect_refused 2 "m.json: /simulation/checks/0" "$sim" "$work/m.json" --manual -o "$work/out"
   ;;
 *) fail "unknown case $case" ;;
 esac

@@ -275,6 +275,8 @@ const char *sim_check_type(task::SimulationCheckType t) {
       return "object_off_fixtures";
    case task::SimulationCheckType::object_contact_force:
       return "object_contact_force";
+   case task::SimulationCheckType::objects_in_region:
+      return "objects_in_region";
    }
    return "?";
 }
@@ -310,8 +312,9 @@ std::string simulation_section(const Inputs &in) {
              "th><th>bound</th><th>result</th></tr>\n";
       const auto &s = *in.manifest.simulation;
       for (const auto &c : s.checks)
-         out +=
-             check_row(checks, c.name, sim_check_type(c.type), s.bodies[std::size_t(c.body)].name);
+         out += check_row(checks, c.name, sim_check_type(c.type),
+                          c.bodies.size() > 1 ? fmt::format("{} bodies", c.bodies.size())
+                                              : s.bodies[std::size_t(c.body)].name);
       out += "</table>\n";
    }
    if (sim.contains("real_time_factor") && sim["real_time_factor"].is_number())

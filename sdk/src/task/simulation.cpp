@@ -66,6 +66,34 @@ BodyShape parse_shape(const JsonNode &node) {
    node.fail("expected \"box\", \"sphere\", \"cylinder\" or \"capsule\"");
 }
 
+// A shape's half sizes [m] (/size): box 3, sphere 1, cylinder and capsule 2.
+std::vector<double> half_sizes(const JsonNode &node, BodyShape shape) {
+   const auto        size = node.at("size");
+   auto              out = size.as_numbers();
+   const std::size_t expected = shape == BodyShape::box ? 3 : shape == BodyShape::sphere ? 1 : 2;
+   if (out.size() != expected)
+      size.fail(fmt::format("a {} has {} half size{} [m], got {}", to_string(shape), expected,
+                            expected == 1 ? "" : "s", out.size()));
+   for (double s : out)
+      if (!(s > 0.0) || !std::isfinite(s))
+         size.fail("expected positive half sizes [m]");
+   return out;
+}
+
+// /quaternion (w, x, y, z), normalised; identity when absent.
+std::array<double, 4> unit_quaternion(const JsonNode &node) {
+   const auto q = node.find("quaternion");
+   if (!q)
+      return {1, 0, 0, 0};
+   const auto v = q->as_numbers();
+   if (v.size() != 4)
+      q->fail("expected 4 numbers (w, x, y, z)");
+   const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+   if (!(n > 1e-9) || !std::isfinite(n))
+      q->fail("expected a non-zero quaternion");
+   return {v[0] / n, v[1] / n, v[2] / n, v[3] / n};
+}
+
 SimulationBody parse_body(const JsonNode &node) {
    node.expect_object();
    node.allow_only(
@@ -76,37 +104,38 @@ SimulationBody parse_body(const JsonNode &node) {
    if (b.name.empty())
       node.at("name").fail("expected a non-empty name");
    b.shape = parse_shape(node.at("shape"));
-   const auto size = node.at("size");
-   b.size = size.as_numbers();
-   const std::size_t expected = b.shape == BodyShape::box      ? 3
-                                : b.shape == BodyShape::sphere ? 1
-                                                               : 2;
-   if (b.size.size() != expected)
-      size.fail(fmt::format("a {} has {} half size{} [m], got {}", to_string(b.shape), expected,
-                            expected == 1 ? "" : "s", b.size.size()));
-   for (double s : b.size)
-      if (!(s > 0.0) || !std::isfinite(s))
-         size.fail("expected positive half sizes [m]");
+   b.size = half_sizes(node, b.shape);
    b.fixed = node.get_bool("fixed", false);
    b.mass = positive(node, "mass", 0.1);
    b.friction = friction_coefficient(node, "friction", 0.8);
    b.position = point3(node.at("position"));
-   if (const auto q = node.find("quaternion")) {
-      const auto v = q->as_numbers();
-      if (v.size() != 4)
-         q->fail("expected 4 numbers (w, x, y, z)");
-      const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-      if (!(n > 1e-9) || !std::isfinite(n))
-         q->fail("expected a non-zero quaternion");
-      b.quaternion = {v[0] / n, v[1] / n, v[2] / n, v[3] / n};
-   }
+   b.quaternion = unit_quaternion(node);
    return b;
+}
+
+SimulationTool parse_tool(const JsonNode &node) {
+   node.expect_object();
+   node.allow_only({"name", "frame", "shape", "size", "mass", "position", "quaternion"});
+   SimulationTool t;
+   t.pointer = node.pointer();
+   t.name = node.get_string("name");
+   if (t.name.empty())
+      node.at("name").fail("expected a non-empty name");
+   t.frame = node.get_string("frame");
+   t.shape = parse_shape(node.at("shape"));
+   t.size = half_sizes(node, t.shape);
+   t.mass = positive(node, "mass", t.mass);
+   if (node.has("position"))
+      t.position = point3(node.at("position"));
+   t.quaternion = unit_quaternion(node);
+   return t;
 }
 
 SimulationRobot parse_robot_options(const JsonNode &node) {
    node.expect_object();
    node.allow_only({"length_unit", "radius_ratio", "finger_depth", "fingers", "density", "damping",
-                    "armature", "kp", "kv", "finger_kp", "finger_kv", "windup", "friction"});
+                    "armature", "kp", "kv", "finger_kp", "finger_kv", "windup", "friction",
+                    "tools"});
    SimulationRobot r;
    r.length_unit = positive(node, "length_unit", r.length_unit);
    r.radius_ratio = positive(node, "radius_ratio", r.radius_ratio);
@@ -124,6 +153,15 @@ SimulationRobot parse_robot_options(const JsonNode &node) {
    r.finger_kv = non_negative(node, "finger_kv", r.finger_kv);
    r.windup = positive(node, "windup", r.windup);
    r.friction = friction_coefficient(node, "friction", r.friction);
+   if (const auto tools = node.find("tools")) {
+      tools->expect_array();
+      std::set<std::string> names;
+      for (std::size_t i = 0; i < tools->size(); ++i) {
+         r.tools.push_back(parse_tool((*tools)[i]));
+         if (!names.insert(r.tools.back().name).second)
+            (*tools)[i].at("name").fail("tool name used twice");
+      }
+   }
    return r;
 }
 
@@ -156,21 +194,52 @@ SimulationCheck parse_sim_check(const JsonNode &node, const SimulationEntry &s) 
       c.max_force = positive(node, "max", 1e300);
       if (!node.has("max"))
          node.fail("an object_contact_force check needs \"max\" [N]");
+   } else if (type == "objects_in_region") {
+      c.type = SimulationCheckType::objects_in_region;
+      node.allow_only({"name", "type", "bodies", "lower", "upper", "min_fraction"});
+      c.lower = point3(node.at("lower"));
+      c.upper = point3(node.at("upper"));
+      for (int i = 0; i < 3; ++i)
+         if (!(c.upper[std::size_t(i)] > c.lower[std::size_t(i)]))
+            node.at("upper").fail("expected each coordinate above /lower's (an x, y, z box)");
+      if (const auto f = node.find("min_fraction")) {
+         c.min_fraction = f->as_number();
+         if (!(c.min_fraction >= 0.0 && c.min_fraction <= 1.0))
+            f->fail("expected a fraction in [0, 1]");
+      }
    } else {
       node.at("type").fail("expected \"object_at_end\", \"object_lifted\", "
-                           "\"object_never_dropped\", \"object_off_fixtures\" or "
-                           "\"object_contact_force\"");
+                           "\"object_never_dropped\", \"object_off_fixtures\", "
+                           "\"object_contact_force\" or \"objects_in_region\"");
    }
    c.from = non_negative(node, "from", 0.0);
    c.to = non_negative(node, "to", 1e300);
    if (c.to <= c.from)
       node.at("to").fail("expected a window end after /from");
-   const auto body = node.at("body");
-   c.body = s.body_index(body.as_string());
-   if (c.body < 0)
-      body.fail(fmt::format("no body '{}' in /simulation/bodies", body.as_string()));
-   if (s.bodies[std::size_t(c.body)].fixed)
-      body.fail("a fixed body does not move: check a free one");
+   // A free body of the scene, by name.
+   const auto free_body = [&](const JsonNode &name) {
+      const int index = s.body_index(name.as_string());
+      if (index < 0)
+         name.fail(fmt::format("no body '{}' in /simulation/bodies", name.as_string()));
+      if (s.bodies[std::size_t(index)].fixed)
+         name.fail("a fixed body does not move: check a free one");
+      return index;
+   };
+   if (c.type == SimulationCheckType::objects_in_region) {
+      const auto bodies = node.at("bodies");
+      bodies.expect_array();
+      if (bodies.size() == 0)
+         bodies.fail("expected at least one body");
+      for (std::size_t i = 0; i < bodies.size(); ++i) {
+         const int index = free_body(bodies[i]);
+         if (std::find(c.bodies.begin(), c.bodies.end(), index) != c.bodies.end())
+            bodies[i].fail("body listed twice");
+         c.bodies.push_back(index);
+      }
+      c.body = c.bodies.front();
+   } else {
+      c.body = free_body(node.at("body"));
+   }
    return c;
 }
 

@@ -34,21 +34,37 @@ struct SimulationBody {
    std::string           pointer;                // /simulation/bodies/N
 };
 
+// /simulation/robot/tools/N: a rigid tool mounted on a robot frame (a brush, a paddle): one more
+// collision geom of the frame's link (the robot's collision class), at `position` and `quaternion`
+// in the frame (metres; planar: x along the link), with its own mass. Part of the robot, not an
+// object: it moves no frame of the model.
+struct SimulationTool {
+   std::string           name;
+   std::string           frame; // a frame of the robot model
+   BodyShape             shape = BodyShape::box;
+   std::vector<double>   size;                   // MuJoCo's half sizes [m], as a body's
+   double                mass = 0.1;             // [kg]
+   std::array<double, 3> position{};             // [m] in the frame
+   std::array<double, 4> quaternion{1, 0, 0, 0}; // (w, x, y, z) in the frame, normalised
+   std::string           pointer;                // /simulation/robot/tools/N
+};
+
 // /simulation/robot: how the generated MJCF realises the robot (docs/simulation.md, "robot").
 struct SimulationRobot {
-   double length_unit = 1.0;         // [m per robot length unit] (planar robots)
-   double radius_ratio = 0.075;      // link capsule radius = ratio × link length
-   double finger_depth = 0.01;       // [m] half depth (out of the plane) of a finger pad box
-   std::vector<std::string> fingers; // joints whose links are box pads (default: none)
-   double                   density = 1000.0; // [kg/m³] of the links
-   double                   damping = 0.5;    // [N·m·s/rad] joint damping
-   double                   armature = 0.05;  // [kg·m²] reflected rotor inertia per joint
-   double                   kp = 400.0;       // [N·m/rad] position servo on the integrated command
-   double                   kv = 20.0; // [N·m·s/rad] velocity servo on the commanded velocity
-   double                   finger_kp = 20.0; // [N·m/rad] the same for the joints in `fingers`
-   double                   finger_kv = 1.0;  // [N·m·s/rad]
-   double                   windup = 0.3;     // [rad] |q_ref − q| bound of the integrated command
-   double                   friction = 1.0;   // finger and link friction coefficient, in (0, 1]
+   double length_unit = 1.0;            // [m per robot length unit] (planar robots)
+   double radius_ratio = 0.075;         // link capsule radius = ratio × link length
+   double finger_depth = 0.01;          // [m] half depth (out of the plane) of a finger pad box
+   std::vector<std::string>    fingers; // joints whose links are box pads (default: none)
+   double                      density = 1000.0; // [kg/m³] of the links
+   double                      damping = 0.5;    // [N·m·s/rad] joint damping
+   double                      armature = 0.05;  // [kg·m²] reflected rotor inertia per joint
+   double                      kp = 400.0; // [N·m/rad] position servo on the integrated command
+   double                      kv = 20.0;  // [N·m·s/rad] velocity servo on the commanded velocity
+   double                      finger_kp = 20.0; // [N·m/rad] the same for the joints in `fingers`
+   double                      finger_kv = 1.0;  // [N·m·s/rad]
+   double                      windup = 0.3; // [rad] |q_ref − q| bound of the integrated command
+   double                      friction = 1.0; // finger and link friction coefficient, in (0, 1]
+   std::vector<SimulationTool> tools;          // mounted on robot frames (default: none)
 };
 
 enum class SimulationCheckType {
@@ -56,7 +72,8 @@ enum class SimulationCheckType {
    object_lifted,
    object_never_dropped,
    object_off_fixtures,
-   object_contact_force
+   object_contact_force,
+   objects_in_region
 };
 
 // /simulation/checks/N (docs/simulation.md, "checks").
@@ -72,6 +89,11 @@ struct SimulationCheck {
    double                max_fall = 0.05;   // object_never_dropped: [s] of free flight at most
    double                min_seconds = 0.3; // object_off_fixtures: [s] off every fixture at least
    double                max_force = 1e300; // object_contact_force: [N] normal force at most
+   // objects_in_region: the free bodies counted, the region's corners [m] (world frame, an
+   // axis-aligned box) and the fraction of them whose final centre lies inside at least.
+   std::vector<int>      bodies;
+   std::array<double, 3> lower{}, upper{};
+   double                min_fraction = 0.8;
    std::string           pointer;
 };
 
