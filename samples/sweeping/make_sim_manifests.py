@@ -19,7 +19,7 @@ prints the numbers):
   stroke, rounded to 5 mm: the demonstrator's brush touches the table;
 - the 12 boxes (2.5 cm wooden cubes, 10 g) sit in a 4 x 3 grid, 5 mm apart, inside the swath where every
   demonstration's brush passes at most 1.25 cm (half a box) above the table; the table ends, and the
-  tray's lip begins, at the swath's end (y = -0.10 m); the tray (26 x 22 cm, 6 cm deep) lies beyond it.
+  tray's lip begins, at the swath's end (y = -0.10 m); the tray (29 x 22 cm, 6 cm deep) lies beyond it.
 Usage: make_sim_manifests.py [--check] (--check: fail if a committed manifest differs).
 """
 import csv

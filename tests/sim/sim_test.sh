@@ -33,13 +33,13 @@ exec(code)
 json.dump(m, open(out, "w"), indent=1)
 PY
 }
-# The same for the sweeping sample's sim_right_diagonal.json.
+# The same for the sweeping sample's sim_right_${2:-diagonal}.json.
 sweep=$samples/sweeping
 sweep_variant() {
-  "$py" - "$sweep" "$work/m.json" "$1" <<'PY'
+  "$py" - "$sweep" "$work/m.json" "$1" "${2:-diagonal}" <<'PY'
 import json, os, sys
-here, out, code = sys.argv[1:]
-m = json.load(open(os.path.join(here, "sim_right_diagonal.json")))
+here, out, code, weights = sys.argv[1:]
+m = json.load(open(os.path.join(here, f"sim_right_{weights}.json")))
 m["robot"] = os.path.join(here, m["robot"])
 m["training"]["demonstrations"] = [os.path.join(here, d) for d in m["training"]["demonstrations"]]
 for s in m["skills"]:
@@ -225,19 +225,21 @@ sweeping_one_seed)
   code=0
   (cd "$sweep" && "$sim" sim_right_full.json --model "$work/model.json" -o "$work/out" --quiet --no-frames) || code=$?
   [ "$code" = 0 ] || fail "segue-sim exit $code: $(head -c 2000 "$work/out/metrics.json" 2>/dev/null)"
-  sweep_variant 'm["simulation"]["robot"]["tools"] = []'
+  sweep_variant 'm["simulation"]["robot"]["tools"] = []' full
   code=0
   "$sim" "$work/m.json" --model "$work/model.json" -o "$work/no_brush" --quiet --no-frames || code=$?
   [ "$code" = 1 ] || fail "without the brush: exit $code, expected 1"
-  "$py" - "$work/out" "$work/no_brush" <<'PY' || fail "outputs"
+  "$py" - "$work/out" "$work/no_brush" "$sweep/sim_right_full.json" <<'PY' || fail "outputs"
 import json, math, sys
 m = json.load(open(f"{sys.argv[1]}/metrics.json"))
+region = json.load(open(sys.argv[3]))["simulation"]["checks"][0]
 c = m["checks"]["boxes_in_container"]
 assert c["pass"] and c["value"] >= 0.8 and c["min"] == 0.8, c
 assert m["steps"] == m["planned_steps"] and m["status"]["ok"], m["status"]
 objects = m["simulation"]["objects"]
 assert len(objects) == 12, objects.keys()
-inside = sum(1 for o in objects.values() if o["final_position"][1] > -0.055)
+inside = sum(1 for o in objects.values()
+             if all(region["lower"][i] <= o["final_position"][i] <= region["upper"][i] for i in range(3)))
 assert abs(inside / 12 - c["value"]) < 1e-12, (inside, c)
 n = json.load(open(f"{sys.argv[2]}/metrics.json"))
 assert n["checks"]["boxes_in_container"]["value"] == 0.0, n["checks"]["boxes_in_container"]
