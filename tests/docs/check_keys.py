@@ -398,7 +398,8 @@ def main():
             if location not in table and base not in table:
                 if name == "the docs" and location.startswith("/robot"):
                     continue  # docs/execution.md describes robots in prose, checked via the schema
-                if name == "the docs" and location.startswith(("/simulation/bodies", "/simulation/checks", "/simulation/robot/tools",
+                if name == "the docs" and location.startswith(("/simulation/bodies", "/simulation/checks",
+                                                               "/simulation/robot/tools",
                                                                "/simulation/perturbations")):
                     continue  # docs/simulation.md describes them in prose, checked via the schema
                 errors.append(f"{location}: read by the code, but no key list for it in {name}")
