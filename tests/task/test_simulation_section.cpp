@@ -176,3 +176,70 @@ TEST_CASE("/simulation/render: its defaults, the frames asked for, bad values") 
    CHECK(error_of("elevation", {{"render", {{"camera", {{"elevation", 95}}}}}}) ==
          "/simulation/render/camera/elevation: expected degrees in [-90, 90]");
 }
+
+TEST_CASE("/simulation/robot/tools and the objects_in_region check: read, defaults, bad values") {
+   const json brush = {{"name", "brush"},
+                       {"frame", "b"},
+                       {"shape", "box"},
+                       {"size", {0.04, 0.06, 0.01}},
+                       {"quaternion", {2, 0, 0, 0}}};
+   json       other = box();
+   other["name"] = "other";
+   const json  region = {{"name", "in"},
+                         {"type", "objects_in_region"},
+                         {"bodies", {"box", "other"}},
+                         {"lower", {0, 0, 0}},
+                         {"upper", {1, 1, 1}}};
+   const auto  m = load_manifest(write_manifest("tools", {{"robot", {{"tools", {brush}}}},
+                                                          {"bodies", {box(), other}},
+                                                          {"checks", {region}}})
+                                     .string());
+   const auto &s = *m.simulation;
+   REQUIRE(s.robot.tools.size() == 1);
+   const auto &t = s.robot.tools[0];
+   CHECK(t.frame == "b");
+   CHECK(t.mass == 0.1);
+   CHECK(t.position == std::array<double, 3>{0, 0, 0});
+   CHECK(t.quaternion == std::array<double, 4>{1, 0, 0, 0}); // normalised
+   CHECK(t.pointer == "/simulation/robot/tools/0");
+   REQUIRE(s.checks.size() == 1);
+   CHECK(s.checks[0].bodies == std::vector<int>{0, 1});
+   CHECK(s.checks[0].min_fraction == 0.8);
+   CHECK(s.checks[0].upper == std::array<double, 3>{1, 1, 1});
+
+   const auto with_tool = [&](const std::string &key, const json &value) {
+      json b = brush;
+      b[key] = value;
+      return json{{"robot", {{"tools", {b}}}}};
+   };
+   CHECK(error_of("tool_size", with_tool("size", {0.1})) ==
+         "/simulation/robot/tools/0/size: a box has 3 half sizes [m], got 1");
+   CHECK(error_of("tool_key", with_tool("frme", "b")) ==
+         "/simulation/robot/tools/0/frme: unknown key 'frme' (did you mean 'frame'?)");
+   CHECK(error_of("tool_mass", with_tool("mass", 0)) ==
+         "/simulation/robot/tools/0/mass: expected a positive number");
+   CHECK(error_of("tool_twice", {{"robot", {{"tools", {brush, brush}}}}}) ==
+         "/simulation/robot/tools/1/name: tool name used twice");
+   const auto with_check = [&](const std::string &key, const json &value) {
+      json c = region;
+      if (value.is_null())
+         c.erase(key);
+      else
+         c[key] = value;
+      return json{{"bodies", {box(), other}}, {"checks", {c}}};
+   };
+   CHECK(error_of("region_body", with_check("bodies", {"box", "bx"})) ==
+         "/simulation/checks/0/bodies/1: no body 'bx' in /simulation/bodies");
+   CHECK(error_of("region_twice", with_check("bodies", {"box", "box"})) ==
+         "/simulation/checks/0/bodies/1: body listed twice");
+   CHECK(error_of("region_empty", with_check("bodies", json::array())) ==
+         "/simulation/checks/0/bodies: expected at least one body");
+   CHECK(error_of("region_corners", with_check("upper", {1, 0, 1})) ==
+         "/simulation/checks/0/upper: expected each coordinate above /lower's (an x, y, z box)");
+   CHECK(error_of("region_fraction", with_check("min_fraction", 1.2)) ==
+         "/simulation/checks/0/min_fraction: expected a fraction in [0, 1]");
+   CHECK(error_of("region_body_key", with_check("body", "box"))
+             .starts_with("/simulation/checks/0/body: unknown key 'body'"));
+   CHECK(error_of("region_no_lower", with_check("lower", nullptr))
+             .starts_with("/simulation/checks/0"));
+}
