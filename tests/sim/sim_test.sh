@@ -221,6 +221,7 @@ sweeping_one_seed)
   # The sweeping sample's right arm (sim_right_full.json), full W trained with seed 0: the brush on
   # the hand sweeps at least 80 % of the 12 boxes from the table into the tray; the same run without
   # the brush (the hand's 2 cm sphere only) and the manual sequence move none into it.
+  "$py" "$sweep/make_sim_manifests.py" --check || fail "the sweeping sim manifests are out of date"
   (cd "$sweep" && "$segue" train right_full.json -o "$work/model.json" --quiet) || fail "train"
   code=0
   (cd "$sweep" && "$sim" sim_right_full.json --model "$work/model.json" -o "$work/out" --quiet --no-frames) || code=$?
