@@ -42,6 +42,28 @@ double norm(const Point &a, std::size_t dim) noexcept {
 
 } // namespace
 
+std::vector<double> decreasing_fit(const std::vector<double> &r) {
+   // Pool adjacent violators: blocks of (sum, count), merged while a block's mean exceeds the
+   // one before it; then every sample takes its block's mean.
+   std::vector<double> sum, count;
+   for (const double v : r) {
+      sum.push_back(v);
+      count.push_back(1.0);
+      while (sum.size() > 1 &&
+             sum[sum.size() - 2] / count[count.size() - 2] < sum.back() / count.back()) {
+         sum[sum.size() - 2] += sum.back();
+         count[count.size() - 2] += count.back();
+         sum.pop_back();
+         count.pop_back();
+      }
+   }
+   std::vector<double> out;
+   out.reserve(r.size());
+   for (std::size_t b = 0; b < sum.size(); ++b)
+      out.insert(out.end(), std::size_t(count[b]), sum[b] / count[b]);
+   return out;
+}
+
 double bump_stiffness(const Bump &b) noexcept {
    return norm(b.vector, 3) * bump_slope / b.radius;
 }
@@ -128,6 +150,8 @@ Diffeo fit_diffeo(std::size_t               dim,
       radii.push_back(r);
    std::vector<double> dist2(M);
    std::mt19937        rng(options.seed);
+   std::vector<Point>  probes = options.probes; // mapped by the bumps so far
+   std::vector<double> det(probes.size(), 1.0); // det J of the bumps so far at each probe
    std::vector<Point>  residual(M);
    for (std::size_t j = 0; j < options.max_bumps; ++j) {
       std::size_t worst = 0;
@@ -207,6 +231,30 @@ Diffeo fit_diffeo(std::size_t               dim,
       }
       if (!(best_gain > 1e-12 * total))
          break;
+      if (!probes.empty()) {
+         double scale = 1.0;
+         for (std::size_t p = 0; p < probes.size(); ++p) {
+            const Kernel kg = kernel(probes[p], best, dim);
+            double       g = 0.0;
+            for (std::size_t c = 0; c < dim; ++c)
+               g += best.vector[c] * kg.gradient[c];
+            if (g < 0.0 && det[p] * (1.0 + g) < options.det_floor)
+               scale = std::min(scale, (1.0 - options.det_floor / det[p]) / -g);
+         }
+         if (scale < 0.01)
+            break; // nothing useful left within the compression limit
+         for (std::size_t c = 0; c < dim; ++c)
+            best.vector[c] *= scale;
+         for (std::size_t p = 0; p < probes.size(); ++p) {
+            const Kernel kg = kernel(probes[p], best, dim);
+            double       g = 0.0;
+            for (std::size_t c = 0; c < dim; ++c) {
+               g += best.vector[c] * kg.gradient[c];
+               probes[p][c] += kg.k * best.vector[c];
+            }
+            det[p] *= 1.0 + g;
+         }
+      }
       for (std::size_t i = 0; i < M; ++i) {
          double d2 = 0.0;
          for (std::size_t c = 0; c < dim; ++c)
@@ -320,15 +368,26 @@ double SpeedProfile::at(double q) const noexcept {
    const auto   it = std::upper_bound(log_radius.begin(), log_radius.end(), q);
    const auto   b = std::size_t(it - log_radius.begin()), a = b - 1;
    const double w = (q - log_radius[a]) / (log_radius[b] - log_radius[a]);
+   if (harmonic)
+      return 1.0 / ((1.0 - w) / rate[a] + w / rate[b]);
    return rate[a] + w * (rate[b] - rate[a]);
 }
 
 SpeedProfile fit_speed(const std::vector<std::vector<double>> &times,
                        const std::vector<std::vector<double>> &radii,
-                       double                                  duration) {
-   std::vector<double> starts;
-   for (const auto &r : radii)
-      starts.push_back(r.front());
+                       double                                  duration,
+                       bool                                    from_start) {
+   std::vector<std::vector<double>> fitted;
+   std::vector<double>              starts;
+   for (const auto &r : radii) {
+      fitted.push_back(from_start ? decreasing_fit(r) : r);
+      if (from_start) {
+         const double r0 = std::max(fitted.back().front(), 1e-300);
+         for (double &v : fitted.back())
+            v /= r0;
+      }
+      starts.push_back(fitted.back().front());
+   }
    std::nth_element(starts.begin(), starts.begin() + long(starts.size() / 2), starts.end());
    const double top = std::log(std::max(starts[starts.size() / 2], 1e-300));
    // Levels (ln of the radius): fine near the start, where the demos leave rest slowly (0.5 %,
@@ -345,7 +404,7 @@ SpeedProfile fit_speed(const std::vector<std::vector<double>> &times,
    // segment between levels b and b + 1 counts for the demos that started above level b.
    std::vector<double> sum_dt(levels, 0.0), count(levels, 0.0);
    for (std::size_t n = 0; n < radii.size(); ++n) {
-      const auto         &r = radii[n];
+      const auto         &r = fitted[n];
       const auto         &t = times[n];
       std::size_t         i = 0;
       double              low = r[0];
@@ -371,12 +430,18 @@ SpeedProfile fit_speed(const std::vector<std::vector<double>> &times,
             break;
       }
       for (std::size_t b = 0; b < levels; ++b)
-         if (r[0] > std::exp(level[b]) && when[b] >= 0.0 && when[b + 1] >= 0.0) {
+         // from_start: every demo starts at level 0 and counts for the first segment too (the
+         // strict test left the slow departure from rest unmeasured: the segment below's rate)
+         if ((from_start ? r[0] >= std::exp(level[b]) * (1.0 - 1e-12)
+                         : r[0] > std::exp(level[b])) &&
+             when[b] >= 0.0 && when[b + 1] >= 0.0) {
             sum_dt[b] += when[b + 1] - when[b];
             count[b] += 1.0;
          }
    }
-   SpeedProfile        out;
+   SpeedProfile out;
+   out.harmonic = from_start;
+   out.from_start = from_start;
    std::vector<double> rates;
    double              previous = 3.0 / duration;
    for (std::size_t b = levels; b-- > 0;) { // ascending q: segment b between levels b and b + 1

@@ -52,6 +52,14 @@ struct FitOptions {
    std::size_t candidates = 16; // centres tried per bump
    double      size = 1.0;      // workspace size (bounding-box diagonal)
    unsigned    seed = 1;
+   // Compression limit: the determinant of Phi's Jacobian at every probe point stays
+   // >= det_floor (each bump's vector shortened as far as needed; det of one bump is
+   // 1 + v . grad k, linear in the vector's length). Far from the data the greedy bumps otherwise
+   // compound into regions of det ~ 1e-5, where xdot = J^-1 ydot is huge, the speed saturation
+   // cuts it and the latent progress nearly stops (the spiral_in random starts that did not
+   // converge).
+   std::vector<Point> probes;
+   double             det_floor = 0.0;
 };
 Diffeo fit_diffeo(std::size_t               dim,
                   const std::vector<Point> &sources,
@@ -82,10 +90,18 @@ Point rotate(const Point &r, const Point &v) noexcept;
 
 // Speed profile: the latent rate s(q) > 0 of ydot = -s (y - y*) as a piecewise-linear table in
 // q = ln |y - y*|, clamped at both ends.
+// `harmonic` (every fit since the timed-error change): 1 / s is interpolated linearly, so the
+// time the latent ODE spends between two entries is the mean of their 1 / s times the step
+// (the time the table's rates were measured from); false (older model files): s itself, which
+// underestimates that time wherever the rate changes sharply (near a start from rest).
 struct SpeedProfile {
    std::vector<double> log_radius; // strictly increasing
    std::vector<double> rate;       // > 0, 1/s
-   double              at(double q) const noexcept;
+   bool                harmonic = false;
+   // from_start: q is ln(r / r_0), r_0 the latent radius where the run started (each demo timed
+   // from its own start, which it leaves from rest); false: q = ln r (older model files).
+   bool   from_start = false;
+   double at(double q) const noexcept;
 };
 
 // Learns the profile from the demos' latent radii r_n(t) (each from its start to its end):
@@ -94,8 +110,15 @@ struct SpeedProfile {
 // time; beyond the demonstrated levels (far out) the median rate, below them (at the attractor)
 // at least 3 / duration so that every rollout reaches the attractor; every rate at least
 // 0.05 / duration; the levels are finer near the start, where the demos leave rest.
+// The non-increasing sequence closest to r in least squares (isotonic regression, pool adjacent
+// violators): the demos' latent radius over time without the noise, whose downward excursions
+// would otherwise make the running minimum fall through the first levels at once.
+std::vector<double> decreasing_fit(const std::vector<double> &r);
+
+// `from_start`: each demo's radii divided by its own start radius first (SpeedProfile::from_start).
 SpeedProfile fit_speed(const std::vector<std::vector<double>> &times,
                        const std::vector<std::vector<double>> &radii,
-                       double                                  duration);
+                       double                                  duration,
+                       bool                                    from_start = false);
 
 } // namespace segue::ds_diffeo

@@ -53,6 +53,10 @@ constexpr const char *ds_diffeo_schema = R"json({
     "goal_tolerance": {"type": "number", "exclusiveMinimum": 0, "default": 0.1,
                        "description": "fit: the largest distance between two demonstrations' ends, as a fraction of the workspace diagonal"},
     "seed": {"type": "integer", "minimum": 0, "default": 1},
+    "fit_version": {"enum": [1, 2], "default": 2,
+                    "description": "fit: 1 reproduces the fits before the timed-error change byte for byte (profile in the latent radius, linearly interpolated, no compression limit, 20 random starts in 3x the box; the key is not written to the output); 2 the current fit"},
+    "det_floor": {"type": "number", "minimum": 0, "exclusiveMaximum": 1, "default": 0.002,
+                  "description": "fit: the smallest determinant of the diffeomorphism's Jacobian allowed on a grid over 3x the bounding box and at the samples (limits the compression that slows the saturated DS far from the data); 0: no limit"},
     "model": {"type": "object", "description": "learned model (from segue fit)"}
   },
   "examples": [
@@ -93,7 +97,8 @@ struct Flow {
    std::vector<double> centre, vector, inv_r2; // 3 per bump, 1 per bump
    Point               latent{};               // y* = Phi(0)
    Point               w{};                    // latent rotation
-   std::vector<double> log_radius, rate;
+   std::vector<double> log_radius, rate, pace; // pace = 1 / rate (harmonic interpolation)
+   bool                harmonic = false, from_start = false;
 
    Flow() = default;
    explicit Flow(const Model &m) : d(m.dim), N(m.diffeo.bumps.size()) {
@@ -106,6 +111,10 @@ struct Flow {
       w = m.rotation;
       log_radius = m.speed.log_radius;
       rate = m.speed.rate;
+      harmonic = m.speed.harmonic;
+      from_start = m.speed.from_start;
+      for (const double r : rate)
+         pace.push_back(1.0 / r);
    }
 
    double rate_at(double q) const noexcept {
@@ -117,12 +126,17 @@ struct Flow {
       while (log_radius[b] < q) // a few dozen entries: a linear scan is as fast as bisection
          ++b;
       const double w = (q - log_radius[b - 1]) / (log_radius[b] - log_radius[b - 1]);
+      if (harmonic)
+         return 1.0 / (pace[b - 1] + w * (pace[b] - pace[b - 1]));
       return rate[b - 1] + w * (rate[b] - rate[b - 1]);
    }
 
    // False if the Jacobian is numerically singular or the result not finite.
    // `time_scale` > 0 multiplies the rate (a positive scaling: the same paths, faster or slower).
-   bool velocity(const Point &x, Point &xdot, double time_scale = 1.0) const noexcept {
+   // `origin` (from_start profiles): ln of the latent radius where the run started, set by the
+   // first call after it was made NaN (the run's first state); the rate is looked up at
+   // ln r - origin. Any origin gives a rate > 0: the stability argument does not depend on it.
+   bool velocity(const Point &x, Point &xdot, double time_scale, double &origin) const noexcept {
       Point                 y = x;
       std::array<double, 9> J{1, 0, 0, 0, 1, 0, 0, 0, 1};
       for (std::size_t n = 0; n < N; ++n) {
@@ -153,7 +167,13 @@ struct Flow {
       xdot = {0.0, 0.0, 0.0};
       if (r2 == 0.0)
          return true;
-      const double s = time_scale * rate_at(0.5 * std::log(r2));
+      double q = 0.5 * std::log(r2);
+      if (from_start) {
+         if (std::isnan(origin))
+            origin = q;
+         q -= origin;
+      }
+      const double s = time_scale * rate_at(q);
       const Point  ydot{s * (-e[0] + w[1] * e[2] - w[2] * e[1]),
                        s * (-e[1] + w[2] * e[0] - w[0] * e[2]),
                        s * (-e[2] + w[0] * e[1] - w[1] * e[0])};
@@ -187,8 +207,11 @@ struct Flow {
 // least `cutoff` (the best score so far) skips the random starts (it cannot win).
 struct Quality {
    double      size = 0.0, spatial = 0.0, timed = 0.0, worst = 0.0, worst_final = 0.0;
-   std::size_t worst_demo = 0, converged = 0, starts = 20;
-   bool        failed = false; // a rollout left the flow's domain
+   std::size_t worst_demo = 0, converged = 0, starts = 40;
+   std::size_t margin = 0; // random starts within 1e-4 of the size (10x the target): the
+                           // fit's selection asks this, so that other starts converge too
+   bool robust() const noexcept { return !failed && margin == starts; }
+   bool failed = false; // a rollout left the flow's domain
 };
 
 Quality assess(const Flow                            &flow,
@@ -196,11 +219,13 @@ Quality assess(const Flow                            &flow,
                const std::vector<std::vector<Point>> &paths,
                std::span<const segue::Demonstration>  demos,
                unsigned                               seed,
-               double cutoff = std::numeric_limits<double>::infinity()) {
+               double                                 cutoff,
+               bool                                   legacy) {
    const std::size_t d = flow.d;
    Quality           q;
-   Point             lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-   double            longest = 0.0;
+   q.starts = legacy ? 20 : 40;
+   Point  lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+   double longest = 0.0;
    for (const auto &p : paths)
       for (const auto &x : p)
          for (std::size_t c = 0; c < d; ++c) {
@@ -212,8 +237,9 @@ Quality assess(const Flow                            &flow,
    q.size = std::max(std::sqrt(q.size), 1e-12);
    for (const auto &demo : demos)
       longest = std::max(longest, demo.duration());
+   double     origin = std::numeric_limits<double>::quiet_NaN();
    const auto field = [&](const Point &x, Point &v) {
-      if (!flow.velocity(x, v))
+      if (!flow.velocity(x, v, 1.0, origin))
          return false;
       double speed = 0.0;
       for (std::size_t c = 0; c < d; ++c)
@@ -229,6 +255,7 @@ Quality assess(const Flow                            &flow,
    const auto         rollout = [&](Point x, double horizon) {
       const double dt = horizon / double(steps);
       Point        k1, k2, k3, k4, y;
+      origin = std::numeric_limits<double>::quiet_NaN(); // a new run
       path[0] = x;
       for (std::size_t n = 1; n <= steps; ++n) {
          const auto at = [&](const Point &k, double h) {
@@ -291,11 +318,12 @@ Quality assess(const Flow                            &flow,
    for (std::size_t n = 0; n < q.starts; ++n) {
       Point x0{};
       for (std::size_t c = 0; c < d; ++c)
-         x0[c] = 0.5 * (lo[c] + hi[c]) + u(rng) * 2.0 * (hi[c] - lo[c]);
+         x0[c] = 0.5 * (lo[c] + hi[c]) + u(rng) * (n < 20 && !legacy ? 1.0 : 2.0) * (hi[c] - lo[c]);
       rollout(x0, 5.0 * longest);
       const double final = distance(path.back(), Point{}) / q.size;
       q.worst_final = std::max(q.worst_final, final);
       q.converged += final <= 1e-3 ? 1 : 0;
+      q.margin += final <= (legacy ? 1e-3 : 1e-4) ? 1 : 0;
    }
    return q;
 }
@@ -349,7 +377,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
             xi[r] += R_[c * 3 + r] * world[c];
       }
       Point xidot{};
-      if (!flow_.velocity(xi, xidot, time_scale_))
+      if (!flow_.velocity(xi, xidot, time_scale_, origin_))
          return err.fail(SEGUE_ERR_NUMERICAL,
                          "segue.ds_diffeo: the diffeomorphism's Jacobian is singular at the "
                          "state (numerically)");
@@ -387,6 +415,9 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
       return SEGUE_OK;
    }
 
+   // A new run: a from_start speed profile measures progress from the next evaluate's state.
+   void reset() override { origin_ = std::numeric_limits<double>::quiet_NaN(); }
+
    const void *extension(std::string_view id) const noexcept override {
       return id == SEGUE_FIT_EXTENSION_ID ? segue::fit_extension() : nullptr;
    }
@@ -401,6 +432,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
       // candidate with the smallest spatial error among those that converge from every demo
       // and random start wins (assess()).
       const std::size_t stride = std::max<std::size_t>(1, data.total / 2500);
+      const bool        legacy = fit_version_ == 1;
       Model             best;
       Quality           best_quality;
       double            best_score = std::numeric_limits<double>::infinity(), last_radius = -1.0;
@@ -427,6 +459,8 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
          options.max_bumps = bumps_;
          options.size = data.size;
          options.seed = seed_;
+         options.probes = probe_grid(data);
+         options.det_floor = d == 2 && !legacy ? det_floor_ : 0.0;
          const Diffeo full = segue::ds_diffeo::fit_diffeo(d, sources, targets, options);
          for (const std::size_t quarter : {1, 2, 3, 4}) {
             const std::size_t n = std::max<std::size_t>(1, full.bumps.size() * quarter / 4);
@@ -438,10 +472,23 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
             m.diffeo.bumps.assign(full.bumps.begin(), full.bumps.begin() + long(n));
             m.max_speed = 3.0 * data.max_speed;
             m.rotation = latent.rotation;
-            m.speed = learn_speed(m.diffeo, data, demos);
-            const Quality q = assess(Flow(m), m.max_speed, data.paths, demos, seed_, best_score);
-            const double  score = q.spatial + (q.failed || q.converged < q.starts ? 1e3 : 0.0) +
-                                 1e-4 * double(n) / 200;
+            // The speed profile timed from each demo's own start first; if it does not converge
+            // from every start, the profile in the latent radius (the earlier fits'). The speed
+            // profile scales the latent velocity only: the paths, so the spatial error, are the
+            // same for both.
+            m.speed = learn_speed(m.diffeo, data, demos, !legacy);
+            Quality q = assess(Flow(m), m.max_speed, data.paths, demos, seed_, best_score, legacy);
+            if (!legacy && !q.robust() && !q.failed && q.spatial < best_score) {
+               Model radius = m;
+               radius.speed = learn_speed(m.diffeo, data, demos, false);
+               const Quality r = assess(Flow(radius), radius.max_speed, data.paths, demos, seed_,
+                                        best_score, false);
+               if (r.margin > q.margin) {
+                  m = std::move(radius);
+                  q = r;
+               }
+            }
+            const double score = q.spatial + (q.robust() ? 0.0 : 1e3) + 1e-4 * double(n) / 200;
             if (score < best_score) {
                best_score = score;
                best = std::move(m);
@@ -449,7 +496,21 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
             }
          }
       }
+      // The winner's other profile, kept if it also converges from every start and times the
+      // demos better (neither profile times every shape best).
+      if (!legacy && best_quality.robust()) {
+         Model other = best;
+         other.speed = learn_speed(best.diffeo, data, demos, !best.speed.from_start);
+         const Quality q = assess(Flow(other), other.max_speed, data.paths, demos, seed_,
+                                  std::numeric_limits<double>::infinity(), false);
+         if (q.robust() && q.timed < best_quality.timed) {
+            best = std::move(other);
+            best_quality = q;
+         }
+      }
       nlohmann::json config = nlohmann::json::parse(config_text_);
+      if (legacy) // as the files written by that fit, which had no such key
+         config.erase("fit_version");
       config["model"] = model_json(best, data, best_quality, warnings);
       const std::string text = config.dump();
       configure(text); // re-checks invertibility; throws ConfigError (-> NUMERICAL) otherwise
@@ -533,10 +594,42 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
       return out;
    }
 
+   // The compression limit's probe points: a grid over the bounding box scaled 3x about its
+   // centre (where the fit's random starts begin; 40^2 in 2-D, 14^3 in 3-D) and every demo sample
+   // (strided to ~2500).
+   std::vector<Point> probe_grid(const Samples &data) const {
+      const std::size_t  d = d_;
+      Point              lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+      std::vector<Point> out;
+      const std::size_t  stride = std::max<std::size_t>(1, data.total / 2500);
+      for (const auto &p : data.paths)
+         for (std::size_t i = 0; i < p.size(); ++i) {
+            for (std::size_t c = 0; c < d; ++c) {
+               lo[c] = std::min(lo[c], p[i][c]);
+               hi[c] = std::max(hi[c], p[i][c]);
+            }
+            if (i % stride == 0)
+               out.push_back(p[i]);
+         }
+      const int n = d == 2 ? 40 : 14;
+      for (int a = 0; a < n; ++a)
+         for (int b = 0; b < n; ++b)
+            for (int e = 0; e < (d == 3 ? n : 1); ++e) {
+               const int idx[3] = {a, b, e};
+               Point     x{};
+               for (std::size_t c = 0; c < d; ++c)
+                  x[c] = 0.5 * (lo[c] + hi[c]) +
+                         (idx[c] / double(n - 1) - 0.5) * 3.0 * (hi[c] - lo[c]);
+               out.push_back(x);
+            }
+      return out;
+   }
+
    // The speed profile of a diffeomorphism: latent radii of every demo sample over time.
    static SpeedProfile learn_speed(const Diffeo                         &diffeo,
                                    const Samples                        &data,
-                                   std::span<const segue::Demonstration> demos) {
+                                   std::span<const segue::Demonstration> demos,
+                                   bool                                  from_start) {
       const Point                      latent = diffeo.apply(Point{});
       std::vector<std::vector<double>> times, radii;
       for (std::size_t n = 0; n < data.paths.size(); ++n) {
@@ -551,7 +644,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
          radii.push_back(std::move(r));
          times.emplace_back(demos[n].time.begin(), demos[n].time.end());
       }
-      return segue::ds_diffeo::fit_speed(times, radii, data.duration);
+      return segue::ds_diffeo::fit_speed(times, radii, data.duration, from_start);
    }
 
    nlohmann::json model_json(const Model                    &m,
@@ -579,6 +672,10 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
       model["vectors"] = vectors;
       model["radii"] = radii;
       model["speed"] = {{"log_radius", m.speed.log_radius}, {"rate", m.speed.rate}};
+      if (m.speed.harmonic)
+         model["speed"]["interpolation"] = "harmonic";
+      if (m.speed.from_start)
+         model["speed"]["progress"] = "from_start";
       model["latent_rotation"] = d == 2 ? std::vector<double>{m.rotation[2]}
                                         : std::vector<double>(m.rotation.begin(), m.rotation.end());
       model["fit_quality"] = {
@@ -613,6 +710,8 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
          mean_goal = g == "mean";
       }
       const double tolerance = support::number_in(config, "goal_tolerance", 0.1, 1e-9, 1e9);
+      const double det_floor = support::number_in(config, "det_floor", 0.002, 0.0, 0.5);
+      const auto   fit_version = int(support::integer_in(config, "fit_version", 2, 1, 2));
       const Model  m = config.has("model") ? read_model(config.object("model"), quaternion, d)
                                            : untrained_model(quaternion, d);
       d = m.dim;
@@ -626,6 +725,8 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
       seed_ = seed;
       mean_goal_ = mean_goal;
       goal_tolerance_ = tolerance;
+      det_floor_ = det_floor;
+      fit_version_ = fit_version;
       max_speed_ = frame.max_speed;
       time_scale_ = frame.duration > 0.0 && m.duration > 0.0 ? m.duration / frame.duration : 1.0;
       R_ = frame.R;
@@ -634,6 +735,7 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
          attractor_[i] = frame.attractor[i];
       target_conj_ = conjugate({attractor_[0], attractor_[1], attractor_[2], attractor_[3]});
       flow_ = Flow(m);
+      origin_ = std::numeric_limits<double>::quiet_NaN();
    }
 
    // Untrained: Phi = identity, xdot = -(x - x*).
@@ -757,6 +859,20 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
       segue::config::Object speed = model.object("speed");
       m.speed.log_radius = speed.vector("log_radius");
       m.speed.rate = speed.vector("rate", m.speed.log_radius.size());
+      if (speed.has("interpolation")) { // absent in model files written before it (linear)
+         const std::string how = speed.string("interpolation");
+         if (how != "linear" && how != "harmonic")
+            throw segue::ConfigError("model.speed.interpolation",
+                                     "expected \"linear\" or \"harmonic\", got \"" + how + "\"");
+         m.speed.harmonic = how == "harmonic";
+      }
+      if (speed.has("progress")) { // absent in model files written before it (the radius)
+         const std::string how = speed.string("progress");
+         if (how != "radius" && how != "from_start")
+            throw segue::ConfigError("model.speed.progress",
+                                     "expected \"radius\" or \"from_start\", got \"" + how + "\"");
+         m.speed.from_start = how == "from_start";
+      }
       speed.finish();
       if (m.speed.log_radius.empty())
          throw segue::ConfigError("model.speed.log_radius", "expected at least one entry");
@@ -779,10 +895,13 @@ class DsDiffeo final : public segue::Skill, public segue::Fittable {
    std::size_t           d_ = 0, bumps_ = 200;
    unsigned              seed_ = 1;
    double                goal_tolerance_ = 0.1, max_speed_ = 0.0, time_scale_ = 1.0;
+   double                det_floor_ = 0.002;
+   int                   fit_version_ = 2;
    std::array<double, 9> R_{};
    std::array<double, 4> attractor_{};
    Quaternion            target_conj_{1.0, 0.0, 0.0, 0.0};
    Flow                  flow_;
+   double                origin_ = std::numeric_limits<double>::quiet_NaN(); // see Flow::velocity
 };
 
 } // namespace

@@ -32,8 +32,9 @@ for f in data/segments/* "$out"/segments/*; do
   fi
 done
 
+# fit_version 1: the ds_diffeo fit these files were made with (docs/skills.md, segue.ds_diffeo).
 for skill in pick place; do
-  "$segue" fit segue.ds_diffeo "$out/segments/${skill}_demo_single.csv" --config '{"dim": 2}' \
+  "$segue" fit segue.ds_diffeo "$out/segments/${skill}_demo_single.csv" --config '{"dim": 2, "fit_version": 1}' \
     -o "$out/skills/${skill}_ds_diffeo.json" > "$out/skills/${skill}_ds_diffeo.log"
   if ! cmp -s "skills/${skill}_ds_diffeo.json" "$out/skills/${skill}_ds_diffeo.json"; then
     echo "fit_skills.sh: the refitted skills/${skill}_ds_diffeo.json differs from the committed one ($out/skills)" >&2

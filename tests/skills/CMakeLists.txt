@@ -26,7 +26,8 @@ segue_strict_warnings(generate_demos)
 add_executable(test_skills test_main.cpp test_skills.cpp test_ds_diffeo.cpp test_vmp_phase.cpp)
 target_link_libraries(test_skills PRIVATE segue::host Catch2::Catch2 nlohmann_json::nlohmann_json
                                           segue_ds_diffeo_learning)
-target_compile_definitions(test_skills PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}")
+target_compile_definitions(test_skills PRIVATE SEGUE_BUILD_PLUGIN_DIR="${SEGUE_BUILD_PLUGIN_DIR}"
+                                              SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 segue_strict_warnings(test_skills)
 add_dependencies(test_skills ${skill_plugins})
 catch_discover_tests(test_skills TEST_PREFIX "skills.")

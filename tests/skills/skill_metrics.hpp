@@ -81,9 +81,11 @@ inline std::vector<double> eval(host::SkillInstance       &s,
    return out;
 }
 
-// Euclidean DS rollout with RK4; returns the path.
+// Euclidean DS rollout with RK4 (a new run: the skill is reset first); returns the path.
 inline std::vector<std::vector<double>>
 rollout(host::SkillInstance &s, std::vector<double> x, double horizon, double dt = 0.01) {
+   if (s.reset() != SEGUE_OK)
+      throw std::runtime_error(std::string("reset failed: ") + s.last_error());
    std::vector<std::vector<double>> path{x};
    const std::size_t                n = x.size();
    for (double t = 0.0; t < horizon; t += dt) {

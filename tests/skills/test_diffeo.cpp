@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 
 using namespace segue::ds_diffeo;
 using segue::skills_test::FamilyOptions;
@@ -143,4 +144,38 @@ TEST_CASE("diffeo: the speed profile is positive and follows the demos' timing",
    for (const double q : {-0.5, -1.5, -3.0})
       CHECK(s.at(q) == Approx(2.0).epsilon(0.05));
    CHECK(s.at(-50.0) >= 3.0 / 2.0); // at the attractor: at least 3 / duration
+}
+
+TEST_CASE("diffeo: the speed profile times a start from rest", "[ds_diffeo]") {
+   // A demo that leaves rest: the latent radius follows a minimum-jerk profile from 1 to 0 in
+   // 2 s, with noise. The latent ODE dq/dt = -s(q), q = ln r, from r(0) must reach every level
+   // within 2 % of the duration of the demo's own time (the rate changes sharply near the start:
+   // interpolating it linearly between segments put the ODE 0.2 s ahead at half the radius).
+   std::vector<double>              t, r;
+   std::mt19937                     rng(3);
+   std::normal_distribution<double> noise(0.0, 0.002);
+   for (int i = 0; i <= 400; ++i) {
+      const double tau = i / 400.0;
+      t.push_back(2.0 * tau);
+      r.push_back(std::max(1.0 - tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau), 0.0) +
+                  (i < 400 ? noise(rng) : 0.0));
+   }
+   r.back() = 1e-6;
+   const SpeedProfile s = fit_speed({t}, {r}, 2.0, true);
+   CHECK(s.from_start);
+   CHECK(s.harmonic);
+   for (const double rate : s.rate)
+      CHECK(rate > 0.0);
+   double q = 0.0, now = 0.0; // from the start
+   for (const double level : {0.9, 0.7, 0.5, 0.3, 0.1, 0.03}) {
+      while (q > std::log(level)) {
+         q -= 1e-5 * s.at(q);
+         now += 1e-5;
+      }
+      std::size_t i = 0;
+      while (r[i] > level)
+         ++i;
+      INFO("level " << level << ": ODE at " << now << " s, demo at " << t[i]);
+      CHECK(std::abs(now - t[i]) < 0.04);
+   }
 }

@@ -7,6 +7,8 @@
 #include "skill_metrics.hpp"
 
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
 
 using namespace segue::skills_test;
 using segue::host::DemonstrationError;
@@ -195,4 +197,113 @@ TEST_CASE("ds_diffeo: 'duration' scales time only", "[ds_diffeo]") {
    }
    c["duration"] = 0.0;
    CHECK_THROWS_WITH(registry().create("segue.ds_diffeo", c.dump()), Catch::Contains("duration"));
+}
+
+TEST_CASE("ds_diffeo: spiral_in with 7 x 1000 samples converges from every random start",
+          "[ds_diffeo]") {
+   // Issue 19's fit-time configuration on the report's seed. Before the compression limit two of
+   // the 20 random starts ended 0.51 of the size away: the greedy bumps compounded into regions
+   // where det J_Phi fell to ~1e-5 (outside the data), xdot = J^-1 ydot was hundreds of times the
+   // speed limit there, and the saturation left the latent radius almost still.
+   FamilyOptions o;
+   o.demos = 7;
+   o.samples = 1000;
+   o.seed = 1001;
+   const auto  demos = make_family("spiral_in", o);
+   const DsRow r = measure_velocity_ds("segue.ds_diffeo", demos, nlohmann::json::object());
+   CHECK(r.converged == r.starts);
+   CHECK(r.worst_final <= 1e-3);
+   CHECK(r.spatial <= 0.05);
+   // The cause, directly: det J_Phi over 3x the bounding box (a 60^2 grid) stays near the fit's
+   // floor (0.002 at its probe points).
+   const auto &model = r.fitted.config["model"];
+   const auto  phi = diffeo_of(model, 2);
+   const auto  attractor = model["attractor"].get<std::vector<double>>();
+   double      lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300}, smallest = 1e300;
+   for (const auto &d : demos)
+      for (std::size_t i = 0; i < d.size(); ++i)
+         for (std::size_t k = 0; k < 2; ++k) {
+            lo[k] = std::min(lo[k], d.at(i, k) - attractor[k]);
+            hi[k] = std::max(hi[k], d.at(i, k) - attractor[k]);
+         }
+   for (int a = 0; a < 60; ++a)
+      for (int b = 0; b < 60; ++b) {
+         const segue::ds_diffeo::Point x{
+             0.5 * (lo[0] + hi[0]) + (a / 59.0 - 0.5) * 3.0 * (hi[0] - lo[0]),
+             0.5 * (lo[1] + hi[1]) + (b / 59.0 - 0.5) * 3.0 * (hi[1] - lo[1]), 0.0};
+         std::array<double, 9> J{};
+         phi.apply(x, J);
+         smallest = std::min(smallest, J[0] * J[4] - J[1] * J[3]);
+      }
+   INFO("smallest det J " << smallest);
+   CHECK(smallest > 1e-3);
+}
+
+TEST_CASE("ds_diffeo: the speed profile timed from each demo's start lowers the timed error",
+          "[ds_diffeo]") {
+   // seed 1 (development): hook timed error 16.1 % of the workspace before (the profile in the
+   // latent radius, linearly interpolated: demos that start a little inside the median start
+   // radius skipped the slow departure from rest), 12.6 % with it.
+   const auto  demos = make_family("hook", FamilyOptions{});
+   const DsRow r = measure_velocity_ds("segue.ds_diffeo", demos, nlohmann::json::object());
+   const auto &speed = r.fitted.config["model"]["speed"];
+   CHECK(speed["progress"] == "from_start");
+   CHECK(speed["interpolation"] == "harmonic");
+   CHECK(r.timed < 0.14);
+   CHECK(r.spatial <= 0.05);
+   CHECK(r.converged == r.starts);
+   // Progress from the run's start: a reset starts a new run. From the demo's start the first
+   // velocity is the slow departure; the same state later in a run (after a start farther out)
+   // moves at the table's rate there, faster.
+   const auto               &d = demos[0];
+   const std::vector<double> x0(d.values.begin(), d.values.begin() + 2);
+   const std::vector<double> far{x0[0] + 0.5 * (x0[0] - d.values[d.values.size() - 2]),
+                                 x0[1] + 0.5 * (x0[1] - d.values.back())};
+   REQUIRE(r.fitted.skill->reset() == SEGUE_OK);
+   const auto first = eval(*r.fitted.skill, x0, 0.0);
+   REQUIRE(r.fitted.skill->reset() == SEGUE_OK);
+   (void)eval(*r.fitted.skill, far, 0.0);
+   const auto   later = eval(*r.fitted.skill, x0, 0.0);
+   const double slow = std::hypot(first[0], first[1]), fast = std::hypot(later[0], later[1]);
+   INFO("speed at the start " << slow << ", the same state later in a run " << fast);
+   CHECK(slow > 0.0);
+   CHECK(fast > slow);
+}
+
+TEST_CASE("ds_diffeo: model files written before the speed profile's options still load",
+          "[ds_diffeo]") {
+   // The committed pick-and-place skills (samples/pick_and_place/skills) were fitted before
+   // "interpolation" and "progress" existed: they load, with the profile in the latent radius
+   // interpolated linearly, as they ran before (tools/behaviour_hashes.sh checks their runs).
+   for (const char *file : {"pick_ds_diffeo.json", "place_ds_diffeo.json"}) {
+      INFO(file);
+      std::ifstream in(std::string(SEGUE_SOURCE_DIR) + "/samples/pick_and_place/skills/" + file);
+      REQUIRE(in.good());
+      const nlohmann::json c = nlohmann::json::parse(in);
+      CHECK_FALSE(c["model"]["speed"].contains("interpolation"));
+      CHECK_FALSE(c["model"]["speed"].contains("progress"));
+      auto                s = registry().create("segue.ds_diffeo", c.dump());
+      const auto          x = c["model"]["attractor"].get<std::vector<double>>();
+      std::vector<double> near = x;
+      near[0] += 0.05;
+      const auto v = eval(*s, near, 0.0);
+      CHECK(std::isfinite(v[0]));
+   }
+   // A new model without the keys runs as the older ones did (linear, in the latent radius).
+   const auto demos = make_family("hook", FamilyOptions{});
+   Fitted     f = fit_skill("segue.ds_diffeo", R"({"dim": 2})", demos);
+   auto       c = f.config;
+   c["model"]["speed"].erase("interpolation");
+   c["model"]["speed"].erase("progress");
+   auto                      old = registry().create("segue.ds_diffeo", c.dump());
+   const std::vector<double> x{demos[0].values[0], demos[0].values[1]};
+   const auto                a = eval(*f.skill, x, 0.0), b = eval(*old, x, 0.0);
+   CHECK(std::hypot(a[0] - b[0], a[1] - b[1]) > 1e-9);
+   c["model"]["speed"]["interpolation"] = "cubic";
+   CHECK_THROWS_WITH(registry().create("segue.ds_diffeo", c.dump()),
+                     Catch::Contains("model.speed.interpolation"));
+   c["model"]["speed"]["interpolation"] = "linear";
+   c["model"]["speed"]["progress"] = "time";
+   CHECK_THROWS_WITH(registry().create("segue.ds_diffeo", c.dump()),
+                     Catch::Contains("model.speed.progress"));
 }
