@@ -85,14 +85,26 @@ TEST_CASE("ds_diffeo: V = |Phi(x) - y*|^2 decreases on a dense grid", "[ds_diffe
             V += (y[k] - latent[k]) * (y[k] - latent[k]);
          if (V < 1e-20)
             continue;
+         // Within a run that started 2 sizes out (progress from there) and as a run's first
+         // state (a reset: progress from this point, the slow departure): the rate is positive
+         // for every start, so V decreases either way.
+         std::vector<double> far = attractor;
+         for (double &c : far)
+            c += 2.0 * size;
+         REQUIRE(f.skill->reset() == SEGUE_OK);
+         (void)eval(*f.skill, far, 0.0);
          const auto v = eval(*f.skill, x, 0.0);
-         double     Vdot = 0.0; // 2 (y - y*)^T J xdot
-         for (std::size_t r = 0; r < dim; ++r)
-            for (std::size_t c = 0; c < dim; ++c)
-               Vdot += 2.0 * (y[r] - latent[r]) * J[r * 3 + c] * v[c];
+         REQUIRE(f.skill->reset() == SEGUE_OK);
+         const auto v0 = eval(*f.skill, x, 0.0);
+         for (const auto *w : {&v, &v0}) {
+            double Vdot = 0.0; // 2 (y - y*)^T J xdot
+            for (std::size_t r = 0; r < dim; ++r)
+               for (std::size_t c = 0; c < dim; ++c)
+                  Vdot += 2.0 * (y[r] - latent[r]) * J[r * 3 + c] * (*w)[c];
+            violations += Vdot < 0.0 ? 0 : 1;
+            worst_rate = std::max(worst_rate, Vdot / V);
+         }
          ++points;
-         violations += Vdot < 0.0 ? 0 : 1;
-         worst_rate = std::max(worst_rate, Vdot / V);
       }
       CHECK(points > 900);
       CHECK(violations == 0);
