@@ -73,6 +73,8 @@ foreach(case ${task_cli_cases} ${task_cli_bug_cases} ${task_cli_slow_cases})
   endif()
   set_tests_properties("task cli: ${case}" PROPERTIES LABELS "${labels}")
 endforeach()
+# 220 000 bench steps: about 3 s in Release, half a minute under ASan.
+set_tests_properties("task cli: steps_beyond_memory" PROPERTIES TIMEOUT 180)
 # The rogue plugins come from tests/conformance; without them those cases cannot run.
 foreach(case plugin_nan_at_run_time plugin_throw_at_run_time)
   if(NOT TARGET rogue_none OR NOT TARGET rogue_nan OR NOT TARGET rogue_throw)

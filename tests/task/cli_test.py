@@ -666,10 +666,10 @@ def case_steps_beyond_memory():
     bench = write_json("bench.json", quick(sample("teacher_diagonal"), 20))
     r = segue("bench", bench, "--model", model, "--steps", str(10**10))
     expect_bad_input(r, "--steps", "at most")
-    # `segue bench` keeps a histogram of the step times, not every time: 30x the steps, the same
-    # memory (it kept 8 bytes per step, twice: 9.6 MB more for 600 000 steps).
+    # `segue bench` keeps a histogram of the step times, not every time: 10x the steps, the same
+    # memory (it kept 8 bytes per step, twice: 3.2 MB more for 200 000 steps).
     peak = {}
-    for steps in (20000, 600000):
+    for steps in (20000, 200000):
         # A fresh process per count, whose only child is the bench: its peak is the bench's.
         proc = subprocess.run([sys.executable, "-c",
                                "import resource, subprocess, sys\n"
@@ -680,8 +680,8 @@ def case_steps_beyond_memory():
         code, kib = proc.stdout.split()
         expect(code == "0", f"bench --steps {steps}: exit {code}\n{proc.stderr[-2000:]}")
         peak[steps] = int(kib)
-    grew = peak[600000] - peak[20000]
-    expect(grew < 4096, f"bench's peak memory grew by {grew} KiB from 20 000 to 600 000 steps")
+    grew = peak[200000] - peak[20000]
+    expect(grew < 1536, f"bench's peak memory grew by {grew} KiB from 20 000 to 200 000 steps")
 
 
 def case_dt_beyond_a_control_period():
