@@ -80,6 +80,9 @@ int cmd_train(int argc, char **argv) {
       task::write_model_file(args->output, outcome.model_file);
       // The model is written: a diagnosis that cannot be made is a warning.
       const task::Diagnostics diagnostics = task::diagnose_trained(task, data, *outcome.model);
+      if (!args->json && !args->quiet)
+         for (const auto &note : outcome.notes)
+            fmt::print(stderr, "segue train: note: {}\n", note);
       if (!args->json)
          for (const auto &warning : diagnostics.warnings)
             fmt::print(stderr, "segue train: warning: {}\n", warning);
@@ -93,6 +96,7 @@ int cmd_train(int argc, char **argv) {
          // Machine-readable: the weight type as model files name it ("baseline" for phase_table).
          j["weights"] = outcome.model_file["fingerprint"]["weights"]["type"];
          j["loss"] = train::to_string(task.manifest.training->loss);
+         j["notes"] = outcome.notes;
          j["diagnostics"] = diagnostics.to_json();
          fmt::print(output(), "{}\n", task::json_text(j));
       } else if (!args->quiet) {

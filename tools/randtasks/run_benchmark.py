@@ -5,8 +5,10 @@ settings), replays every demonstrated set-up with `segue run`, and measures the 
 generating profile. Writes OUT/seed_<N>/result.json, OUT/results.json and OUT/results.md; one training
 at a time. Metrics and targets: tools/README.md ("Random tasks").
 
-usage: run_benchmark.py FIRST LAST OUT [--segue PATH] [--check] [--reuse]
+usage: run_benchmark.py FIRST LAST OUT [--segue PATH] [--check] [--check-diagnostics] [--reuse]
   --check   exit 1 unless every seed meets the per-seed targets (the ctest `randtasks`)
+  --check-diagnostics  exit 1 unless `segue train`'s diagnostics flag the diagonal model of exactly
+            the seeds whose diagonal model is not recovered
   --reuse   measure again from what OUT holds (tasks, models, runs) without training
 """
 import argparse
@@ -266,14 +268,32 @@ def verdict(res):
    return fails
 
 
+def diagonal_recovered(res):
+   dg = res.get("diagonal", {})
+   return "weight_rmse" in dg and dg["weight_rmse"] <= WEIGHT_RMSE_MAX and dg["replay_pct"] <= REPLAY_MAX_PCT
+
+
+def diagnostics_verdict(res):
+   """'' when the diagonal model's diagnostics are right (flagged exactly when it is not
+   recovered), else what is wrong."""
+   flagged = res.get("diagonal", {}).get("diagnostics", {}).get("flagged")
+   if flagged is None:
+      return "no diagnostics"
+   if flagged == diagonal_recovered(res):
+      return ("recovered but flagged: " + "; ".join(res["diagonal"]["diagnostics"]["warnings"])
+              if flagged else "not recovered and not flagged")
+   return ""
+
+
 def fmt(v, spec):
    return "—" if v is None else format(v, spec)
 
 
 def table(results):
    lines = ["| seed | arm | fingers | skills (channels) | demos | hand-overs | diag w RMSE | diag replay % | "
-            "diag blend % | distractor max | diag s | full blend % | full replay % | full s | verdict |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "diag blend % | distractor max | diag ori ° | diag fingers rad | diag s | full blend % | "
+            "full replay % | full s | verdict | failure class | diagnostics |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
    for res in results:
       dg, fu = res.get("diagonal", {}), res.get("full", {})
       fails = verdict(res)
@@ -287,7 +307,8 @@ def table(results):
           f"{fmt(dg.get('train_seconds'), '.1f')} | {fmt(fu.get('blend_pct'), '.2f')} | "
           f"{fmt(fu.get('replay_pct'), '.2f')} | {fmt(fu.get('train_seconds'), '.1f')} | "
           f"{'ok' if not fails else '; '.join(fails)} | "
-          f"{dg['failure_class']['label'] if dg.get('weight_rmse', 0) > WEIGHT_RMSE_MAX else ''} |")
+          f"{dg['failure_class']['label'] if dg.get('weight_rmse', 0) > WEIGHT_RMSE_MAX else ''} | "
+          f"{'flagged' if dg.get('diagnostics', {}).get('flagged') else 'clean'} |")
    return "\n".join(lines) + "\n"
 
 
@@ -303,7 +324,11 @@ def summary(results):
    dis_ok = sum(1 for r in with_d if (r.get("diagonal", {}).get("distractor_max") or 1.0) <= DISTRACTOR_MAX)
    return {"seeds": n, "diagonal_recovered": diag_ok[0], "full_recovered": full_ok[0],
            "tasks_with_distractors": len(with_d), "distractors_ok": dis_ok,
-           "passing": sum(1 for r in results if not verdict(r))}
+           "passing": sum(1 for r in results if not verdict(r)),
+           "diagonal_failures_flagged": sum(1 for r in results if not diagonal_recovered(r) and
+                                            r.get("diagonal", {}).get("diagnostics", {}).get("flagged")),
+           "diagonal_recovered_flagged": sum(1 for r in results if diagonal_recovered(r) and
+                                             r.get("diagonal", {}).get("diagnostics", {}).get("flagged"))}
 
 
 def main():
@@ -313,6 +338,7 @@ def main():
    ap.add_argument("out")
    ap.add_argument("--segue", default=os.environ.get("SEGUE", "segue"))
    ap.add_argument("--check", action="store_true")
+   ap.add_argument("--check-diagnostics", action="store_true")
    ap.add_argument("--reuse", action="store_true",
                    help="measure again from the tasks, models and runs already in OUT (no training)")
    a = ap.parse_args()
@@ -325,7 +351,9 @@ def main():
                 else os.path.join(a.out, f"seed_{seed}.error.json"), "w") as fh:
          json.dump(res, fh, indent=1)
       results.append(res)
-      print(f"seed {seed}: {'ok' if not res['verdict'] else '; '.join(res['verdict'])}", flush=True)
+      res["diagnostics_verdict"] = diagnostics_verdict(res)
+      print(f"seed {seed}: {'ok' if not res['verdict'] else '; '.join(res['verdict'])}; diagnostics "
+            f"{res['diagnostics_verdict'] or 'right'}", flush=True)
    s = summary(results)
    with open(os.path.join(a.out, "results.json"), "w") as fh:
       json.dump({"summary": s, "seeds": results}, fh, indent=1)
@@ -333,9 +361,13 @@ def main():
       fh.write(table(results))
       fh.write(f"\ndiagonal recovered {s['diagonal_recovered']}/{s['seeds']}, full recovered "
                f"{s['full_recovered']}/{s['seeds']}, distractors ≤ {DISTRACTOR_MAX} in "
-               f"{s['distractors_ok']}/{s['tasks_with_distractors']} tasks with distractors\n")
+               f"{s['distractors_ok']}/{s['tasks_with_distractors']} tasks with distractors; diagnostics "
+               f"flag {s['diagonal_failures_flagged']}/{s['seeds'] - s['diagonal_recovered']} diagonal "
+               f"failures and {s['diagonal_recovered_flagged']}/{s['diagonal_recovered']} recovered\n")
    print(json.dumps(s))
    if a.check and s["passing"] != s["seeds"]:
+      sys.exit(1)
+   if a.check_diagnostics and any(r["diagnostics_verdict"] for r in results):
       sys.exit(1)
 
 

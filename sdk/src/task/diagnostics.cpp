@@ -64,6 +64,37 @@ double solution_loss(const BlendLayout         &layout,
    return quantity_losses(layout, data, sigma, w).sum();
 }
 
+// The replay steps at which quantity qi is compared with the demonstration: those where the model
+// drives it (its skills' total weight at least execution.quantity_weight_floor) and has driven it
+// for the executor's settling time (the steps the gain K needs to remove 95 % of an error).
+// Where the total is below the floor the demonstration gave the model nothing to learn about the
+// quantity (a demonstration made with the true weights leaves it free there: it follows the other
+// quantities' null-space motion), and the replay shows the executor's floor (docs/learning.md,
+// "Diagnostics"); the steps after that start from another value and converge back.
+std::vector<bool>
+driven_steps(const Manifest &m, const Task &task, const RunRecord &record, int qi, long rows) {
+   const double      floor = m.execution.quantity_weight_floor;
+   const double      gain = std::clamp(m.execution.gain, 1e-6, 1.0);
+   const long        settle = gain < 1.0 ? long(std::ceil(std::log(20.0) / -std::log1p(-gain))) : 1;
+   std::vector<bool> driven(std::size_t(rows), true);
+   const auto       &layout = task.layout;
+   const auto        q =
+       std::find_if(layout.quantities.begin(), layout.quantities.end(), [&](const auto &x) {
+          return x.name == m.quantities[std::size_t(qi)].spec.name;
+       });
+   if (floor <= 0.0 || q == layout.quantities.end() || record.skill_weights.cols() == 0)
+      return driven;
+   long since = settle; // the replay starts where the demonstration does
+   for (long r = 0; r < rows && r < record.skill_weights.rows(); ++r) {
+      double total = 0.0;
+      for (const int c : q->channels)
+         total += record.skill_weights(r, layout.channels[std::size_t(c)].skill);
+      since = total < floor ? 0 : since + 1;
+      driven[std::size_t(r)] = since >= settle;
+   }
+   return driven;
+}
+
 void replay(Task &task, const Dataset &data, const weights::WeightModel &model, Diagnostics &out) {
    const Manifest &m = task.manifest;
    for (std::size_t d = 0; d < m.training->demonstrations.size(); ++d) {
@@ -85,19 +116,26 @@ void replay(Task &task, const Dataset &data, const weights::WeightModel &model, 
          std::vector<long> index;
          for (const auto &name : columns->second)
             index.push_back(table.column(name));
+         const auto      driven = driven_steps(m, setup, run.record, int(qi), rows);
          Eigen::VectorXd value(spec.dim), lo, hi;
          double          sum = 0.0;
+         long            compared = 0;
          for (long r = 0; r < rows; ++r) {
             for (int i = 0; i < spec.dim; ++i)
                value[i] = table.rows(r, index[std::size_t(i)]);
             lo = r ? lo.cwiseMin(value) : value;
             hi = r ? hi.cwiseMax(value) : value;
+            if (!driven[std::size_t(r)])
+               continue;
             sum += std::pow(checks::distance_at(m, run.record, int(qi), int(r), value), 2);
+            ++compared;
          }
          Diagnostics::Replay replay;
          replay.demonstration = int(d);
          replay.quantity = spec.name;
-         replay.rmse = rows ? std::sqrt(sum / double(rows)) : 0.0;
+         replay.compared_steps = int(compared);
+         replay.steps = int(rows);
+         replay.rmse = compared ? std::sqrt(sum / double(compared)) : 0.0;
          const bool euclidean = spec.geometry == Geometry::euclidean;
          replay.extent = euclidean && rows ? (hi - lo).norm() : 0.0;
          replay.relative = euclidean ? replay.rmse / std::max(replay.extent, 1e-12) : replay.rmse;
@@ -191,6 +229,8 @@ nlohmann::ordered_json Diagnostics::to_json() const {
                               {"rmse", r.rmse},
                               {"extent", r.extent},
                               {"relative", r.relative},
+                              {"steps", r.steps},
+                              {"compared_steps", r.compared_steps},
                               {"drifts", r.drifts}});
    j["skills"] = nlohmann::ordered_json::array();
    for (const auto &s : skills)

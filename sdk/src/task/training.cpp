@@ -188,6 +188,42 @@ std::unique_ptr<weights::DiagonalWeights> diagonal_for_full(Training &run) {
    return std::move(run.resume->diagonal);
 }
 
+// The full stage starts at the diagonal stage's model and may only improve it: the trained full
+// model is kept when no quantity's solution loss is worse than with the diagonal stage's weights
+// (within 10 % + 0.002), else the full model is the diagonal one with no coupling (W exactly
+// diagonal). The stage can lower the total by trading one quantity for another: where the
+// demonstration leaves a quantity undriven (its skills' total weight 0, e.g. the wrist angle while
+// only position-only skills act), that quantity's residual cannot be removed by skill weights, and
+// the couplings of W, whose effect on y*_q grows like √(w_a / S_q) as q's total weight S_q → 0,
+// buy it down at the cost of the driven quantities (docs/learning.md, "The full stage").
+std::unique_ptr<weights::FullWeights>
+keep_full_stage_if_better(Training                             &run,
+                          const weights::DiagonalWeights       &diagonal,
+                          weights::FullOptions                  options,
+                          std::unique_ptr<weights::FullWeights> full) {
+   const auto &layout = run.task.layout;
+   options.output_scale = 0.0; // U_k = 0: every off-diagonal block exactly 0
+   options.norm_bias = 0.0;
+   auto decoupled =
+       std::make_unique<weights::FullWeights>(diagonal, options, derive_seed(run.seed, 2));
+   const auto  trained = train::quantity_losses(*full, layout, run.samples, run.t.solver);
+   const auto  before = train::quantity_losses(*decoupled, layout, run.samples, run.t.solver);
+   std::string worse;
+   for (std::size_t q = 0; q < trained.size(); ++q)
+      if (trained[q] > 1.1 * before[q] + 0.002)
+         worse += fmt::format("{}'{}' {:.3g} → {:.3g}", worse.empty() ? "" : ", ",
+                              layout.quantities[q].name, before[q], trained[q]);
+   if (worse.empty())
+      return full;
+   run.outcome.notes.push_back(fmt::format(
+       "the full stage fitted {} worse than the diagonal stage (solution loss per quantity): the "
+       "full model keeps the diagonal stage's weights, with no coupling",
+       worse));
+   run.outcome.final_loss =
+       train::mean_loss(*decoupled, layout, run.samples, run.t.loss, run.t.solver);
+   return decoupled;
+}
+
 std::unique_ptr<weights::FullWeights> train_full(Training &run) {
    const auto diagonal = diagonal_for_full(run);
    run.diagonal_json = diagonal->to_json();
@@ -198,7 +234,7 @@ std::unique_ptr<weights::FullWeights> train_full(Training &run) {
    options.coupling = run.m.weights.coupling;
    auto full = std::make_unique<weights::FullWeights>(*diagonal, options, derive_seed(run.seed, 2));
    train_stage(run, *full, "full", run.t.full_epochs, 3);
-   return full;
+   return keep_full_stage_if_better(run, *diagonal, options, std::move(full));
 }
 
 // The paper's per-phase comparison (§V-A): the loss minimised independently at every demonstrated

@@ -154,6 +154,8 @@ double KktLoss::solution_residual(int i) {
    for (int j = 0; j < n_y_; ++j) {
       const double e = y_tilde_(j, i) - ystar_[j];
       L += inv_sigma2_[j] * e * e;
+      if (component_losses != nullptr)
+         (*component_losses)[j] += inv_sigma2_[j] * e * e;
       gy_[j] = -2.0 * inv_sigma2_[j] * e;
    }
    return L;

@@ -27,6 +27,10 @@ class KktLoss {
                    std::span<const int>             indices,
                    weights::WeightModel::Workspace &ws);
 
+   // When set (n_y entries), the solution loss's residuals of every evaluated sample are added to
+   // it component by component: per-quantity losses (train::quantity_losses).
+   Eigen::VectorXd *component_losses = nullptr;
+
  private:
    double sample_closed_solution_diag(const Eigen::Ref<const Eigen::VectorXd> &w,
                                       int                                      i,

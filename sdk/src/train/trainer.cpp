@@ -151,6 +151,28 @@ double mean_loss(const weights::WeightModel &model,
    return loss_over_all(model, layout, samples, loss, solver, nullptr);
 }
 
+std::vector<double> quantity_losses(const weights::WeightModel &model,
+                                    const BlendLayout          &layout,
+                                    std::span<const Sample>     samples,
+                                    SolverPath                  solver) {
+   check(model, layout, samples);
+   const SolverPath path = resolve_solver(solver, Loss::solution, model, has_bounds(samples));
+   const int        N = int(samples.size()), capacity = std::min(N, 256);
+   KktLoss          kkt(layout, samples, Loss::solution, path, model.is_diagonal(), capacity);
+   auto             ws = model.make_workspace(capacity);
+   Eigen::VectorXd  components = Eigen::VectorXd::Zero(layout.n_y);
+   kkt.component_losses = &components;
+   std::vector<int> indices(N);
+   std::iota(indices.begin(), indices.end(), 0);
+   for (int start = 0; start < N; start += capacity)
+      kkt.evaluate(
+          model, std::span<const int>(indices.data() + start, std::min(capacity, N - start)), *ws);
+   std::vector<double> out;
+   for (const auto &quantity : layout.quantities)
+      out.push_back(components.segment(quantity.y_offset, quantity.tangent_dim).sum() / N);
+   return out;
+}
+
 double mean_loss_gradient(const weights::WeightModel &model,
                           const BlendLayout          &layout,
                           std::span<const Sample>     samples,

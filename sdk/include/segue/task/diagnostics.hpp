@@ -23,6 +23,11 @@ struct Diagnostics {
       double      extent = 0.0;   // euclidean: the demonstration's bounding-box diagonal; else 0
       double      relative = 0.0; // rmse / extent (euclidean), else rmse
       bool        drifts = false; // relative > replay_tolerance (or, for orientations, > 0.1 rad)
+      int         steps = 0;      // of the replay compared with the demonstration's rows
+      // The steps where the model drives the quantity (its skills' total weight ≥ the executor's
+      // quantity_weight_floor, and for the executor's settling time after it was below): the RMSE
+      // is over these only (docs/learning.md, "Diagnostics").
+      int compared_steps = 0;
    };
    // The solution loss on the skill weights (W's diagonal), with and without one skill.
    struct SkillUse {

@@ -24,6 +24,9 @@ struct TrainOutcome {
    int                                   epochs = 0; // all stages
    double                                final_loss = 0.0;
    std::vector<double>                   loss_history; // all stages, one entry per epoch
+   // What the training decided that the user should know (one line each; `segue train` prints
+   // them as notes): e.g. a full stage that did not improve on the diagonal one and was dropped.
+   std::vector<std::string> notes;
 };
 
 // stage: "diagonal" or "full"; epoch counts from 1 within the stage.

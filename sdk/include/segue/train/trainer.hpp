@@ -135,6 +135,13 @@ double mean_loss(const weights::WeightModel &model,
                  Loss                        loss,
                  SolverPath                  solver = SolverPath::automatic);
 
+// The solution loss per layout quantity (Σ over q's components of ‖ỹ_q − y*_q‖² / σ_q², mean over
+// the samples; their sum is mean_loss(.., Loss::solution)), whatever loss trained the model.
+std::vector<double> quantity_losses(const weights::WeightModel &model,
+                                    const BlendLayout          &layout,
+                                    std::span<const Sample>     samples,
+                                    SolverPath                  solver = SolverPath::automatic);
+
 // Mean loss and its gradient dL/dθ (written to grad, size model.n_parameters()): exactly what one
 // training step on all samples as a single batch would use. For gradient checks and diagnostics.
 double mean_loss_gradient(const weights::WeightModel &model,
