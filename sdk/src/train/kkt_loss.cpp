@@ -73,7 +73,10 @@ KktLoss::KktLoss(const BlendLayout      &layout,
       inv_sigma2_.segment(quantity.y_offset, quantity.tangent_dim)
           .setConstant(1.0 / (sigma[q] * sigma[q]));
    }
-   if (Loss_ == Loss::solution)
+   // Diagonal models only: a full W's couplings could set an undetermined quantity's y* anywhere
+   // (nothing in the loss would hold it), and the executor's floor drives it at run time; the full
+   // stage keeps the whole loss and is kept only where it improves (task::train_task).
+   if (Loss_ == Loss::solution && diagonal_)
       mark_undetermined(layout, sigma);
    gy_.resize(n_y_);
    by_.resize(n_y_);
