@@ -296,51 +296,27 @@ TEST_CASE("A skill that outputs part of its group's quantities does not capture 
    CHECK(rmse <= 0.05);
 }
 
-TEST_CASE("A quantity the demonstration leaves undriven is not part of the solution loss",
-          "[learn][train]") {
-   // `slide` drives the wrist position only, `turn` the position and the orientation. While only
-   // slide acts (s < 0.5), the demonstrated orientation moves in a way no skill asks for (a
-   // demonstration made with zero weight on turn leaves it free): no skill weight can fit it, so
-   // those samples are left out of the orientation's loss. Where turn acts, its orientation is
-   // the demonstrated one, whatever the weights: the orientation's loss is then 0 for any model,
-   // and the per-quantity losses add up to the solution loss.
-   const std::vector<QuantitySpec> quantities{{"wrist.position", Geometry::euclidean, 2},
-                                              {"wrist.orientation", Geometry::unit_vector, 2}};
-   const SkillSpec                 slide{
-       "slide", {{"position", Geometry::euclidean, 2, Level::target, "wrist.position"}}, 0};
-   const SkillSpec turn{
-       "turn",
-       {{"position", Geometry::euclidean, 2, Level::target, "wrist.position"},
-        {"orientation", Geometry::unit_vector, 2, Level::target, "wrist.orientation"}},
-       0};
-   const auto          layout = compose(quantities, {slide, turn});
-   const auto         &orientation = layout.quantities[1];
-   Random              random(5);
-   std::vector<Sample> samples;
-   for (int t = 0; t < 200; ++t) {
-      Sample sample;
-      sample.phase = t / 199.0;
-      sample.z_hat.resize(layout.n_z);
-      for (int i = 0; i < layout.n_z; ++i)
-         sample.z_hat[i] = 0.05 * random.normal();
-      const double    w_turn = sample.phase < 0.5 ? 0.0 : 1.0;
-      Eigen::VectorXd y(layout.n_y);
-      for (int i = 0; i < 2; ++i)
-         y[i] = (1.0 - w_turn) * sample.z_hat[layout.skills[0].z_offset + i] +
-                w_turn * sample.z_hat[layout.skills[1].z_offset + i];
-      const double turn_orientation = sample.z_hat[layout.skills[1].z_offset + 2];
-      y[orientation.y_offset] = w_turn > 0.0 ? turn_orientation : turn_orientation + 0.3;
-      sample.z_tilde = layout.E * y;
-      samples.push_back(std::move(sample));
+TEST_CASE("Per-quantity solution losses add up to the solution loss", "[learn][train]") {
+   // train::quantity_losses is what the full stage's guard compares (docs/learning.md, "The full
+   // stage keeps only what improves"): for every model, on every solver path, its terms are the
+   // solution loss's, whatever loss the model was trained with.
+   const auto      layout = learn_test::pickplace_layout();
+   const auto      samples = noisy_samples(layout, 60, 9);
+   DiagonalWeights diagonal(layout, {}, 2);
+   FullWeights     full(diagonal, {.v_max = 0.9, .output_scale = 1.0, .norm_bias = 0.0}, 3);
+   for (const WeightModel *model :
+        {static_cast<const WeightModel *>(&diagonal), static_cast<const WeightModel *>(&full)}) {
+      CAPTURE(model->type());
+      const auto per_quantity = quantity_losses(*model, layout, samples);
+      REQUIRE(per_quantity.size() == layout.quantities.size());
+      double sum = 0.0;
+      for (const double l : per_quantity) {
+         CHECK(l > 0.0);
+         sum += l;
+      }
+      CHECK(sum == Approx(mean_loss(*model, layout, samples, Loss::solution)).epsilon(1e-12));
+      const auto through_qp = quantity_losses(*model, layout, samples, SolverPath::qp);
+      for (std::size_t q = 0; q < per_quantity.size(); ++q)
+         CHECK(through_qp[q] == Approx(per_quantity[q]).epsilon(1e-7));
    }
-   DiagonalWeights model(layout, DiagonalOptions{}, 4);
-   const auto      per_quantity = quantity_losses(model, layout, samples);
-   REQUIRE(per_quantity.size() == 2);
-   CHECK(per_quantity[1] < 1e-20);
-   CHECK(per_quantity[0] > 1e-3); // an untrained model does not fit the position
-   CHECK(per_quantity[0] + per_quantity[1] ==
-         Approx(mean_loss(model, layout, samples, Loss::solution)).epsilon(1e-12));
-   // The QP path leaves out the same samples.
-   CHECK(mean_loss(model, layout, samples, Loss::solution, SolverPath::qp) ==
-         Approx(mean_loss(model, layout, samples, Loss::solution)).epsilon(1e-9));
 }

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -73,11 +72,6 @@ KktLoss::KktLoss(const BlendLayout      &layout,
       inv_sigma2_.segment(quantity.y_offset, quantity.tangent_dim)
           .setConstant(1.0 / (sigma[q] * sigma[q]));
    }
-   // Diagonal models only: a full W's couplings could set an undetermined quantity's y* anywhere
-   // (nothing in the loss would hold it), and the executor's floor drives it at run time; the full
-   // stage keeps the whole loss and is kept only where it improves (task::train_task).
-   if (Loss_ == Loss::solution && diagonal_)
-      mark_undetermined(layout, sigma);
    gy_.resize(n_y_);
    by_.resize(n_y_);
    WE_.resize(n_z_, n_y_);
@@ -115,57 +109,6 @@ KktLoss::KktLoss(const BlendLayout      &layout,
          problem_.ub.setConstant(std::numeric_limits<double>::infinity());
       }
    }
-}
-
-namespace {
-
-// The squared distance from y to the convex hull of the columns of Z (Frank–Wolfe with exact line
-// search from the nearest column; the hulls here have a few points in ≤ 3 dimensions).
-double hull_distance2(const Eigen::Ref<const Eigen::MatrixXd> &Z,
-                      const Eigen::Ref<const Eigen::VectorXd> &y) {
-   Eigen::Index nearest = 0;
-   (Z.colwise() - y).colwise().squaredNorm().minCoeff(&nearest);
-   Eigen::VectorXd x = Z.col(nearest);
-   for (int it = 0; it < 200; ++it) {
-      const Eigen::VectorXd g = x - y;
-      Eigen::Index          k = 0;
-      (g.transpose() * Z).minCoeff(&k);
-      const Eigen::VectorXd d = Z.col(k) - x;
-      const double          dd = d.squaredNorm();
-      const double          gap = -g.dot(d);
-      if (dd <= 0.0 || gap <= 1e-14 * (1.0 + g.squaredNorm()))
-         break;
-      x += std::clamp(gap / dd, 0.0, 1.0) * d;
-   }
-   return (x - y).squaredNorm();
-}
-
-} // namespace
-
-// A quantity is undetermined at a sample when no blend of its skills' displacements comes within
-// its scale σ_q (per component) of the demonstrated one: the demonstration did not drive it there
-// (a demonstration made with zero weight on every skill of q leaves it to the other quantities'
-// null-space motion). Its residual there cannot be lowered by any skill weight, and with a
-// diagonal W its gradient grows like 1/S_q as the quantity's total weight S_q → 0, so it is left
-// out of the solution loss (docs/learning.md, "Undetermined quantities").
-void KktLoss::mark_undetermined(const BlendLayout &layout, const std::vector<double> &sigma) {
-   const int N = int(z_hat_.cols());
-   determined_.setOnes(n_y_, N);
-   Eigen::MatrixXd Z;
-   for (std::size_t q = 0; q < layout.quantities.size(); ++q) {
-      const auto &quantity = layout.quantities[q];
-      const int   n = int(quantity.channels.size()), dim = quantity.tangent_dim;
-      Z.resize(dim, n);
-      for (int i = 0; i < N; ++i) {
-         for (int c = 0; c < n; ++c)
-            Z.col(c) = z_hat_.col(i).segment(
-                layout.channels[std::size_t(quantity.channels[std::size_t(c)])].z_offset, dim);
-         const double d2 = hull_distance2(Z, y_tilde_.col(i).segment(quantity.y_offset, dim));
-         if (d2 > dim * sigma[q] * sigma[q])
-            determined_.col(i).segment(quantity.y_offset, dim).setZero();
-      }
-   }
-   undetermined_samples = int((determined_.array() == 0.0).count());
 }
 
 double KktLoss::evaluate(const weights::WeightModel      &model,
@@ -210,11 +153,10 @@ double KktLoss::solution_residual(int i) {
    double L = 0.0;
    for (int j = 0; j < n_y_; ++j) {
       const double e = y_tilde_(j, i) - ystar_[j];
-      const double scale = determined_.size() ? inv_sigma2_[j] * determined_(j, i) : inv_sigma2_[j];
-      L += scale * e * e;
+      L += inv_sigma2_[j] * e * e;
       if (component_losses != nullptr)
-         (*component_losses)[j] += scale * e * e;
-      gy_[j] = -2.0 * scale * e;
+         (*component_losses)[j] += inv_sigma2_[j] * e * e;
+      gy_[j] = -2.0 * inv_sigma2_[j] * e;
    }
    return L;
 }

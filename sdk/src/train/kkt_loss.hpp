@@ -30,8 +30,6 @@ class KktLoss {
    // When set (n_y entries), the solution loss's residuals of every evaluated sample are added to
    // it component by component: per-quantity losses (train::quantity_losses).
    Eigen::VectorXd *component_losses = nullptr;
-   // Solution loss: the (sample, component) pairs left out as undetermined (mark_undetermined).
-   int undetermined_samples = 0;
 
  private:
    double sample_closed_solution_diag(const Eigen::Ref<const Eigen::VectorXd> &w,
@@ -43,7 +41,6 @@ class KktLoss {
                                       int                              i);
    // Solution loss of y* against ỹ of sample i; leaves dL/dy* in gy_.
    double solution_residual(int i);
-   void   mark_undetermined(const BlendLayout &layout, const std::vector<double> &sigma);
    double sample_closed_paper_diag(const Eigen::Ref<const Eigen::VectorXd> &w,
                                    int                                      i,
                                    Eigen::Ref<Eigen::VectorXd>              dw);
@@ -67,7 +64,6 @@ class KktLoss {
    Eigen::MatrixXd     E_, y_tilde_; // n_z × n_y; n_y × N (ỹ: z̃'s first entry per component)
    Eigen::VectorXd     inv_sigma2_;  // n_y: 1/σ² of the component's quantity (solution loss)
    Eigen::VectorXd     channels_of_y_; // n_y: how many z entries share each y entry
-   Eigen::MatrixXd     determined_;    // n_y × N, solution loss: 1, or 0 where undetermined
    bool                bounded_ = false;
    Eigen::MatrixXd     y_lower_, y_upper_; // n_y × N when bounded_ (±infinity: none)
    std::vector<int>    first_z_of_y_;      // the z entry that carries y entry j's bound
