@@ -295,3 +295,28 @@ TEST_CASE("A skill that outputs part of its group's quantities does not capture 
    CHECK(drift_max <= 0.05);
    CHECK(rmse <= 0.05);
 }
+
+TEST_CASE("Per-quantity solution losses add up to the solution loss", "[learn][train]") {
+   // train::quantity_losses is what the full stage's guard compares (docs/learning.md, "The full
+   // stage keeps only what improves"): for every model, on every solver path, its terms are the
+   // solution loss's, whatever loss the model was trained with.
+   const auto      layout = learn_test::pickplace_layout();
+   const auto      samples = noisy_samples(layout, 60, 9);
+   DiagonalWeights diagonal(layout, {}, 2);
+   FullWeights     full(diagonal, {.v_max = 0.9, .output_scale = 1.0, .norm_bias = 0.0}, 3);
+   for (const WeightModel *model :
+        {static_cast<const WeightModel *>(&diagonal), static_cast<const WeightModel *>(&full)}) {
+      CAPTURE(model->type());
+      const auto per_quantity = quantity_losses(*model, layout, samples);
+      REQUIRE(per_quantity.size() == layout.quantities.size());
+      double sum = 0.0;
+      for (const double l : per_quantity) {
+         CHECK(l > 0.0);
+         sum += l;
+      }
+      CHECK(sum == Approx(mean_loss(*model, layout, samples, Loss::solution)).epsilon(1e-12));
+      const auto through_qp = quantity_losses(*model, layout, samples, SolverPath::qp);
+      for (std::size_t q = 0; q < per_quantity.size(); ++q)
+         CHECK(through_qp[q] == Approx(per_quantity[q]).epsilon(1e-7));
+   }
+}
