@@ -5,7 +5,9 @@
 // drifts equally over them; the report gives medians and p99 over all calls, and the overhead as
 // the difference of medians within this one run.
 //
-// usage: bench_isolation [CALLS_PER_ROUND [ROUNDS]]   (default 2000 × 10)
+// usage: bench_isolation [CALLS_PER_ROUND [ROUNDS [PERIOD_US]]]   (default 2000 × 10, 0)
+// PERIOD_US > 0 paces the steps as a control loop does (one step every PERIOD_US, sleeping in
+// between): the processes' CPUs may then go idle between calls, as they do at 100 Hz or 1 kHz.
 #include <segue/host/plugin_registry.hpp>
 
 #include <algorithm>
@@ -13,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace segue;
@@ -44,6 +47,7 @@ double percentile(std::vector<double> v, double p) {
 int main(int argc, char **argv) {
    const int             calls = argc > 1 ? std::atoi(argv[1]) : 2000;
    const int             rounds = argc > 2 ? std::atoi(argv[2]) : 10;
+   const auto            period = std::chrono::microseconds(argc > 3 ? std::atoi(argv[3]) : 0);
    host::DiscoverOptions o;
    o.paths = {SEGUE_BUILD_PLUGIN_DIR};
    o.use_env = o.use_install_dir = o.use_build_dir = false;
@@ -85,6 +89,8 @@ int main(int argc, char **argv) {
             c.ns.push_back(
                 std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
                     .count());
+            if (period.count() > 0)
+               std::this_thread::sleep_until(t0 + period);
          }
    if (failures != 0) {
       std::fprintf(stderr, "bench_isolation: %d calls failed\n", failures);
