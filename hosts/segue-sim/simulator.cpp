@@ -452,13 +452,18 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
 
    // The simulation checks.
    const double h = simulation.timestep;
+   // The column block of a scene body in `poses` (nt when it is not tracked).
+   const auto tracked_index = [&](int scene) {
+      std::size_t k = 0;
+      while (k < nt && tracked[k].scene != scene)
+         ++k;
+      return k;
+   };
    for (const auto &c : simulation.checks) {
       task::CheckOutcome o;
       o.name = c.name;
-      std::size_t k = 0;
-      while (k < nt && tracked[k].scene != c.body)
-         ++k;
-      const auto position = [&](int row, int i) { return poses(row, long(7 * k) + i); };
+      const std::size_t k = tracked_index(c.body);
+      const auto        position = [&](int row, int i) { return poses(row, long(7 * k) + i); };
       switch (c.type) {
       case task::SimulationCheckType::object_at_end: {
          double s = 0.0;
@@ -505,10 +510,8 @@ SimulationOutcome simulate(std::shared_ptr<task::Task>                 task_ptr,
          // The fraction of the listed bodies whose centre ends inside the box [lower, upper].
          int inside = 0;
          for (const int body : c.bodies) {
-            std::size_t b = 0;
-            while (b < nt && tracked[b].scene != body)
-               ++b;
-            bool in = b < nt;
+            const std::size_t b = tracked_index(body);
+            bool              in = b < nt;
             for (int i = 0; i < 3 && in; ++i) {
                const double x = poses(completed, long(7 * b) + i);
                in = x >= c.lower[std::size_t(i)] && x <= c.upper[std::size_t(i)];
