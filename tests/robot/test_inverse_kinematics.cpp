@@ -6,6 +6,8 @@
 #include "segue/robot/paper_robots.hpp"
 #include "segue/robot/urdf_chain.hpp"
 
+#include "random_configuration.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -14,6 +16,7 @@
 
 using namespace segue;
 using namespace segue::robot;
+using segue::robot::testing::random_within_limits;
 
 namespace {
 
@@ -33,15 +36,6 @@ std::shared_ptr<PlanarTree> planar_chain(const std::vector<double> &lengths, dou
       parent = joints.back().name;
    }
    return std::make_shared<PlanarTree>(std::move(joints), std::vector<FrameAlias>{{"tip", parent}});
-}
-
-Eigen::VectorXd random_within_limits(const RobotModel &model, std::mt19937 &rng) {
-   Eigen::VectorXd q(model.dof());
-   for (int i = 0; i < model.dof(); ++i) {
-      const JointLimits &l = model.limits()[std::size_t(i)];
-      q[i] = std::uniform_real_distribution<double>(l.lower, l.upper)(rng);
-   }
-   return q;
 }
 
 struct Pose {

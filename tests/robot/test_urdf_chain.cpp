@@ -1,6 +1,8 @@
 #include "segue/robot/description.hpp"
 #include "segue/robot/urdf_chain.hpp"
 
+#include "random_configuration.hpp"
+
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -12,6 +14,7 @@
 
 using namespace segue;
 using namespace segue::robot;
+using segue::robot::testing::random_within_limits;
 
 namespace {
 
@@ -55,15 +58,6 @@ std::vector<Eigen::Isometry3d> wam_fk(const Eigen::VectorXd &q) {
       frames.push_back(T);
    }
    return frames;
-}
-
-Eigen::VectorXd random_within_limits(const RobotModel &model, std::mt19937 &rng) {
-   Eigen::VectorXd q(model.dof());
-   for (int i = 0; i < model.dof(); ++i) {
-      const JointLimits &l = model.limits()[std::size_t(i)];
-      q[i] = std::uniform_real_distribution<double>(l.lower, l.upper)(rng);
-   }
-   return q;
 }
 
 Eigen::VectorXd position(const RobotModel &model, KinematicsCache &cache, int frame) {
