@@ -114,17 +114,21 @@ std::vector<double> quantity_scales(const BlendLayout &layout, std::span<const S
 
 namespace {
 
+// The mean loss over every sample; `grad` (when set) its gradient; `components` (when set, the
+// solution loss only) the sum of its residuals per y component.
 double loss_over_all(const weights::WeightModel &model,
                      const BlendLayout          &layout,
                      std::span<const Sample>     samples,
                      Loss                        loss,
                      SolverPath                  solver,
-                     Eigen::VectorXd            *grad) {
+                     Eigen::VectorXd            *grad,
+                     Eigen::VectorXd            *components = nullptr) {
    check(model, layout, samples);
    const SolverPath path = resolve_solver(solver, loss, model, has_bounds(samples));
    const int        N = int(samples.size()), capacity = std::min(N, 256);
    KktLoss          kkt(layout, samples, loss, path, model.is_diagonal(), capacity);
    auto             ws = model.make_workspace(capacity);
+   kkt.component_losses = components;
    std::vector<int> indices(N);
    std::iota(indices.begin(), indices.end(), 0);
    if (grad != nullptr)
@@ -155,18 +159,9 @@ std::vector<double> quantity_losses(const weights::WeightModel &model,
                                     const BlendLayout          &layout,
                                     std::span<const Sample>     samples,
                                     SolverPath                  solver) {
-   check(model, layout, samples);
-   const SolverPath path = resolve_solver(solver, Loss::solution, model, has_bounds(samples));
-   const int        N = int(samples.size()), capacity = std::min(N, 256);
-   KktLoss          kkt(layout, samples, Loss::solution, path, model.is_diagonal(), capacity);
-   auto             ws = model.make_workspace(capacity);
-   Eigen::VectorXd  components = Eigen::VectorXd::Zero(layout.n_y);
-   kkt.component_losses = &components;
-   std::vector<int> indices(N);
-   std::iota(indices.begin(), indices.end(), 0);
-   for (int start = 0; start < N; start += capacity)
-      kkt.evaluate(
-          model, std::span<const int>(indices.data() + start, std::min(capacity, N - start)), *ws);
+   Eigen::VectorXd components = Eigen::VectorXd::Zero(layout.n_y);
+   loss_over_all(model, layout, samples, Loss::solution, solver, nullptr, &components);
+   const int           N = int(samples.size());
    std::vector<double> out;
    for (const auto &quantity : layout.quantities)
       out.push_back(components.segment(quantity.y_offset, quantity.tangent_dim).sum() / N);
